@@ -1,0 +1,96 @@
+# dt2: discrete 2-tensor fields on triangulations.  `make test` installs deps, builds, tests.
+CC       ?= gcc
+CXX      ?= g++
+BUILD    ?= build
+WARN      = -Wall -Wextra -Wshadow -Wstrict-prototypes -Werror
+CFLAGS   ?= -O2
+CFLAGS   += -std=c11 $(WARN) -Icore/include -I/usr/include/suitesparse -D_POSIX_C_SOURCE=200809L
+LDLIBS    = -lcholmod -lsuitesparseconfig -llapacke -llapack -lopenblas -lm
+HLIBS     = -linih -lmatheval
+TLIBS     = -lcmocka
+CXXFLAGS ?= -O2
+CXXFLAGS += -std=c++17 -Wall -Wextra -DCGAL_NDEBUG
+MGLIBS    = -lgmp -lmpfr
+
+LIB_SRC  := $(wildcard core/src/*.c)
+LIB_OBJ  := $(LIB_SRC:core/src/%.c=$(BUILD)/obj/core/%.o)
+LIB      := $(BUILD)/libdt2.a
+TOOL_SRC := $(wildcard tools/*.c)
+TOOLS    := $(TOOL_SRC:tools/%.c=$(BUILD)/bin/%)
+H_SRC    := $(filter-out harness/main.c,$(wildcard harness/*.c))
+H_OBJ    := $(H_SRC:harness/%.c=$(BUILD)/obj/harness/%.o)
+HLIB     := $(BUILD)/libdt2harness.a
+HARNESS  := $(if $(wildcard harness/main.c),$(BUILD)/bin/harness)
+TU_SRC   := $(wildcard core/tests/util_*.c)
+TU_OBJ   := $(TU_SRC:core/tests/%.c=$(BUILD)/obj/tests/%.o)
+CT_SRC   := $(wildcard core/tests/test_*.c)
+HT_SRC   := $(wildcard harness/tests/test_*.c)
+TESTS    := $(CT_SRC:core/tests/%.c=$(BUILD)/tests/%) $(HT_SRC:harness/tests/%.c=$(BUILD)/tests/%)
+MG_SRC   := $(wildcard meshgen/*.cpp)
+MESHGEN  := $(if $(MG_SRC),$(BUILD)/bin/meshgen)
+ASAN     := $(BUILD)/asan
+ASAN_FL   = -O1 -g -fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined
+
+.PHONY: all deps lib tools test check sanitize bench gate clean
+all: $(LIB) $(TOOLS) $(HARNESS) $(MESHGEN)
+
+deps:
+	@./scripts/deps.sh
+
+$(BUILD)/obj/core/%.o: core/src/%.c core/include/dt2.h $(wildcard core/src/*.h)
+	@mkdir -p $(@D)
+	$(CC) $(CFLAGS) -c $< -o $@
+$(LIB): $(LIB_OBJ)
+	@mkdir -p $(@D)
+	rm -f $@ && ar rcs $@ $^
+
+$(BUILD)/bin/%: tools/%.c $(LIB)
+	@mkdir -p $(@D)
+	$(CC) $(CFLAGS) $< -o $@ $(LIB) $(LDLIBS)
+
+$(BUILD)/obj/harness/%.o: harness/%.c core/include/dt2.h $(wildcard harness/*.h)
+	@mkdir -p $(@D)
+	$(CC) $(CFLAGS) -Iharness -c $< -o $@
+$(HLIB): $(H_OBJ)
+	@mkdir -p $(@D)
+	rm -f $@ && ar rcs $@ $^
+$(BUILD)/bin/harness: harness/main.c $(HLIB) $(LIB)
+	@mkdir -p $(@D)
+	$(CC) $(CFLAGS) -Iharness $< -o $@ $(HLIB) $(LIB) $(HLIBS) $(LDLIBS)
+
+# CGAL is compiled once per translation unit; keep them few.
+$(BUILD)/obj/meshgen/%.o: meshgen/%.cpp $(wildcard meshgen/*.hpp)
+	@mkdir -p $(@D)
+	$(CXX) $(CXXFLAGS) -c $< -o $@
+$(BUILD)/bin/meshgen: $(MG_SRC:meshgen/%.cpp=$(BUILD)/obj/meshgen/%.o)
+	@mkdir -p $(@D)
+	$(CXX) $(CXXFLAGS) $^ -o $@ $(MGLIBS)
+
+$(BUILD)/obj/tests/%.o: core/tests/%.c $(wildcard core/tests/*.h) core/include/dt2.h
+	@mkdir -p $(@D)
+	$(CC) $(CFLAGS) -Icore/tests -c $< -o $@
+$(BUILD)/tests/%: core/tests/%.c $(TU_OBJ) $(LIB)
+	@mkdir -p $(@D)
+	$(CC) $(CFLAGS) -Icore/tests $< -o $@ $(TU_OBJ) $(LIB) $(TLIBS) $(LDLIBS)
+$(BUILD)/tests/%: harness/tests/%.c $(TU_OBJ) $(HLIB) $(LIB)
+	@mkdir -p $(@D)
+	$(CC) $(CFLAGS) -Icore/tests -Iharness $< -o $@ $(TU_OBJ) $(HLIB) $(LIB) $(HLIBS) $(TLIBS) $(LDLIBS)
+
+# A separate build of the library and the mesh tools under ASan + UBSan.
+sanitize: $(ASAN)/bin/mesh-info
+$(ASAN)/bin/mesh-info: tools/mesh-info.c $(LIB_SRC) core/include/dt2.h
+	@mkdir -p $(@D)
+	$(CC) $(filter-out -O2,$(CFLAGS)) $(ASAN_FL) tools/mesh-info.c $(LIB_SRC) -o $@ $(LDLIBS)
+
+test: deps
+	@$(MAKE) --no-print-directory all $(TESTS) sanitize
+	@BUILD=$(BUILD) ./tests/run_tests.sh
+
+bench: all
+	@./scripts/bench.sh
+
+gate: all
+	@./run_all.sh --gate
+
+clean:
+	rm -rf $(BUILD)
