@@ -1,0 +1,165 @@
+/* dec.c: DEC operators d0, d1, star0, H^Id (Eq. 23), M^Id (Eq. 25), Whitney forms. */
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+#include "dt2.h"
+
+dt2_csr *dt2_d0(const dt2_mesh *m)
+{
+    dt2_triplet *T;
+    dt2_csr *D;
+    int e;
+    if (!m) { DT2_ERROR(DT2_ERR_ARG, "d0: NULL mesh"); return NULL; }
+    T = dt2_triplet_new(m->ne, m->nv, 2 * m->ne);
+    if (!T) return NULL;
+    for (e = 0; e < m->ne; e++) {               /* (d0 f)_e = f(v1) - f(v0) */
+        dt2_triplet_add(T, e, m->ev[2 * e], -1.0);
+        dt2_triplet_add(T, e, m->ev[2 * e + 1], 1.0);
+    }
+    D = dt2_csr_from_triplet(T);
+    dt2_triplet_free(&T);
+    return D;
+}
+
+dt2_csr *dt2_d1(const dt2_mesh *m)
+{
+    dt2_triplet *T;
+    dt2_csr *D;
+    int f, c;
+    if (!m) { DT2_ERROR(DT2_ERR_ARG, "d1: NULL mesh"); return NULL; }
+    T = dt2_triplet_new(m->nf, m->ne, 3 * m->nf);
+    if (!T) return NULL;
+    for (f = 0; f < m->nf; f++)                 /* counter-clockwise circulation */
+        for (c = 0; c < 3; c++) dt2_triplet_add(T, f, m->fe[3 * f + c], (double)m->fsgn[3 * f + c]);
+    D = dt2_csr_from_triplet(T);
+    dt2_triplet_free(&T);
+    return D;
+}
+
+void dt2_star0(const dt2_mesh *m, double *s0)
+{
+    int f, c;
+    if (!m || !s0) return;
+    memset(s0, 0, (size_t)m->nv * sizeof(double));
+    for (f = 0; f < m->nf; f++)
+        for (c = 0; c < 3; c++) s0[m->fv[3 * f + c]] += m->area[f] / 3.0;
+}
+
+void dt2_hodge1_diag(const dt2_mesh *m, double *h)
+{
+    int e, s;
+    if (!m || !h) return;
+    for (e = 0; e < m->ne; e++) {               /* 1/2 cot of each opposite corner */
+        h[e] = 0.0;
+        for (s = 0; s < 2; s++)
+            if (m->ef[2 * e + s] >= 0) h[e] += 0.5 * m->cot[3 * m->ef[2 * e + s] + m->ec[2 * e + s]];
+    }
+}
+
+/* A grad(phi_a).grad(phi_b) of a face from its cotangents. */
+static double dt2_gg(const double *ct, int a, int b)
+{
+    if (a == b) return 0.5 * (ct[(a + 1) % 3] + ct[(a + 2) % 3]);
+    return -0.5 * ct[3 - a - b];
+}
+
+/* Local Whitney mass matrix of face f: Ml[3c+d] = int Phi_c . Phi_d, where
+ * Phi_c = fsgn_c (phi_p grad phi_q - phi_q grad phi_p), p,q = c+1,c+2; uses
+ * int phi_a phi_b = A (1 + delta_ab) / 12, so A cancels. */
+static void dt2_mass1_local(const dt2_mesh *m, int f, double Ml[9])
+{
+    const double *ct = m->cot + 3 * f;
+    int c, d;
+    for (c = 0; c < 3; c++)
+        for (d = 0; d < 3; d++) {
+            int p = (c + 1) % 3, q = (c + 2) % 3, r = (d + 1) % 3, s = (d + 2) % 3;
+#define DT2_I(a, b) ((a) == (b) ? 2.0 / 12.0 : 1.0 / 12.0)
+            double v = DT2_I(p, r) * dt2_gg(ct, q, s) - DT2_I(p, s) * dt2_gg(ct, q, r)
+                     - DT2_I(q, r) * dt2_gg(ct, p, s) + DT2_I(q, s) * dt2_gg(ct, p, r);
+#undef DT2_I
+            Ml[3 * c + d] = v * m->fsgn[3 * f + c] * m->fsgn[3 * f + d];
+        }
+}
+
+dt2_csr *dt2_mass1(const dt2_mesh *m)
+{
+    dt2_triplet *T;
+    dt2_csr *M;
+    double Ml[9];
+    int f, c, d;
+    if (!m) { DT2_ERROR(DT2_ERR_ARG, "mass1: NULL mesh"); return NULL; }
+    T = dt2_triplet_new(m->ne, m->ne, 9 * m->nf);
+    if (!T) return NULL;
+    for (f = 0; f < m->nf; f++) {
+        dt2_mass1_local(m, f, Ml);
+        for (c = 0; c < 3; c++)
+            for (d = 0; d < 3; d++) dt2_triplet_add(T, m->fe[3 * f + c], m->fe[3 * f + d], Ml[3 * c + d]);
+    }
+    M = dt2_csr_from_triplet(T);
+    dt2_triplet_free(&T);
+    return M;
+}
+
+dt2_csr *dt2_cotan_laplacian(const dt2_mesh *m)
+{
+    dt2_triplet *T;
+    dt2_csr *L = NULL;
+    double *h;
+    int e;
+    if (!m) { DT2_ERROR(DT2_ERR_ARG, "cotan_laplacian: NULL mesh"); return NULL; }
+    h = malloc((size_t)(m->ne > 0 ? m->ne : 1) * sizeof(double));
+    T = dt2_triplet_new(m->nv, m->nv, 4 * m->ne);
+    if (!h || !T) { DT2_ERROR(DT2_ERR_NOMEM, "cotan_laplacian: out of memory"); goto done; }
+    dt2_hodge1_diag(m, h);
+    for (e = 0; e < m->ne; e++) {                /* d0^t H d0, edge by edge */
+        int a = m->ev[2 * e], b = m->ev[2 * e + 1];
+        dt2_triplet_add(T, a, a, h[e]); dt2_triplet_add(T, b, b, h[e]);
+        dt2_triplet_add(T, a, b, -h[e]); dt2_triplet_add(T, b, a, -h[e]);
+    }
+    L = dt2_csr_from_triplet(T);
+done:
+    free(h); dt2_triplet_free(&T);
+    return L;
+}
+
+/* grad phi_c = N x (p_{c+2} - p_{c+1}) / |N|^2 with N = (p1-p0) x (p2-p0). */
+void dt2_face_gradients(const dt2_mesh *m, int f, double g[9], double nrm[3])
+{
+    const double *p[3];
+    double u[3], w[3], N[3], n2;
+    int c, k;
+    if (!m || !g || f < 0 || f >= m->nf) return;
+    for (c = 0; c < 3; c++) p[c] = m->pos + 3 * m->fv[3 * f + c];
+    for (k = 0; k < 3; k++) { u[k] = p[1][k] - p[0][k]; w[k] = p[2][k] - p[0][k]; }
+    N[0] = u[1] * w[2] - u[2] * w[1];
+    N[1] = u[2] * w[0] - u[0] * w[2];
+    N[2] = u[0] * w[1] - u[1] * w[0];
+    n2 = N[0] * N[0] + N[1] * N[1] + N[2] * N[2];
+    for (c = 0; c < 3; c++) {
+        double t[3];
+        for (k = 0; k < 3; k++) t[k] = p[(c + 2) % 3][k] - p[(c + 1) % 3][k];
+        g[3 * c + 0] = n2 > 0 ? (N[1] * t[2] - N[2] * t[1]) / n2 : 0.0;
+        g[3 * c + 1] = n2 > 0 ? (N[2] * t[0] - N[0] * t[2]) / n2 : 0.0;
+        g[3 * c + 2] = n2 > 0 ? (N[0] * t[1] - N[1] * t[0]) / n2 : 0.0;
+    }
+    if (nrm) {
+        double s = n2 > 0 ? 1.0 / sqrt(n2) : 0.0;
+        for (k = 0; k < 3; k++) nrm[k] = N[k] * s;
+    }
+}
+
+void dt2_whitney_eval(const dt2_mesh *m, const double *alpha, int f,
+                      const double b[3], double out[3])
+{
+    double g[9];
+    int c, k;
+    if (!out) return;
+    out[0] = out[1] = out[2] = 0.0;
+    if (!m || !alpha || !b || f < 0 || f >= m->nf) return;
+    dt2_face_gradients(m, f, g, NULL);
+    for (c = 0; c < 3; c++) {                    /* sum_c a_c (phi_p grad phi_q - phi_q grad phi_p) */
+        int p = (c + 1) % 3, q = (c + 2) % 3;
+        double a = alpha[m->fe[3 * f + c]] * m->fsgn[3 * f + c];
+        for (k = 0; k < 3; k++) out[k] += a * (b[p] * g[3 * q + k] - b[q] * g[3 * p + k]);
+    }
+}
