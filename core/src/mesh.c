@@ -7,9 +7,10 @@
 #include <string.h>
 #include "dt2.h"
 
-/* A face is degenerate unless area > DT2_AREA_RTOL * h^2, h its longest edge
- * (height above the longest edge > 2e-10 h, i.e. no angle below ~2e-10 rad). */
-#define DT2_AREA_RTOL 1e-10
+/* A face is degenerate unless area > DT2_AREA_RTOL * h^2, h its longest edge.
+ * Below that, an area computed from rounded lengths has no reliable digits
+ * for flat (near-180 degree) triangles: its relative error is ~ 1e-17 h^4/A^2. */
+#define DT2_AREA_RTOL 1e-8
 /* |cot| never exceeds this (only reached by faces that are rejected anyway). */
 #define DT2_COT_MAX 1e12
 

@@ -152,8 +152,11 @@ static int dt2_read_off(dt2_rd *r, dt2_soup *S)
             return DT2_ERROR(DT2_ERR_PARSE, "%s: truncated: expected %ld faces, found %d",
                              r->path, cnt[1], S->nf);
         if (!dt2_parse_int(r->tok[0], &n, '\0') || n < 0)
-            return DT2_ERROR(DT2_ERR_PARSE, "%s:%d: face %d: bad vertex count '%.32s' (wrong counts?)",
+            return DT2_ERROR(DT2_ERR_PARSE, "%s:%d: face %d: bad vertex count '%.32s' (wrong counts in the header?)",
                              r->path, r->line, S->nf, r->tok[0]);
+        if (n < 3)
+            return DT2_ERROR(DT2_ERR_PARSE, "%s:%d: face %d: %ld vertices is not a polygon (wrong counts in the header?)",
+                             r->path, r->line, S->nf, n);
         if (n != 3)
             return DT2_ERROR(DT2_ERR_MESH, "%s:%d: face %d: non-triangular face (%ld vertices)",
                              r->path, r->line, S->nf, n);
