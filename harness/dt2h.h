@@ -1,0 +1,194 @@
+/* dt2h.h: convergence harness: omega = nabla_beta alpha from case files, measured on meshes.
+ *
+ * Sections: 1 errors, 2 cases (INI + libmatheval), 3 analytic fields and the
+ * exact tensor, 4 discrete 1-forms (Gauss-Legendre edge integrals), 5 metrics,
+ * 6 runs and output rows.
+ *
+ * Conventions (those of dt2.h, plus):
+ *  - A case is planar (frame cartesian: components on dx, dy in variables x, y)
+ *    or spherical (frame spherical: theta = polar angle, phi = azimuth,
+ *    components on the ORTHONORMAL coframe (dtheta, sin(theta) dphi), unit sphere).
+ *  - "Ambient" fields are 3-vectors: planar (c_x, c_y, 0); spherical
+ *    c_theta e_theta + c_phi e_phi evaluated at x/|x|, with
+ *    e_theta = (cos t cos p, cos t sin p, -sin t), e_phi = (-sin p, cos p, 0).
+ *  - The exact tensor G (ambient 3x3, row-major) has G[3a+b] = d_b alpha_a, so
+ *    that G beta = nabla_beta alpha for tangent beta (as dt2_oracle).
+ */
+#ifndef DT2H_H
+#define DT2H_H
+
+#include <stdio.h>
+#include "dt2.h"
+
+/* ---------------------------------------------------------------------- */
+/* 1. errors                                                               */
+/* ---------------------------------------------------------------------- */
+
+/* Record a one-line message (retrievable by dt2h_last_error) and, unless
+ * quiet, print "harness: <message>" to stderr.  Returns status. */
+int dt2h_error(int status, const char *fmt, ...)
+#if defined(__GNUC__)
+    __attribute__((format(printf, 2, 3)))
+#endif
+    ;
+const char *dt2h_last_error(void);
+void dt2h_error_set_quiet(int quiet);
+int dt2h_error_get_quiet(void);
+
+/* ---------------------------------------------------------------------- */
+/* 2. cases                                                                */
+/* ---------------------------------------------------------------------- */
+
+enum { DT2H_CARTESIAN = 0, DT2H_SPHERICAL = 1 };      /* frame */
+enum { DT2H_ALPHA = 0, DT2H_BETA = 1, DT2H_OMEGA = 2 }; /* which field */
+
+typedef struct {
+    char *path;          /* file it was read from */
+    char *name;          /* [case] name: a token [A-Za-z0-9_.-]+ */
+    char *domain;        /* disk | concave | sphere (the mesh family) */
+    int frame;           /* DT2H_CARTESIAN or DT2H_SPHERICAL */
+    char *label;         /* legend text */
+    char *color;         /* plot colour: a token [A-Za-z0-9#]+ */
+    int fig7;            /* 1 if part of the Fig. 7 set (default 1) */
+    char *src[3][2];     /* expression text, [field][component] */
+    int line[3][2];      /* line of each expression in the file */
+    void *ev[3][2];      /* libmatheval evaluators */
+    void *dalpha[2][2];  /* d alpha_a / d var_b (symbolic), [a][b] */
+} dt2h_case;
+
+/* Read, compile and check a case file: the stated omega must equal
+ * nabla_beta alpha (dt2h_case_check with DT2H_CHECK_TOL).  On error, *out is
+ * NULL and one line "FILE:LINE: problem" (or "case FILE: problem") is reported. */
+int dt2h_case_load(const char *path, dt2h_case **out);
+void dt2h_case_free(dt2h_case **c);
+
+/* Variable names of the frame: "x","y" or "theta","phi". */
+const char *dt2h_frame_var(int frame, int k);
+
+/* The deterministic sample points of the omega check for a case (frame
+ * coordinates, 2 per point; away from the poles on the sphere).  Returns the
+ * number of points written (at most DT2H_MAX_SAMPLES). */
+#define DT2H_MAX_SAMPLES 64
+int dt2h_case_samples(const dt2h_case *c, double *pts);
+
+/* Check omega against nabla_beta alpha at the sample points: |diff| <= tol *
+ * max(1, |nabla_beta alpha|) componentwise in the frame.  Also refuses
+ * non-finite values.  0 if it agrees. */
+#define DT2H_CHECK_TOL 1e-9
+int dt2h_case_check(const dt2h_case *c, double tol);
+
+/* ---------------------------------------------------------------------- */
+/* 3. analytic fields                                                      */
+/* ---------------------------------------------------------------------- */
+
+/* Components of field `which` at frame coordinates q (x,y or theta,phi). */
+void dt2h_eval(const dt2h_case *c, int which, const double q[2], double v[2]);
+/* D[2a+b] = d alpha_a / d q_b, symbolically. */
+void dt2h_eval_dalpha(const dt2h_case *c, const double q[2], double D[4]);
+/* nabla_beta alpha in frame components at q, from the symbolic derivative
+ * (planar: beta_x d_x alpha + beta_y d_y alpha; sphere: Levi-Civita, see
+ * dt2h_sphere_covariant). */
+void dt2h_covariant(const dt2h_case *c, const double q[2], double w[2]);
+/* The sphere's formula, exposed for tests: alpha = a e_t + b e_p with
+ * D[2a+b] its partials in (theta, phi), beta = (bt, bp), at polar angle t. */
+void dt2h_sphere_covariant(double t, const double al[2], const double D[4],
+                           const double be[2], double w[2]);
+
+/* Frame coordinates of an ambient point (planar: x, y; sphere: of x/|x|). */
+void dt2h_coords(int frame, const double x[3], double q[2]);
+/* The frame vectors at q (sphere: e_theta, e_phi; planar: e_x, e_y). */
+void dt2h_frame_vectors(int frame, const double q[2], double e0[3], double e1[3]);
+
+/* An ambient field callback: v (size 3) at ambient point x (size 3). */
+typedef void (*dt2h_field_fn)(const double x[3], double v[3], void *ctx);
+typedef struct {
+    const dt2h_case *c; /* case */
+    int which;          /* DT2H_ALPHA, DT2H_BETA or DT2H_OMEGA */
+} dt2h_field_ctx;
+/* dt2h_field_fn for a case's field (ctx is a dt2h_field_ctx). */
+void dt2h_field_ambient(const double x[3], double v[3], void *ctx);
+/* The exact tensor G of alpha at ambient x (dt2_oracle callback; ctx is the
+ * dt2h_case).  Sphere: G = sum_b (nabla_{e_b} alpha) outer e_b at x/|x|; polar
+ * angles closer than DT2H_POLE_EPS to a pole are clamped to it. */
+#define DT2H_POLE_EPS 1e-7
+void dt2h_oracle_grad(const double x[3], double G[9], void *ctx);
+
+/* ---------------------------------------------------------------------- */
+/* 4. discrete 1-forms                                                     */
+/* ---------------------------------------------------------------------- */
+
+#define DT2H_GL_POINTS 8
+/* out[e] = integral of the ambient field f along oriented edge e = v0 -> v1,
+ * by DT2H_GL_POINTS-point Gauss-Legendre: along the straight segment
+ * (sphere = 0), or along the great-circle arc between the endpoints (sphere =
+ * 1; they must lie on the unit sphere).  Fails on a non-finite value. */
+int dt2h_edge_integrals(const dt2_mesh *m, int sphere, dt2h_field_fn f, void *ctx,
+                        double *out);
+/* Gauss-Legendre nodes and weights on [0,1], n = DT2H_GL_POINTS. */
+void dt2h_gauss_legendre01(double t[DT2H_GL_POINTS], double w[DT2H_GL_POINTS]);
+
+/* ---------------------------------------------------------------------- */
+/* 5. metrics                                                              */
+/* ---------------------------------------------------------------------- */
+
+typedef struct {
+    double err_mass;     /* |wh - we|_M / |we|_M, M = M^Id */
+    double err_l2;       /* |W(wh) - omega|_L2 / |omega|_L2 (Whitney reconstruction) */
+    double err_edge_l2;  /* |wh - we|_2 / |we|_2 */
+    double err_edge_max; /* max |wh - we| / max |we| */
+} dt2h_errors;
+
+/* Degree-5 7-point triangle rule (barycentric b[3*q..], weights sum to 1). */
+#define DT2H_TRI_POINTS 7
+void dt2h_triangle_rule(double b[3 * DT2H_TRI_POINTS], double w[DT2H_TRI_POINTS]);
+
+/* Errors of wh (size ne) against the edge integrals we of the exact omega,
+ * with M = M^Id (|E| x |E|) and the analytic omega f (for err_l2; on the sphere
+ * evaluated at x/|x| and projected onto each triangle's plane).  Fails if a
+ * reference norm is zero or a value is not finite. */
+int dt2h_errors_compute(const dt2_mesh *m, const dt2_csr *M, const double *wh,
+                        const double *we, int sphere, dt2h_field_fn f, void *ctx,
+                        dt2h_errors *err);
+
+/* ---------------------------------------------------------------------- */
+/* 6. runs and rows                                                        */
+/* ---------------------------------------------------------------------- */
+
+typedef struct {
+    char casename[64];   /* case name */
+    char family[64];     /* mesh family */
+    int level;           /* level, -1 if unknown */
+    char variant[16];    /* full | mean | oracle */
+    int nv, ne, nf;      /* mesh counts */
+    double h_mean;       /* mean edge length */
+    dt2h_errors err;     /* errors */
+    double t_load;       /* seconds: mesh read */
+    double t_patches;    /* seconds: patches and fits (this variant) */
+    double t_assembly;   /* seconds: assembly (this variant) */
+    double t_factor;     /* seconds: factorization of M^Id (shared) */
+    double t_solve;      /* seconds: solves (this variant) */
+    int ngrown;          /* patches grown by the boundary rule */
+} dt2h_row;
+
+enum { DT2H_TSV = 0, DT2H_JSON = 1 };
+/* The TSV columns, in order, NULL-terminated. */
+extern const char *const dt2h_columns[];
+/* Print rows as TSV (header line first if header) or as one JSON array. */
+int dt2h_rows_print(FILE *fp, int format, int header, const dt2h_row *rows, int n);
+
+/* Check that the mesh suits the case (planar mesh for a cartesian case, unit
+ * sphere for a spherical one); mesh_path names the mesh in messages. */
+int dt2h_mesh_check(const dt2h_case *c, const dt2_mesh *m, const char *mesh_path);
+
+/* Run the variants in mask (bit 1 << DT2_VARIANT_*) on m (read from
+ * mesh_path), building dt2_cov once (M^Id factorized once): rows[k] for each
+ * set bit in increasing variant order (rows has room for 3); *nrows set.
+ * family/level/t_load are copied into each row.  On failure one line naming
+ * the case, the mesh and the problem. */
+int dt2h_run(const dt2h_case *c, const dt2_mesh *m, const char *mesh_path,
+             const char *family, int level, double t_load, int mask,
+             dt2h_row *rows, int *nrows);
+
+double dt2h_now(void); /* monotonic seconds */
+
+#endif

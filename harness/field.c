@@ -1,0 +1,111 @@
+/* field.c: analytic fields of a case, nabla_beta alpha = beta^b (d_b alpha_a + Gamma terms), exact tensor G. */
+#include <math.h>
+#include <matheval.h>
+#include "dt2h.h"
+
+static char *vars[2][2] = {{"x", "y"}, {"theta", "phi"}};
+
+static double ev(void *e, int frame, const double q[2])
+{
+    double val[2] = {q[0], q[1]};
+    return evaluator_evaluate(e, 2, vars[frame], val);
+}
+
+void dt2h_eval(const dt2h_case *c, int which, const double q[2], double v[2])
+{
+    for (int k = 0; k < 2; k++) v[k] = ev(c->ev[which][k], c->frame, q);
+}
+
+void dt2h_eval_dalpha(const dt2h_case *c, const double q[2], double D[4])
+{
+    for (int a = 0; a < 2; a++)
+        for (int b = 0; b < 2; b++) D[2 * a + b] = ev(c->dalpha[a][b], c->frame, q);
+}
+
+/* On the unit sphere, in the orthonormal frame (e_t, e_p):
+ * nabla_{e_t} e_t = nabla_{e_t} e_p = 0, nabla_{e_p} e_t = cot t e_p,
+ * nabla_{e_p} e_p = -cot t e_t, and e_p acts on functions as d_p / sin t. */
+void dt2h_sphere_covariant(double t, const double al[2], const double D[4],
+                           const double be[2], double w[2])
+{
+    double s = sin(t), ct = cos(t) / s;
+    w[0] = be[0] * D[0] + be[1] * (D[1] / s - al[1] * ct);
+    w[1] = be[0] * D[2] + be[1] * (D[3] / s + al[0] * ct);
+}
+
+void dt2h_covariant(const dt2h_case *c, const double q[2], double w[2])
+{
+    double al[2], be[2], D[4];
+    dt2h_eval(c, DT2H_ALPHA, q, al);
+    dt2h_eval(c, DT2H_BETA, q, be);
+    dt2h_eval_dalpha(c, q, D);
+    if (c->frame == DT2H_SPHERICAL) {
+        dt2h_sphere_covariant(q[0], al, D, be, w);
+    } else {
+        w[0] = be[0] * D[0] + be[1] * D[1];
+        w[1] = be[0] * D[2] + be[1] * D[3];
+    }
+}
+
+void dt2h_coords(int frame, const double x[3], double q[2])
+{
+    if (frame == DT2H_SPHERICAL) {
+        q[0] = atan2(hypot(x[0], x[1]), x[2]);
+        q[1] = atan2(x[1], x[0]);
+    } else {
+        q[0] = x[0];
+        q[1] = x[1];
+    }
+}
+
+void dt2h_frame_vectors(int frame, const double q[2], double e0[3], double e1[3])
+{
+    if (frame == DT2H_SPHERICAL) {
+        double ct = cos(q[0]), st = sin(q[0]), cp = cos(q[1]), sp = sin(q[1]);
+        e0[0] = ct * cp, e0[1] = ct * sp, e0[2] = -st;
+        e1[0] = -sp, e1[1] = cp, e1[2] = 0.0;
+    } else {
+        e0[0] = 1.0, e0[1] = 0.0, e0[2] = 0.0;
+        e1[0] = 0.0, e1[1] = 1.0, e1[2] = 0.0;
+    }
+}
+
+void dt2h_field_ambient(const double x[3], double v[3], void *ctx)
+{
+    const dt2h_field_ctx *F = ctx;
+    double q[2], c2[2], e0[3], e1[3];
+    dt2h_coords(F->c->frame, x, q);
+    dt2h_eval(F->c, F->which, q, c2);
+    dt2h_frame_vectors(F->c->frame, q, e0, e1);
+    for (int i = 0; i < 3; i++) v[i] = c2[0] * e0[i] + c2[1] * e1[i];
+}
+
+void dt2h_oracle_grad(const double x[3], double G[9], void *ctx)
+{
+    const dt2h_case *c = ctx;
+    const double pi = 3.14159265358979323846;
+    double q[2], D[4], e0[3], e1[3];
+    dt2h_coords(c->frame, x, q);
+    if (c->frame == DT2H_SPHERICAL) {
+        double al[2], nt[2], np[2], n0[3], n1[3];
+        q[0] = fmin(fmax(q[0], DT2H_POLE_EPS), pi - DT2H_POLE_EPS);
+        dt2h_eval(c, DT2H_ALPHA, q, al);
+        dt2h_eval_dalpha(c, q, D);
+        /* nabla_{e_t} alpha and nabla_{e_p} alpha in frame components */
+        const double et[2] = {1.0, 0.0}, ep[2] = {0.0, 1.0};
+        dt2h_sphere_covariant(q[0], al, D, et, nt);
+        dt2h_sphere_covariant(q[0], al, D, ep, np);
+        dt2h_frame_vectors(c->frame, q, e0, e1);
+        for (int i = 0; i < 3; i++) {
+            n0[i] = nt[0] * e0[i] + nt[1] * e1[i];
+            n1[i] = np[0] * e0[i] + np[1] * e1[i];
+        }
+        for (int i = 0; i < 3; i++)
+            for (int j = 0; j < 3; j++) G[3 * i + j] = n0[i] * e0[j] + n1[i] * e1[j];
+    } else {
+        dt2h_eval_dalpha(c, q, D);
+        G[0] = D[0], G[1] = D[1], G[2] = 0.0;
+        G[3] = D[2], G[4] = D[3], G[5] = 0.0;
+        G[6] = 0.0, G[7] = 0.0, G[8] = 0.0;
+    }
+}

@@ -1,0 +1,129 @@
+/* metrics.c: relative errors of omega_h: M^Id norm, Whitney L2, edge l2 and max. */
+#include <math.h>
+#include <stdlib.h>
+#include "dt2h.h"
+
+void dt2h_triangle_rule(double b[3 * DT2H_TRI_POINTS], double w[DT2H_TRI_POINTS])
+{
+    /* Radon's 7-point rule, exact for degree 5 (Dunavant's table) */
+    const double r = sqrt(15.0);
+    const double a1 = (6.0 - r) / 21.0, b1 = (9.0 + 2.0 * r) / 21.0;
+    const double a2 = (6.0 + r) / 21.0, b2 = (9.0 - 2.0 * r) / 21.0;
+    const double w1 = (155.0 - r) / 1200.0, w2 = (155.0 + r) / 1200.0;
+    const double pts[7][3] = {{1.0 / 3.0, 1.0 / 3.0, 1.0 / 3.0},
+                              {b1, a1, a1}, {a1, b1, a1}, {a1, a1, b1},
+                              {b2, a2, a2}, {a2, b2, a2}, {a2, a2, b2}};
+    const double ww[7] = {9.0 / 40.0, w1, w1, w1, w2, w2, w2};
+    for (int q = 0; q < 7; q++) {
+        for (int i = 0; i < 3; i++) b[3 * q + i] = pts[q][i];
+        w[q] = ww[q];
+    }
+}
+
+static double dot3(const double a[3], const double b[3])
+{
+    return a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
+}
+
+/* sum of w |W(wh) - omega|^2 and of w |omega|^2 over the mesh */
+static int l2_sums(const dt2_mesh *m, const double *wh, int sphere, dt2h_field_fn fn,
+                   void *ctx, double *num, double *den)
+{
+    double b[3 * DT2H_TRI_POINTS], w[DT2H_TRI_POINTS];
+    dt2h_triangle_rule(b, w);
+    *num = *den = 0.0;
+    for (int f = 0; f < m->nf; f++) {
+        const double *x0 = m->pos + 3 * m->fv[3 * f], *x1 = m->pos + 3 * m->fv[3 * f + 1],
+                     *x2 = m->pos + 3 * m->fv[3 * f + 2];
+        double u[3], v[3], n[3];
+        for (int i = 0; i < 3; i++) u[i] = x1[i] - x0[i], v[i] = x2[i] - x0[i];
+        n[0] = u[1] * v[2] - u[2] * v[1];
+        n[1] = u[2] * v[0] - u[0] * v[2];
+        n[2] = u[0] * v[1] - u[1] * v[0];
+        double nn = sqrt(dot3(n, n)), area = 0.5 * nn;
+        if (!(nn > 0.0)) return dt2h_error(DT2_ERR_MESH, "face %d is degenerate", f);
+        for (int i = 0; i < 3; i++) n[i] /= nn;
+        for (int q = 0; q < DT2H_TRI_POINTS; q++) {
+            const double *bq = b + 3 * q;
+            double p[3], wh_v[3], ex[3];
+            for (int i = 0; i < 3; i++) p[i] = bq[0] * x0[i] + bq[1] * x1[i] + bq[2] * x2[i];
+            if (sphere) {
+                double r = sqrt(dot3(p, p));
+                for (int i = 0; i < 3; i++) p[i] /= r;
+            }
+            fn(p, ex, ctx);
+            if (sphere) {
+                double en = dot3(ex, n);
+                for (int i = 0; i < 3; i++) ex[i] -= en * n[i];
+            }
+            dt2_whitney_eval(m, wh, f, bq, wh_v);
+            double d2 = 0.0, e2 = dot3(ex, ex);
+            for (int i = 0; i < 3; i++) d2 += (wh_v[i] - ex[i]) * (wh_v[i] - ex[i]);
+            if (!isfinite(d2) || !isfinite(e2))
+                return dt2h_error(DT2_ERR_NUMERIC, "L2 error: non-finite value in face %d", f);
+            *num += area * w[q] * d2;
+            *den += area * w[q] * e2;
+        }
+    }
+    return DT2_OK;
+}
+
+int dt2h_errors_compute(const dt2_mesh *m, const dt2_csr *M, const double *wh,
+                        const double *we, int sphere, dt2h_field_fn f, void *ctx,
+                        dt2h_errors *err)
+{
+    double *d = NULL, *Md = NULL;
+    int status = DT2_OK;
+    if (!m || !M || !wh || !we || !f || !err)
+        return dt2h_error(DT2_ERR_ARG, "dt2h_errors_compute: NULL argument");
+    if (M->nrow != m->ne || M->ncol != m->ne)
+        return dt2h_error(DT2_ERR_ARG, "dt2h_errors_compute: M^Id is %d x %d, mesh has %d edges",
+                          M->nrow, M->ncol, m->ne);
+    err->err_mass = err->err_l2 = err->err_edge_l2 = err->err_edge_max = NAN;
+    d = malloc(sizeof(double) * (size_t)(m->ne > 0 ? m->ne : 1));
+    Md = malloc(sizeof(double) * (size_t)(m->ne > 0 ? m->ne : 1));
+    if (!d || !Md) status = dt2h_error(DT2_ERR_NOMEM, "dt2h_errors_compute: out of memory");
+    double l2n = 0.0, l2d = 0.0, mxn = 0.0, mxd = 0.0;
+    for (int e = 0; status == DT2_OK && e < m->ne; e++) {
+        if (!isfinite(wh[e]) || !isfinite(we[e])) {
+            status = dt2h_error(DT2_ERR_NUMERIC, "omega%s is not finite on edge %d",
+                                isfinite(wh[e]) ? " (exact)" : "_h", e);
+            break;
+        }
+        d[e] = wh[e] - we[e];
+        l2n += d[e] * d[e];
+        l2d += we[e] * we[e];
+        mxn = fmax(mxn, fabs(d[e]));
+        mxd = fmax(mxd, fabs(we[e]));
+    }
+    if (status == DT2_OK && !(l2d > 0.0))
+        status = dt2h_error(DT2_ERR_NUMERIC, "the exact omega is zero on every edge: relative errors are undefined");
+    if (status == DT2_OK) {
+        double num = 0.0, den = 0.0;
+        dt2_csr_spmv(M, d, Md);
+        for (int e = 0; e < m->ne; e++) num += d[e] * Md[e];
+        dt2_csr_spmv(M, we, Md);
+        for (int e = 0; e < m->ne; e++) den += we[e] * Md[e];
+        if (!(den > 0.0) || !(num >= -1e-14 * den))
+            status = dt2h_error(DT2_ERR_NUMERIC, "M^Id norm is not positive (%.3e, %.3e)", num, den);
+        else
+            err->err_mass = sqrt(fmax(num, 0.0) / den);
+    }
+    if (status == DT2_OK) {
+        double num, den;
+        status = l2_sums(m, wh, sphere, f, ctx, &num, &den);
+        if (status == DT2_OK && !(den > 0.0))
+            status = dt2h_error(DT2_ERR_NUMERIC, "the exact omega has zero L2 norm: relative errors are undefined");
+        if (status == DT2_OK) err->err_l2 = sqrt(num / den);
+    }
+    if (status == DT2_OK) {
+        err->err_edge_l2 = sqrt(l2n / l2d);
+        err->err_edge_max = mxn / mxd;
+        if (!isfinite(err->err_mass) || !isfinite(err->err_l2) || !isfinite(err->err_edge_l2) ||
+            !isfinite(err->err_edge_max))
+            status = dt2h_error(DT2_ERR_NUMERIC, "an error metric is not finite");
+    }
+    free(d);
+    free(Md);
+    return status;
+}

@@ -1,0 +1,189 @@
+/* run.c: one case on one mesh: alpha_e, beta_e = int_e, omega_h = nabla_beta alpha per variant, rows out. */
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+#include "dt2h.h"
+
+const char *const dt2h_columns[] = {
+    "case", "family", "level", "variant", "nv", "ne", "nf", "h_mean",
+    "err_mass", "err_l2", "err_edge_l2", "err_edge_max", "t_load", "t_patches",
+    "t_assembly", "t_factor", "t_solve", "ngrown", NULL};
+
+double dt2h_now(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
+
+/* JSON string: the names are tokens, but escape anyway */
+static void json_str(FILE *fp, const char *s)
+{
+    fputc('"', fp);
+    for (; *s; s++) {
+        unsigned char ch = (unsigned char)*s;
+        if (ch == '"' || ch == '\\') fprintf(fp, "\\%c", ch);
+        else if (ch < 0x20) fprintf(fp, "\\u%04x", ch);
+        else fputc(ch, fp);
+    }
+    fputc('"', fp);
+}
+
+int dt2h_rows_print(FILE *fp, int format, int header, const dt2h_row *rows, int n)
+{
+    if (!fp || (n > 0 && !rows)) return dt2h_error(DT2_ERR_ARG, "dt2h_rows_print: NULL argument");
+    if (format == DT2H_TSV) {
+        if (header)
+            for (int k = 0; dt2h_columns[k]; k++)
+                fprintf(fp, "%s%c", dt2h_columns[k], dt2h_columns[k + 1] ? '\t' : '\n');
+        for (int r = 0; r < n; r++) {
+            const dt2h_row *w = rows + r;
+            fprintf(fp, "%s\t%s\t%d\t%s\t%d\t%d\t%d\t%.6e\t%.6e\t%.6e\t%.6e\t%.6e\t"
+                        "%.6e\t%.6e\t%.6e\t%.6e\t%.6e\t%d\n",
+                    w->casename, w->family, w->level, w->variant, w->nv, w->ne, w->nf,
+                    w->h_mean, w->err.err_mass, w->err.err_l2, w->err.err_edge_l2,
+                    w->err.err_edge_max, w->t_load, w->t_patches, w->t_assembly,
+                    w->t_factor, w->t_solve, w->ngrown);
+        }
+    } else if (format == DT2H_JSON) {
+        fputs("[", fp);
+        for (int r = 0; r < n; r++) {
+            const dt2h_row *w = rows + r;
+            const double x[] = {w->h_mean, w->err.err_mass, w->err.err_l2, w->err.err_edge_l2,
+                                w->err.err_edge_max, w->t_load, w->t_patches, w->t_assembly,
+                                w->t_factor, w->t_solve};
+            fputs(r ? ",\n  {" : "\n  {", fp);
+            fputs("\"case\": ", fp), json_str(fp, w->casename);
+            fputs(", \"family\": ", fp), json_str(fp, w->family);
+            fprintf(fp, ", \"level\": %d, \"variant\": ", w->level);
+            json_str(fp, w->variant);
+            fprintf(fp, ", \"nv\": %d, \"ne\": %d, \"nf\": %d", w->nv, w->ne, w->nf);
+            for (int k = 0; k < 10; k++) fprintf(fp, ", \"%s\": %.6e", dt2h_columns[7 + k], x[k]);
+            fprintf(fp, ", \"ngrown\": %d}", w->ngrown);
+        }
+        fputs(n ? "\n]\n" : "]\n", fp);
+    } else {
+        return dt2h_error(DT2_ERR_ARG, "dt2h_rows_print: unknown format %d", format);
+    }
+    if (ferror(fp)) return dt2h_error(DT2_ERR_IO, "cannot write the results");
+    return DT2_OK;
+}
+
+int dt2h_mesh_check(const dt2h_case *c, const dt2_mesh *m, const char *mesh_path)
+{
+    if (!c || !m) return dt2h_error(DT2_ERR_ARG, "dt2h_mesh_check: NULL argument");
+    if (!mesh_path) mesh_path = "(mesh)";
+    if (c->frame == DT2H_CARTESIAN) {
+        if (!m->planar)
+            return dt2h_error(DT2_ERR_MESH, "mesh %s: not planar (z != 0), but case %s is cartesian",
+                              mesh_path, c->path);
+        return DT2_OK;
+    }
+    for (int v = 0; v < m->nv; v++) {
+        const double *x = m->pos + 3 * v;
+        double r = sqrt(x[0] * x[0] + x[1] * x[1] + x[2] * x[2]);
+        if (!(fabs(r - 1.0) <= 1e-8))
+            return dt2h_error(DT2_ERR_MESH, "mesh %s: vertex %d is not on the unit sphere (|x| = %.12g), but case %s is spherical",
+                              mesh_path, v, r, c->path);
+    }
+    return DT2_OK;
+}
+
+/* Re-issue the recorded inner message with context, once. */
+static int fail(int status, int loud, const char *who, const dt2h_case *c,
+                const char *mesh, const char *variant, const char *msg)
+{
+    char buf[1024];
+    snprintf(buf, sizeof buf, "%s", msg);
+    dt2h_error_set_quiet(!loud);
+    if (variant)
+        dt2h_error(status, "case %s, mesh %s, variant %s: %s%s", c->path, mesh, variant, who, buf);
+    else
+        dt2h_error(status, "case %s, mesh %s: %s%s", c->path, mesh, who, buf);
+    dt2h_error_set_quiet(1); /* back inside dt2h_run's quiet region */
+    return status;
+}
+
+int dt2h_run(const dt2h_case *c, const dt2_mesh *m, const char *mesh_path,
+             const char *family, int level, double t_load, int mask,
+             dt2h_row *rows, int *nrows)
+{
+    double *alpha = NULL, *beta = NULL, *we = NULL, *wh = NULL;
+    dt2_cov *cov = NULL;
+    int status = DT2_OK, loud = !dt2h_error_get_quiet();
+    if (!c || !m || !rows || !nrows) return dt2h_error(DT2_ERR_ARG, "dt2h_run: NULL argument");
+    *nrows = 0;
+    if (!mesh_path) mesh_path = "(mesh)";
+    if (!family) family = c->domain;
+    if (mask <= 0 || mask > 7) return dt2h_error(DT2_ERR_ARG, "dt2h_run: bad variant mask %d", mask);
+    status = dt2h_mesh_check(c, m, mesh_path);
+    if (status != DT2_OK) return status;
+    dt2h_error_set_quiet(1);
+    size_t ne = (size_t)(m->ne > 0 ? m->ne : 1);
+    alpha = malloc(ne * sizeof(double));
+    beta = malloc(ne * sizeof(double));
+    we = malloc(ne * sizeof(double));
+    wh = malloc(ne * sizeof(double));
+    if (!alpha || !beta || !we || !wh)
+        status = fail(DT2_ERR_NOMEM, loud, "", c, mesh_path, NULL, "out of memory");
+    int sphere = c->frame == DT2H_SPHERICAL;
+    double *dst[3] = {alpha, beta, we};
+    static const char *const what[3] = {"alpha: ", "beta: ", "omega: "};
+    for (int k = 0; status == DT2_OK && k < 3; k++) {
+        dt2h_field_ctx F = {c, k};
+        status = dt2h_edge_integrals(m, sphere, dt2h_field_ambient, &F, dst[k]);
+        if (status != DT2_OK)
+            fail(status, loud, what[k], c, mesh_path, NULL, dt2h_last_error());
+    }
+    if (status == DT2_OK) {
+        status = dt2_cov_new(m, &cov);
+        if (status < 0) fail(status, loud, "dt2_cov_new: ", c, mesh_path, NULL, dt2_last_error());
+        else status = DT2_OK;
+    }
+    double hsum = 0.0;
+    for (int e = 0; e < m->ne; e++) hsum += m->len[e];
+    dt2_oracle orc = {dt2h_oracle_grad, (void *)c};
+    for (int v = 0; status == DT2_OK && v < 3; v++) {
+        if (!(mask & (1 << v))) continue;
+        const char *vname = dt2_variant_name(v);
+        const dt2_timings *T = dt2_cov_timings(cov);
+        dt2_timings before = *T;
+        status = dt2_cov_derivative(cov, alpha, beta, v, v == DT2_VARIANT_ORACLE ? &orc : NULL, wh);
+        if (status < 0) {
+            fail(status, loud, "", c, mesh_path, vname, dt2_last_error());
+            break;
+        }
+        status = DT2_OK;
+        dt2h_row *w = rows + *nrows;
+        memset(w, 0, sizeof *w);
+        snprintf(w->casename, sizeof w->casename, "%s", c->name);
+        snprintf(w->family, sizeof w->family, "%s", family);
+        snprintf(w->variant, sizeof w->variant, "%s", vname);
+        w->level = level;
+        w->nv = m->nv, w->ne = m->ne, w->nf = m->nf;
+        w->h_mean = m->ne > 0 ? hsum / m->ne : 0.0;
+        w->t_load = t_load;
+        w->t_patches = T->t_patches - before.t_patches;
+        w->t_assembly = T->t_assembly - before.t_assembly;
+        w->t_factor = T->t_factor;
+        w->t_solve = T->t_solve - before.t_solve;
+        w->ngrown = T->ngrown;
+        dt2h_field_ctx F = {c, DT2H_OMEGA};
+        status = dt2h_errors_compute(m, dt2_cov_mass(cov), wh, we, sphere, dt2h_field_ambient,
+                                     &F, &w->err);
+        if (status != DT2_OK) {
+            fail(status, loud, "", c, mesh_path, vname, dt2h_last_error());
+            break;
+        }
+        (*nrows)++;
+    }
+    dt2h_error_set_quiet(!loud);
+    dt2_cov_free(&cov);
+    free(alpha);
+    free(beta);
+    free(we);
+    free(wh);
+    if (status != DT2_OK) *nrows = 0;
+    return status;
+}
