@@ -265,6 +265,121 @@ void dt2_cov_free(dt2_cov **c);
 /* ---------------------------------------------------------------------- */
 /* 8. heat method                                                          */
 /* ---------------------------------------------------------------------- */
+/* Applications (core/src/aniso.c, core/src/heat.c; see docs/applications.md). */
+
+/* A piecewise-constant symmetric tensor field sigma.  S == NULL means sigma = I. */
+enum { DT2_TENSOR_FACE3 = 0,  /* ambient 3x3 row-major per face, S size 9*nf (the
+                                 tangential part P S P is what is used) */
+       DT2_TENSOR_FACE2 = 1,  /* 2x2 row-major per face in the face frame of
+                                 dt2_face_frame, S size 4*nf */
+       DT2_TENSOR_EDGE3 = 2   /* ambient 3x3 row-major per edge, S size 9*ne: a mean
+                                 tensor per edge patch, as App. C's I/B/C cases */ };
+typedef struct {
+    int kind;          /* DT2_TENSOR_* */
+    const double *S;   /* tensor data (not owned), or NULL for the identity */
+} dt2_sym_field;
+
+/* Face frame of f: ex = unit(p[fv1] - p[fv0]), ey = n x ex (each size 3). */
+void dt2_face_frame(const dt2_mesh *m, int f, double ex[3], double ey[3]);
+/* The field's tensor on face f as a 2x2 (size 4, row-major) in f's face frame.
+ * For EDGE3, e >= 0 selects edge e's tensor, e < 0 the mean of f's three edges. */
+void dt2_aniso_face_tensor(const dt2_mesh *m, const dt2_sym_field *s, int f, int e, double S2[4]);
+/* H^sigma (Eq. 19-20) of a piecewise-constant field, the exact Galerkin weights:
+ *   H_e = - sum_(faces f of e) a_f g_i^t S g_j,   e = (i,j), g = grad phi (f),
+ * with S = S_f (FACE kinds) or S_e (EDGE3).  For S = I it is the cotan formula
+ * (Eq. 23); for S = a I + b B + c C in the frame of e it is App. C's
+ * a H^Id + b H^B + c H^C.  Inputs: m, s (NULL or S NULL: identity).
+ * Output: H, size ne.  Returns DT2_OK or a negative status. */
+int dt2_aniso_weights(const dt2_mesh *m, const dt2_sym_field *s, double *H);
+/* H^Kbar of the piecewise-linear interpolant of w (App. C with T computed from
+ * d0 w without mean extraction): H_e = [d_n w]_e / l_e, the jump of the normal
+ * derivative across e (0 on the boundary, T = 0).  Gives linear precision at
+ * every interior vertex for any w.  Inputs: w size nv.  Output: H size ne. */
+int dt2_aniso_weights_kbar_pl(const dt2_mesh *m, const double *w, double *H);
+/* Delta^sigma = d0^t diag(H) d0, |V| x |V| (diagonal always stored). */
+dt2_csr *dt2_aniso_laplacian(const dt2_mesh *m, const double *H);
+/* Tangential PSD check of a field: returns the number of faces (edges for
+ * EDGE3) whose tangential tensor has lambda_min < -1e-12 |lambda|_max, or a
+ * negative status.  bad (may be NULL): worst index or -1; lmin_rel (may be
+ * NULL): the smallest lambda_min/|lambda|_max seen. */
+int dt2_aniso_psd_check(const dt2_mesh *m, const dt2_sym_field *s, int *bad, double *lmin_rel);
+/* Edge lengths measured in the distance metric sigma^{-1}: sqrt(t^t sigma^{-1} t),
+ * averaged (in the square) over the incident faces.  Output lsig size ne.
+ * DT2_ERR_NOT_PSD if sigma is not positive definite on some face. */
+int dt2_aniso_edge_lengths(const dt2_mesh *m, const dt2_sym_field *s, double *lsig);
+/* Connected components over edges: comp size nv; returns their number. */
+int dt2_mesh_components(const dt2_mesh *m, int *comp);
+/* The symmetric submatrix of A on rows/cols with map[r] >= 0 (renumbered map[r]). */
+dt2_csr *dt2_csr_submatrix(const dt2_csr *A, const int *map, int nsub);
+
+/* Ellipticity report for Delta^sigma (Sec. 5.1). */
+typedef struct {
+    int ne, nv;          /* sizes */
+    int nneg;            /* edges with H_e < 0 */
+    double hmin, hmax;   /* range of H^sigma */
+    int ndiag_neg;       /* rows of Delta^sigma with a negative diagonal */
+    int ndd_fail;        /* rows of Delta^sigma that are not diagonally dominant */
+    double dd_margin;    /* min over rows of (|L_ii| - sum|L_ij|) / sum|L_ij| */
+    int sufficient;      /* 1: H >= 0, so Delta^sigma is DD with L_ii >= 0, hence PSD */
+    int tensor_given;    /* 1 if a field was passed */
+    int tensor_nbad;     /* faces/edges whose tensor is not PSD */
+    int tensor_worst;    /* worst face/edge, -1 if none */
+    double tensor_lmin_rel; /* min lambda_min/|lambda|_max */
+    int nint;            /* size of the block tested by Cholesky */
+    int chol_pd;         /* 1: Dirichlet block (boundary) / pinned Delta^sigma (closed) is PD */
+} dt2_ellip_report;
+/* Inputs: m, H (size ne), s (may be NULL).  Output: r. */
+int dt2_aniso_ellipticity(const dt2_mesh *m, const double *H, const dt2_sym_field *s,
+                          dt2_ellip_report *r);
+/* Dirichlet Poisson problem -div(sigma grad u) = f, u = g on the boundary:
+ * (d0^t H d0)_II u_I = star0 f - (d0^t H d0)_IB g (lumped load).  Inputs: H
+ * size ne, f and g size nv (g read on boundary vertices only).  Output: u
+ * size nv.  DT2_ERR_NOT_PSD (clear message, u untouched inside) if the
+ * interior block is not positive definite; DT2_ERR_MESH on a closed mesh. */
+int dt2_aniso_poisson(const dt2_mesh *m, const double *H, const double *f, const double *g, double *u);
+/* Same from a field: refuses (DT2_ERR_NOT_PSD, naming the face or edge) a
+ * tensor that is not PSD before assembling anything. */
+int dt2_aniso_poisson_field(const dt2_mesh *m, const dt2_sym_field *s, const double *f,
+                            const double *g, double *u);
+
+/* Anisotropic heat method (Sec. 6.3).  Step 1: (star0 + eps Delta^sigma) z =
+ * star0 z0, eps = tscale * (mean edge length in the metric sigma^{-1})^2.
+ * Step 2: X = -grad z / |grad z| per face and L phi = div X with natural
+ * (Neumann) conditions, phi shifted so that min over the sources is 0.
+ *  - DT2_HEAT_PAPER:  |.| Euclidean, L = cotan Laplacian (the paper's "unchanged").
+ *  - DT2_HEAT_METRIC: |v| = sqrt(v^t sigma v), div_i X = sum_f a_f g_i^t sigma X,
+ *                     L = Delta^sigma (minimizes int |grad phi - X|^2_sigma).
+ * Step-1 boundary conditions (meshes with boundary): NEUMANN (natural),
+ * DIRICHLET (z = 0 on boundary vertices), ROBIN (the average of the two, as
+ * Crane et al. 2013 advocate); a source on the boundary falls back to Neumann.
+ * The CHOLMOD factors are computed once in dt2_heat_new and reused. */
+enum { DT2_HEAT_PAPER = 0, DT2_HEAT_METRIC = 1 };
+enum { DT2_BC_ROBIN = 0, DT2_BC_NEUMANN = 1, DT2_BC_DIRICHLET = 2 };
+typedef struct {
+    int step2;       /* DT2_HEAT_PAPER or DT2_HEAT_METRIC */
+    int bc;          /* DT2_BC_*, step 1 */
+    double tscale;   /* eps multiplier, 1 = paper */
+} dt2_heat_opts;
+typedef struct {
+    double eps;      /* time step used */
+    double hsig;     /* mean edge length in sigma^{-1} */
+    double t_setup;  /* seconds: assembly + factorizations */
+    double t_solve;  /* seconds: all dt2_heat_distance calls */
+    int nsolve;      /* number of dt2_heat_distance calls */
+} dt2_heat_stats;
+typedef struct dt2_heat dt2_heat;
+void dt2_heat_opts_default(dt2_heat_opts *o);   /* paper, robin, tscale 1 */
+int dt2_heat_variant_from_name(const char *s);  /* "paper"/"metric", -1 if unknown */
+int dt2_heat_bc_from_name(const char *s);       /* "robin"/"neumann"/"dirichlet", -1 */
+/* Inputs: m (must outlive h), s (sigma; NULL = identity), H (optional H^sigma,
+ * size ne, e.g. from the tensor core; NULL = dt2_aniso_weights(m, s)), o (NULL
+ * = defaults).  Output: *out.  DT2_ERR_NOT_PSD if a system is not PD. */
+int dt2_heat_new(const dt2_mesh *m, const dt2_sym_field *s, const double *H,
+                 const dt2_heat_opts *o, dt2_heat **out);
+/* Distance to the source set src (nsrc vertex ids).  Output: dist size nv. */
+int dt2_heat_distance(dt2_heat *h, int nsrc, const int *src, double *dist);
+const dt2_heat_stats *dt2_heat_get_stats(const dt2_heat *h);
+void dt2_heat_free(dt2_heat **h);
 
 #ifdef __cplusplus
 }

@@ -1,0 +1,258 @@
+/* heat.c: (star0 + eps d0^t H^sigma d0) z = star0 z0, X = -grad z/|grad z|, L phi = div X (Sec. 6.3). */
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+#include "dt2.h"
+
+struct dt2_heat {
+    const dt2_mesh *m;   /* the mesh (not owned) */
+    dt2_heat_opts o;     /* options */
+    double eps;          /* time step */
+    double hsig;         /* mean edge length in the metric sigma^{-1} */
+    double *s0;          /* star0, size nv */
+    double *S2;          /* per-face 2x2 tensor in the face frame, size 4*nf */
+    double *F;           /* per-face frame gradients g_c . (ex, ey), size 6*nf */
+    dt2_chol *AN;        /* step 1, Neumann: star0 + eps L^sigma, all vertices */
+    dt2_chol *AD;        /* step 1, Dirichlet: the interior block (NULL if closed) */
+    int *dmap;           /* vertex -> row of AD, -1 on the boundary */
+    int nd;              /* rows of AD */
+    dt2_chol *P;         /* step 2: L (cotan or L^sigma), one vertex per component pinned */
+    int *pmap;           /* vertex -> row of P, -1 if pinned */
+    int np;              /* rows of P */
+    double *wv;          /* workspace, size 4*nv */
+    dt2_heat_stats st;   /* timings */
+};
+
+static double dt2_now(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
+
+void dt2_heat_opts_default(dt2_heat_opts *o)
+{
+    if (!o) return;
+    o->step2 = DT2_HEAT_PAPER;
+    o->bc = DT2_BC_ROBIN;
+    o->tscale = 1.0;
+}
+
+int dt2_heat_variant_from_name(const char *s)
+{
+    if (!s) return -1;
+    if (!strcmp(s, "paper")) return DT2_HEAT_PAPER;
+    if (!strcmp(s, "metric")) return DT2_HEAT_METRIC;
+    return -1;
+}
+
+int dt2_heat_bc_from_name(const char *s)
+{
+    if (!s) return -1;
+    if (!strcmp(s, "robin")) return DT2_BC_ROBIN;
+    if (!strcmp(s, "neumann")) return DT2_BC_NEUMANN;
+    if (!strcmp(s, "dirichlet")) return DT2_BC_DIRICHLET;
+    return -1;
+}
+
+void dt2_heat_free(dt2_heat **h)
+{
+    if (!h || !*h) return;
+    dt2_chol_free(&(*h)->AN); dt2_chol_free(&(*h)->AD); dt2_chol_free(&(*h)->P);
+    free((*h)->s0); free((*h)->S2); free((*h)->F); free((*h)->dmap); free((*h)->pmap); free((*h)->wv);
+    free(*h); *h = NULL;
+}
+
+/* Factor the symmetric submatrix of A on the rows with map >= 0; a failure means
+ * that the operator is not positive definite. */
+static int dt2_factor_sub(const dt2_csr *A, const int *map, int n, const char *what, dt2_chol **C)
+{
+    dt2_csr *B = dt2_csr_submatrix(A, map, n);
+    int status;
+    if (!B) return DT2_ERR_NOMEM;
+    dt2_error_set_quiet(1);
+    status = dt2_chol_factor(B, C);
+    dt2_error_set_quiet(0);
+    dt2_csr_free(&B);
+    if (status < 0)
+        return DT2_ERROR(DT2_ERR_NOT_PSD, "heat: %s is not positive definite (n = %d); "
+                         "is H^sigma elliptic? (see dt2_aniso_ellipticity)", what, n);
+    return DT2_OK;
+}
+
+int dt2_heat_new(const dt2_mesh *m, const dt2_sym_field *s, const double *Hin,
+                 const dt2_heat_opts *o, dt2_heat **out)
+{
+    dt2_heat *h = NULL;
+    dt2_csr *L = NULL, *A = NULL, *D = NULL, *L2 = NULL;
+    double *H = NULL, *lsig = NULL, t0 = dt2_now();
+    int *comp = NULL, v, f, c, e, status = DT2_OK;
+    /* check inputs */
+    if (!out) return DT2_ERROR(DT2_ERR_ARG, "heat_new: NULL output");
+    *out = NULL;
+    if (!m) return DT2_ERROR(DT2_ERR_ARG, "heat_new: NULL mesh");
+    if (o && (o->step2 < DT2_HEAT_PAPER || o->step2 > DT2_HEAT_METRIC || o->bc < DT2_BC_ROBIN ||
+              o->bc > DT2_BC_DIRICHLET || !(o->tscale > 0)))
+        return DT2_ERROR(DT2_ERR_ARG, "heat_new: bad options (step2 %d, bc %d, tscale %g)",
+                         o->step2, o->bc, o->tscale);
+    h = calloc(1, sizeof *h);
+    if (!h) return DT2_ERROR(DT2_ERR_NOMEM, "heat_new: out of memory");
+    h->m = m;
+    if (o) h->o = *o; else dt2_heat_opts_default(&h->o);
+    h->s0 = malloc((size_t)m->nv * sizeof(double));
+    h->S2 = malloc((size_t)4 * m->nf * sizeof(double));
+    h->F = malloc((size_t)6 * m->nf * sizeof(double));
+    h->dmap = malloc((size_t)m->nv * sizeof(int));
+    h->pmap = malloc((size_t)m->nv * sizeof(int));
+    h->wv = malloc((size_t)4 * m->nv * sizeof(double));
+    H = malloc((size_t)m->ne * sizeof(double));
+    lsig = malloc((size_t)m->ne * sizeof(double));
+    comp = malloc((size_t)m->nv * sizeof(int));
+    if (!h->s0 || !h->S2 || !h->F || !h->dmap || !h->pmap || !h->wv || !H || !lsig || !comp) {
+        status = DT2_ERROR(DT2_ERR_NOMEM, "heat_new: out of memory"); goto done;
+    }
+    dt2_star0(m, h->s0);
+    /* H^sigma, per-face tensors (face frame) and frame gradients */
+    if (Hin) memcpy(H, Hin, (size_t)m->ne * sizeof(double));
+    else if ((status = dt2_aniso_weights(m, s, H)) < 0) goto done;
+    for (f = 0; f < m->nf; f++) {
+        double g[9], ex[3], ey[3];
+        dt2_aniso_face_tensor(m, s, f, -1, h->S2 + 4 * f);
+        dt2_face_gradients(m, f, g, NULL);
+        dt2_face_frame(m, f, ex, ey);
+        for (c = 0; c < 3; c++) {
+            h->F[6 * f + 2 * c] = g[3 * c] * ex[0] + g[3 * c + 1] * ex[1] + g[3 * c + 2] * ex[2];
+            h->F[6 * f + 2 * c + 1] = g[3 * c] * ey[0] + g[3 * c + 1] * ey[1] + g[3 * c + 2] * ey[2];
+        }
+    }
+    /* eps = (mean edge length in the metric sigma^{-1})^2 */
+    if ((status = dt2_aniso_edge_lengths(m, s, lsig)) < 0) goto done;
+    h->hsig = 0.0;
+    for (e = 0; e < m->ne; e++) h->hsig += lsig[e] / m->ne;
+    h->eps = h->o.tscale * h->hsig * h->hsig;
+    /* step 1 matrices */
+    if (!(L = dt2_aniso_laplacian(m, H))) { status = DT2_ERR_NOMEM; goto done; }
+    if (!(D = dt2_csr_diag(m->nv, h->s0))) { status = DT2_ERR_NOMEM; goto done; }
+    if (!(A = dt2_csr_add(1.0, D, h->eps, L))) { status = DT2_ERR_NOMEM; goto done; }
+    h->nd = 0;
+    for (v = 0; v < m->nv; v++) h->dmap[v] = m->vbnd[v] ? -1 : h->nd++;
+    if (m->nbloops == 0 || h->o.bc != DT2_BC_DIRICHLET) {
+        for (v = 0; v < m->nv; v++) h->pmap[v] = v;           /* identity map */
+        if ((status = dt2_factor_sub(A, h->pmap, m->nv, "step 1 (star0 + eps Delta^sigma, Neumann)", &h->AN)) < 0)
+            goto done;
+    }
+    if (m->nbloops > 0 && h->o.bc != DT2_BC_NEUMANN && h->nd > 0)
+        if ((status = dt2_factor_sub(A, h->dmap, h->nd, "step 1 (star0 + eps Delta^sigma, Dirichlet)", &h->AD)) < 0)
+            goto done;
+    /* step 2: one vertex per connected component pinned (natural Neumann) */
+    {
+        int nc = dt2_mesh_components(m, comp);
+        char *pinned;
+        if (nc < 0) { status = nc; goto done; }
+        pinned = calloc((size_t)(nc > 0 ? nc : 1), 1);
+        if (!pinned) { status = DT2_ERROR(DT2_ERR_NOMEM, "heat_new: out of memory"); goto done; }
+        h->np = 0;
+        for (v = 0; v < m->nv; v++) {
+            if (!pinned[comp[v]]) { pinned[comp[v]] = 1; h->pmap[v] = -1; }
+            else h->pmap[v] = h->np++;
+        }
+        free(pinned);
+    }
+    if (h->o.step2 == DT2_HEAT_PAPER) L2 = dt2_cotan_laplacian(m);
+    else L2 = dt2_aniso_laplacian(m, H);
+    if (!L2) { status = DT2_ERR_NOMEM; goto done; }
+    if (h->np > 0 && (status = dt2_factor_sub(L2, h->pmap, h->np, h->o.step2 == DT2_HEAT_PAPER ?
+                      "step 2 (cotan Laplacian, pinned)" : "step 2 (Delta^sigma, pinned)", &h->P)) < 0)
+        goto done;
+    h->st.eps = h->eps;
+    h->st.hsig = h->hsig;
+    h->st.t_setup = dt2_now() - t0;
+done:
+    dt2_csr_free(&L); dt2_csr_free(&A); dt2_csr_free(&D); dt2_csr_free(&L2);
+    free(H); free(lsig); free(comp);
+    if (status < 0) { dt2_heat_free(&h); return status; }
+    *out = h;
+    return DT2_OK;
+}
+
+/* Solve with the factor C on the rows map >= 0 (n of them); b, x full-size. */
+static int dt2_solve_sub(dt2_chol *C, const int *map, int n, int nv, const double *b, double *x,
+                         double *wb, double *wx)
+{
+    int v, status;
+    for (v = 0; v < nv; v++) if (map[v] >= 0) wb[map[v]] = b[v];
+    if ((status = dt2_chol_solve(C, 1, wb, wx)) < 0) return status;
+    for (v = 0; v < nv; v++) x[v] = map[v] >= 0 ? wx[map[v]] : 0.0;
+    (void)n;
+    return DT2_OK;
+}
+
+int dt2_heat_distance(dt2_heat *h, int nsrc, const int *src, double *dist)
+{
+    const dt2_mesh *m;
+    double *b, *z, *wb, *wx, t0 = dt2_now(), dmin;
+    int v, f, c, k, status = DT2_OK, bsrc = 0;
+    /* check inputs */
+    if (!h || !src || !dist || nsrc < 1) return DT2_ERROR(DT2_ERR_ARG, "heat_distance: bad arguments");
+    m = h->m;
+    for (k = 0; k < nsrc; k++) {
+        if (src[k] < 0 || src[k] >= m->nv)
+            return DT2_ERROR(DT2_ERR_ARG, "heat_distance: source %d out of range [0,%d)", src[k], m->nv);
+        if (m->vbnd[src[k]]) bsrc = 1;
+    }
+    b = h->wv; z = h->wv + m->nv; wb = h->wv + 2 * m->nv; wx = h->wv + 3 * m->nv;
+    /* step 1: heat flow, star0 z0 with z0 = indicator of the sources */
+    for (v = 0; v < m->nv; v++) b[v] = 0.0;
+    for (k = 0; k < nsrc; k++) b[src[k]] = h->s0[src[k]];
+    {
+        int useN = h->AN != NULL && (h->o.bc != DT2_BC_DIRICHLET || bsrc || !h->AD);
+        int useD = h->AD != NULL && !bsrc;
+        if (!useN && !useD) {
+            /* Dirichlet only was requested but a source is on the boundary */
+            return DT2_ERROR(DT2_ERR_ARG, "heat_distance: Dirichlet step 1 with a source on the boundary "
+                             "(use robin or neumann)");
+        }
+        for (v = 0; v < m->nv; v++) dist[v] = 0.0;
+        if (useN) {
+            if ((status = dt2_chol_solve(h->AN, 1, b, z)) < 0) return status;
+            for (v = 0; v < m->nv; v++) dist[v] += z[v];
+        }
+        if (useD) {
+            if ((status = dt2_solve_sub(h->AD, h->dmap, h->nd, m->nv, b, z, wb, wx)) < 0) return status;
+            for (v = 0; v < m->nv; v++) dist[v] += z[v];
+        }
+        if (useN && useD) for (v = 0; v < m->nv; v++) dist[v] *= 0.5;   /* Robin: the average */
+        memcpy(z, dist, (size_t)m->nv * sizeof(double));
+    }
+    /* step 2a: X = -grad z / |grad z| per face (Euclidean or sigma norm), b = div X */
+    for (v = 0; v < m->nv; v++) b[v] = 0.0;
+    for (f = 0; f < m->nf; f++) {
+        const int *t = m->fv + 3 * f;
+        const double *F = h->F + 6 * f, *S = h->S2 + 4 * f;
+        double zmax = fmax(fabs(z[t[0]]), fmax(fabs(z[t[1]]), fabs(z[t[2]]))), gz[2] = {0, 0}, X[2], nrm;
+        if (!(zmax > 0)) continue;
+        for (c = 0; c < 3; c++) { gz[0] += z[t[c]] / zmax * F[2 * c]; gz[1] += z[t[c]] / zmax * F[2 * c + 1]; }
+        if (h->o.step2 == DT2_HEAT_PAPER) nrm = sqrt(gz[0] * gz[0] + gz[1] * gz[1]);
+        else nrm = sqrt(gz[0] * (S[0] * gz[0] + S[1] * gz[1]) + gz[1] * (S[2] * gz[0] + S[3] * gz[1]));
+        if (!(nrm > 0) || !isfinite(nrm)) continue;
+        X[0] = -gz[0] / nrm; X[1] = -gz[1] / nrm;
+        if (h->o.step2 == DT2_HEAT_METRIC) {          /* weak divergence int grad phi_i . sigma X */
+            double SX0 = S[0] * X[0] + S[1] * X[1], SX1 = S[2] * X[0] + S[3] * X[1];
+            X[0] = SX0; X[1] = SX1;
+        }
+        for (c = 0; c < 3; c++) b[t[c]] += m->area[f] * (F[2 * c] * X[0] + F[2 * c + 1] * X[1]);
+    }
+    /* step 2b: L phi = b with natural (Neumann) conditions, pinned vertices phi = 0 */
+    if (h->P) { if ((status = dt2_solve_sub(h->P, h->pmap, h->np, m->nv, b, dist, wb, wx)) < 0) return status; }
+    else for (v = 0; v < m->nv; v++) dist[v] = 0.0;
+    /* shift: the smallest value over the sources is 0 */
+    dmin = INFINITY;
+    for (k = 0; k < nsrc; k++) dmin = fmin(dmin, dist[src[k]]);
+    for (v = 0; v < m->nv; v++) dist[v] -= dmin;
+    h->st.t_solve += dt2_now() - t0;
+    h->st.nsolve++;
+    return DT2_OK;
+}
+
+const dt2_heat_stats *dt2_heat_get_stats(const dt2_heat *h) { return h ? &h->st : NULL; }
