@@ -264,7 +264,7 @@ static int build(parse_state *S, dt2h_case *c)
     return DT2_OK;
 }
 
-int dt2h_case_load(const char *path, dt2h_case **out)
+static int load(const char *path, int check, dt2h_case **out)
 {
     parse_state S;
     dt2h_case *c = NULL;
@@ -296,7 +296,7 @@ int dt2h_case_load(const char *path, dt2h_case **out)
             status = dt2h_error(DT2_ERR_NOMEM, "case %s: out of memory", path);
     }
     if (status == DT2_OK) status = build(&S, c);
-    if (status == DT2_OK) status = dt2h_case_check(c, DT2H_CHECK_TOL);
+    if (status == DT2_OK && check) status = dt2h_case_check(c, DT2H_CHECK_TOL);
     /* one exit path */
     fclose(S.fp);
     free(S.buf);
@@ -307,6 +307,10 @@ int dt2h_case_load(const char *path, dt2h_case **out)
     *out = c;
     return status;
 }
+
+int dt2h_case_load(const char *path, dt2h_case **out) { return load(path, 1, out); }
+
+int dt2h_case_parse(const char *path, dt2h_case **out) { return load(path, 0, out); }
 
 void dt2h_case_free(dt2h_case **cp)
 {

@@ -60,6 +60,8 @@ typedef struct {
  * nabla_beta alpha (dt2h_case_check with DT2H_CHECK_TOL).  On error, *out is
  * NULL and one line "FILE:LINE: problem" (or "case FILE: problem") is reported. */
 int dt2h_case_load(const char *path, dt2h_case **out);
+/* dt2h_case_load without the omega check (for tests and tools). */
+int dt2h_case_parse(const char *path, dt2h_case **out);
 void dt2h_case_free(dt2h_case **c);
 
 /* Variable names of the frame: "x","y" or "theta","phi". */
