@@ -210,6 +210,7 @@ int dt2_mesh_components(const dt2_mesh *m, int *comp)
     /* vertex -> incident edge ends as linked lists; flood fill */
     first = malloc((size_t)m->nv * sizeof(int));
     next = malloc((size_t)(2 * m->ne + 1) * sizeof(int));
+    stack = malloc((size_t)m->nv * sizeof(int));
     if (!first || !next || !stack) { nc = DT2_ERROR(DT2_ERR_NOMEM, "mesh_components: out of memory"); goto done; }
     for (v = 0; v < m->nv; v++) { first[v] = -1; comp[v] = -1; }
     for (e = 0; e < 2 * m->ne; e++) { next[e] = first[m->ev[e]]; first[m->ev[e]] = e; }
