@@ -39,6 +39,7 @@ int dt2_chol_factor(const dt2_csr *A, dt2_chol **out)
     C->cm.nmethods = 1;              /* AMD only: fast and deterministic */
     C->cm.method[0].ordering = CHOLMOD_AMD;
     C->cm.postorder = 1;
+    C->cm.final_ll = 1;              /* simplicial LL^t too: an indefinite A must fail */
     /* CSR of a symmetric A is its CSC; keep the upper triangle (row <= col). */
     for (r = 0; r < A->nrow; r++)
         for (k = A->p[r]; k < A->p[r + 1]; k++) nzu += (A->j[k] <= r);
