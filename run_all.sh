@@ -1,0 +1,211 @@
+#!/usr/bin/env bash
+# run_all.sh: the convergence study of the paper's Fig. 7 (and the Fig. 1 check), end to end.
+#
+#   ./run_all.sh                 deps, build what is missing, mesh the default families (first 4
+#                                levels), run every case (cases/*.ini) x level with --variant all
+#                                in parallel, write results/, plots/ and REPORT.md
+#   ./run_all.sh --full          the same on all 6 levels
+#   ./run_all.sh --gate          fresh small sweep (levels 0..2) into results/tmp/gate, compared with
+#                                results/baseline.tsv by scripts/gate.py; exit 1 on a regression
+#   ./run_all.sh --update-baseline   rerun the gate's sweep and overwrite results/baseline.tsv
+#   ./run_all.sh --nightly       --full, then --gate, then one row per case and variant appended to
+#                                results/history.tsv and the trend plot plots/history.png
+# Options: --jobs N (default: nproc)   --levels N (sweep levels; default 4, --full 6)
+#          --gate-levels N (default 3) --finest K (levels in the LS slope fit, default 3)
+#          --slope-tol X (default 0.1) --err-tol X (relative, default 0.05)
+#          --no-build (skip deps.sh and make)  --no-fig1 (skip the Fig. 1 meshes and runs)
+# Progress goes to stderr when stderr is a terminal; it is quiet under CI=true.
+# Environment: HARNESS, MESHGEN, MESH_INFO override the binaries (default build/bin/...).
+set -u
+cd "$(dirname "$0")" || exit 2
+
+MODE=sweep LEVELS="" FULL=0 JOBS="" GATE_LEVELS=3 FINEST=3 SLOPE_TOL=0.1 ERR_TOL=0.05
+NO_BUILD=0 NO_FIG1=0
+usage() { sed -n '2,20p' "$0" | sed 's/^# \{0,1\}//'; exit "${1:-0}"; }
+need() { [ $# -ge 2 ] && [ -n "$2" ] || { echo "run_all.sh: $1 needs a value" >&2; exit 2; }; }
+while [ $# -gt 0 ]; do
+    case "$1" in
+        --full) FULL=1 ;;
+        --gate) MODE=gate ;;
+        --update-baseline) MODE=baseline ;;
+        --nightly) MODE=nightly; FULL=1 ;;
+        --jobs) need "$@"; JOBS=$2; shift ;;
+        --jobs=*) JOBS=${1#*=} ;;
+        --levels) need "$@"; LEVELS=$2; shift ;;
+        --gate-levels) need "$@"; GATE_LEVELS=$2; shift ;;
+        --finest) need "$@"; FINEST=$2; shift ;;
+        --slope-tol) need "$@"; SLOPE_TOL=$2; shift ;;
+        --err-tol) need "$@"; ERR_TOL=$2; shift ;;
+        --no-build) NO_BUILD=1 ;;
+        --no-fig1) NO_FIG1=1 ;;
+        -h|--help) usage 0 ;;
+        *) echo "run_all.sh: unknown argument '$1' (see --help)" >&2; exit 2 ;;
+    esac
+    shift
+done
+isint() { case "$1" in ''|*[!0-9]*) return 1 ;; esac; [ "$1" -ge "${2:-1}" ]; }
+[ -z "$JOBS" ] && JOBS=$(nproc 2>/dev/null || echo 2)
+[ -z "$LEVELS" ] && { if [ "$FULL" = 1 ]; then LEVELS=6; else LEVELS=4; fi; }
+isint "$JOBS" || { echo "run_all.sh: --jobs must be a positive integer" >&2; exit 2; }
+isint "$LEVELS" || { echo "run_all.sh: --levels must be a positive integer" >&2; exit 2; }
+isint "$GATE_LEVELS" 2 || { echo "run_all.sh: --gate-levels must be >= 2" >&2; exit 2; }
+isint "$FINEST" 2 || { echo "run_all.sh: --finest must be >= 2" >&2; exit 2; }
+
+HARNESS=${HARNESS:-build/bin/harness}
+MESHGEN=${MESHGEN:-build/bin/meshgen}
+MESH_INFO=${MESH_INFO:-build/bin/mesh-info}
+PY=${PYTHON:-python3}
+FAMILIES="disk concave sphere"
+# Fallback family definitions, used only when scripts/mkmeshes.sh is absent:
+# h_l = H0 / 2^l; about 100 vertices at level 0 up to about 100k at level 5 (sphere from ~200).
+H0_disk=0.25 H0_concave=0.25 H0_sphere=0.3 STYLE_sphere=irregular
+
+VERBOSE=0
+if [ -t 2 ]; then case "${CI:-}" in 1|true|TRUE|yes) ;; *) VERBOSE=1 ;; esac; fi
+say() { [ "$VERBOSE" = 1 ] && printf 'run_all: %s\n' "$*" >&2; return 0; }
+die() { printf 'run_all.sh: %s\n' "$*" >&2; exit 1; }
+now() { date +%s.%N; }
+since() { awk -v a="$1" -v b="$(now)" 'BEGIN { printf "%.1f", b - a }'; }
+T_START=$(now)
+mkdir -p results/tmp
+
+# ------------------------------------------------------------------ build
+T_BUILD=0
+build() {
+    [ "$NO_BUILD" = 1 ] && return 0
+    local t0; t0=$(now)
+    ./scripts/deps.sh || die "scripts/deps.sh failed"
+    say "make all"
+    if [ "$VERBOSE" = 1 ]; then
+        make --no-print-directory all >&2 || die "make all failed"
+    else
+        make --no-print-directory all > results/tmp/build.log 2>&1 || { tail -30 results/tmp/build.log >&2; die "make all failed (log: results/tmp/build.log)"; }
+    fi
+    T_BUILD=$(since "$t0")
+}
+
+# ------------------------------------------------------------------ meshes
+# meshes/<family>/level<l>.off and meshes/<family>/index.tsv, remade when missing, short of
+# levels, or older than the meshgen binary.
+T_MESH=0
+mesh_family_fresh() {  # family levels
+    local d="meshes/$1" l
+    [ -f "$d/index.tsv" ] || return 1
+    [ -x "$MESHGEN" ] && [ "$MESHGEN" -nt "$d/index.tsv" ] && return 1
+    for l in $(seq 0 $(($2 - 1))); do [ -s "$d/level$l.off" ] || return 1; done
+    return 0
+}
+meshes() {  # levels
+    local t0 fam h0 st args
+    t0=$(now)
+    for fam in $FAMILIES; do
+        mesh_family_fresh "$fam" "$1" && continue
+        if [ -x scripts/mkmeshes.sh ] && [ -z "${NO_MKMESHES:-}" ]; then
+            say "meshing $fam ($1 levels) with scripts/mkmeshes.sh"
+            ./scripts/mkmeshes.sh --levels "$1" "$fam" >&2 || die "scripts/mkmeshes.sh $fam failed"
+        else
+            [ -x "$MESHGEN" ] || die "$MESHGEN not found (build meshgen, or set MESHGEN)"
+            eval "h0=\$H0_$fam"; eval "st=\${STYLE_$fam:-}"
+            args=""; [ -n "$st" ] && args="--style $st"
+            say "meshing $fam: $MESHGEN $fam $args --levels $1 --h0 $h0"
+            # shellcheck disable=SC2086
+            "$MESHGEN" "$fam" $args --levels "$1" --h0 "$h0" -o "meshes/$fam" >&2 || die "meshgen $fam failed"
+        fi
+        mesh_family_fresh "$fam" "$1" || die "meshes/$fam: levels 0..$(($1 - 1)) or index.tsv missing after meshing"
+    done
+    T_MESH=$(since "$t0")
+}
+
+# ------------------------------------------------------------------ sweeps
+family_files() {  # dir -> the <family>.tsv files of the case domains
+    local d
+    for d in $("$PY" scripts/sweep.py cases | cut -f2 | sort -u); do printf '%s/%s.tsv ' "$1" "$d"; done
+}
+T_SWEEP=0
+sweep() {  # out levels
+    local t0 rc; t0=$(now)
+    mkdir -p "$1"
+    [ -x "$HARNESS" ] || die "$HARNESS not found (build the harness, or set HARNESS)"
+    "$PY" scripts/sweep.py run --out "$1" --levels "$2" --jobs "$JOBS" --harness "$HARNESS"
+    rc=$?
+    T_SWEEP=$(since "$t0")
+    return $rc
+}
+
+full_sweep() {
+    local rc=0 t0 c
+    build; meshes "$LEVELS"
+    sweep results "$LEVELS" || rc=1
+    t0=$(now)
+    if [ "$NO_FIG1" = 0 ] && [ -f cases/fig1-pink.ini ]; then
+        say "Fig. 1: concave meshes near |V| = 173 and 609"
+        "$PY" scripts/sweep.py fig1 --out results --jobs "$JOBS" --harness "$HARNESS" --meshgen "$MESHGEN" || rc=1
+    fi
+    T_FIG1=$(since "$t0")
+    "$PY" scripts/sweep.py meshinfo --out results --levels "$LEVELS" --mesh-info "$MESH_INFO" || rc=1
+    # shellcheck disable=SC2046
+    "$PY" scripts/rates.py summary --finest "$FINEST" --tsv results/summary.tsv --json results/summary.json \
+        $(for f in $(family_files results); do [ -f "$f" ] && echo "$f"; done) || rc=1
+    t0=$(now)
+    say "plots"
+    gnuplot plots/fig7.gp || rc=1
+    rm -f plots/case-*.png
+    for c in $("$PY" scripts/sweep.py cases | awk -F'\t' '$6 == "" {print $1}'); do
+        gnuplot -e "case='$c'" plots/case.gp || rc=1
+    done
+    if [ -f results/fig1.tsv ]; then
+        gnuplot -e "case='fig1-pink'; family='fig1'; out='plots/case-fig1-pink-fig1'" plots/case.gp || rc=1
+    fi
+    T_PLOTS=$(since "$t0")
+    say "REPORT.md"
+    "$PY" scripts/report.py --results results --finest "$FINEST" --out REPORT.md \
+        --timing "build=$T_BUILD,meshing=$T_MESH,sweep=$T_SWEEP,fig1=$T_FIG1,plots=$T_PLOTS,total=$(since "$T_START")" \
+        --jobs "$JOBS" --levels "$LEVELS" || rc=1
+    return $rc
+}
+
+gate_sweep() {
+    build; meshes "$GATE_LEVELS"
+    rm -rf results/tmp/gate
+    sweep results/tmp/gate "$GATE_LEVELS"
+    return 0   # failures are in results/tmp/gate/failures.tsv; the gate reports them
+}
+
+run_gate() {
+    [ -f results/baseline.tsv ] || die "results/baseline.tsv missing: run ./run_all.sh --update-baseline"
+    gate_sweep
+    # shellcheck disable=SC2046
+    "$PY" scripts/gate.py --baseline results/baseline.tsv --failures results/tmp/gate/failures.tsv \
+        --slope-tol "$SLOPE_TOL" --err-tol "$ERR_TOL" --finest "$FINEST" $(family_files results/tmp/gate)
+}
+
+rc=0
+case "$MODE" in
+    sweep)
+        full_sweep || rc=1
+        ;;
+    gate)
+        run_gate || rc=1
+        ;;
+    baseline)
+        gate_sweep
+        if [ "$(wc -l < results/tmp/gate/failures.tsv)" -gt 1 ]; then
+            cat results/tmp/gate/failures.tsv >&2
+            die "some runs failed: baseline not updated"
+        fi
+        {
+            head -n 1 "$(family_files results/tmp/gate | awk '{print $1}')"
+            # shellcheck disable=SC2046
+            for f in $(family_files results/tmp/gate); do tail -n +2 "$f"; done
+        } > results/baseline.tsv.new && mv results/baseline.tsv.new results/baseline.tsv
+        echo "run_all: results/baseline.tsv updated ($(($(wc -l < results/baseline.tsv) - 1)) rows, levels 0..$((GATE_LEVELS - 1)))"
+        ;;
+    nightly)
+        full_sweep || rc=1
+        run_gate || rc=1
+        "$PY" scripts/rates.py history --summary results/summary.json --out results/history.tsv || rc=1
+        gnuplot plots/history.gp || rc=1
+        ;;
+esac
+echo "run_all: mode $MODE, levels $([ "$MODE" = gate ] || [ "$MODE" = baseline ] && echo "$GATE_LEVELS" || echo "$LEVELS"), jobs $JOBS: build ${T_BUILD}s, meshing ${T_MESH}s, sweep ${T_SWEEP}s, total wall time $(since "$T_START") s$([ $rc -ne 0 ] && echo ' (FAILED)')"
+exit $rc

@@ -1,0 +1,82 @@
+#!/bin/sh
+# gate.test.sh: scripts/gate.py on synthetic copies of a baseline (passes on itself, fails on a
+# 20 % error rise, a missing case, a failed run, a slope drop), then the real quick gate run
+# (./run_all.sh --gate, levels 0..2) against the committed results/baseline.tsv.
+set -u
+cd "$(dirname "$0")/.." || exit 1
+BUILD=${BUILD:-build}
+T=$(mktemp -d)
+trap 'rm -rf "$T"' EXIT INT TERM
+fail() { echo "gate.test.sh: FAIL: $*"; exit 1; }
+PY=${PYTHON:-python3}
+
+# A synthetic baseline: 3 cases x 3 levels x 3 variants, errors ~ h (written to the temp dir only).
+"$PY" - "$T/base.tsv" <<'EOF'
+import sys
+cols = "case family level variant nv ne nf h_mean err_mass err_l2 err_edge_l2 err_edge_max t_load t_patches t_assembly t_factor t_solve ngrown".split()
+with open(sys.argv[1], "w") as f:
+    f.write("\t".join(cols) + "\n")
+    for ci, (case, fam) in enumerate([("s-blue", "disk"), ("s-pink", "disk"), ("s-green", "sphere")]):
+        for lev in range(3):
+            nv = 100 * 4 ** lev
+            h = 0.2 / 2 ** lev
+            for vi, var in enumerate(["full", "mean", "oracle"]):
+                e = (0.1 + 0.05 * ci) * (1 + 0.1 * vi) * h * (1 + 0.03 * (lev % 2))
+                z = 1e-16 if var == "oracle" and case == "s-green" else None  # a round-off-level error
+                errs = [e, 1.2 * e, 0.9 * e, z if z else 3 * e]
+                f.write("\t".join([case, fam, str(lev), var, str(nv), str(3 * nv), str(2 * nv), "%.6e" % h]
+                                  + ["%.6e" % x for x in errs] + ["1.0e-03"] * 5 + ["0"]) + "\n")
+EOF
+[ -s "$T/base.tsv" ] || fail "could not write the synthetic baseline"
+edit() {  # in out awk-program: rewrite the rows (header kept); ENVIRON["C1"] is the first case
+    C1=$c1 awk -F'\t' -v OFS='\t' "NR == 1 { print; next } $3" "$1" > "$2"
+}
+gate() { "$PY" scripts/gate.py "$@" > "$T/out" 2>&1; }
+
+for B in "$T/base.tsv" results/baseline.tsv; do
+    [ -f "$B" ] || continue
+    c1=$(awk -F'\t' 'NR == 2 { print $1 }' "$B")
+    # 1. the baseline against itself passes
+    gate --baseline "$B" "$B" || { cat "$T/out"; fail "gate fails on the baseline itself ($B)"; }
+    grep -q "gate: PASS" "$T/out" || fail "no PASS line"
+    # 2. one error raised by 20 % fails, and the regression table names it
+    edit "$B" "$T/up.tsv" 'NR == 3 { $9 = sprintf("%.6e", $9 * 1.2) } { print }'
+    if gate --baseline "$B" "$T/up.tsv"; then cat "$T/out"; fail "a 20 % error rise passed ($B)"; fi
+    grep -q "^  error .*err_mass.*+20.00%" "$T/out" || { cat "$T/out"; fail "the regression table does not show the +20 % error"; }
+    # ... but passes with a 25 % tolerance
+    gate --baseline "$B" --err-tol 0.25 "$T/up.tsv" || { cat "$T/out"; fail "--err-tol 0.25 should accept +20 %"; }
+    # 3. one case's errors lowered by 20 % (same slope) pass and are listed as improvements
+    edit "$B" "$T/down.tsv" '$1 == ENVIRON["C1"] && $4 == "full" { $9 = sprintf("%.6e", $9 * 0.8) } { print }'
+    gate --baseline "$B" "$T/down.tsv" || { cat "$T/out"; fail "an improvement failed the gate"; }
+    grep -q "^improvements (0)" "$T/out" && fail "the improvement is not reported"
+    # 4. a missing case fails
+    edit "$B" "$T/miss.tsv" '$1 != ENVIRON["C1"] { print }'
+    if gate --baseline "$B" "$T/miss.tsv"; then cat "$T/out"; fail "a missing case passed"; fi
+    grep -q "missing *$c1" "$T/out" || { cat "$T/out"; fail "the missing case is not named"; }
+    # 5. a failed run fails even when all rows are there
+    printf 'case\tfamily\tlevel\treason\n%s\tdisk\t1\texit status 1: boom\n' "$c1" > "$T/failures.tsv"
+    if gate --baseline "$B" --failures "$T/failures.tsv" "$B"; then fail "a failed run passed"; fi
+    grep -q "run-failed" "$T/out" || fail "the failed run is not reported"
+    # 6. a slope drop beyond --slope-tol fails (error tolerance opened to isolate the slope check)
+    edit "$B" "$T/slope.tsv" '$1 == ENVIRON["C1"] && $3 == 0 && $4 == "full" { $9 = sprintf("%.6e", $9 * 0.7) } { print }'
+    if gate --baseline "$B" --err-tol 100 "$T/slope.tsv"; then cat "$T/out"; fail "a slope drop passed"; fi
+    grep -q "^  slope .*$c1 .*full.*err_mass" "$T/out" || { cat "$T/out"; fail "the slope drop is not reported"; }
+    gate --baseline "$B" --err-tol 100 --slope-tol 1 "$T/slope.tsv" || { cat "$T/out"; fail "--slope-tol 1 should accept it"; }
+    # 7. a missing results file fails
+    if gate --baseline "$B" "$T/nonexistent.tsv"; then fail "a missing results file passed"; fi
+done
+echo "gate.test.sh: synthetic gate checks passed"
+
+# The real quick gate run against the committed baseline.
+if [ ! -x "$BUILD/bin/harness" ] || [ ! -x "$BUILD/bin/meshgen" ]; then
+    echo "gate.test.sh: SKIP quick gate run: $BUILD/bin/harness or $BUILD/bin/meshgen not built yet"
+    exit 0
+fi
+[ -f results/baseline.tsv ] || fail "results/baseline.tsv missing (./run_all.sh --update-baseline)"
+start=$(date +%s)
+HARNESS="$BUILD/bin/harness" MESHGEN="$BUILD/bin/meshgen" MESH_INFO="$BUILD/bin/mesh-info" \
+    ./run_all.sh --gate --no-build > "$T/gate.log" 2>&1
+rc=$?
+cat "$T/gate.log"
+[ "$rc" -eq 0 ] || fail "./run_all.sh --gate exited $rc"
+echo "gate.test.sh: quick gate run passed in $(($(date +%s) - start)) s"
