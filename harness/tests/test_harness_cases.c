@@ -8,6 +8,7 @@
 #include <string.h>
 #include <cmocka.h>
 #include "dt2h.h"
+#include "dt2h_test.h"
 
 #define DATA "harness/tests/data/"
 
@@ -164,8 +165,8 @@ static void test_comments_and_user_case(void **state)
     assert_int_equal(c->line[DT2H_OMEGA][1], 21);
     double q[2] = {0.3, -0.7}, v[2];
     dt2h_eval(c, DT2H_ALPHA, q, v);
-    assert_float_equal(v[0], 2 * 0.3 * -0.7, 1e-15);
-    assert_float_equal(v[1], 0.09, 1e-15);
+    assert_near(v[0], 2 * 0.3 * -0.7, 1e-15);
+    assert_near(v[1], 0.09, 1e-15);
     dt2h_case_free(&c);
     dt2h_case_free(&c); /* NULL-safe */
     dt2h_case_free(NULL);

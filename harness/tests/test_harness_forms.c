@@ -1,0 +1,374 @@
+/* test_harness_forms.c: int_e df = f(v1) - f(v0) (segments, great-circle arcs), quadrature rules, metrics, rows. */
+#include <math.h>
+#include <setjmp.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdint.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <cmocka.h>
+#include "dt2h.h"
+#include "dt2h_test.h"
+#include "dt2h_testmesh.h"
+
+static void test_gauss_legendre(void **state)
+{
+    (void)state;
+    double t[DT2H_GL_POINTS], w[DT2H_GL_POINTS];
+    dt2h_gauss_legendre01(t, w);
+    for (int k = 0; k <= 15; k++) {
+        double s = 0.0;
+        for (int i = 0; i < DT2H_GL_POINTS; i++) s += w[i] * pow(t[i], k);
+        assert_near(s, 1.0 / (k + 1), 1e-15);
+    }
+    double s = 0.0; /* degree 16 is not exact: the rule has 8 points */
+    for (int i = 0; i < DT2H_GL_POINTS; i++) s += w[i] * pow(t[i], 16);
+    assert_true(fabs(s - 1.0 / 17) > 1e-12);
+}
+
+static double fact(int n) { return n <= 1 ? 1.0 : n * fact(n - 1); }
+
+static void test_triangle_rule(void **state)
+{
+    (void)state;
+    double b[3 * DT2H_TRI_POINTS], w[DT2H_TRI_POINTS];
+    dt2h_triangle_rule(b, w);
+    for (int i = 0; i <= 5; i++)
+        for (int j = 0; i + j <= 5; j++)
+            for (int k = 0; i + j + k <= 5; k++) {
+                double s = 0.0;
+                for (int q = 0; q < DT2H_TRI_POINTS; q++)
+                    s += w[q] * pow(b[3 * q], i) * pow(b[3 * q + 1], j) * pow(b[3 * q + 2], k);
+                /* mean over the triangle of b0^i b1^j b2^k */
+                double exact = 2.0 * fact(i) * fact(j) * fact(k) / fact(i + j + k + 2);
+                assert_near(s, exact, 1e-15);
+            }
+}
+
+/* f = x^3 y - 2 x y^2 + x^4 + 3, its gradient as an ambient field */
+static double fpoly(const double x[3])
+{
+    return x[0] * x[0] * x[0] * x[1] - 2 * x[0] * x[1] * x[1] + pow(x[0], 4) + 3;
+}
+static void dfpoly(const double x[3], double v[3], void *ctx)
+{
+    (void)ctx;
+    v[0] = 3 * x[0] * x[0] * x[1] - 2 * x[1] * x[1] + 4 * pow(x[0], 3);
+    v[1] = x[0] * x[0] * x[0] - 4 * x[0] * x[1];
+    v[2] = 0.0;
+}
+
+static void check_exact(const dt2_mesh *m, const double *I, double (*f)(const double *), double tol)
+{
+    for (int e = 0; e < m->ne; e++) {
+        double d = f(m->pos + 3 * m->ev[2 * e + 1]) - f(m->pos + 3 * m->ev[2 * e]);
+        if (fabs(I[e] - d) > tol) print_error("edge %d: %.17g vs %.17g\n", e, I[e], d);
+        assert_near(I[e], d, tol);
+    }
+}
+
+static void test_planar_exact_form(void **state)
+{
+    (void)state;
+    dt2_mesh *m = testmesh_grid(7, 0.2);
+    assert_non_null(m);
+    double *I = malloc(sizeof(double) * (size_t)m->ne);
+    assert_int_equal(dt2h_edge_integrals(m, 0, dfpoly, NULL, I), DT2_OK);
+    check_exact(m, I, fpoly, 1e-14);
+    /* the same through a case file: alpha = d(x^2 y) */
+    dt2h_case *c = NULL;
+    assert_int_equal(dt2h_case_load("harness/tests/data/good_comments.ini", &c), DT2_OK);
+    dt2h_field_ctx F = {c, DT2H_ALPHA};
+    assert_int_equal(dt2h_edge_integrals(m, 0, dt2h_field_ambient, &F, I), DT2_OK);
+    for (int e = 0; e < m->ne; e++) {
+        const double *p = m->pos + 3 * m->ev[2 * e], *q = m->pos + 3 * m->ev[2 * e + 1];
+        assert_near(I[e], q[0] * q[0] * q[1] - p[0] * p[0] * p[1], 1e-14);
+    }
+    dt2h_case_free(&c);
+    free(I);
+    dt2_mesh_free(&m);
+}
+
+/* f = z and f = x y restricted to the unit sphere; their tangential gradients */
+static double fz(const double x[3]) { return x[2]; }
+static double fxy(const double x[3]) { return x[0] * x[1]; }
+static void dfz(const double x[3], double v[3], void *ctx)
+{
+    (void)ctx;
+    double r2 = x[0] * x[0] + x[1] * x[1] + x[2] * x[2];
+    for (int i = 0; i < 3; i++) v[i] = (i == 2) - x[2] * x[i] / r2;
+}
+static void dfxy(const double x[3], double v[3], void *ctx)
+{
+    (void)ctx;
+    double r2 = x[0] * x[0] + x[1] * x[1] + x[2] * x[2], g[3] = {x[1], x[0], 0.0};
+    double d = (g[0] * x[0] + g[1] * x[1]) / r2;
+    for (int i = 0; i < 3; i++) v[i] = g[i] - d * x[i];
+}
+
+static dt2h_case *sphere_case(const char *a, const char *b)
+{
+    char text[512], path[64];
+    snprintf(text, sizeof text,
+             "[case]\nname = s\ndomain = sphere\nframe = spherical\nlabel = l\ncolor = c\n"
+             "[alpha]\ntheta = %s\nphi = %s\n[beta]\ntheta = 1\nphi = 0\n[omega]\ntheta = 0\nphi = 0\n",
+             a, b);
+    snprintf(path, sizeof path, "/tmp/dt2h_forms_XXXXXX");
+    int fd = mkstemp(path);
+    assert_true(fd >= 0);
+    FILE *fp = fdopen(fd, "w");
+    fputs(text, fp);
+    fclose(fp);
+    dt2h_case *c = NULL;
+    assert_int_equal(dt2h_case_parse(path, &c), DT2_OK);
+    remove(path);
+    return c;
+}
+
+static void test_sphere_exact_form(void **state)
+{
+    (void)state;
+    for (int lev = 1; lev <= 2; lev++) {
+        dt2_mesh *m = testmesh_icosphere(lev);
+        assert_non_null(m);
+        double *I = malloc(sizeof(double) * (size_t)m->ne);
+        assert_int_equal(dt2h_edge_integrals(m, 1, dfz, NULL, I), DT2_OK);
+        check_exact(m, I, fz, 1e-13);
+        assert_int_equal(dt2h_edge_integrals(m, 1, dfxy, NULL, I), DT2_OK);
+        check_exact(m, I, fxy, 1e-13);
+        /* along chords the tangential gradient does not integrate to df */
+        assert_int_equal(dt2h_edge_integrals(m, 0, dfz, NULL, I), DT2_OK);
+        double worst = 0.0;
+        for (int e = 0; e < m->ne; e++)
+            worst = fmax(worst, fabs(I[e] - (fz(m->pos + 3 * m->ev[2 * e + 1]) -
+                                             fz(m->pos + 3 * m->ev[2 * e]))));
+        assert_true(worst > 1e-4);
+        /* through the orthonormal frame: d cos(theta) = -sin(theta) dtheta,
+         * d(x y) = sin t cos t sin 2p dtheta + sin t cos 2p (sin t dphi) */
+        dt2h_case *c = sphere_case("-sin(theta)", "0");
+        dt2h_field_ctx F = {c, DT2H_ALPHA};
+        assert_int_equal(dt2h_edge_integrals(m, 1, dt2h_field_ambient, &F, I), DT2_OK);
+        check_exact(m, I, fz, 1e-13);
+        dt2h_case_free(&c);
+        c = sphere_case("sin(theta)*cos(theta)*sin(2*phi)", "sin(theta)*cos(2*phi)");
+        F.c = c;
+        assert_int_equal(dt2h_edge_integrals(m, 1, dt2h_field_ambient, &F, I), DT2_OK);
+        check_exact(m, I, fxy, 1e-13);
+        dt2h_case_free(&c);
+        /* the coordinate-dphi reading is not d(x y): the frame matters */
+        c = sphere_case("sin(theta)*cos(theta)*sin(2*phi)", "sin(theta)^2*cos(2*phi)");
+        F.c = c;
+        assert_int_equal(dt2h_edge_integrals(m, 1, dt2h_field_ambient, &F, I), DT2_OK);
+        worst = 0.0;
+        for (int e = 0; e < m->ne; e++)
+            worst = fmax(worst, fabs(I[e] - (fxy(m->pos + 3 * m->ev[2 * e + 1]) -
+                                             fxy(m->pos + 3 * m->ev[2 * e]))));
+        assert_true(worst > 1e-4);
+        dt2h_case_free(&c);
+        free(I);
+        dt2_mesh_free(&m);
+    }
+}
+
+static void nan_field(const double x[3], double v[3], void *ctx)
+{
+    (void)ctx;
+    v[0] = x[0] > 0.5 ? NAN : 1.0;
+    v[1] = v[2] = 0.0;
+}
+
+static void test_nonfinite_refused(void **state)
+{
+    (void)state;
+    dt2_mesh *m = testmesh_grid(4, 0.0);
+    double *I = malloc(sizeof(double) * (size_t)m->ne);
+    dt2h_error_set_quiet(1);
+    assert_true(dt2h_edge_integrals(m, 0, nan_field, NULL, I) < 0);
+    assert_non_null(strstr(dt2h_last_error(), "not finite"));
+    dt2h_error_set_quiet(0);
+    free(I);
+    dt2_mesh_free(&m);
+}
+
+static void const_field(const double x[3], double v[3], void *ctx)
+{
+    (void)x, (void)ctx;
+    v[0] = 1.0, v[1] = -2.0, v[2] = 0.0;
+}
+static void lin_field(const double x[3], double v[3], void *ctx)
+{
+    (void)ctx;
+    v[0] = -2 * x[1], v[1] = -2 * x[0] + 0.5 * x[1], v[2] = 0.0;
+}
+/* a smooth tangent field on the sphere: P_x (1, 2, 3) + x cross (0, 0, 1) */
+static void sph_field(const double x[3], double v[3], void *ctx)
+{
+    (void)ctx;
+    double r2 = x[0] * x[0] + x[1] * x[1] + x[2] * x[2], a[3] = {1, 2, 3};
+    double d = (a[0] * x[0] + a[1] * x[1] + a[2] * x[2]) / r2;
+    for (int i = 0; i < 3; i++) v[i] = a[i] - d * x[i];
+    v[0] += x[1], v[1] -= x[0];
+}
+
+static void errors_of_interpolant(dt2_mesh *m, int sphere, dt2h_field_fn f, dt2h_errors *E)
+{
+    double *we = malloc(sizeof(double) * (size_t)m->ne);
+    dt2_csr *M = dt2_mass1(m);
+    assert_non_null(M);
+    assert_int_equal(dt2h_edge_integrals(m, sphere, f, NULL, we), DT2_OK);
+    assert_int_equal(dt2h_errors_compute(m, M, we, we, sphere, f, NULL, E), DT2_OK);
+    dt2_csr_free(&M);
+    free(we);
+}
+
+static void test_metrics_exact(void **state)
+{
+    (void)state;
+    dt2h_errors E;
+    dt2_mesh *m = testmesh_grid(8, 0.25);
+    /* exact interpolant of a constant form: every error vanishes (Whitney
+     * forms reproduce constant 1-forms) */
+    errors_of_interpolant(m, 0, const_field, &E);
+    assert_true(E.err_mass == 0.0 && E.err_edge_l2 == 0.0 && E.err_edge_max == 0.0);
+    assert_true(E.err_l2 < 1e-13);
+    /* a linear form: only the Whitney reconstruction errs, at first order */
+    errors_of_interpolant(m, 0, lin_field, &E);
+    double e8 = E.err_l2;
+    assert_true(E.err_mass == 0.0 && e8 > 1e-3);
+    dt2_mesh_free(&m);
+    m = testmesh_grid(16, 0.25);
+    errors_of_interpolant(m, 0, lin_field, &E);
+    double ratio = e8 / E.err_l2;
+    if (ratio < 1.7 || ratio > 2.3) print_error("L2 ratio %g\n", ratio);
+    assert_true(ratio > 1.7 && ratio < 2.3);
+    dt2_mesh_free(&m);
+    /* sphere: the interpolant of a smooth tangent field converges at first order */
+    double prev = 0.0;
+    for (int lev = 1; lev <= 3; lev++) {
+        m = testmesh_icosphere(lev);
+        errors_of_interpolant(m, 1, sph_field, &E);
+        assert_true(E.err_mass == 0.0);
+        if (lev > 1) {
+            ratio = prev / E.err_l2;
+            if (ratio < 1.7 || ratio > 2.3) print_error("sphere L2 ratio %g\n", ratio);
+            assert_true(ratio > 1.7 && ratio < 2.3);
+        }
+        prev = E.err_l2;
+        dt2_mesh_free(&m);
+    }
+}
+
+static void test_metrics_perturbed(void **state)
+{
+    (void)state;
+    dt2_mesh *m = testmesh_grid(6, 0.2);
+    int ne = m->ne;
+    double *we = malloc(sizeof(double) * (size_t)ne), *wh = malloc(sizeof(double) * (size_t)ne);
+    dt2_csr *M = dt2_mass1(m);
+    dt2h_errors E;
+    assert_int_equal(dt2h_edge_integrals(m, 0, lin_field, NULL, we), DT2_OK);
+    /* wh = 1.1 we: every relative edge error is exactly 0.1 */
+    for (int e = 0; e < ne; e++) wh[e] = 1.1 * we[e];
+    assert_int_equal(dt2h_errors_compute(m, M, wh, we, 0, lin_field, NULL, &E), DT2_OK);
+    assert_near(E.err_mass, 0.1, 1e-12);
+    assert_near(E.err_edge_l2, 0.1, 1e-12);
+    assert_near(E.err_edge_max, 0.1, 1e-12);
+    assert_true(E.err_l2 > 0.05);
+    /* one edge off by d: l2 = |d| / |we|, max = |d| / max|we| */
+    double n2 = 0.0, mx = 0.0;
+    for (int e = 0; e < ne; e++) wh[e] = we[e], n2 += we[e] * we[e], mx = fmax(mx, fabs(we[e]));
+    wh[3] += 0.01;
+    assert_int_equal(dt2h_errors_compute(m, M, wh, we, 0, lin_field, NULL, &E), DT2_OK);
+    assert_near(E.err_edge_l2, 0.01 / sqrt(n2), 1e-14);
+    assert_near(E.err_edge_max, 0.01 / mx, 1e-14);
+    assert_true(E.err_mass > 0.0);
+    /* NaN in omega_h, or a zero exact omega: an error, never a number */
+    dt2h_error_set_quiet(1);
+    wh[5] = NAN;
+    assert_true(dt2h_errors_compute(m, M, wh, we, 0, lin_field, NULL, &E) < 0);
+    assert_non_null(strstr(dt2h_last_error(), "omega_h is not finite on edge 5"));
+    for (int e = 0; e < ne; e++) we[e] = wh[e] = 0.0;
+    assert_true(dt2h_errors_compute(m, M, wh, we, 0, lin_field, NULL, &E) < 0);
+    assert_non_null(strstr(dt2h_last_error(), "undefined"));
+    dt2h_error_set_quiet(0);
+    dt2_csr_free(&M);
+    free(we);
+    free(wh);
+    dt2_mesh_free(&m);
+}
+
+static void test_rows(void **state)
+{
+    (void)state;
+    dt2h_row r;
+    memset(&r, 0, sizeof r);
+    snprintf(r.casename, sizeof r.casename, "disk-pink");
+    snprintf(r.family, sizeof r.family, "disk");
+    snprintf(r.variant, sizeof r.variant, "full");
+    r.level = -1, r.nv = 10, r.ne = 20, r.nf = 11, r.h_mean = 0.125;
+    r.err.err_mass = 1.5e-3, r.err.err_l2 = 2e-3, r.err.err_edge_l2 = 3e-3, r.err.err_edge_max = 0.25;
+    r.t_load = 0.001, r.t_factor = 2.5, r.ngrown = 4;
+    char *buf = NULL;
+    size_t len = 0;
+    FILE *fp = open_memstream(&buf, &len);
+    assert_int_equal(dt2h_rows_print(fp, DT2H_TSV, 1, &r, 1), DT2_OK);
+    fclose(fp);
+    assert_string_equal(buf,
+        "case\tfamily\tlevel\tvariant\tnv\tne\tnf\th_mean\terr_mass\terr_l2\terr_edge_l2\t"
+        "err_edge_max\tt_load\tt_patches\tt_assembly\tt_factor\tt_solve\tngrown\n"
+        "disk-pink\tdisk\t-1\tfull\t10\t20\t11\t1.250000e-01\t1.500000e-03\t2.000000e-03\t"
+        "3.000000e-03\t2.500000e-01\t1.000000e-03\t0.000000e+00\t0.000000e+00\t2.500000e+00\t"
+        "0.000000e+00\t4\n");
+    free(buf);
+    fp = open_memstream(&buf, &len);
+    assert_int_equal(dt2h_rows_print(fp, DT2H_JSON, 0, &r, 1), DT2_OK);
+    fclose(fp);
+    assert_string_equal(buf,
+        "[\n  {\"case\": \"disk-pink\", \"family\": \"disk\", \"level\": -1, \"variant\": \"full\", "
+        "\"nv\": 10, \"ne\": 20, \"nf\": 11, \"h_mean\": 1.250000e-01, \"err_mass\": 1.500000e-03, "
+        "\"err_l2\": 2.000000e-03, \"err_edge_l2\": 3.000000e-03, \"err_edge_max\": 2.500000e-01, "
+        "\"t_load\": 1.000000e-03, \"t_patches\": 0.000000e+00, \"t_assembly\": 0.000000e+00, "
+        "\"t_factor\": 2.500000e+00, \"t_solve\": 0.000000e+00, \"ngrown\": 4}\n]\n");
+    free(buf);
+    int ncol = 0;
+    while (dt2h_columns[ncol]) ncol++;
+    assert_int_equal(ncol, 18);
+}
+
+static void test_mesh_check(void **state)
+{
+    (void)state;
+    dt2h_case *cp = NULL, *cs = NULL;
+    assert_int_equal(dt2h_case_load("cases/disk-pink.ini", &cp), DT2_OK);
+    assert_int_equal(dt2h_case_load("cases/sphere-pink.ini", &cs), DT2_OK);
+    dt2_mesh *g = testmesh_grid(3, 0.0), *s = testmesh_icosphere(1);
+    assert_int_equal(dt2h_mesh_check(cp, g, "g.off"), DT2_OK);
+    assert_int_equal(dt2h_mesh_check(cs, s, "s.off"), DT2_OK);
+    dt2h_error_set_quiet(1);
+    assert_true(dt2h_mesh_check(cp, s, "s.off") < 0);
+    assert_non_null(strstr(dt2h_last_error(), "mesh s.off: not planar"));
+    assert_true(dt2h_mesh_check(cs, g, "g.off") < 0);
+    assert_non_null(strstr(dt2h_last_error(), "mesh g.off: vertex 0 is not on the unit sphere"));
+    dt2h_error_set_quiet(0);
+    dt2_mesh_free(&g);
+    dt2_mesh_free(&s);
+    dt2h_case_free(&cp);
+    dt2h_case_free(&cs);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_gauss_legendre),
+        cmocka_unit_test(test_triangle_rule),
+        cmocka_unit_test(test_planar_exact_form),
+        cmocka_unit_test(test_sphere_exact_form),
+        cmocka_unit_test(test_nonfinite_refused),
+        cmocka_unit_test(test_metrics_exact),
+        cmocka_unit_test(test_metrics_perturbed),
+        cmocka_unit_test(test_rows),
+        cmocka_unit_test(test_mesh_check),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}
