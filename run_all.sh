@@ -58,7 +58,7 @@ PY=${PYTHON:-python3}
 FAMILIES="disk concave sphere"
 # Fallback family definitions, used only when scripts/mkmeshes.sh is absent:
 # h_l = H0 / 2^l; about 100 vertices at level 0 up to about 100k at level 5 (sphere from ~200).
-H0_disk=0.25 H0_concave=0.25 H0_sphere=0.3 STYLE_sphere=irregular
+H0_disk=0.3 H0_concave=0.3 H0_sphere=0.4 STYLE_sphere=irregular
 
 VERBOSE=0
 if [ -t 2 ]; then case "${CI:-}" in 1|true|TRUE|yes) ;; *) VERBOSE=1 ;; esac; fi

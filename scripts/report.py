@@ -269,27 +269,23 @@ class Report:
         # (3)
         if len(self.fig1) and not self.fig1_fail:
             f1 = {r["level"]: r for r in self.fig1 if r["variant"] == "full"}
-            parts, ok, better = [], True, False
+            parts, ratios = [], []
             for i, (nv_c, e_c) in enumerate(FIG1_CLAIM):
                 r = f1.get(i)
                 if r is None:
-                    ok = False
                     parts.append("|V| %d: no result" % nv_c)
+                    ratios.append((nv_c, float("nan")))
                     continue
                 q = r[m] / e_c
+                ratios.append((r["nv"], q))
                 parts.append("|V| = %d (target %d): %s (paper %s, ratio %.2f)" % (r["nv"], nv_c, pct(r[m], "%.2f"),
                                                                                 pct(e_c, "%.1f"), q))
-                if not (1.0 / FIG1_FACTOR <= q <= FIG1_FACTOR):
-                    ok = False
-                    better = better or q < 1.0 / FIG1_FACTOR
-            if ok:
+            if all(math.isfinite(q) and 1.0 / FIG1_FACTOR <= q <= FIG1_FACTOR for _, q in ratios):
                 verdict = "**reproduced** (within a factor %g)" % FIG1_FACTOR
             else:
-                worse = any(f1.get(i) is not None and f1[i][m] / e_c > FIG1_FACTOR for i, (_, e_c) in enumerate(FIG1_CLAIM))
-                verdict = "**not reproduced**: our error is %s than the paper's by more than a factor %g" % (
-                    "larger" if worse else "smaller", FIG1_FACTOR)
-                if better and worse:
-                    verdict = "**not reproduced** (outside a factor %g)" % FIG1_FACTOR
+                verdict = "**not reproduced**: our error is " + " and ".join(
+                    "%.2fx the paper's at |V| = %d" % (q, nv) for nv, q in ratios) + \
+                    " (criterion: within a factor %g)" % FIG1_FACTOR
             meas = "; ".join(parts)
         else:
             verdict, meas = "**not measured** (no results/fig1.tsv or a failed run)", "-"
