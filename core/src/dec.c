@@ -71,13 +71,13 @@ static void dt2_mass1_local(const dt2_mesh *m, int f, double Ml[9])
     const double *ct = m->cot + 3 * f;
     int c, d;
     for (c = 0; c < 3; c++)
-        for (d = 0; d < 3; d++) {
+        for (d = c; d < 3; d++) {                /* upper half, mirrored: exactly symmetric */
             int p = (c + 1) % 3, q = (c + 2) % 3, r = (d + 1) % 3, s = (d + 2) % 3;
 #define DT2_I(a, b) ((a) == (b) ? 2.0 / 12.0 : 1.0 / 12.0)
             double v = DT2_I(p, r) * dt2_gg(ct, q, s) - DT2_I(p, s) * dt2_gg(ct, q, r)
                      - DT2_I(q, r) * dt2_gg(ct, p, s) + DT2_I(q, s) * dt2_gg(ct, p, r);
 #undef DT2_I
-            Ml[3 * c + d] = v * m->fsgn[3 * f + c] * m->fsgn[3 * f + d];
+            Ml[3 * c + d] = Ml[3 * d + c] = v * m->fsgn[3 * f + c] * m->fsgn[3 * f + d];
         }
 }
 
