@@ -1,0 +1,446 @@
+// mesh_util.cpp: CGAL-free helpers: Hilbert renumbering, quality statistics,
+// the subdivided icosahedron, polygon files, OFF output.
+#include "meshgen.hpp"
+
+#include <algorithm>
+#include <cerrno>
+#include <cmath>
+#include <cstring>
+#include <fstream>
+#include <numeric>
+#include <sstream>
+
+namespace mg {
+
+// ---------------------------------------------------------------- Hilbert --
+
+// Hilbert index of an n-dimensional point with b-bit coordinates, by
+// J. Skilling's transpose method ("Programming the Hilbert curve", 2004):
+// transform the coordinates in place into the "transposed" index, then
+// interleave the bits, most significant first.
+static std::uint64_t hilbert_key(std::uint32_t *X, int n, int b)
+{
+    const std::uint32_t M = std::uint32_t(1) << (b - 1);
+    for (std::uint32_t Q = M; Q > 1; Q >>= 1) {
+        const std::uint32_t P = Q - 1;
+        for (int i = 0; i < n; i++) {
+            if (X[i] & Q) {
+                X[0] ^= P;
+            } else {
+                const std::uint32_t t = (X[0] ^ X[i]) & P;
+                X[0] ^= t;
+                X[i] ^= t;
+            }
+        }
+    }
+    for (int i = 1; i < n; i++) X[i] ^= X[i - 1];
+    std::uint32_t t = 0;
+    for (std::uint32_t Q = M; Q > 1; Q >>= 1)
+        if (X[n - 1] & Q) t ^= Q - 1;
+    for (int i = 0; i < n; i++) X[i] ^= t;
+    std::uint64_t key = 0;
+    for (int bit = b - 1; bit >= 0; bit--)
+        for (int i = 0; i < n; i++) key = (key << 1) | ((X[i] >> bit) & 1u);
+    return key;
+}
+
+namespace {
+struct Quantizer {
+    int dim, bits;
+    double lo[3], scale;
+    Quantizer(const std::vector<double> &xyz, bool planar)
+    {
+        dim = planar ? 2 : 3;
+        bits = planar ? 32 : 21;
+        double hi[3];
+        for (int k = 0; k < 3; k++) { lo[k] = HUGE_VAL; hi[k] = -HUGE_VAL; }
+        for (std::size_t i = 0; i < xyz.size(); i += 3)
+            for (int k = 0; k < 3; k++) {
+                lo[k] = std::min(lo[k], xyz[i + k]);
+                hi[k] = std::max(hi[k], xyz[i + k]);
+            }
+        double ext = 0;
+        for (int k = 0; k < dim; k++) ext = std::max(ext, hi[k] - lo[k]);
+        const double top = std::ldexp(1.0, bits) - 1.0;
+        scale = ext > 0 ? top / ext : 0;
+    }
+    std::uint64_t key(const double *p) const
+    {
+        std::uint32_t X[3];
+        const double top = std::ldexp(1.0, bits) - 1.0;
+        for (int k = 0; k < dim; k++) {
+            double q = std::floor((p[k] - lo[k]) * scale);
+            q = std::min(std::max(q, 0.0), top);
+            X[k] = std::uint32_t(q);
+        }
+        return hilbert_key(X, dim, bits);
+    }
+};
+} // namespace
+
+// Renumber vertices along the Hilbert curve through their coordinates and
+// faces along the curve through their centroids; rotate each face so that
+// its smallest vertex index comes first (orientation is kept).  Ties are
+// broken by coordinates, so the result does not depend on the input order.
+void hilbert_renumber(Mesh &m)
+{
+    const std::size_t nv = m.nv(), nf = m.nf();
+    Quantizer qz(m.xyz, m.planar);
+    std::vector<std::uint64_t> vkey(nv);
+    for (std::size_t i = 0; i < nv; i++) vkey[i] = qz.key(&m.xyz[3 * i]);
+    std::vector<std::size_t> order(nv);
+    std::iota(order.begin(), order.end(), std::size_t(0));
+    const std::vector<double> &X = m.xyz;
+    std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
+        if (vkey[a] != vkey[b]) return vkey[a] < vkey[b];
+        for (int k = 0; k < 3; k++)
+            if (X[3 * a + k] != X[3 * b + k]) return X[3 * a + k] < X[3 * b + k];
+        return a < b;
+    });
+    std::vector<int> newid(nv);
+    std::vector<double> xyz(3 * nv);
+    for (std::size_t r = 0; r < nv; r++) {
+        newid[order[r]] = int(r);
+        for (int k = 0; k < 3; k++) xyz[3 * r + k] = X[3 * order[r] + k];
+    }
+    m.xyz.swap(xyz);
+
+    std::vector<std::array<int, 3>> faces(nf);
+    std::vector<std::uint64_t> fkey(nf);
+    for (std::size_t f = 0; f < nf; f++) {
+        std::array<int, 3> t = {newid[m.tri[3 * f]], newid[m.tri[3 * f + 1]],
+                                newid[m.tri[3 * f + 2]]};
+        while (t[0] > t[1] || t[0] > t[2]) t = {t[1], t[2], t[0]};
+        faces[f] = t;
+        double c[3];
+        for (int k = 0; k < 3; k++)
+            c[k] = (m.xyz[3 * t[0] + k] + m.xyz[3 * t[1] + k] + m.xyz[3 * t[2] + k]) / 3.0;
+        fkey[f] = qz.key(c);
+    }
+    std::vector<std::size_t> forder(nf);
+    std::iota(forder.begin(), forder.end(), std::size_t(0));
+    std::sort(forder.begin(), forder.end(), [&](std::size_t a, std::size_t b) {
+        if (fkey[a] != fkey[b]) return fkey[a] < fkey[b];
+        return faces[a] < faces[b];
+    });
+    for (std::size_t r = 0; r < nf; r++)
+        for (int k = 0; k < 3; k++) m.tri[3 * r + k] = faces[forder[r]][k];
+}
+
+// ------------------------------------------------------------------ stats --
+
+static double corner_angle(const double *a, const double *b, const double *c)
+{
+    // angle at a between ab and ac, robustly via atan2(|u x v|, u . v)
+    double u[3], v[3];
+    for (int k = 0; k < 3; k++) { u[k] = b[k] - a[k]; v[k] = c[k] - a[k]; }
+    const double cx = u[1] * v[2] - u[2] * v[1];
+    const double cy = u[2] * v[0] - u[0] * v[2];
+    const double cz = u[0] * v[1] - u[1] * v[0];
+    const double d = u[0] * v[0] + u[1] * v[1] + u[2] * v[2];
+    return std::atan2(std::sqrt(cx * cx + cy * cy + cz * cz), d);
+}
+
+Stats mesh_stats(const Mesh &m)
+{
+    Stats s;
+    s.nv = m.nv();
+    s.nf = m.nf();
+    std::vector<std::uint64_t> e;
+    e.reserve(3 * s.nf);
+    for (std::size_t f = 0; f < s.nf; f++)
+        for (int k = 0; k < 3; k++) {
+            std::uint64_t a = std::uint32_t(m.tri[3 * f + k]);
+            std::uint64_t b = std::uint32_t(m.tri[3 * f + (k + 1) % 3]);
+            if (a > b) std::swap(a, b);
+            e.push_back((a << 32) | b);
+        }
+    std::sort(e.begin(), e.end());
+    double sum = 0;
+    s.h_min = HUGE_VAL;
+    for (std::size_t i = 0; i < e.size();) {
+        std::size_t j = i;
+        while (j < e.size() && e[j] == e[i]) j++;
+        if (j - i == 1) s.boundary_edges++;
+        const double *p = &m.xyz[3 * (e[i] >> 32)];
+        const double *q = &m.xyz[3 * (e[i] & 0xffffffffu)];
+        const double L = std::sqrt((p[0] - q[0]) * (p[0] - q[0]) + (p[1] - q[1]) * (p[1] - q[1]) +
+                                   (p[2] - q[2]) * (p[2] - q[2]));
+        sum += L;
+        s.h_min = std::min(s.h_min, L);
+        s.h_max = std::max(s.h_max, L);
+        s.ne++;
+        i = j;
+    }
+    s.h_mean = s.ne ? sum / double(s.ne) : 0;
+    if (!s.ne) s.h_min = 0;
+    s.euler = long(s.nv) - long(s.ne) + long(s.nf);
+    const double deg = 180.0 / M_PI;
+    s.angle_min = 180;
+    std::size_t obtuse = 0;
+    for (std::size_t f = 0; f < s.nf; f++) {
+        const double *a = &m.xyz[3 * m.tri[3 * f]];
+        const double *b = &m.xyz[3 * m.tri[3 * f + 1]];
+        const double *c = &m.xyz[3 * m.tri[3 * f + 2]];
+        const double A[3] = {corner_angle(a, b, c) * deg, corner_angle(b, c, a) * deg,
+                             corner_angle(c, a, b) * deg};
+        double mx = 0;
+        for (double x : A) {
+            s.angle_min = std::min(s.angle_min, x);
+            s.angle_max = std::max(s.angle_max, x);
+            mx = std::max(mx, x);
+        }
+        if (mx > 90.0) obtuse++;
+    }
+    s.obtuse_fraction = s.nf ? double(obtuse) / double(s.nf) : 0;
+    return s;
+}
+
+// -------------------------------------------------------------- icosphere --
+
+// The icosahedron with every face split into frequency^2 triangles (points
+// of the barycentric grid of step 1/frequency), all vertices projected onto
+// the unit sphere.  |V| = 10 f^2 + 2.  A point on an icosahedron edge is
+// computed from that edge's canonical direction only, so faces sharing the
+// edge share the vertex bit for bit.
+Mesh icosphere(int n)
+{
+    if (n < 1) throw Error("icosphere frequency must be >= 1");
+    const double phi = (1.0 + std::sqrt(5.0)) / 2.0;
+    std::vector<std::array<double, 3>> V;
+    for (int s1 = -1; s1 <= 1; s1 += 2)
+        for (int s2 = -1; s2 <= 1; s2 += 2) {
+            V.push_back({0.0, double(s1), s2 * phi});
+            V.push_back({double(s1), s2 * phi, 0.0});
+            V.push_back({s2 * phi, 0.0, double(s1)});
+        }
+    // faces: the triples at mutual distance 2 (the edge length), outward
+    std::vector<std::array<int, 3>> F;
+    auto d2 = [&](int a, int b) {
+        double s = 0;
+        for (int k = 0; k < 3; k++) s += (V[a][k] - V[b][k]) * (V[a][k] - V[b][k]);
+        return s;
+    };
+    for (int a = 0; a < 12; a++)
+        for (int b = a + 1; b < 12; b++)
+            for (int c = b + 1; c < 12; c++) {
+                if (std::fabs(d2(a, b) - 4) > 1e-9 || std::fabs(d2(b, c) - 4) > 1e-9 ||
+                    std::fabs(d2(a, c) - 4) > 1e-9)
+                    continue;
+                const double *A = V[a].data(), *B = V[b].data(), *C = V[c].data();
+                double u[3], v[3];
+                for (int k = 0; k < 3; k++) { u[k] = B[k] - A[k]; v[k] = C[k] - A[k]; }
+                const double nx = u[1] * v[2] - u[2] * v[1], ny = u[2] * v[0] - u[0] * v[2],
+                             nz = u[0] * v[1] - u[1] * v[0];
+                if (nx * (A[0] + B[0] + C[0]) + ny * (A[1] + B[1] + C[1]) + nz * (A[2] + B[2] + C[2]) > 0)
+                    F.push_back({a, b, c});
+                else
+                    F.push_back({a, c, b});
+            }
+    if (F.size() != 20) throw Error("internal: icosahedron construction failed");
+    for (auto &p : V) {
+        const double r = std::sqrt(p[0] * p[0] + p[1] * p[1] + p[2] * p[2]);
+        for (int k = 0; k < 3; k++) p[k] /= r;
+    }
+    int edge_id[12][12];
+    int ne = 0;
+    for (auto &row : edge_id)
+        for (int &x : row) x = -1;
+    for (auto &f : F)
+        for (int k = 0; k < 3; k++) {
+            int a = f[k], b = f[(k + 1) % 3];
+            if (a > b) std::swap(a, b);
+            if (edge_id[a][b] < 0) edge_id[a][b] = edge_id[b][a] = ne++;
+        }
+    const long nl = n;
+    const long per_edge = nl - 1, per_face = (nl - 1) * (nl - 2) / 2;
+    const long nverts = 12 + ne * per_edge + 20 * per_face;
+    Mesh m;
+    m.planar = false;
+    m.xyz.assign(3 * nverts, 0.0);
+    auto put = [&](long id, double x, double y, double z) {
+        const double r = std::sqrt(x * x + y * y + z * z);
+        m.xyz[3 * id] = x / r;
+        m.xyz[3 * id + 1] = y / r;
+        m.xyz[3 * id + 2] = z / r;
+    };
+    for (int i = 0; i < 12; i++) {
+        m.xyz[3 * i] = V[i][0];
+        m.xyz[3 * i + 1] = V[i][1];
+        m.xyz[3 * i + 2] = V[i][2];
+    }
+    for (int a = 0; a < 12; a++)
+        for (int b = a + 1; b < 12; b++) {
+            if (edge_id[a][b] < 0) continue;
+            for (long t = 1; t < nl; t++) {
+                const double wa = double(nl - t), wb = double(t);
+                put(12 + edge_id[a][b] * per_edge + (t - 1), wa * V[a][0] + wb * V[b][0],
+                    wa * V[a][1] + wb * V[b][1], wa * V[a][2] + wb * V[b][2]);
+            }
+        }
+    // vertex id of grid point (u, v) of face f = (A, B, C): A + u/n (B - A) + v/n (C - A)
+    auto edge_point = [&](int a, int b, long t_from_a) -> long {
+        const long t = a < b ? t_from_a : nl - t_from_a;
+        const int lo = std::min(a, b), hi = std::max(a, b);
+        return 12 + edge_id[lo][hi] * per_edge + (t - 1);
+    };
+    std::vector<long> local((nl + 1) * (nl + 1));
+    m.tri.reserve(3 * 20 * nl * nl);
+    for (int fi = 0; fi < 20; fi++) {
+        const int A = F[fi][0], B = F[fi][1], C = F[fi][2];
+        long next = 12 + ne * per_edge + fi * per_face;
+        for (long u = 0; u <= nl; u++)
+            for (long v = 0; u + v <= nl; v++) {
+                const long w = nl - u - v;
+                long id;
+                if (u == 0 && v == 0) id = A;
+                else if (u == nl) id = B;
+                else if (v == nl) id = C;
+                else if (v == 0) id = edge_point(A, B, u);
+                else if (u == 0) id = edge_point(A, C, v);
+                else if (w == 0) id = edge_point(B, C, v);
+                else {
+                    id = next++;
+                    put(id, w * V[A][0] + u * V[B][0] + v * V[C][0],
+                        w * V[A][1] + u * V[B][1] + v * V[C][1],
+                        w * V[A][2] + u * V[B][2] + v * V[C][2]);
+                }
+                local[u * (nl + 1) + v] = id;
+            }
+        auto L = [&](long u, long v) { return int(local[u * (nl + 1) + v]); };
+        for (long u = 0; u < nl; u++)
+            for (long v = 0; u + v < nl; v++) {
+                m.tri.insert(m.tri.end(), {L(u, v), L(u + 1, v), L(u, v + 1)});
+                if (u + v + 2 <= nl) m.tri.insert(m.tri.end(), {L(u + 1, v), L(u + 1, v + 1), L(u, v + 1)});
+            }
+    }
+    return m;
+}
+
+void orient_outward(Mesh &m, const Implicit &s)
+{
+    for (std::size_t f = 0; f < m.nf(); f++) {
+        int *t = &m.tri[3 * f];
+        const double *a = &m.xyz[3 * t[0]], *b = &m.xyz[3 * t[1]], *c = &m.xyz[3 * t[2]];
+        double u[3], v[3], g[3];
+        for (int k = 0; k < 3; k++) { u[k] = b[k] - a[k]; v[k] = c[k] - a[k]; }
+        const double n[3] = {u[1] * v[2] - u[2] * v[1], u[2] * v[0] - u[0] * v[2], u[0] * v[1] - u[1] * v[0]};
+        s.grad((a[0] + b[0] + c[0]) / 3, (a[1] + b[1] + c[1]) / 3, (a[2] + b[2] + c[2]) / 3, g);
+        if (n[0] * g[0] + n[1] * g[1] + n[2] * g[2] < 0) std::swap(t[1], t[2]);
+    }
+}
+
+// ---------------------------------------------------------- polygon files --
+
+// Format (documented in meshgen/README.md): '#' starts a comment; blank lines
+// are ignored; a line "outer" or "hole" starts a loop; every other line is
+// "x y".  The first loop is the outer boundary ("outer" may be omitted
+// before it); each later loop must start with "hole".  Loops are closed
+// implicitly (a last vertex equal to the first is dropped); either
+// orientation is accepted.
+Domain read_polygon_file(const std::string &path)
+{
+    std::ifstream in(path);
+    if (!in) throw Error("cannot read polygon file " + path + ": " + std::strerror(errno));
+    Domain d;
+    std::string line;
+    long lineno = 0;
+    bool open_loop = false;
+    auto where = [&]() { return path + ":" + std::to_string(lineno) + ": "; };
+    while (std::getline(in, line)) {
+        lineno++;
+        const std::size_t hash = line.find('#');
+        if (hash != std::string::npos) line.erase(hash);
+        std::istringstream ls(line);
+        std::string tok;
+        if (!(ls >> tok)) continue;
+        if (tok == "outer" || tok == "hole") {
+            std::string extra;
+            if (ls >> extra) throw Error(where() + "unexpected '" + extra + "' after '" + tok + "'");
+            if (tok == "outer" && !d.loops.empty())
+                throw Error(where() + "'outer' must be the first loop (later loops are 'hole')");
+            if (tok == "hole" && d.loops.empty())
+                throw Error(where() + "'hole' before the outer boundary");
+            d.loops.emplace_back();
+            open_loop = true;
+            continue;
+        }
+        std::string ytok;
+        std::string extra;
+        if (!(ls >> ytok)) throw Error(where() + "expected 'x y', 'outer' or 'hole', got '" + tok + "'");
+        if (ls >> extra) throw Error(where() + "expected two numbers, got extra '" + extra + "'");
+        double xy[2];
+        const std::string *toks[2] = {&tok, &ytok};
+        for (int k = 0; k < 2; k++) {
+            const char *s = toks[k]->c_str();
+            char *end = nullptr;
+            errno = 0;
+            xy[k] = std::strtod(s, &end);
+            if (end == s || *end != '\0') throw Error(where() + "not a number: '" + *toks[k] + "'");
+            if (!std::isfinite(xy[k]) || errno == ERANGE)
+                throw Error(where() + "coordinate out of range: '" + *toks[k] + "'");
+        }
+        if (!open_loop) {
+            d.loops.emplace_back();
+            open_loop = true;
+        }
+        d.loops.back().pts.push_back({xy[0], xy[1]});
+    }
+    if (in.bad()) throw Error("cannot read polygon file " + path + ": read error");
+    if (d.loops.empty()) throw Error(path + ": no vertices");
+    for (std::size_t i = 0; i < d.loops.size(); i++) {
+        auto &p = d.loops[i].pts;
+        if (p.size() >= 2 && p.front().x == p.back().x && p.front().y == p.back().y) p.pop_back();
+        if (p.size() < 3)
+            throw Error(path + ": " + (i ? "hole " + std::to_string(i) : std::string("outer boundary")) +
+                        " has " + std::to_string(p.size()) + " distinct vertices, need at least 3");
+    }
+    return d;
+}
+
+static double loop_signed_area(const Loop &l)
+{
+    double a = 0;
+    const std::size_t n = l.pts.size();
+    for (std::size_t i = 0; i < n; i++) {
+        const Pt2 &p = l.pts[i], &q = l.pts[(i + 1) % n];
+        a += p.x * q.y - q.x * p.y;
+    }
+    return a / 2;
+}
+
+double domain_area(const Domain &d)
+{
+    double a = 0;
+    for (std::size_t i = 0; i < d.loops.size(); i++) {
+        const double s = std::fabs(loop_signed_area(d.loops[i]));
+        a += i ? -s : s;
+    }
+    return a;
+}
+
+double domain_perimeter(const Domain &d)
+{
+    double p = 0;
+    for (const Loop &l : d.loops)
+        for (std::size_t i = 0; i < l.pts.size(); i++) {
+            const Pt2 &a = l.pts[i], &b = l.pts[(i + 1) % l.pts.size()];
+            p += std::hypot(b.x - a.x, b.y - a.y);
+        }
+    return p;
+}
+
+// -------------------------------------------------------------------- OFF --
+
+void write_off(const Mesh &m, std::FILE *fp, const std::string &path)
+{
+    std::fprintf(fp, "OFF\n%zu %zu 0\n", m.nv(), m.nf());
+    for (std::size_t i = 0; i < m.nv(); i++)
+        std::fprintf(fp, "%.17g %.17g %.17g\n", m.xyz[3 * i], m.xyz[3 * i + 1],
+                     m.planar ? 0.0 : m.xyz[3 * i + 2]);
+    for (std::size_t f = 0; f < m.nf(); f++)
+        std::fprintf(fp, "3 %d %d %d\n", m.tri[3 * f], m.tri[3 * f + 1], m.tri[3 * f + 2]);
+    if (std::ferror(fp)) throw Error("cannot write " + path + ": " + std::strerror(errno));
+}
+
+} // namespace mg

@@ -1,0 +1,272 @@
+// planar_cgal.cpp: planar meshing with CGAL Mesh_2 (the only translation unit
+// that includes the 2D triangulation headers).
+//
+// Pipeline for one mesh: insert the (pre-sampled) boundary loops as
+// constraints of a constrained Delaunay triangulation, find one seed point
+// inside every hole, run Delaunay refinement with Delaunay_mesh_size_criteria_2
+// (shape bound B = sin^2(min angle), size bound = max edge length), optionally
+// Lloyd smoothing followed by a second refinement.  Mesh_2 splits encroached
+// constrained edges at their midpoints; on a curved (circle) loop such a
+// midpoint lies on a chord, not on the circle, so it is projected onto the
+// circle, added to the loop's samples, and the whole mesh is built again from
+// scratch.  The loop ends when a pass adds no boundary vertex, so the final
+// mesh is a plain Mesh_2 result whose boundary vertices are all on the curve.
+#include "meshgen.hpp"
+
+#include <CGAL/Constrained_Delaunay_triangulation_2.h>
+#include <CGAL/Delaunay_mesh_face_base_2.h>
+#include <CGAL/Delaunay_mesh_size_criteria_2.h>
+#include <CGAL/Delaunay_mesh_vertex_base_2.h>
+#include <CGAL/Delaunay_mesher_2.h>
+#include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
+#include <CGAL/Polygon_2_algorithms.h>
+#include <CGAL/lloyd_optimize_mesh_2.h>
+
+#include <algorithm>
+#include <cmath>
+#include <list>
+#include <map>
+#include <queue>
+#include <sstream>
+
+namespace mg {
+namespace {
+
+typedef CGAL::Exact_predicates_inexact_constructions_kernel K;
+typedef K::Point_2 Point;
+typedef K::Segment_2 Segment;
+typedef CGAL::Delaunay_mesh_vertex_base_2<K> Vb;
+typedef CGAL::Delaunay_mesh_face_base_2<K> Fb;
+typedef CGAL::Triangulation_data_structure_2<Vb, Fb> Tds;
+typedef CGAL::Constrained_Delaunay_triangulation_2<K, Tds> CDT;
+typedef CGAL::Delaunay_mesh_size_criteria_2<CDT> Criteria;
+typedef CGAL::Delaunay_mesher_2<CDT, Criteria> Mesher;
+typedef CDT::Vertex_handle Vertex_handle;
+typedef CDT::Face_handle Face_handle;
+
+std::string fmt_pt(const Pt2 &p)
+{
+    std::ostringstream s;
+    s.precision(17);
+    s << "(" << p.x << ", " << p.y << ")";
+    return s.str();
+}
+
+std::string loop_name(std::size_t i)
+{
+    return i == 0 ? std::string("outer boundary") : "hole " + std::to_string(i);
+}
+
+// One point strictly inside each hole: flood the constrained triangulation
+// of the boundary from the infinite face, counting constraint crossings
+// (nesting depth 0 outside, 1 in the domain, 2 in a hole); the centroid of
+// the first face of every depth-2 component is its seed.
+std::vector<Point> hole_seeds(const CDT &cdt)
+{
+    std::vector<Point> seeds;
+    std::map<Face_handle, int> depth;
+    std::queue<std::pair<Face_handle, int>> border;
+    border.push({cdt.infinite_face(), 0});
+    while (!border.empty()) {
+        const Face_handle start = border.front().first;
+        const int level = border.front().second;
+        border.pop();
+        if (depth.count(start)) continue;
+        if (level % 2 == 0 && level > 0 && !cdt.is_infinite(start))
+            seeds.push_back(CGAL::centroid(start->vertex(0)->point(), start->vertex(1)->point(),
+                                           start->vertex(2)->point()));
+        std::queue<Face_handle> q;
+        depth[start] = level;
+        q.push(start);
+        while (!q.empty()) {
+            const Face_handle f = q.front();
+            q.pop();
+            for (int i = 0; i < 3; i++) {
+                const Face_handle n = f->neighbor(i);
+                if (depth.count(n)) continue;
+                if (f->is_constrained(i)) {
+                    border.push({n, level + 1});
+                } else {
+                    depth[n] = level;
+                    q.push(n);
+                }
+            }
+        }
+    }
+    return seeds;
+}
+
+} // namespace
+
+// Rejects loops with fewer than 3 vertices, repeated vertices, edges that
+// cross, touch or fold back (within a loop or between loops), holes outside
+// the outer boundary and holes inside other holes.  Exact predicates.
+void validate_domain(const Domain &d, const std::string &name)
+{
+    if (d.loops.empty()) throw Error(name + ": no boundary");
+    struct Seg {
+        Point a, b;
+        std::size_t loop, i, n;
+        double xmin, xmax, ymin, ymax;
+    };
+    std::vector<Seg> segs;
+    for (std::size_t L = 0; L < d.loops.size(); L++) {
+        const auto &p = d.loops[L].pts;
+        const std::size_t n = p.size();
+        if (n < 3) throw Error(name + ": " + loop_name(L) + " has fewer than 3 vertices");
+        std::vector<std::pair<double, double>> sorted;
+        for (const Pt2 &q : p) {
+            if (!std::isfinite(q.x) || !std::isfinite(q.y))
+                throw Error(name + ": " + loop_name(L) + " has a non-finite coordinate");
+            sorted.push_back({q.x, q.y});
+        }
+        std::sort(sorted.begin(), sorted.end());
+        for (std::size_t i = 1; i < n; i++)
+            if (sorted[i] == sorted[i - 1])
+                throw Error(name + ": " + loop_name(L) + " repeats vertex " +
+                            fmt_pt({sorted[i].first, sorted[i].second}));
+        for (std::size_t i = 0; i < n; i++) {
+            const Pt2 &a = p[i], &b = p[(i + 1) % n];
+            segs.push_back({Point(a.x, a.y), Point(b.x, b.y), L, i, n, std::min(a.x, b.x),
+                            std::max(a.x, b.x), std::min(a.y, b.y), std::max(a.y, b.y)});
+        }
+    }
+    std::sort(segs.begin(), segs.end(), [](const Seg &s, const Seg &t) {
+        if (s.xmin != t.xmin) return s.xmin < t.xmin;
+        if (s.loop != t.loop) return s.loop < t.loop;
+        return s.i < t.i;
+    });
+    auto describe = [&](const Seg &s) {
+        return loop_name(s.loop) + " edge " + std::to_string(s.i + 1) + " " +
+               fmt_pt({s.a.x(), s.a.y()}) + "-" + fmt_pt({s.b.x(), s.b.y()});
+    };
+    for (std::size_t i = 0; i < segs.size(); i++) {
+        const Seg &s = segs[i];
+        for (std::size_t j = i + 1; j < segs.size() && segs[j].xmin <= s.xmax; j++) {
+            const Seg &t = segs[j];
+            if (t.ymin > s.ymax || t.ymax < s.ymin) continue;
+            if (s.loop == t.loop && ((s.i + 1) % s.n == t.i || (t.i + 1) % t.n == s.i)) {
+                // adjacent edges share one endpoint; they may only meet there
+                const Seg &first = (s.i + 1) % s.n == t.i ? s : t;
+                const Seg &second = (s.i + 1) % s.n == t.i ? t : s;
+                if (CGAL::collinear(first.a, first.b, second.b) &&
+                    !CGAL::collinear_are_ordered_along_line(first.a, first.b, second.b))
+                    throw Error(name + ": self-intersecting boundary: " + describe(first) +
+                                " folds back onto " + describe(second));
+                continue;
+            }
+            if (CGAL::do_intersect(Segment(s.a, s.b), Segment(t.a, t.b)))
+                throw Error(name + ": self-intersecting boundary: " + describe(s) + " meets " +
+                            describe(t));
+        }
+    }
+    std::vector<std::vector<Point>> poly(d.loops.size());
+    for (std::size_t L = 0; L < d.loops.size(); L++)
+        for (const Pt2 &q : d.loops[L].pts) poly[L].push_back(Point(q.x, q.y));
+    for (std::size_t L = 1; L < d.loops.size(); L++) {
+        if (CGAL::bounded_side_2(poly[0].begin(), poly[0].end(), poly[L][0], K()) !=
+            CGAL::ON_BOUNDED_SIDE)
+            throw Error(name + ": " + loop_name(L) + " is not inside the outer boundary");
+        for (std::size_t M = 1; M < d.loops.size(); M++)
+            if (M != L && CGAL::bounded_side_2(poly[M].begin(), poly[M].end(), poly[L][0], K()) ==
+                              CGAL::ON_BOUNDED_SIDE)
+                throw Error(name + ": " + loop_name(L) + " lies inside " + loop_name(M) +
+                            " (nested holes are not supported)");
+    }
+}
+
+Mesh mesh_planar(const Domain &d0, const PlanarOptions &o)
+{
+    Domain d = d0;
+    const Criteria criteria(o.shape_b, o.h);
+    for (int pass = 0; pass < o.max_passes; pass++) {
+        CDT cdt;
+        for (const Loop &l : d.loops) {
+            std::vector<Vertex_handle> vh;
+            vh.reserve(l.pts.size());
+            for (const Pt2 &p : l.pts) vh.push_back(cdt.insert(Point(p.x, p.y)));
+            for (std::size_t i = 0; i < vh.size(); i++)
+                cdt.insert_constraint(vh[i], vh[(i + 1) % vh.size()]);
+        }
+        const std::vector<Point> seeds = hole_seeds(cdt);
+        {
+            Mesher mesher(cdt, criteria);
+            mesher.set_seeds(seeds.begin(), seeds.end(), false);
+            mesher.refine_mesh();
+        }
+        if (o.lloyd) {
+            CGAL::lloyd_optimize_mesh_2(cdt, CGAL::parameters::max_iteration_number = o.lloyd_iterations,
+                                        CGAL::parameters::seeds_begin = seeds.begin(),
+                                        CGAL::parameters::seeds_end = seeds.end(),
+                                        CGAL::parameters::mark = false);
+            Mesher mesher(cdt, criteria);
+            mesher.set_seeds(seeds.begin(), seeds.end(), false);
+            mesher.refine_mesh();
+        }
+
+        // Boundary vertices that the mesher put on chords of circle loops.
+        std::vector<std::vector<Pt2>> extra(d.loops.size());
+        bool changed = false;
+        for (auto v = cdt.finite_vertices_begin(); v != cdt.finite_vertices_end(); ++v) {
+            if (!cdt.are_there_incident_constraints(v)) continue;
+            const double x = v->point().x(), y = v->point().y();
+            std::size_t best = d.loops.size();
+            double best_dev = HUGE_VAL;
+            for (std::size_t L = 0; L < d.loops.size(); L++) {
+                const Loop &l = d.loops[L];
+                if (!l.circle) continue;
+                const double dev = std::fabs(std::hypot(x - l.cx, y - l.cy) - l.r);
+                if (dev < best_dev) { best_dev = dev; best = L; }
+            }
+            if (best == d.loops.size()) continue;
+            const Loop &l = d.loops[best];
+            if (best_dev <= 1e-13 * l.r) continue;
+            const double spacing = 2 * M_PI * l.r / double(l.pts.size());
+            if (best_dev > 0.25 * spacing) continue;  // a vertex of some straight loop
+            const double rr = std::hypot(x - l.cx, y - l.cy);
+            extra[best].push_back({l.cx + l.r * (x - l.cx) / rr, l.cy + l.r * (y - l.cy) / rr});
+            changed = true;
+        }
+        if (changed) {
+            for (std::size_t L = 0; L < d.loops.size(); L++) {
+                if (extra[L].empty()) continue;
+                Loop &l = d.loops[L];
+                l.pts.insert(l.pts.end(), extra[L].begin(), extra[L].end());
+                std::sort(l.pts.begin(), l.pts.end(), [&](const Pt2 &a, const Pt2 &b) {
+                    const double ta = std::atan2(a.y - l.cy, a.x - l.cx);
+                    const double tb = std::atan2(b.y - l.cy, b.x - l.cx);
+                    if (ta != tb) return ta < tb;
+                    return a.x != b.x ? a.x < b.x : a.y < b.y;
+                });
+            }
+            continue;
+        }
+
+        Mesh m;
+        m.planar = true;
+        m.passes = pass + 1;
+        std::map<Vertex_handle, int> id;
+        for (auto f = cdt.finite_faces_begin(); f != cdt.finite_faces_end(); ++f) {
+            if (!f->is_in_domain()) continue;
+            for (int k = 0; k < 3; k++) {
+                const Vertex_handle v = f->vertex(k);
+                auto it = id.find(v);
+                int idx;
+                if (it == id.end()) {
+                    idx = int(id.size());
+                    id.emplace(v, idx);
+                    m.xyz.insert(m.xyz.end(), {v->point().x(), v->point().y(), 0.0});
+                } else {
+                    idx = it->second;
+                }
+                m.tri.push_back(idx);
+            }
+        }
+        if (m.tri.empty()) throw Error("meshing produced no triangles");
+        return m;
+    }
+    throw Error("curved boundary did not settle after " + std::to_string(o.max_passes) +
+                " meshing passes");
+}
+
+} // namespace mg

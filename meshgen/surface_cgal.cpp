@@ -1,0 +1,88 @@
+// surface_cgal.cpp: CGAL's surface mesher on an implicit surface (the only
+// translation unit that includes the 3D Delaunay triangulation headers).
+//
+// Pitfalls handled here (see issue 3):
+//  * the mesher draws its initial points from CGAL's default random
+//    generator, which is seeded from the clock: it is reset to a fixed seed
+//    before every mesh, so output is reproducible;
+//  * Implicit_surface_3's default error bound (1e-3, relative to the bounding
+//    sphere) is coarser than the facet distance at small h, which made the
+//    mesher run away; a much tighter bound is passed;
+//  * vertices are projected onto the exact surface afterwards (the sphere:
+//    p / |p|), and faces oriented along the gradient of f (outwards).
+#include "meshgen.hpp"
+
+#include <CGAL/Complex_2_in_triangulation_3.h>
+#include <CGAL/Implicit_surface_3.h>
+#include <CGAL/Random.h>
+#include <CGAL/Surface_mesh_default_criteria_3.h>
+#include <CGAL/Surface_mesh_default_triangulation_3.h>
+#include <CGAL/make_surface_mesh.h>
+
+#include <cmath>
+#include <map>
+
+namespace mg {
+namespace {
+
+typedef CGAL::Surface_mesh_default_triangulation_3 Tr;
+typedef CGAL::Complex_2_in_triangulation_3<Tr> C2t3;
+typedef Tr::Geom_traits GT;
+typedef GT::Sphere_3 Sphere_3;
+typedef GT::Point_3 Point_3;
+typedef GT::FT FT;
+
+struct Fn {
+    double (*f)(double, double, double);
+    FT operator()(const Point_3 &p) const
+    {
+        return FT(f(CGAL::to_double(p.x()), CGAL::to_double(p.y()), CGAL::to_double(p.z())));
+    }
+};
+typedef CGAL::Implicit_surface_3<GT, Fn> Surface_3;
+
+} // namespace
+
+Mesh mesh_implicit(const Implicit &s, const SurfaceOptions &o)
+{
+    CGAL::get_default_random() = CGAL::Random(o.seed);
+    Tr tr;
+    C2t3 c2t3(tr);
+    const double R = s.bound_radius;
+    Surface_3 surface(Fn{s.f}, Sphere_3(Point_3(0, 0, 0), FT(R * R)), FT(o.error_bound));
+    // radius bound: circumradius of an equilateral triangle of edge h;
+    // distance bound: inactive for smooth surfaces at these sizes (sagitta
+    // r^2 / 2 of a facet of circumradius r on a unit sphere is far below r).
+    const double radius = o.h / std::sqrt(3.0);
+    CGAL::Surface_mesh_default_criteria_3<Tr> criteria(FT(o.angle_deg), FT(radius), FT(radius));
+    CGAL::make_surface_mesh(c2t3, surface, criteria, CGAL::Manifold_tag());
+
+    Mesh m;
+    m.planar = false;
+    std::map<Tr::Vertex_handle, int> id;
+    for (auto f = c2t3.facets_begin(); f != c2t3.facets_end(); ++f) {
+        const Tr::Cell_handle c = f->first;
+        const int i = f->second;
+        for (int k = 1; k <= 3; k++) {
+            const Tr::Vertex_handle v = c->vertex((i + k) & 3);
+            auto it = id.find(v);
+            int idx;
+            if (it == id.end()) {
+                idx = int(id.size());
+                id.emplace(v, idx);
+                double p[3] = {CGAL::to_double(v->point().x()), CGAL::to_double(v->point().y()),
+                               CGAL::to_double(v->point().z())};
+                if (s.project) s.project(p);
+                m.xyz.insert(m.xyz.end(), {p[0], p[1], p[2]});
+            } else {
+                idx = it->second;
+            }
+            m.tri.push_back(idx);
+        }
+    }
+    if (m.tri.empty()) throw Error("surface mesher produced no facets");
+    orient_outward(m, s);
+    return m;
+}
+
+} // namespace mg
