@@ -185,37 +185,176 @@ void dt2_whitney_eval(const dt2_mesh *m, const double *alpha, int f,
 /* 5. discrete 2-tensors                                                   */
 /* ---------------------------------------------------------------------- */
 
-/* A patch unfolded isometrically into the plane. */
+/* A patch unfolded isometrically into the plane (patch.c).
+ * Edge patch of e (the "butterfly"): the faces of e and their flaps (up to 6
+ * faces, 13 edges); frame: origin at the midpoint of e, x along e's
+ * orientation v0 -> v1, the k-side face (ef[2e]) at y > 0.
+ * Face patch of f: f and its flaps (up to 4 faces, 9 edges); frame: origin at
+ * the centroid of f, x along local edge fe[3f+2] (corner 0 -> corner 1),
+ * corner 2 at y > 0.
+ * Faces are unfolded one at a time across an already placed edge (a tree), so
+ * each face is exactly isometric to its edge lengths; an edge reached by two
+ * faces (curved meshes, valence-3 vertices) keeps the segment of the first.
+ * A patch grown to r rings holds, in addition, every face sharing a vertex
+ * with the (r-1)-ring patch; the ring-1 faces always come first, in the order
+ * seed face(s), then flaps. */
 #define DT2_PATCH_MAXV 64
 #define DT2_PATCH_MAXE 128
 #define DT2_PATCH_MAXF 64
 typedef struct {
-    int nv, ne, nf;              /* local counts */
-    int v[DT2_PATCH_MAXV];       /* global vertex ids, size nv */
-    double xy[2 * DT2_PATCH_MAXV]; /* unfolded coordinates in the patch frame */
-    int e[DT2_PATCH_MAXE];       /* global edge ids, size ne */
-    int f[DT2_PATCH_MAXF];       /* global face ids, size nf */
-    int rings;                   /* 1 = paper's stencil; >1 = grown */
+    int nv, ne, nf;                  /* local counts */
+    int v[DT2_PATCH_MAXV];           /* global vertex ids, size nv */
+    double xy[2 * DT2_PATCH_MAXV];   /* vertex coordinates (first placement), 2*nv */
+    int e[DT2_PATCH_MAXE];           /* global edge ids, size ne */
+    double seg[4 * DT2_PATCH_MAXE];  /* edge k runs (seg[4k],seg[4k+1]) -> (seg[4k+2],seg[4k+3]),
+                                        i.e. from ev[2e] to ev[2e+1], 4*ne */
+    int f[DT2_PATCH_MAXF];           /* global face ids, size nf */
+    double fxy[6 * DT2_PATCH_MAXF];  /* corner c of face k at (fxy[6k+2c], fxy[6k+2c+1]), 6*nf */
+    int fle[3 * DT2_PATCH_MAXF];     /* local edge index of fe[3f+c], 3*nf */
+    int nring1;                      /* number of ring-1 faces (they come first) */
+    int rings;                       /* 1 = paper's stencil; >1 = grown */
+    double h;                        /* reference length: |e|, or mean edge of f */
 } dt2_patch;
 
+/* Build the edge patch of e / the face patch of f grown to `rings` (>= 1).
+ * Inputs: m, e in [0,ne) or f in [0,nf), rings.  Output: *p.  Returns DT2_OK,
+ * or DT2_ERR_ARG; if the patch would exceed the DT2_PATCH_MAX* capacities it
+ * stops at the last ring that fits and returns DT2_WARN_ILL_PATCH. */
+int dt2_patch_edge(const dt2_mesh *m, int e, int rings, dt2_patch *p);
+int dt2_patch_face(const dt2_mesh *m, int f, int rings, dt2_patch *p);
+
 typedef struct {
-    double v[6];      /* coefficients v1..v6 of the linear 1-form (Sec. 4.2) */
-    double rcond;     /* smallest / largest singular value of the fit */
+    double v[6];      /* coefficients v1..v6 of the linear 1-form (Sec. 4.2), in the
+                         patch frame (unscaled coordinates, origin of dt2_patch) */
+    double rcond;     /* 1 / (||R||_F ||R^-1||_F) of the fit's design matrix in the frame
+                         scaled by 1/h (R its QR factor); within a factor 6 of
+                         sigma_min / sigma_max; 0 if rank deficient */
     int grown;        /* 1 if the patch had to be grown */
+    int rings;        /* rings of the patch that was used */
 } dt2_fit;
 
+/* Least-squares drivers for the 6-coefficient fit (fit.c).  HOUSEHOLDER: an
+ * in-register Householder QR (the unblocked algorithm of LAPACK's dgeqr2;
+ * default, fastest); DGELS: LAPACK dgels through LAPACKE_dgels_work plus
+ * dtrcon (rcond from LAPACK's 1-norm estimate instead); DGELSS: LAPACK's SVD
+ * driver (rcond = sigma_min/sigma_max exactly).  Rank-deficient fits always
+ * use DGELSS (minimum-norm solution).  Not thread-safe: set before use. */
+enum { DT2_FIT_HOUSEHOLDER = 0, DT2_FIT_DGELS = 1, DT2_FIT_DGELSS = 2 };
+void dt2_fit_set_driver(int driver);
+int dt2_fit_get_driver(void);
+/* Growth threshold on rcond (default DT2_FIT_RCOND_MIN = 0.02, docs/tensors.md). */
+void dt2_fit_set_rcond_min(double t);
+double dt2_fit_get_rcond_min(void);
+
+/* Fit the 6-coefficient linear 1-form to alpha (size ne, global) on patch p.
+ * Output: fit (v, rcond; grown/rings copied from p), resid (size p->ne, may be
+ * NULL): alpha minus the fitted form's edge integrals, in p's edge order.
+ * Returns DT2_OK, DT2_WARN_ILL_PATCH when p has fewer than 6 edges or is rank
+ * deficient (minimum-norm solution), or a negative status. */
+int dt2_fit_patch(const dt2_patch *p, const double *alpha, dt2_fit *fit, double *resid);
+/* Edge/face fit with the boundary rule: start from the paper's ring-1
+ * stencil and grow by one vertex ring while (ne < 6 or rcond < rcond_min)
+ * and rings < DT2_FIT_MAXRINGS (4).  p is workspace and holds the patch used;
+ * resid as above (size p->ne <= DT2_PATCH_MAXE).  Returns DT2_OK,
+ * DT2_WARN_ILL_PATCH if the last patch still fails the rule, or < 0. */
+int dt2_fit_edge(const dt2_mesh *m, int e, const double *alpha, dt2_patch *p,
+                 dt2_fit *fit, double *resid);
+int dt2_fit_face(const dt2_mesh *m, int f, const double *alpha, dt2_patch *p,
+                 dt2_fit *fit, double *resid);
+
 /* Per-edge and per-face tensor data of a discrete 1-form alpha:
- * the mean tensor per patch plus residual Dirac tensors. */
+ * the mean tensor per patch (sigma_bar = v3 I + v4 B + v5 C in the patch frame). */
 typedef struct {
     int ne, nf;           /* sizes */
     dt2_fit *efit;        /* edge-patch fits, size ne (frame: x along e) */
     dt2_fit *ffit;        /* face-patch fits, size nf (frame: x along fe[3f+2]) */
     int ngrown;           /* how many patches the boundary rule grew */
+    int nill;             /* how many still failed the rule at the largest ring */
 } dt2_tensor;
+/* All fits of alpha (size ne).  Output: *out.  Returns DT2_OK,
+ * DT2_WARN_ILL_PATCH (some patch failed the rule) or a negative status. */
+int dt2_tensor_new(const dt2_mesh *m, const double *alpha, dt2_tensor **out);
+void dt2_tensor_free(dt2_tensor **T);
+
+/* Residual edge-based Dirac tensors (dirac.c).  For face f and its local edge
+ * c (corners p = c+1 -> q = c+2), A = the 1-form's values on f's local edges in
+ * f's counter-clockwise orientation (size 3).
+ * dt2_dirac_trace: t^f (Eq. 17), the normal component of f's Whitney field
+ *   along edge c against f's inward normal, linear along the edge; output t
+ *   (size 2): values at p and q.
+ * dt2_dirac_Tk: T^f = int t^f (Eq. 18, with d1 in place of the printed d0). */
+void dt2_dirac_trace(const dt2_mesh *m, int f, int c, const double A[3], double t[2]);
+double dt2_dirac_Tk(const dt2_mesh *m, int f, int c, const double A[3]);
+/* Global edge Dirac data of a 1-form w (size ne), no fitting: T[e] = T_e(w)
+ * and D[e] = t_e(v1) - t_e(v0), the change of the (linear) normal-jump profile
+ * t_e = t^k + t^l along e, so t_e(v0) = T/l - D/2, t_e(v1) = T/l + D/2.
+ * Neumann convention: T = D = 0 on boundary edges (t_e == 0).  Outputs: T, D
+ * (size ne each; D may be NULL).  Returns DT2_OK or DT2_ERR_ARG. */
+int dt2_dirac_T(const dt2_mesh *m, const double *w, double *T, double *D);
 
 /* ---------------------------------------------------------------------- */
 /* 6. pairing matrices M^sigma and Laplacian weights H^sigma               */
 /* ---------------------------------------------------------------------- */
+
+/* Closed forms of App. D (pairing.c), errata corrected (docs/errata.md).
+ * Local pairs: in face f the ordered pair (c, c+1) of local edges is the
+ * pair (ij, jk) of App. D with i = corner c+1, j = corner c+2, k = corner c,
+ * the fields taken counter-clockwise in f (multiply by fsgn for global edges).
+ * Diagonal entries use the edge frame of e (x along v0 -> v1, k side at
+ * y > 0); off-diagonal ones the face frame of f (x along corner 0 -> 1). */
+/* M^Id (Eq. 25): diagonal entry of edge e; local pair (c, c+1) of face f. */
+double dt2_pair_id_diag(const dt2_mesh *m, int e);
+double dt2_pair_id_off(const dt2_mesh *m, int f, int c);
+/* M^B and M^C: diagonal in the edge frame (outputs mb, mc); off-diagonal for
+ * pair (c, c+1) of f given (cos 2 eta, sin 2 eta), eta the angle from the
+ * frame's x axis to the direction k -> i (local edge c+2). */
+void dt2_pair_bc_diag(const dt2_mesh *m, int e, double *mb, double *mc);
+void dt2_pair_bc_off(const dt2_mesh *m, int f, int c, double c2, double s2, double *mb, double *mc);
+/* (cos 2 eta, sin 2 eta) of pair (c, c+1) of f in f's face frame. */
+void dt2_face_eta2(const dt2_mesh *m, int f, int c, double *c2, double *s2);
+/* Dirac block of face f: K (3 x 3, row-major, counter-clockwise local fields)
+ * K[3d+d'] = sum_c 1/2 int_(edge c) t_c (W_d . n)(W_d' . n) ds, where t (size 6)
+ * holds each local edge's normal-jump profile at corners (c+1, c+2):
+ * t[2c], t[2c+1].  The 1/2 is the average of the two one-sided products
+ * (W = 0 on the side outside its support): this is what App. D encodes. */
+void dt2_pair_dirac_face(const dt2_mesh *m, int f, const double t[6], double K[9]);
+/* App. D's M^K(omega) as printed, with its index typos corrected, from global
+ * T (size ne) and d1 omega (size nf): for interior entries only (NAN if a
+ * face of the stencil is missing).  Diagonal of e; local pair (c, c+1) of f. */
+double dt2_pair_K_appd_diag(const dt2_mesh *m, int e, const double *T, const double *d1w);
+double dt2_pair_K_appd_off(const dt2_mesh *m, int f, int c, const double *T, const double *d1w);
+
+/* Global pairing matrices, |E| x |E| CSR (NULL on error, via dt2_error).
+ * mu: M^mu of the face 2-form mu (size nf, mu_f = int_f mu), antisymmetric,
+ *   M_(ij,jk) = +mu_ijk / (6 a_ijk) (Eq. 26 with its sign corrected).
+ * const: piecewise-constant symmetric tensor, ecoef (size 3*ne: a, b, c of
+ *   a I + b B + c C in each edge frame) for the diagonal, fcoef (size 3*nf,
+ *   face frames) for the off-diagonal entries.
+ * K: the Dirac tensor K(omega) of a global 1-form omega (size ne) with T = 0
+ *   on boundary edges.  Kbar: -T_e / l_e^2 on the diagonal. */
+dt2_csr *dt2_pairing_mu(const dt2_mesh *m, const double *mu);
+dt2_csr *dt2_pairing_const(const dt2_mesh *m, const double *ecoef, const double *fcoef);
+dt2_csr *dt2_pairing_K(const dt2_mesh *m, const double *omega);
+dt2_csr *dt2_pairing_Kbar(const dt2_mesh *m, const double *omega);
+
+/* Generalized Laplacian weights H^sigma of App. C (laplace.c), diagonal, size
+ * ne, with H_e = - int sigma(grad phi_v0, grad phi_v1) (Eq. 19), errata
+ * corrected: Delta^sigma = d0^t diag(H) d0 = d0^t M^sigma d0 (App. B).
+ * id: Eq. 23.  mu: Eq. 24 (oriented: H_e for i = v0, j = v1).  const: ecoef as
+ * above (edge frames).  K / Kbar: of a global 1-form omega, T = 0 on the
+ * boundary.  Return DT2_OK or a negative status. */
+int dt2_hsigma_id(const dt2_mesh *m, double *H);
+int dt2_hsigma_mu(const dt2_mesh *m, const double *mu, double *H);
+int dt2_hsigma_const(const dt2_mesh *m, const double *ecoef, double *H);
+int dt2_hsigma_K(const dt2_mesh *m, const double *omega, double *H);
+int dt2_hsigma_Kbar(const dt2_mesh *m, const double *omega, double *H);
+/* Delta^sigma (|V| x |V|) from H (size ne).  antisym = 0: d0^t diag(H) d0;
+ * antisym = 1 (for mu): entry (v0,v1) = -H_e, (v1,v0) = +H_e, zero diagonal. */
+dt2_csr *dt2_delta_sigma(const dt2_mesh *m, const double *H, int antisym);
+/* Discrete trace (Sec. 5.3) of the Dirac tensor K(omega): tr_i = sum_E int_E
+ * t_E phi_i ds (T = 0 on the boundary), size nv.  At interior vertices it
+ * equals -(d0^t M^Id omega)_i, so it vanishes for omega = (M^Id)^-1 d1^t g. */
+int dt2_trace_K(const dt2_mesh *m, const double *omega, double *tr);
 
 /* ---------------------------------------------------------------------- */
 /* 7. covariant derivative and Lie bracket                                 */
@@ -311,6 +450,16 @@ int dt2_aniso_edge_lengths(const dt2_mesh *m, const dt2_sym_field *s, double *ls
 int dt2_mesh_components(const dt2_mesh *m, int *comp);
 /* The symmetric submatrix of A on rows/cols with map[r] >= 0 (renumbered map[r]). */
 dt2_csr *dt2_csr_submatrix(const dt2_csr *A, const int *map, int nsub);
+
+/* Per-edge shape operator (Cohen-Steiner & Morvan 2003) as an ambient 3x3 per
+ * edge (Lam size 9*ne): Lambda_e = 1/|B| sum_(e' in B) w beta_e' l_e' p p^t over
+ * B = the faces of e (w = 1 for e, 1/2 for the other edges), beta the signed
+ * dihedral angle (> 0 convex), p = n x t the bending direction (so that the
+ * eigenvectors are the principal directions, not swapped as in CSM03's e e^t). */
+int dt2_aniso_shape_operator(const dt2_mesh *m, double *Lam);
+/* Fig. 6 tensor: S_e = (I + K Lambda_e^2)^{-1} in the tangent plane of e (the
+ * paper uses K = 0.1).  Output S size 9*ne (use as DT2_TENSOR_EDGE3). */
+int dt2_aniso_curvature_metric(const dt2_mesh *m, double K, double *S);
 
 /* Ellipticity report for Delta^sigma (Sec. 5.1). */
 typedef struct {

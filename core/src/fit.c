@@ -1,0 +1,215 @@
+/* fit.c: least-squares fit of v1 dx + v2 dy + v3(x dx+y dy) + v4(y dx+x dy) + v5(x dx-y dy) + v6(y dx-x dy) to a patch. */
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+#include <lapacke.h>
+#include "tensor_internal.h"
+
+static int dt2_fit_driver = DT2_FIT_HOUSEHOLDER;
+static double dt2_fit_rcond_min = DT2_FIT_RCOND_MIN;
+
+void dt2_fit_set_driver(int driver)
+{
+    if (driver >= DT2_FIT_HOUSEHOLDER && driver <= DT2_FIT_DGELSS) dt2_fit_driver = driver;
+}
+int dt2_fit_get_driver(void) { return dt2_fit_driver; }
+void dt2_fit_set_rcond_min(double t) { if (t >= 0 && t < 1) dt2_fit_rcond_min = t; }
+double dt2_fit_get_rcond_min(void) { return dt2_fit_rcond_min; }
+
+/* Design matrix (column-major, leading dimension n = p->ne) in the frame
+ * scaled by 1/h: row k holds the integrals of the six basis 1-forms along
+ * edge k, exact by the midpoint rule since each basis form is linear. */
+static void dt2_fit_design(const dt2_patch *p, double *A)
+{
+    int n = p->ne, k;
+    double s = 1.0 / p->h;
+    for (k = 0; k < n; k++) {
+        const double *g = p->seg + 4 * k;
+        double mx = 0.5 * (g[0] + g[2]) * s, my = 0.5 * (g[1] + g[3]) * s;
+        double dx = (g[2] - g[0]) * s, dy = (g[3] - g[1]) * s;
+        A[k] = dx;
+        A[k + n] = dy;
+        A[k + 2 * n] = mx * dx + my * dy;
+        A[k + 3 * n] = my * dx + mx * dy;
+        A[k + 4 * n] = mx * dx - my * dy;
+        A[k + 5 * n] = my * dx - mx * dy;
+    }
+}
+
+/* Householder QR of A (n x 6, column-major, n >= 6) applied to b; solves the
+ * least-squares problem into w (size 6).  Returns 1 / (||R||_F ||R^-1||_F),
+ * 0 if R is singular. */
+static double dt2_fit_householder(int n, double *A, double *b, double w[6])
+{
+    double R[36], Ri[36], nr = 0.0, ni = 0.0;
+    int i, j, k;
+    for (j = 0; j < 6; j++) {
+        double *a = A + (size_t)j * n, x0 = a[j], xn = 0.0, nrm, beta, tau, sc, t;
+        for (i = j + 1; i < n; i++) xn += a[i] * a[i];
+        if (xn == 0.0) continue;                    /* already triangular in this column */
+        nrm = sqrt(x0 * x0 + xn);
+        beta = x0 > 0 ? -nrm : nrm;
+        tau = (beta - x0) / beta;
+        sc = 1.0 / (x0 - beta);
+        for (i = j + 1; i < n; i++) a[i] *= sc;     /* v = (1, a[j+1..n-1]) */
+        a[j] = beta;
+        for (k = j + 1; k < 6; k++) {
+            double *c = A + (size_t)k * n;
+            t = c[j];
+            for (i = j + 1; i < n; i++) t += a[i] * c[i];
+            t *= tau;
+            c[j] -= t;
+            for (i = j + 1; i < n; i++) c[i] -= t * a[i];
+        }
+        t = b[j];
+        for (i = j + 1; i < n; i++) t += a[i] * b[i];
+        t *= tau;
+        b[j] -= t;
+        for (i = j + 1; i < n; i++) b[i] -= t * a[i];
+    }
+    for (j = 0; j < 6; j++)
+        for (i = 0; i < 6; i++) { R[i + 6 * j] = i <= j ? A[i + (size_t)j * n] : 0.0; nr += R[i + 6 * j] * R[i + 6 * j]; }
+    for (j = 0; j < 6; j++) if (!(fabs(R[j + 6 * j]) > 1e-14 * sqrt(nr))) return 0.0;
+    for (i = 5; i >= 0; i--) {                      /* back substitution */
+        double t = b[i];
+        for (k = i + 1; k < 6; k++) t -= R[i + 6 * k] * w[k];
+        w[i] = t / R[i + 6 * i];
+    }
+    memset(Ri, 0, sizeof Ri);                       /* R^-1, column by column */
+    for (j = 0; j < 6; j++) {
+        for (i = j; i >= 0; i--) {
+            double t = i == j ? 1.0 : 0.0;
+            for (k = i + 1; k <= j; k++) t -= R[i + 6 * k] * Ri[k + 6 * j];
+            Ri[i + 6 * j] = t / R[i + 6 * i];
+            ni += Ri[i + 6 * j] * Ri[i + 6 * j];
+        }
+    }
+    return 1.0 / sqrt(nr * ni);
+}
+
+int dt2_fit_patch(const dt2_patch *p, const double *alpha, dt2_fit *fit, double *resid)
+{
+    double A0[6 * DT2_PATCH_MAXE], A[6 * DT2_PATCH_MAXE], b[DT2_PATCH_MAXE + 6], w[6] = {0};
+    double h2;
+    int n, k, j, status = DT2_OK, drv = dt2_fit_driver;
+    if (!p || !alpha || !fit || p->ne < 1 || p->ne > DT2_PATCH_MAXE || !(p->h > 0))
+        return DT2_ERROR(DT2_ERR_ARG, "fit_patch: bad argument");
+    n = p->ne;
+    dt2_fit_design(p, A0);
+    memcpy(A, A0, sizeof(double) * 6 * (size_t)n);
+    for (k = 0; k < n; k++) b[k] = alpha[p->e[k]];
+    for (k = n; k < n + 6; k++) b[k] = 0.0;
+    fit->rcond = 0.0;
+    if (n >= 6 && drv == DT2_FIT_HOUSEHOLDER) {
+        fit->rcond = dt2_fit_householder(n, A, b, w);
+        if (fit->rcond == 0.0) drv = DT2_FIT_DGELSS;
+    } else if (n >= 6 && drv == DT2_FIT_DGELS) {
+        double work[64 * 6 + 64];
+        lapack_int iw[6];
+        int info = (int)LAPACKE_dgels_work(LAPACK_COL_MAJOR, 'N', n, 6, 1, A, n, b, n,
+                                           work, (lapack_int)(sizeof work / sizeof work[0]));
+        double rc = 0.0;
+        if (info == 0) info = (int)LAPACKE_dtrcon_work(LAPACK_COL_MAJOR, '1', 'U', 'N', 6, A, n, &rc, work, iw);
+        if (info != 0 || !(rc > 1e-14)) drv = DT2_FIT_DGELSS;
+        else { fit->rcond = rc; memcpy(w, b, sizeof w); }
+    } else drv = DT2_FIT_DGELSS;
+    if (drv == DT2_FIT_DGELSS) {                   /* SVD; minimum norm when rank deficient */
+        double s[6], work[2048], *bb = b;
+        lapack_int rank = 0, ldb = n > 6 ? n : 6;
+        int info;
+        memcpy(A, A0, sizeof(double) * 6 * (size_t)n);
+        for (k = 0; k < n; k++) bb[k] = alpha[p->e[k]];
+        info = (int)LAPACKE_dgelss_work(LAPACK_COL_MAJOR, n, 6, 1, A, n, bb, ldb, s, 1e-10, &rank,
+                                        work, (lapack_int)(sizeof work / sizeof work[0]));
+        if (info != 0) return DT2_ERROR(DT2_ERR_NUMERIC, "fit_patch: dgelss failed (info %d)", info);
+        memcpy(w, bb, sizeof w);
+        fit->rcond = (n >= 6 && s[0] > 0) ? s[5] / s[0] : 0.0;
+        if (rank < 6) status = DT2_WARN_ILL_PATCH;
+    }
+    if (resid)
+        for (k = 0; k < n; k++) {
+            double t = alpha[p->e[k]];
+            for (j = 0; j < 6; j++) t -= A0[k + (size_t)j * n] * w[j];
+            resid[k] = t;
+        }
+    h2 = p->h * p->h;
+    fit->v[0] = w[0] / p->h; fit->v[1] = w[1] / p->h;
+    for (j = 2; j < 6; j++) fit->v[j] = w[j] / h2;
+    fit->rings = p->rings;
+    fit->grown = p->rings > 1;
+    return status;
+}
+
+/* The boundary/ill-conditioning rule shared by edge and face fits. */
+static int dt2_fit_rule(const dt2_mesh *m, int id, int is_face, const double *alpha, dt2_patch *p,
+                        dt2_fit *fit, double *resid)
+{
+    int r, st, ok = 0, status = DT2_OK;
+    for (r = 1; r <= DT2_FIT_MAXRINGS; r++) {
+        int sp = is_face ? dt2_patch_face(m, id, r, p) : dt2_patch_edge(m, id, r, p);
+        if (sp < 0) return sp;
+        if (r > 1 && p->rings < r) break;          /* could not grow: capacity or whole mesh */
+        st = dt2_fit_patch(p, alpha, fit, resid);
+        if (st < 0) return st;
+        ok = st == DT2_OK && p->ne >= 6 && fit->rcond >= dt2_fit_rcond_min;
+        if (ok) break;
+    }
+    if (!ok) status = DT2_WARN_ILL_PATCH;
+    return status;
+}
+
+int dt2_fit_edge(const dt2_mesh *m, int e, const double *alpha, dt2_patch *p,
+                 dt2_fit *fit, double *resid)
+{
+    if (!m || !alpha || !p || !fit || e < 0 || e >= m->ne)
+        return DT2_ERROR(DT2_ERR_ARG, "fit_edge: bad argument");
+    return dt2_fit_rule(m, e, 0, alpha, p, fit, resid);
+}
+
+int dt2_fit_face(const dt2_mesh *m, int f, const double *alpha, dt2_patch *p,
+                 dt2_fit *fit, double *resid)
+{
+    if (!m || !alpha || !p || !fit || f < 0 || f >= m->nf)
+        return DT2_ERROR(DT2_ERR_ARG, "fit_face: bad argument");
+    return dt2_fit_rule(m, f, 1, alpha, p, fit, resid);
+}
+
+void dt2_tensor_free(dt2_tensor **T)
+{
+    if (!T || !*T) return;
+    free((*T)->efit); free((*T)->ffit);
+    free(*T); *T = NULL;
+}
+
+int dt2_tensor_new(const dt2_mesh *m, const double *alpha, dt2_tensor **out)
+{
+    dt2_tensor *T = NULL;
+    dt2_patch *p = NULL;
+    int e, f, st, status = DT2_OK;
+    if (!out) return DT2_ERROR(DT2_ERR_ARG, "tensor_new: NULL output");
+    *out = NULL;
+    if (!m || !alpha) return DT2_ERROR(DT2_ERR_ARG, "tensor_new: NULL argument");
+    T = calloc(1, sizeof *T);
+    p = malloc(sizeof *p);
+    if (T) { T->efit = calloc((size_t)(m->ne > 0 ? m->ne : 1), sizeof(dt2_fit));
+             T->ffit = calloc((size_t)(m->nf > 0 ? m->nf : 1), sizeof(dt2_fit)); }
+    if (!T || !p || !T->efit || !T->ffit) { status = DT2_ERROR(DT2_ERR_NOMEM, "tensor_new: out of memory"); goto done; }
+    T->ne = m->ne; T->nf = m->nf;
+    for (e = 0; e < m->ne; e++) {
+        st = dt2_fit_edge(m, e, alpha, p, T->efit + e, NULL);
+        if (st < 0) { status = st; goto done; }
+        T->ngrown += T->efit[e].grown;
+        if (st > 0) { T->nill++; status = st; }
+    }
+    for (f = 0; f < m->nf; f++) {
+        st = dt2_fit_face(m, f, alpha, p, T->ffit + f, NULL);
+        if (st < 0) { status = st; goto done; }
+        T->ngrown += T->ffit[f].grown;
+        if (st > 0) { T->nill++; status = st; }
+    }
+done:
+    free(p);
+    if (status < 0) dt2_tensor_free(&T);
+    *out = T;
+    return status;
+}

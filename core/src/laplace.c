@@ -1,0 +1,124 @@
+/* laplace.c: generalized Laplacian weights H^sigma (App. C, errata corrected), Delta^sigma = d0^t H^sigma d0, discrete trace (Sec. 5.3). */
+#include <math.h>
+#include <stdlib.h>
+#include "tensor_internal.h"
+
+int dt2_hsigma_id(const dt2_mesh *m, double *H)
+{
+    int e, s;
+    if (!m || !H) return DT2_ERROR(DT2_ERR_ARG, "hsigma_id: NULL argument");
+    for (e = 0; e < m->ne; e++) {
+        H[e] = 0.0;
+        for (s = 0; s < 2; s++)
+            if (m->ef[2 * e + s] >= 0) H[e] += 0.5 * m->cot[3 * m->ef[2 * e + s] + m->ec[2 * e + s]];
+    }
+    return DT2_OK;
+}
+
+int dt2_hsigma_mu(const dt2_mesh *m, const double *mu, double *H)
+{
+    int e;
+    if (!m || !mu || !H) return DT2_ERROR(DT2_ERR_ARG, "hsigma_mu: NULL argument");
+    for (e = 0; e < m->ne; e++) {              /* Eq. 24: mu_jil / 2a_jil - mu_ijk / 2a_ijk */
+        int fk = m->ef[2 * e], fl = m->ef[2 * e + 1];
+        H[e] = (fl >= 0 ? mu[fl] / (2.0 * m->area[fl]) : 0.0) - (fk >= 0 ? mu[fk] / (2.0 * m->area[fk]) : 0.0);
+    }
+    return DT2_OK;
+}
+
+int dt2_hsigma_const(const dt2_mesh *m, const double *ecoef, double *H)
+{
+    int e, s;
+    if (!m || !ecoef || !H) return DT2_ERROR(DT2_ERR_ARG, "hsigma_const: NULL argument");
+    for (e = 0; e < m->ne; e++) {
+        double hi = 0.0, hb = 0.0, hc = 0.0;
+        for (s = 0; s < 2; s++) {
+            int f = m->ef[2 * e + s], c = m->ec[2 * e + s];
+            double ci, cj;
+            if (f < 0) continue;
+            ci = m->cot[3 * f + (s == 0 ? (c + 1) % 3 : (c + 2) % 3)];   /* angle at v0 */
+            cj = m->cot[3 * f + (s == 0 ? (c + 2) % 3 : (c + 1) % 3)];   /* angle at v1 */
+            hi += 0.5 * m->cot[3 * f + c];
+            /* errata: App. C prints H^B and H^C with the opposite sign, and
+             * theta_jik for theta_jil in their second terms */
+            hb += (s == 0 ? cj - ci : ci - cj) / (2.0 * (ci + cj));
+            hc += (1.0 + ci * cj) / (2.0 * (ci + cj));
+        }
+        H[e] = ecoef[3 * e] * hi + ecoef[3 * e + 1] * hb + ecoef[3 * e + 2] * hc;
+    }
+    return DT2_OK;
+}
+
+int dt2_hsigma_K(const dt2_mesh *m, const double *omega, double *H)
+{
+    double *T;
+    int e, s;
+    if (!m || !omega || !H) return DT2_ERROR(DT2_ERR_ARG, "hsigma_K: NULL argument");
+    T = malloc((size_t)(m->ne > 0 ? m->ne : 1) * sizeof(double));
+    if (!T) return DT2_ERROR(DT2_ERR_NOMEM, "hsigma_K: out of memory");
+    dt2_dirac_T(m, omega, T, NULL);
+    for (e = 0; e < m->ne; e++) {
+        double l2 = m->len[e] * m->len[e], h = 0.0;
+        for (s = 0; s < 2; s++) {
+            int f = m->ef[2 * e + s], c = m->ec[2 * e + s];
+            const double *ct;
+            if (f < 0) continue;
+            ct = m->cot + 3 * f;
+            h += -ct[(c + 1) % 3] * ct[(c + 2) % 3] * T[e] / (2.0 * l2)
+               + ct[c] * (T[m->fe[3 * f + (c + 1) % 3]] + T[m->fe[3 * f + (c + 2) % 3]]) / (4.0 * m->area[f]);
+        }
+        H[e] = h;
+    }
+    free(T);
+    return DT2_OK;
+}
+
+int dt2_hsigma_Kbar(const dt2_mesh *m, const double *omega, double *H)
+{
+    int e, st;
+    if (!m || !omega || !H) return DT2_ERROR(DT2_ERR_ARG, "hsigma_Kbar: NULL argument");
+    st = dt2_dirac_T(m, omega, H, NULL);
+    /* erratum: App. C prints +T/l^2; App. B with M^Kbar = -T/l^2 forces -T/l^2 */
+    for (e = 0; e < m->ne; e++) H[e] = -H[e] / (m->len[e] * m->len[e]);
+    return st;
+}
+
+dt2_csr *dt2_delta_sigma(const dt2_mesh *m, const double *H, int antisym)
+{
+    dt2_triplet *Tr;
+    dt2_csr *L;
+    int e, v;
+    if (!m || !H) { DT2_ERROR(DT2_ERR_ARG, "delta_sigma: NULL argument"); return NULL; }
+    Tr = dt2_triplet_new(m->nv, m->nv, 4 * m->ne + m->nv);
+    if (!Tr) return NULL;
+    for (v = 0; v < m->nv; v++) dt2_triplet_add(Tr, v, v, 0.0);
+    for (e = 0; e < m->ne; e++) {
+        int a = m->ev[2 * e], b = m->ev[2 * e + 1];
+        if (antisym) { dt2_triplet_add(Tr, a, b, -H[e]); dt2_triplet_add(Tr, b, a, H[e]); continue; }
+        dt2_triplet_add(Tr, a, a, H[e]); dt2_triplet_add(Tr, b, b, H[e]);
+        dt2_triplet_add(Tr, a, b, -H[e]); dt2_triplet_add(Tr, b, a, -H[e]);
+    }
+    L = dt2_csr_from_triplet(Tr);
+    dt2_triplet_free(&Tr);
+    return L;
+}
+
+int dt2_trace_K(const dt2_mesh *m, const double *omega, double *tr)
+{
+    double *T, *D;
+    int e, v, status = DT2_OK;
+    if (!m || !omega || !tr) return DT2_ERROR(DT2_ERR_ARG, "trace_K: NULL argument");
+    T = malloc((size_t)(m->ne > 0 ? m->ne : 1) * sizeof(double));
+    D = malloc((size_t)(m->ne > 0 ? m->ne : 1) * sizeof(double));
+    if (!T || !D) { status = DT2_ERROR(DT2_ERR_NOMEM, "trace_K: out of memory"); goto done; }
+    dt2_dirac_T(m, omega, T, D);
+    for (v = 0; v < m->nv; v++) tr[v] = 0.0;
+    for (e = 0; e < m->ne; e++) {              /* int t phi_v0 = l (2 t0 + t1)/6, etc. */
+        double l = m->len[e], t0 = T[e] / l - 0.5 * D[e], t1 = T[e] / l + 0.5 * D[e];
+        tr[m->ev[2 * e]] += l * (2.0 * t0 + t1) / 6.0;
+        tr[m->ev[2 * e + 1]] += l * (t0 + 2.0 * t1) / 6.0;
+    }
+done:
+    free(T); free(D);
+    return status;
+}

@@ -1,0 +1,188 @@
+/* patch.c: unfold a face tree isometrically from edge lengths: butterfly of an edge, face + flaps, grown by vertex rings. */
+#include <math.h>
+#include <string.h>
+#include "tensor_internal.h"
+
+/* Corner coordinates (out, size 6) of face g placed with its local edge cg
+ * running from P (corner cg+1) to Q (corner cg+2), the third corner to the
+ * left of P -> Q (g is counter-clockwise).  Only intrinsic lengths are used. */
+static void dt2_place(const dt2_mesh *m, int g, int cg, const double P[2], const double Q[2],
+                      double out[6])
+{
+    int p = (cg + 1) % 3, q = (cg + 2) % 3;
+    double ux = Q[0] - P[0], uy = Q[1] - P[1], L = sqrt(ux * ux + uy * uy);
+    double l = m->len[m->fe[3 * g + cg]];
+    double lpr = m->len[m->fe[3 * g + q]], lqr = m->len[m->fe[3 * g + p]];
+    double d = (l * l + lpr * lpr - lqr * lqr) / (2.0 * l), h = 2.0 * m->area[g] / l;
+    if (L > 0) { ux /= L; uy /= L; } else { ux = 1.0; uy = 0.0; }
+    out[2 * p] = P[0]; out[2 * p + 1] = P[1];
+    out[2 * q] = Q[0]; out[2 * q + 1] = Q[1];
+    out[2 * cg] = P[0] + d * ux - h * uy;
+    out[2 * cg + 1] = P[1] + d * uy + h * ux;
+}
+
+static int dt2_patch_has_face(const dt2_patch *p, int g)
+{
+    int k;
+    for (k = 0; k < p->nf; k++) if (p->f[k] == g) return k;
+    return -1;
+}
+
+/* Append face g with corners xy6; returns 0, or -1 if a capacity is exceeded. */
+static int dt2_patch_add(const dt2_mesh *m, dt2_patch *p, int g, const double xy6[6])
+{
+    int c, k, nf = p->nf;
+    if (nf >= DT2_PATCH_MAXF) return -1;
+    p->f[nf] = g;
+    memcpy(p->fxy + 6 * nf, xy6, 6 * sizeof(double));
+    for (c = 0; c < 3; c++) {                       /* vertices: first placement wins */
+        int v = m->fv[3 * g + c];
+        for (k = 0; k < p->nv && p->v[k] != v; k++) ;
+        if (k == p->nv) {
+            if (p->nv >= DT2_PATCH_MAXV) return -1;
+            p->v[k] = v; p->xy[2 * k] = xy6[2 * c]; p->xy[2 * k + 1] = xy6[2 * c + 1];
+            p->nv++;
+        }
+    }
+    for (c = 0; c < 3; c++) {                       /* edges: first face wins */
+        int E = m->fe[3 * g + c], a = (c + 1) % 3, b = (c + 2) % 3;
+        for (k = 0; k < p->ne && p->e[k] != E; k++) ;
+        if (k == p->ne) {
+            double *s = p->seg + 4 * k;
+            if (p->ne >= DT2_PATCH_MAXE) return -1;
+            if (m->fsgn[3 * g + c] < 0) { int t = a; a = b; b = t; }   /* run v0 -> v1 */
+            s[0] = xy6[2 * a]; s[1] = xy6[2 * a + 1]; s[2] = xy6[2 * b]; s[3] = xy6[2 * b + 1];
+            p->e[k] = E;
+            p->ne++;
+        }
+        p->fle[3 * nf + c] = k;
+    }
+    p->nf++;
+    return 0;
+}
+
+/* Place the neighbour of patch face k across its local edge c (if it exists
+ * and is not yet in the patch, and, when cand != NULL, is a candidate). */
+static int dt2_patch_across(const dt2_mesh *m, dt2_patch *p, int k, int c, const int *cand, int ncand)
+{
+    int f = p->f[k], E = m->fe[3 * f + c], side, g, cg, a, b, i;
+    double P[2], Q[2], xy6[6];
+    side = m->ef[2 * E] == f ? 1 : 0;
+    g = m->ef[2 * E + side];
+    if (g < 0 || dt2_patch_has_face(p, g) >= 0) return 0;
+    if (cand) {
+        for (i = 0; i < ncand && cand[i] != g; i++) ;
+        if (i == ncand) return 0;
+    }
+    cg = m->ec[2 * E + side];
+    a = m->fv[3 * g + (cg + 1) % 3]; b = m->fv[3 * g + (cg + 2) % 3];
+    for (i = 0; i < 3; i++) {
+        int v = m->fv[3 * f + i];
+        if (v == a) { P[0] = p->fxy[6 * k + 2 * i]; P[1] = p->fxy[6 * k + 2 * i + 1]; }
+        if (v == b) { Q[0] = p->fxy[6 * k + 2 * i]; Q[1] = p->fxy[6 * k + 2 * i + 1]; }
+    }
+    dt2_place(m, g, cg, P, Q, xy6);
+    return dt2_patch_add(m, p, g, xy6);
+}
+
+/* Faces around vertex v, starting from face f0 (walk both ways); appended to
+ * cand (no duplicates) up to cap.  Returns the new count. */
+static int dt2_fan(const dt2_mesh *m, int v, int f0, int *cand, int n, int cap)
+{
+    int dir;
+    for (dir = 0; dir < 2; dir++) {
+        int f = f0, from = -1, it;
+        for (it = 0; it < 256; it++) {
+            int cv, c, E = -1, i, side, g;
+            for (i = 0; i < n && cand[i] != f; i++) ;
+            if (i == n) { if (n >= cap) return n; cand[n++] = f; }
+            for (cv = 0; cv < 3 && m->fv[3 * f + cv] != v; cv++) ;
+            if (cv == 3) break;
+            for (c = 1; c <= 2; c++) {             /* the two edges of f at v */
+                int e = m->fe[3 * f + (cv + c) % 3];
+                if (e == from) continue;
+                if (from < 0 && c != dir + 1) continue;
+                E = e; break;
+            }
+            if (E < 0) break;
+            side = m->ef[2 * E] == f ? 1 : 0;
+            g = m->ef[2 * E + side];
+            if (g < 0 || g == f0) break;
+            from = E; f = g;
+        }
+    }
+    return n;
+}
+
+/* Grow p from ring 1 to `rings`.  Returns DT2_OK or DT2_WARN_ILL_PATCH. */
+static int dt2_patch_grow(const dt2_mesh *m, dt2_patch *p, int rings)
+{
+    int cand[4 * DT2_PATCH_MAXF];
+    while (p->rings < rings) {
+        int nc = 0, k, c, nf0 = p->nf, ne0 = p->ne, nv0 = p->nv, fail = 0;
+        for (k = 0; k < nf0; k++)
+            for (c = 0; c < 3; c++) nc = dt2_fan(m, m->fv[3 * p->f[k] + c], p->f[k], cand, nc,
+                                                 4 * DT2_PATCH_MAXF);
+        for (k = 0; k < p->nf && !fail; k++)        /* breadth first over the growing list */
+            for (c = 0; c < 3 && !fail; c++) fail = dt2_patch_across(m, p, k, c, cand, nc) < 0;
+        if (fail) { p->nf = nf0; p->ne = ne0; p->nv = nv0; return DT2_WARN_ILL_PATCH; }
+        if (p->nf == nf0) return DT2_OK;           /* nothing left to add: whole component */
+        p->rings++;
+    }
+    return DT2_OK;
+}
+
+int dt2_patch_edge(const dt2_mesh *m, int e, int rings, dt2_patch *p)
+{
+    double P[2], Q[2], xy6[6], l;
+    int s, k, nc;
+    if (!m || !p || e < 0 || e >= m->ne || rings < 1)
+        return DT2_ERROR(DT2_ERR_ARG, "patch_edge: bad argument (e = %d, rings = %d)", e, rings);
+    p->nv = p->ne = p->nf = 0;
+    p->rings = 1;
+    l = m->len[e];
+    p->h = l;
+    for (s = 0; s < 2; s++) {                      /* the face(s) of e */
+        int g = m->ef[2 * e + s];
+        if (g < 0) continue;
+        if (p->nf == 0) {
+            /* k side: v0 -> v1 is counter-clockwise; l side: v1 -> v0 is */
+            P[0] = s == 0 ? -0.5 * l : 0.5 * l; P[1] = 0.0;
+            Q[0] = -P[0]; Q[1] = 0.0;
+            dt2_place(m, g, m->ec[2 * e + s], P, Q, xy6);
+            dt2_patch_add(m, p, g, xy6);
+        } else {
+            int c0;
+            for (c0 = 0; c0 < 3 && m->fe[3 * p->f[0] + c0] != e; c0++) ;
+            dt2_patch_across(m, p, 0, c0, NULL, 0);
+        }
+    }
+    nc = p->nf;
+    for (k = 0; k < nc; k++) {                     /* flaps */
+        int c;
+        for (c = 0; c < 3; c++)
+            if (m->fe[3 * p->f[k] + c] != e) dt2_patch_across(m, p, k, c, NULL, 0);
+    }
+    p->nring1 = p->nf;
+    return rings > 1 ? dt2_patch_grow(m, p, rings) : DT2_OK;
+}
+
+int dt2_patch_face(const dt2_mesh *m, int f, int rings, dt2_patch *p)
+{
+    double P[2] = {0.0, 0.0}, Q[2], xy6[6], cx, cy;
+    int c, status = DT2_OK;
+    if (!m || !p || f < 0 || f >= m->nf || rings < 1)
+        return DT2_ERROR(DT2_ERR_ARG, "patch_face: bad argument (f = %d, rings = %d)", f, rings);
+    p->nv = p->ne = p->nf = 0;
+    p->rings = 1;
+    p->h = (m->len[m->fe[3 * f]] + m->len[m->fe[3 * f + 1]] + m->len[m->fe[3 * f + 2]]) / 3.0;
+    Q[0] = m->len[m->fe[3 * f + 2]]; Q[1] = 0.0;    /* local edge 2: corner 0 -> corner 1 */
+    dt2_place(m, f, 2, P, Q, xy6);
+    cx = (xy6[0] + xy6[2] + xy6[4]) / 3.0; cy = (xy6[1] + xy6[3] + xy6[5]) / 3.0;
+    for (c = 0; c < 3; c++) { xy6[2 * c] -= cx; xy6[2 * c + 1] -= cy; }
+    dt2_patch_add(m, p, f, xy6);
+    for (c = 0; c < 3; c++) dt2_patch_across(m, p, 0, c, NULL, 0);
+    p->nring1 = p->nf;
+    if (rings > 1) status = dt2_patch_grow(m, p, rings);
+    return status;
+}

@@ -1,0 +1,41 @@
+/* tensor_internal.h: helpers shared by patch.c, fit.c, dirac.c, pairing.c, laplace.c, covariant.c. */
+#ifndef DT2_TENSOR_INTERNAL_H
+#define DT2_TENSOR_INTERNAL_H
+#include "dt2.h"
+
+/* Normal traces of the three local Whitney fields W_d (d = 0,1,2, oriented
+ * counter-clockwise in f: W_d = phi_{d+1} grad phi_{d+2} - phi_{d+2} grad phi_{d+1})
+ * along local edge c of face f, against the inward normal of f, as endpoint
+ * values at corners p = c+1 and q = c+2: N[2d+0] at p, N[2d+1] at q. */
+static inline void dt2_ti_normal_traces(const dt2_mesh *m, int f, int c, double N[6])
+{
+    int p = (c + 1) % 3, q = (c + 2) % 3;
+    double cp = m->cot[3 * f + p], cq = m->cot[3 * f + q];
+    double il = 1.0 / m->len[m->fe[3 * f + c]], s = (cp + cq) * il;
+    N[2 * c] = -cp * il;  N[2 * c + 1] = cq * il;     /* W_c: (phi_q cot_q - phi_p cot_p)/l */
+    N[2 * p] = 0.0;       N[2 * p + 1] = s;           /* W_p = phi_q grad phi_c on edge c */
+    N[2 * q] = -s;        N[2 * q + 1] = 0.0;         /* W_q = -phi_p grad phi_c on edge c */
+}
+
+/* int_0^l (t0 l0 + t1 l1)(x0 l0 + x1 l1)(y0 l0 + y1 l1) ds, l0 + l1 = 1 linear along the edge. */
+static inline double dt2_ti_cubic(double l, double t0, double t1, double x0, double x1,
+                                  double y0, double y1)
+{
+    return l * (t0 * (x0 * y0 * 3.0 + x0 * y1 + x1 * y0 + x1 * y1)
+              + t1 * (x0 * y0 + x0 * y1 + x1 * y0 + x1 * y1 * 3.0)) / 12.0;
+}
+
+/* Local values (counter-clockwise orientation in f) of the 1-form a. */
+static inline void dt2_ti_local(const dt2_mesh *m, const double *a, int f, double A[3])
+{
+    int c;
+    for (c = 0; c < 3; c++) A[c] = m->fsgn[3 * f + c] * a[m->fe[3 * f + c]];
+}
+
+/* Default growth threshold on dt2_fit.rcond (see docs/tensors.md). */
+#define DT2_FIT_RCOND_MIN 0.02
+#define DT2_FIT_MAXRINGS 4
+
+double dt2_ti_now(void);   /* monotonic seconds (covariant.c) */
+
+#endif
