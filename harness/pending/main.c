@@ -126,9 +126,17 @@ static int cmd_run(int argc, char **argv)
         int st = dt2_mesh_read(meshp, &m);
         double t_load = dt2h_now() - t0;
         if (st < 0 || !m) {
-            dt2h_error(st < 0 ? st : DT2_ERR_IO, "mesh %s: %s", meshp, dt2_last_error());
+            const char *msg = dt2_last_error();
+            if (strstr(msg, meshp)) /* the reader's line already names the file */
+                dt2h_error(st < 0 ? st : DT2_ERR_IO, "mesh %s", msg);
+            else
+                dt2h_error(st < 0 ? st : DT2_ERR_IO, "mesh %s: %s", meshp, msg);
         } else {
-            if (st > 0) fprintf(stderr, "harness: warning: mesh %s: %s\n", meshp, dt2_last_error());
+            if (st > 0) {
+                const char *msg = dt2_last_error();
+                fprintf(stderr, "harness: warning: mesh %s%s%s\n", strstr(msg, meshp) ? "" : meshp,
+                        strstr(msg, meshp) ? "" : ": ", msg);
+            }
             if (dt2h_run(c, m, meshp, family, level, t_load, mask, rows, &nrows) == DT2_OK &&
                 dt2h_rows_print(stdout, format, header, rows, nrows) == DT2_OK &&
                 fflush(stdout) == 0)
