@@ -92,6 +92,7 @@ mesh_family_fresh() {  # family levels
     local d="meshes/$1" l
     [ -f "$d/index.tsv" ] || return 1
     [ -x "$MESHGEN" ] && [ "$MESHGEN" -nt "$d/index.tsv" ] && return 1
+    [ "$(awk 'NR > 1 && NF > 1' "$d/index.tsv" | wc -l)" -ge "$2" ] || return 1
     for l in $(seq 0 $(($2 - 1))); do [ -s "$d/level$l.off" ] || return 1; done
     return 0
 }
@@ -100,6 +101,7 @@ meshes() {  # levels
     t0=$(now)
     for fam in $FAMILIES; do
         mesh_family_fresh "$fam" "$1" && continue
+        rm -rf "meshes/$fam"
         if [ -x scripts/mkmeshes.sh ] && [ -z "${NO_MKMESHES:-}" ]; then
             say "meshing $fam ($1 levels) with scripts/mkmeshes.sh"
             ./scripts/mkmeshes.sh --levels "$1" "$fam" >&2 || die "scripts/mkmeshes.sh $fam failed"
@@ -121,14 +123,14 @@ family_files() {  # dir -> the <family>.tsv files of the case domains
     local d
     for d in $("$PY" scripts/sweep.py cases | cut -f2 | sort -u); do printf '%s/%s.tsv ' "$1" "$d"; done
 }
-T_SWEEP=0
+T_SWEEP=0 T_GATE=0
 sweep() {  # out levels
     local t0 rc; t0=$(now)
     mkdir -p "$1"
     [ -x "$HARNESS" ] || die "$HARNESS not found (build the harness, or set HARNESS)"
     "$PY" scripts/sweep.py run --out "$1" --levels "$2" --jobs "$JOBS" --harness "$HARNESS"
     rc=$?
-    T_SWEEP=$(since "$t0")
+    if [ "$1" = results ]; then T_SWEEP=$(since "$t0"); else T_GATE=$(since "$t0"); fi
     return $rc
 }
 
@@ -207,5 +209,10 @@ case "$MODE" in
         gnuplot plots/history.gp || rc=1
         ;;
 esac
-echo "run_all: mode $MODE, levels $([ "$MODE" = gate ] || [ "$MODE" = baseline ] && echo "$GATE_LEVELS" || echo "$LEVELS"), jobs $JOBS: build ${T_BUILD}s, meshing ${T_MESH}s, sweep ${T_SWEEP}s, total wall time $(since "$T_START") s$([ $rc -ne 0 ] && echo ' (FAILED)')"
+case "$MODE" in
+    sweep) what="sweep ${T_SWEEP}s (levels 0..$((LEVELS - 1)))" ;;
+    gate|baseline) what="gate sweep ${T_GATE}s (levels 0..$((GATE_LEVELS - 1)))" ;;
+    nightly) what="sweep ${T_SWEEP}s (levels 0..$((LEVELS - 1))), gate sweep ${T_GATE}s" ;;
+esac
+echo "run_all: $MODE, jobs $JOBS: build ${T_BUILD}s, meshing ${T_MESH}s, $what, total wall time $(since "$T_START") s$([ $rc -ne 0 ] && echo ' (FAILED)')"
 exit $rc
