@@ -36,6 +36,10 @@ all: $(LIB) $(TOOLS) $(HARNESS) $(MESHGEN)
 
 deps:
 	@./scripts/deps.sh
+lib: $(LIB)
+tools: $(TOOLS)
+# keep the test-utility objects (make would delete them as intermediates)
+.SECONDARY: $(TU_OBJ)
 
 $(BUILD)/obj/core/%.o: core/src/%.c core/include/dt2.h $(wildcard core/src/*.h)
 	@mkdir -p $(@D)
