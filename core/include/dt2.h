@@ -100,8 +100,8 @@ void dt2_csr_free(dt2_csr **A);
 
 /* A factorization of a symmetric positive definite matrix (CHOLMOD). */
 typedef struct dt2_chol dt2_chol;
-/* Factorize A (only its numerical values; A must be symmetric).  Fails with
- * DT2_ERR_NUMERIC if A is not positive definite. */
+/* Factorize A (AMD ordering; only the upper triangle is read, so A must be
+ * symmetric).  Fails with DT2_ERR_NUMERIC if A is not positive definite. */
 int dt2_chol_factor(const dt2_csr *A, dt2_chol **out);
 /* Solve A x = b for nrhs right-hand sides stored column by column (n each). */
 int dt2_chol_solve(dt2_chol *C, int nrhs, const double *b, double *x);
@@ -135,11 +135,14 @@ typedef struct {
 
 /* Build connectivity and geometry from positions (3 per vertex) and faces.
  * Validates (index range, repeated indices, non-manifold edges and vertices,
- * inconsistent orientation, degenerate triangles); `name` is used in messages.
- * On a warning (unused vertices) *out is still set and the warning returned. */
+ * inconsistent orientation, area <= 1e-8 h^2 with h the face's longest edge,
+ * clockwise faces of planar meshes); `name` is used in messages.  On failure
+ * *out is NULL.  On a warning (unused vertices) *out is still set and the
+ * warning returned.  Linear time.  See docs/conventions.md. */
 int dt2_mesh_build(const char *name, int nv, const double *pos, int nf,
                    const int *fv, dt2_mesh **out);
-/* Read an OFF or OBJ file (chosen by content/extension) and build it. */
+/* Read an OFF or OBJ file (chosen by extension, else content) and build it;
+ * parse errors name "path:line". */
 int dt2_mesh_read(const char *path, dt2_mesh **out);
 int dt2_mesh_write_off(const char *path, const dt2_mesh *m);
 void dt2_mesh_free(dt2_mesh **m);
