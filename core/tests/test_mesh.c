@@ -323,7 +323,7 @@ static void test_build_speed(void **state)
     dt = (double)(t1.tv_sec - t0.tv_sec) + 1e-9 * (double)(t1.tv_nsec - t0.tv_nsec);
     printf("mesh_build: %d vertices, %d edges, %d faces in %.3f s\n", m->nv, m->ne, m->nf, dt);
     assert_true(m->ne > 600000);
-    assert_true(dt < 2.0);
+    if (!getenv("DT2_NO_TIMING")) assert_true(dt < 2.0);   /* set it under valgrind */
     dt2_mesh_free(&m);
     tu_soup_free(&s);
 }
