@@ -151,6 +151,11 @@ void dt2h_triangle_rule(double b[3 * DT2H_TRI_POINTS], double w[DT2H_TRI_POINTS]
 int dt2h_errors_compute(const dt2_mesh *m, const dt2_csr *M, const double *wh,
                         const double *we, int sphere, dt2h_field_fn f, void *ctx,
                         dt2h_errors *err);
+/* The same for nsol solutions wh[k] at once (one pass over the analytic
+ * field); err[k] for each. */
+int dt2h_errors_compute_n(const dt2_mesh *m, const dt2_csr *M, int nsol,
+                          const double *const *wh, const double *we, int sphere,
+                          dt2h_field_fn f, void *ctx, dt2h_errors *err);
 
 /* ---------------------------------------------------------------------- */
 /* 6. runs and rows                                                        */

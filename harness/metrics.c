@@ -25,13 +25,16 @@ static double dot3(const double a[3], const double b[3])
     return a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
 }
 
-/* sum of w |W(wh) - omega|^2 and of w |omega|^2 over the mesh */
-static int l2_sums(const dt2_mesh *m, const double *wh, int sphere, dt2h_field_fn fn,
-                   void *ctx, double *num, double *den)
+#define NSOL_MAX 8
+
+/* num[k] = sum of w |W(wh[k]) - omega|^2, den = sum of w |omega|^2 */
+static int l2_sums(const dt2_mesh *m, int nsol, const double *const *wh, int sphere,
+                   dt2h_field_fn fn, void *ctx, double *num, double *den)
 {
     double b[3 * DT2H_TRI_POINTS], w[DT2H_TRI_POINTS];
     dt2h_triangle_rule(b, w);
-    *num = *den = 0.0;
+    *den = 0.0;
+    for (int k = 0; k < nsol; k++) num[k] = 0.0;
     for (int f = 0; f < m->nf; f++) {
         const double *x0 = m->pos + 3 * m->fv[3 * f], *x1 = m->pos + 3 * m->fv[3 * f + 1],
                      *x2 = m->pos + 3 * m->fv[3 * f + 2];
@@ -45,85 +48,108 @@ static int l2_sums(const dt2_mesh *m, const double *wh, int sphere, dt2h_field_f
         for (int i = 0; i < 3; i++) n[i] /= nn;
         for (int q = 0; q < DT2H_TRI_POINTS; q++) {
             const double *bq = b + 3 * q;
-            double p[3], wh_v[3], ex[3];
+            double p[3], ex[3];
             for (int i = 0; i < 3; i++) p[i] = bq[0] * x0[i] + bq[1] * x1[i] + bq[2] * x2[i];
             if (sphere) {
                 double r = sqrt(dot3(p, p));
                 for (int i = 0; i < 3; i++) p[i] /= r;
             }
             fn(p, ex, ctx);
-            if (sphere) {
+            if (sphere) { /* the analytic field at x/|x|, projected onto the face */
                 double en = dot3(ex, n);
                 for (int i = 0; i < 3; i++) ex[i] -= en * n[i];
             }
-            dt2_whitney_eval(m, wh, f, bq, wh_v);
-            double d2 = 0.0, e2 = dot3(ex, ex);
-            for (int i = 0; i < 3; i++) d2 += (wh_v[i] - ex[i]) * (wh_v[i] - ex[i]);
-            if (!isfinite(d2) || !isfinite(e2))
-                return dt2h_error(DT2_ERR_NUMERIC, "L2 error: non-finite value in face %d", f);
-            *num += area * w[q] * d2;
-            *den += area * w[q] * e2;
+            double e2 = dot3(ex, ex), aw = area * w[q];
+            if (!isfinite(e2))
+                return dt2h_error(DT2_ERR_NUMERIC, "the exact omega is not finite at (%.6g, %.6g, %.6g) in face %d",
+                                  p[0], p[1], p[2], f);
+            *den += aw * e2;
+            for (int k = 0; k < nsol; k++) {
+                double wv[3], d2 = 0.0;
+                dt2_whitney_eval(m, wh[k], f, bq, wv);
+                for (int i = 0; i < 3; i++) d2 += (wv[i] - ex[i]) * (wv[i] - ex[i]);
+                num[k] += aw * d2;
+            }
         }
     }
     return DT2_OK;
 }
 
-int dt2h_errors_compute(const dt2_mesh *m, const dt2_csr *M, const double *wh,
-                        const double *we, int sphere, dt2h_field_fn f, void *ctx,
-                        dt2h_errors *err)
+/* the edge-based errors of one solution; d and Md are workspace (size ne) */
+static int edge_errors(const dt2_mesh *m, const dt2_csr *M, const double *wh, const double *we,
+                       double wmass, double *d, double *Md, dt2h_errors *err)
 {
-    double *d = NULL, *Md = NULL;
-    int status = DT2_OK;
-    if (!m || !M || !wh || !we || !f || !err)
-        return dt2h_error(DT2_ERR_ARG, "dt2h_errors_compute: NULL argument");
-    if (M->nrow != m->ne || M->ncol != m->ne)
-        return dt2h_error(DT2_ERR_ARG, "dt2h_errors_compute: M^Id is %d x %d, mesh has %d edges",
-                          M->nrow, M->ncol, m->ne);
-    err->err_mass = err->err_l2 = err->err_edge_l2 = err->err_edge_max = NAN;
-    d = malloc(sizeof(double) * (size_t)(m->ne > 0 ? m->ne : 1));
-    Md = malloc(sizeof(double) * (size_t)(m->ne > 0 ? m->ne : 1));
-    if (!d || !Md) status = dt2h_error(DT2_ERR_NOMEM, "dt2h_errors_compute: out of memory");
-    double l2n = 0.0, l2d = 0.0, mxn = 0.0, mxd = 0.0;
-    for (int e = 0; status == DT2_OK && e < m->ne; e++) {
-        if (!isfinite(wh[e]) || !isfinite(we[e])) {
-            status = dt2h_error(DT2_ERR_NUMERIC, "omega%s is not finite on edge %d",
-                                isfinite(wh[e]) ? " (exact)" : "_h", e);
-            break;
-        }
+    double l2n = 0.0, l2d = 0.0, mxn = 0.0, mxd = 0.0, num = 0.0;
+    for (int e = 0; e < m->ne; e++) {
+        if (!isfinite(wh[e]))
+            return dt2h_error(DT2_ERR_NUMERIC, "omega_h is not finite on edge %d", e);
         d[e] = wh[e] - we[e];
         l2n += d[e] * d[e];
         l2d += we[e] * we[e];
         mxn = fmax(mxn, fabs(d[e]));
         mxd = fmax(mxd, fabs(we[e]));
     }
-    if (status == DT2_OK && !(l2d > 0.0))
+    dt2_csr_spmv(M, d, Md);
+    for (int e = 0; e < m->ne; e++) num += d[e] * Md[e];
+    if (!(num >= -1e-14 * wmass))
+        return dt2h_error(DT2_ERR_NUMERIC, "M^Id norm of the error is negative (%.3e)", num);
+    err->err_mass = sqrt(fmax(num, 0.0) / wmass);
+    err->err_edge_l2 = sqrt(l2n / l2d);
+    err->err_edge_max = mxn / mxd;
+    return DT2_OK;
+}
+
+int dt2h_errors_compute_n(const dt2_mesh *m, const dt2_csr *M, int nsol,
+                          const double *const *wh, const double *we, int sphere,
+                          dt2h_field_fn f, void *ctx, dt2h_errors *err)
+{
+    double *d = NULL, *Md = NULL, num[NSOL_MAX], den = 0.0, wmass = 0.0, wl2 = 0.0;
+    int status = DT2_OK;
+    if (!m || !M || !wh || !we || !f || !err || nsol < 1 || nsol > NSOL_MAX)
+        return dt2h_error(DT2_ERR_ARG, "dt2h_errors_compute: bad argument");
+    for (int k = 0; k < nsol; k++) {
+        if (!wh[k]) return dt2h_error(DT2_ERR_ARG, "dt2h_errors_compute: solution %d is NULL", k);
+        err[k].err_mass = err[k].err_l2 = err[k].err_edge_l2 = err[k].err_edge_max = NAN;
+    }
+    if (M->nrow != m->ne || M->ncol != m->ne)
+        return dt2h_error(DT2_ERR_ARG, "dt2h_errors_compute: M^Id is %d x %d, mesh has %d edges",
+                          M->nrow, M->ncol, m->ne);
+    d = malloc(sizeof(double) * (size_t)(m->ne > 0 ? m->ne : 1));
+    Md = malloc(sizeof(double) * (size_t)(m->ne > 0 ? m->ne : 1));
+    if (!d || !Md) status = dt2h_error(DT2_ERR_NOMEM, "dt2h_errors_compute: out of memory");
+    for (int e = 0; status == DT2_OK && e < m->ne; e++) {
+        if (!isfinite(we[e]))
+            status = dt2h_error(DT2_ERR_NUMERIC, "omega (exact) is not finite on edge %d", e);
+        wl2 += we[e] * we[e];
+    }
+    if (status == DT2_OK && !(wl2 > 0.0))
         status = dt2h_error(DT2_ERR_NUMERIC, "the exact omega is zero on every edge: relative errors are undefined");
     if (status == DT2_OK) {
-        double num = 0.0, den = 0.0;
-        dt2_csr_spmv(M, d, Md);
-        for (int e = 0; e < m->ne; e++) num += d[e] * Md[e];
         dt2_csr_spmv(M, we, Md);
-        for (int e = 0; e < m->ne; e++) den += we[e] * Md[e];
-        if (!(den > 0.0) || !(num >= -1e-14 * den))
-            status = dt2h_error(DT2_ERR_NUMERIC, "M^Id norm is not positive (%.3e, %.3e)", num, den);
-        else
-            err->err_mass = sqrt(fmax(num, 0.0) / den);
+        for (int e = 0; e < m->ne; e++) wmass += we[e] * Md[e];
+        if (!(wmass > 0.0))
+            status = dt2h_error(DT2_ERR_NUMERIC, "M^Id norm of the exact omega is not positive (%.3e)", wmass);
     }
-    if (status == DT2_OK) {
-        double num, den;
-        status = l2_sums(m, wh, sphere, f, ctx, &num, &den);
-        if (status == DT2_OK && !(den > 0.0))
-            status = dt2h_error(DT2_ERR_NUMERIC, "the exact omega has zero L2 norm: relative errors are undefined");
-        if (status == DT2_OK) err->err_l2 = sqrt(num / den);
-    }
-    if (status == DT2_OK) {
-        err->err_edge_l2 = sqrt(l2n / l2d);
-        err->err_edge_max = mxn / mxd;
-        if (!isfinite(err->err_mass) || !isfinite(err->err_l2) || !isfinite(err->err_edge_l2) ||
-            !isfinite(err->err_edge_max))
+    for (int k = 0; status == DT2_OK && k < nsol; k++)
+        status = edge_errors(m, M, wh[k], we, wmass, d, Md, err + k);
+    if (status == DT2_OK) status = l2_sums(m, nsol, wh, sphere, f, ctx, num, &den);
+    if (status == DT2_OK && !(den > 0.0))
+        status = dt2h_error(DT2_ERR_NUMERIC, "the exact omega has zero L2 norm: relative errors are undefined");
+    for (int k = 0; status == DT2_OK && k < nsol; k++) {
+        err[k].err_l2 = sqrt(num[k] / den);
+        if (!isfinite(err[k].err_mass) || !isfinite(err[k].err_l2) ||
+            !isfinite(err[k].err_edge_l2) || !isfinite(err[k].err_edge_max))
             status = dt2h_error(DT2_ERR_NUMERIC, "an error metric is not finite");
     }
     free(d);
     free(Md);
     return status;
+}
+
+int dt2h_errors_compute(const dt2_mesh *m, const dt2_csr *M, const double *wh,
+                        const double *we, int sphere, dt2h_field_fn f, void *ctx,
+                        dt2h_errors *err)
+{
+    const double *const w[1] = {wh};
+    return dt2h_errors_compute_n(m, M, 1, w, we, sphere, f, ctx, err);
 }

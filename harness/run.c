@@ -24,8 +24,10 @@ int dt2h_run(const dt2h_case *c, const dt2_mesh *m, const char *mesh_path,
              dt2h_row *rows, int *nrows)
 {
     double *alpha = NULL, *beta = NULL, *we = NULL, *wh = NULL;
+    const double *sol[3];
+    dt2h_errors err[3];
     dt2_cov *cov = NULL;
-    int status = DT2_OK, loud = !dt2h_error_get_quiet();
+    int status = DT2_OK, loud = !dt2h_error_get_quiet(), nr = 0;
     if (!c || !m || !rows || !nrows) return dt2h_error(DT2_ERR_ARG, "dt2h_run: NULL argument");
     *nrows = 0;
     if (!mesh_path) mesh_path = "(mesh)";
@@ -38,18 +40,19 @@ int dt2h_run(const dt2h_case *c, const dt2_mesh *m, const char *mesh_path,
     alpha = malloc(ne * sizeof(double));
     beta = malloc(ne * sizeof(double));
     we = malloc(ne * sizeof(double));
-    wh = malloc(ne * sizeof(double));
+    wh = malloc(3 * ne * sizeof(double));
     if (!alpha || !beta || !we || !wh)
         status = fail(DT2_ERR_NOMEM, loud, "", c, mesh_path, NULL, "out of memory");
+    /* the discrete 1-forms: integrals along the oriented edges */
     int sphere = c->frame == DT2H_SPHERICAL;
     double *dst[3] = {alpha, beta, we};
     static const char *const what[3] = {"alpha: ", "beta: ", "omega: "};
     for (int k = 0; status == DT2_OK && k < 3; k++) {
         dt2h_field_ctx F = {c, k};
         status = dt2h_edge_integrals(m, sphere, dt2h_field_ambient, &F, dst[k]);
-        if (status != DT2_OK)
-            fail(status, loud, what[k], c, mesh_path, NULL, dt2h_last_error());
+        if (status != DT2_OK) fail(status, loud, what[k], c, mesh_path, NULL, dt2h_last_error());
     }
+    /* M^Id assembled and factorized once for every variant */
     if (status == DT2_OK) {
         status = dt2_cov_new(m, &cov);
         if (status < 0) fail(status, loud, "dt2_cov_new: ", c, mesh_path, NULL, dt2_last_error());
@@ -63,41 +66,43 @@ int dt2h_run(const dt2h_case *c, const dt2_mesh *m, const char *mesh_path,
         const char *vname = dt2_variant_name(v);
         const dt2_timings *T = dt2_cov_timings(cov);
         dt2_timings before = *T;
-        status = dt2_cov_derivative(cov, alpha, beta, v, v == DT2_VARIANT_ORACLE ? &orc : NULL, wh);
+        double *w = wh + (size_t)nr * ne;
+        status = dt2_cov_derivative(cov, alpha, beta, v, v == DT2_VARIANT_ORACLE ? &orc : NULL, w);
         if (status < 0) {
             fail(status, loud, "", c, mesh_path, vname, dt2_last_error());
             break;
         }
         status = DT2_OK;
-        dt2h_row *w = rows + *nrows;
-        memset(w, 0, sizeof *w);
-        snprintf(w->casename, sizeof w->casename, "%s", c->name);
-        snprintf(w->family, sizeof w->family, "%s", family);
-        snprintf(w->variant, sizeof w->variant, "%s", vname);
-        w->level = level;
-        w->nv = m->nv, w->ne = m->ne, w->nf = m->nf;
-        w->h_mean = m->ne > 0 ? hsum / m->ne : 0.0;
-        w->t_load = t_load;
-        w->t_patches = T->t_patches - before.t_patches;
-        w->t_assembly = T->t_assembly - before.t_assembly;
-        w->t_factor = T->t_factor;
-        w->t_solve = T->t_solve - before.t_solve;
-        w->ngrown = T->ngrown;
-        dt2h_field_ctx F = {c, DT2H_OMEGA};
-        status = dt2h_errors_compute(m, dt2_cov_mass(cov), wh, we, sphere, dt2h_field_ambient,
-                                     &F, &w->err);
-        if (status != DT2_OK) {
-            fail(status, loud, "", c, mesh_path, vname, dt2h_last_error());
-            break;
-        }
-        (*nrows)++;
+        dt2h_row *r = rows + nr;
+        memset(r, 0, sizeof *r);
+        snprintf(r->casename, sizeof r->casename, "%s", c->name);
+        snprintf(r->family, sizeof r->family, "%s", family);
+        snprintf(r->variant, sizeof r->variant, "%s", vname);
+        r->level = level;
+        r->nv = m->nv, r->ne = m->ne, r->nf = m->nf;
+        r->h_mean = m->ne > 0 ? hsum / m->ne : 0.0;
+        r->t_load = t_load;
+        r->t_patches = T->t_patches - before.t_patches;
+        r->t_assembly = T->t_assembly - before.t_assembly;
+        r->t_factor = T->t_factor;
+        r->t_solve = T->t_solve - before.t_solve;
+        r->ngrown = T->ngrown;
+        sol[nr++] = w;
     }
+    /* the errors of every variant in one pass over the analytic omega */
+    if (status == DT2_OK) {
+        dt2h_field_ctx F = {c, DT2H_OMEGA};
+        status = dt2h_errors_compute_n(m, dt2_cov_mass(cov), nr, sol, we, sphere,
+                                       dt2h_field_ambient, &F, err);
+        if (status != DT2_OK) fail(status, loud, "", c, mesh_path, NULL, dt2h_last_error());
+    }
+    for (int k = 0; status == DT2_OK && k < nr; k++) rows[k].err = err[k];
     dt2h_error_set_quiet(!loud);
     dt2_cov_free(&cov);
     free(alpha);
     free(beta);
     free(we);
     free(wh);
-    if (status != DT2_OK) *nrows = 0;
+    *nrows = status == DT2_OK ? nr : 0;
     return status;
 }

@@ -283,6 +283,16 @@ static void test_metrics_perturbed(void **state)
     assert_near(E.err_edge_l2, 0.01 / sqrt(n2), 1e-14);
     assert_near(E.err_edge_max, 0.01 / mx, 1e-14);
     assert_true(E.err_mass > 0.0);
+    /* several solutions at once give the same numbers as one at a time */
+    double *w2 = malloc(sizeof(double) * (size_t)ne);
+    for (int e = 0; e < ne; e++) w2[e] = 0.9 * we[e] + 0.001 * sin(e);
+    const double *const sols[2] = {wh, w2};
+    dt2h_errors E2[2], F2;
+    assert_int_equal(dt2h_errors_compute_n(m, M, 2, sols, we, 0, lin_field, NULL, E2), DT2_OK);
+    assert_int_equal(dt2h_errors_compute(m, M, w2, we, 0, lin_field, NULL, &F2), DT2_OK);
+    assert_true(memcmp(&E2[0], &E, sizeof E) == 0);
+    assert_true(memcmp(&E2[1], &F2, sizeof F2) == 0);
+    free(w2);
     /* NaN in omega_h, or a zero exact omega: an error, never a number */
     dt2h_error_set_quiet(1);
     wh[5] = NAN;
