@@ -270,6 +270,11 @@ int dt2_mesh_build(const char *name, int nv, const double *pos, int nf,
     for (e = 0; e < m->ne; e++) {
         const double *p = pos + 3 * m->ev[2 * e], *q = pos + 3 * m->ev[2 * e + 1];
         m->len[e] = sqrt((q[0] - p[0]) * (q[0] - p[0]) + (q[1] - p[1]) * (q[1] - p[1]) + (q[2] - p[2]) * (q[2] - p[2]));
+        if (!isfinite(m->len[e]) || m->len[e] > 1e150) {   /* squares of lengths must stay finite */
+            status = DT2_ERROR(DT2_ERR_MESH, "%s: edge (%d,%d): coordinates too large (length %g overflows)",
+                               name, m->ev[2 * e], m->ev[2 * e + 1], m->len[e]);
+            goto done;
+        }
     }
     bad = dt2_mesh_geometry(m);
     if (bad >= 0) {
