@@ -433,11 +433,14 @@ void dt2_aniso_face_tensor(const dt2_mesh *m, const dt2_sym_field *s, int f, int
  * a H^Id + b H^B + c H^C.  Inputs: m, s (NULL or S NULL: identity).
  * Output: H, size ne.  Returns DT2_OK or a negative status. */
 int dt2_aniso_weights(const dt2_mesh *m, const dt2_sym_field *s, double *H);
-/* H^Kbar of the piecewise-linear interpolant of w (App. C with T computed from
- * d0 w without mean extraction): H_e = [d_n w]_e / l_e, the jump of the normal
- * derivative across e (0 on the boundary, T = 0).  Gives linear precision at
- * every interior vertex for any w.  Inputs: w size nv.  Output: H size ne. */
-int dt2_aniso_weights_kbar_pl(const dt2_mesh *m, const double *w, double *H);
+/* Weights of the divergence-free Dirac tensor cof(Hess w_h) = J Hess(w_h) J^t
+ * of the piecewise-linear interpolant w_h of w: H_e = [d_n w]_e / l_e, the jump
+ * of the normal derivative across e (0 on boundary edges, T = 0).  This is App.
+ * C's "+T/l^2" and equals -dt2_hsigma_Kbar(d0 w): the tensor core follows the
+ * paper's star-conjugate J Hess J = -cof(Hess), which flips the sign.  For
+ * w = |x|^2/2 it gives the cotan weights on interior edges; linear precision
+ * holds at every interior vertex for any w.  Inputs: w size nv.  Output: H size ne. */
+int dt2_aniso_weights_cofhess_pl(const dt2_mesh *m, const double *w, double *H);
 /* Delta^sigma = d0^t diag(H) d0, |V| x |V| (diagonal always stored). */
 dt2_csr *dt2_aniso_laplacian(const dt2_mesh *m, const double *H);
 /* Tangential PSD check of a field: returns the number of faces (edges for

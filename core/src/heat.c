@@ -71,9 +71,7 @@ static int dt2_factor_sub(const dt2_csr *A, const int *map, int n, const char *w
     dt2_csr *B = dt2_csr_submatrix(A, map, n);
     int status;
     if (!B) return DT2_ERR_NOMEM;
-    dt2_error_set_quiet(1);
     status = dt2_chol_factor(B, C);
-    dt2_error_set_quiet(0);
     dt2_csr_free(&B);
     if (status < 0)
         return DT2_ERROR(DT2_ERR_NOT_PSD, "heat: %s is not positive definite (n = %d); "

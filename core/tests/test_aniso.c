@@ -113,7 +113,7 @@ static void test_kbar_quadratic_is_conjugated_hessian(void **state)
         double x = m->pos[3 * v], y = m->pos[3 * v + 1];
         w[v] = 0.5 * A * x * x + B * x * y + 0.5 * C * y * y;
     }
-    assert_int_equal(dt2_aniso_weights_kbar_pl(m, w, Hk), DT2_OK);
+    assert_int_equal(dt2_aniso_weights_cofhess_pl(m, w, Hk), DT2_OK);
     assert_int_equal(dt2_aniso_weights(m, &s, Hc), DT2_OK);
     for (e = 0; e < m->ne; e++)
         if (!m->ebnd[e]) assert_true(fabs(Hk[e] - Hc[e]) < 1e-10 * (1 + fabs(Hc[e])));
@@ -137,7 +137,7 @@ static void test_linear_precision_kbar(void **state)
         w[v] = sin(2 * x) * exp(y) + x * x * x * y;
         z[v] = 0.3 + 1.7 * x - 0.9 * y;
     }
-    assert_int_equal(dt2_aniso_weights_kbar_pl(m, w, H), DT2_OK);
+    assert_int_equal(dt2_aniso_weights_cofhess_pl(m, w, H), DT2_OK);
     dt2_hodge1_diag(m, H1);                           /* I + Kbar(d0 w): precise too */
     for (e = 0; e < m->ne; e++) { H[e] += H1[e]; scale = fmax(scale, fabs(H[e])); }
     L = dt2_aniso_laplacian(m, H);
@@ -226,6 +226,41 @@ static void test_poisson_constant_converges(void **state)
     assert_true(e2 < e1 && log(e1 / e2) / log(2.0) > 1.7);
 }
 
+
+/* Cross-checks with the tensor core (laplace.c): H^Kbar of d0 w (J Hess J) is minus
+ * dt2_aniso_weights_cofhess_pl (J Hess J^t), and its constant case (errata
+ * corrected) is the Galerkin weight of a constant tensor. */
+static void test_tensor_core_agrees(void **state)
+{
+    dt2_mesh *m = tu_mesh_disk(8, 0.25, 0, 13);
+    double *w = malloc((size_t)m->nv * sizeof(double)), *dw = malloc((size_t)m->ne * sizeof(double));
+    double *H1 = malloc((size_t)m->ne * sizeof(double)), *H2 = malloc((size_t)m->ne * sizeof(double));
+    double *ec = malloc((size_t)3 * m->ne * sizeof(double)), *S = const_field(m, 1.3, 0.35, 0.45), scale = 0;
+    dt2_sym_field s = {DT2_TENSOR_FACE3, S};
+    dt2_csr *D0 = dt2_d0(m);
+    int v, e;
+    (void)state;
+    for (v = 0; v < m->nv; v++) w[v] = sin(2 * m->pos[3 * v]) * exp(m->pos[3 * v + 1]);
+    dt2_csr_spmv(D0, w, dw);
+    assert_int_equal(dt2_aniso_weights_cofhess_pl(m, w, H1), DT2_OK);
+    assert_int_equal(dt2_hsigma_Kbar(m, dw, H2), DT2_OK);
+    for (e = 0; e < m->ne; e++) scale = fmax(scale, fabs(H1[e]));
+    for (e = 0; e < m->ne; e++) assert_true(fabs(H1[e] + H2[e]) < 1e-12 * scale);  /* opposite signs */
+    for (e = 0; e < m->ne; e++) {
+        const double *p0 = m->pos + 3 * m->ev[2 * e], *p1 = m->pos + 3 * m->ev[2 * e + 1];
+        double t[2] = {(p1[0] - p0[0]) / m->len[e], (p1[1] - p0[1]) / m->len[e]}, n[2] = {-t[1], t[0]};
+        double exx = 1.3 * t[0] * t[0] + 2 * 0.35 * t[0] * t[1] + 0.45 * t[1] * t[1];
+        double eyy = 1.3 * n[0] * n[0] + 2 * 0.35 * n[0] * n[1] + 0.45 * n[1] * n[1];
+        double exy = 1.3 * t[0] * n[0] + 0.35 * (t[0] * n[1] + t[1] * n[0]) + 0.45 * t[1] * n[1];
+        ec[3 * e] = 0.5 * (exx + eyy); ec[3 * e + 1] = exy; ec[3 * e + 2] = 0.5 * (exx - eyy);
+    }
+    assert_int_equal(dt2_aniso_weights(m, &s, H1), DT2_OK);
+    assert_int_equal(dt2_hsigma_const(m, ec, H2), DT2_OK);
+    for (e = 0; e < m->ne; e++) assert_true(fabs(H1[e] - H2[e]) < 1e-11 * (1 + fabs(H1[e])));
+    dt2_csr_free(&D0);
+    free(w); free(dw); free(H1); free(H2); free(ec); free(S); dt2_mesh_free(&m);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -237,6 +272,7 @@ int main(void)
         cmocka_unit_test(test_ellipticity_report),
         cmocka_unit_test(test_poisson_refuses_non_psd),
         cmocka_unit_test(test_poisson_constant_converges),
+        cmocka_unit_test(test_tensor_core_agrees),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
