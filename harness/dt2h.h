@@ -123,7 +123,8 @@ void dt2h_oracle_grad(const double x[3], double G[9], void *ctx);
 /* out[e] = integral of the ambient field f along oriented edge e = v0 -> v1,
  * by DT2H_GL_POINTS-point Gauss-Legendre: along the straight segment
  * (sphere = 0), or along the great-circle arc between the endpoints (sphere =
- * 1; they must lie on the unit sphere).  Fails on a non-finite value. */
+ * 1; they should lie on the unit sphere: the arc joins x/|x| of both).
+ * Fails on a non-finite value. */
 int dt2h_edge_integrals(const dt2_mesh *m, int sphere, dt2h_field_fn f, void *ctx,
                         double *out);
 /* Gauss-Legendre nodes and weights on [0,1], n = DT2H_GL_POINTS. */
@@ -183,8 +184,11 @@ extern const char *const dt2h_columns[];
 /* Print rows as TSV (header line first if header) or as one JSON array. */
 int dt2h_rows_print(FILE *fp, int format, int header, const dt2h_row *rows, int n);
 
-/* Check that the mesh suits the case (planar mesh for a cartesian case, unit
- * sphere for a spherical one); mesh_path names the mesh in messages. */
+/* Check that the mesh suits the case (planar mesh for a cartesian case; for a
+ * spherical one every vertex within DT2H_SPHERE_TOL of the unit sphere, enough
+ * for OFF files printed with 6 significant digits); mesh_path names the mesh
+ * in messages. */
+#define DT2H_SPHERE_TOL 1e-5
 int dt2h_mesh_check(const dt2h_case *c, const dt2_mesh *m, const char *mesh_path);
 
 /* Run the variants in mask (bit 1 << DT2_VARIANT_*) on m (read from

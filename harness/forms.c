@@ -23,8 +23,11 @@ int dt2h_edge_integrals(const dt2_mesh *m, int sphere, dt2h_field_fn f, void *ct
     if (!m || !f || !out) return dt2h_error(DT2_ERR_ARG, "dt2h_edge_integrals: NULL argument");
     dt2h_gauss_legendre01(t, w);
     for (int e = 0; e < m->ne; e++) {
-        const double *p = m->pos + 3 * m->ev[2 * e], *q = m->pos + 3 * m->ev[2 * e + 1];
-        double th = 0.0, s = 1.0, sum = 0.0;
+        const double *p0 = m->pos + 3 * m->ev[2 * e], *q0 = m->pos + 3 * m->ev[2 * e + 1];
+        double th = 0.0, s = 1.0, sum = 0.0, p[3], q[3];
+        double rp = sphere ? sqrt(p0[0] * p0[0] + p0[1] * p0[1] + p0[2] * p0[2]) : 1.0;
+        double rq = sphere ? sqrt(q0[0] * q0[0] + q0[1] * q0[1] + q0[2] * q0[2]) : 1.0;
+        for (int i = 0; i < 3; i++) p[i] = p0[i] / rp, q[i] = q0[i] / rq; /* onto the sphere */
         if (sphere) {
             double cr[3] = {p[1] * q[2] - p[2] * q[1], p[2] * q[0] - p[0] * q[2],
                             p[0] * q[1] - p[1] * q[0]};

@@ -82,7 +82,7 @@ int dt2h_mesh_check(const dt2h_case *c, const dt2_mesh *m, const char *mesh_path
     for (int v = 0; v < m->nv; v++) {
         const double *x = m->pos + 3 * v;
         double r = sqrt(x[0] * x[0] + x[1] * x[1] + x[2] * x[2]);
-        if (!(fabs(r - 1.0) <= 1e-8))
+        if (!(fabs(r - 1.0) <= DT2H_SPHERE_TOL))
             return dt2h_error(DT2_ERR_MESH, "mesh %s: vertex %d is not on the unit sphere (|x| = %.12g), but case %s is spherical",
                               mesh_path, v, r, c->path);
     }

@@ -171,6 +171,41 @@ static void test_sphere_exact_form(void **state)
     }
 }
 
+/* Vertices a little off the sphere (OFF files printed with few digits): the
+ * arcs join the projected endpoints. */
+static void test_sphere_nearly_unit(void **state)
+{
+    (void)state;
+    dt2_mesh *m = testmesh_icosphere(1), *s = NULL;
+    double *pos = malloc(sizeof(double) * 3 * (size_t)m->nv);
+    for (int v = 0; v < m->nv; v++)
+        for (int k = 0; k < 3; k++) pos[3 * v + k] = m->pos[3 * v + k] * (1.0 + 3e-6 * sin(v));
+    assert_true(dt2_mesh_build("near", m->nv, pos, m->nf, m->fv, &s) >= 0);
+    double *I = malloc(sizeof(double) * (size_t)s->ne);
+    assert_int_equal(dt2h_edge_integrals(s, 1, dfz, NULL, I), DT2_OK);
+    for (int e = 0; e < s->ne; e++) {
+        const double *p = s->pos + 3 * s->ev[2 * e], *q = s->pos + 3 * s->ev[2 * e + 1];
+        double d = q[2] / sqrt(q[0] * q[0] + q[1] * q[1] + q[2] * q[2]) -
+                   p[2] / sqrt(p[0] * p[0] + p[1] * p[1] + p[2] * p[2]);
+        assert_near(I[e], d, 1e-13);
+    }
+    dt2h_case *c = NULL;
+    assert_int_equal(dt2h_case_load("cases/sphere-blue.ini", &c), DT2_OK);
+    assert_int_equal(dt2h_mesh_check(c, s, "near.off"), DT2_OK);
+    for (int k = 0; k < 3; k++) pos[k] *= 1.0 + 1e-4;
+    dt2_mesh *far = NULL;
+    assert_true(dt2_mesh_build("far", m->nv, pos, m->nf, m->fv, &far) >= 0);
+    dt2h_error_set_quiet(1);
+    assert_true(dt2h_mesh_check(c, far, "far.off") < 0);
+    dt2h_error_set_quiet(0);
+    dt2h_case_free(&c);
+    free(I);
+    free(pos);
+    dt2_mesh_free(&far);
+    dt2_mesh_free(&s);
+    dt2_mesh_free(&m);
+}
+
 static void nan_field(const double x[3], double v[3], void *ctx)
 {
     (void)ctx;
@@ -374,6 +409,7 @@ int main(void)
         cmocka_unit_test(test_triangle_rule),
         cmocka_unit_test(test_planar_exact_form),
         cmocka_unit_test(test_sphere_exact_form),
+        cmocka_unit_test(test_sphere_nearly_unit),
         cmocka_unit_test(test_nonfinite_refused),
         cmocka_unit_test(test_metrics_exact),
         cmocka_unit_test(test_metrics_perturbed),
