@@ -4,10 +4,6 @@ set -u
 BUILD=${BUILD:-build}
 H=$BUILD/bin/harness
 D=harness/tests/data
-if [ ! -f harness/main.c ]; then
-    echo "cases_cli: skipped: the driver waits in harness/pending/ for dt2_cov_*"
-    exit 0
-fi
 [ -x "$H" ] || { echo "cases_cli: $H is missing"; exit 1; }
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
