@@ -70,6 +70,11 @@ $(BUILD)/bin/meshgen: $(MG_SRC:meshgen/%.cpp=$(BUILD)/obj/meshgen/%.o)
 	@mkdir -p $(@D)
 	$(CXX) $(CXXFLAGS) $^ -o $@ $(MGLIBS)
 
+# The CGAL Heat_method_3 peer of the applications (scripts/apps.sh; needs Eigen); not in `all`.
+$(BUILD)/bin/cgal-heat: peer/cgal-heat.cpp
+	@mkdir -p $(@D)
+	$(CXX) $(CXXFLAGS) -DCGAL_EIGEN3_ENABLED -I/usr/include/eigen3 $< -o $@ $(MGLIBS)
+
 $(BUILD)/obj/tests/%.o: core/tests/%.c $(wildcard core/tests/*.h) core/include/dt2.h
 	@mkdir -p $(@D)
 	$(CC) $(CFLAGS) -Icore/tests -c $< -o $@

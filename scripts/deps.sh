@@ -3,7 +3,7 @@
 set -eu
 PKGS="gcc g++ make pkg-config libsuitesparse-dev liblapacke-dev libopenblas-dev \
 libcgal-dev libgmp-dev libmpfr-dev libboost-dev gnuplot-nox libcmocka-dev \
-libinih-dev libmatheval-dev valgrind python3"
+libinih-dev libmatheval-dev valgrind python3 libeigen3-dev"
 missing=""
 for p in $PKGS; do
     dpkg -s "$p" >/dev/null 2>&1 || missing="$missing $p"
