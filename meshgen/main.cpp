@@ -179,16 +179,17 @@ Kind kind_of(const Args &a)
 
 int ico_frequency(double h) { return int(std::max(1.0, std::ceil(ICOSA_EDGE / h - 1e-9))); }
 
-// Estimated vertex count, for the cap (calibrated on the default families,
-// where it is within about 10% of the result; see README.md).
+// Estimated vertex count, for the cap.  Calibrated on the default families
+// (level 5: disk 90189 vs 92.1k estimated, concave 90540 vs 92.8k, sphere
+// 167719 vs 168.9k).
 double estimate_nv(const Args &a, const mg::Domain &raw, double h, int ico_n)
 {
     switch (kind_of(a)) {
     case ICOSPHERE: return 10.0 * double(ico_n) * double(ico_n) + 2.0;
-    case IMPLICIT: return 2.9 * 4 * M_PI / (h * h);
+    case IMPLICIT: return 2.1 * 4 * M_PI / (h * h);
     case PLANAR:
     default:
-        return 2.1 * mg::domain_area(raw) / (h * h) +
+        return 2.55 * mg::domain_area(raw) / (h * h) +
                mg::domain_perimeter(raw) / (a.boundary_spacing * h);
     }
 }
@@ -433,6 +434,13 @@ std::string g(double v, int prec)
     return b;
 }
 
+// Shortest of %.15g / %.17g that reads back as v.
+std::string exact(double v)
+{
+    const std::string s = g(v, 15);
+    return std::strtod(s.c_str(), nullptr) == v ? s : g(v, 17);
+}
+
 void check_cap(const Args &a, const mg::Domain &raw, double h, int ico_n)
 {
     const double est = estimate_nv(a, raw, h, ico_n);
@@ -489,8 +497,8 @@ int run(const Args &a)
         const mg::Stats s = mg::mesh_stats(m);
         if (a.verbose) print_stats(path.c_str(), m, secs);
         char row[512];
-        std::snprintf(row, sizeof row, "%d\t%.17g\t%zu\t%zu\t%zu\t%ld\t%.6g\t%.6g\t%.4f\t%.4f\t%.4f\t%.3f\n", l,
-                      h, s.nv, s.ne, s.nf, s.euler, s.h_mean, s.h_max, s.angle_min, s.angle_max,
+        std::snprintf(row, sizeof row, "%d\t%s\t%zu\t%zu\t%zu\t%ld\t%.6g\t%.6g\t%.4f\t%.4f\t%.4f\t%.3f\n", l,
+                      exact(h).c_str(), s.nv, s.ne, s.nf, s.euler, s.h_mean, s.h_max, s.angle_min, s.angle_max,
                       s.obtuse_fraction, secs);
         index += row;
     }

@@ -76,7 +76,10 @@ struct Implicit {
 struct SurfaceOptions {
     double h = 0;              // target edge length; radius bound = h / sqrt(3)
     double angle_deg = 30.0;   // facet min-angle bound
-    double error_bound = 1e-10;  // relative to bound_radius (CGAL's default 1e-3 is far too loose)
+    // Implicit_surface_3 error bound, relative to bound_radius.  CGAL's
+    // default 1e-3 is coarser than the facet geometry at small h.  Measured
+    // at h = 0.025 (42k vertices): 1e-8 2.3 s, 1e-10 3.0 s, 1e-12 9.0 s.
+    double error_bound = 1e-8;
     unsigned seed = 1;         // CGAL's default random generator
 };
 
