@@ -309,8 +309,9 @@ static void test_set_lengths(void **state)
     free(l); free(a0); free(c0);
 }
 
-/* Connectivity + geometry for ~600k edges must stay well under a second. */
-static void test_build_speed(void **state)
+/* A ~600k-edge mesh builds with the right counts (its time is printed; timing is
+ * measured by the benchmark, never asserted in a test). */
+static void test_build_large(void **state)
 {
     tu_soup s = tu_soup_square(447, 0.3, 0, 12);
     dt2_mesh *m;
@@ -323,7 +324,7 @@ static void test_build_speed(void **state)
     dt = (double)(t1.tv_sec - t0.tv_sec) + 1e-9 * (double)(t1.tv_nsec - t0.tv_nsec);
     printf("mesh_build: %d vertices, %d edges, %d faces in %.3f s\n", m->nv, m->ne, m->nf, dt);
     assert_true(m->ne > 600000);
-    if (!getenv("DT2_NO_TIMING")) assert_true(dt < 2.0);   /* set it under valgrind */
+    assert_int_equal(m->nv - m->ne + m->nf, 1);
     dt2_mesh_free(&m);
     tu_soup_free(&s);
 }
@@ -339,7 +340,7 @@ int main(void)
         cmocka_unit_test(test_read_good_and_roundtrip),
         cmocka_unit_test(test_stats_known),
         cmocka_unit_test(test_set_lengths),
-        cmocka_unit_test(test_build_speed),
+        cmocka_unit_test(test_build_large),
     };
     return cmocka_run_group_tests_name("mesh", tests, NULL, NULL);
 }
