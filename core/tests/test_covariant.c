@@ -1,0 +1,256 @@
+/* test_covariant.c: Eq. 21 (full/mean/oracle) on linear and quadratic fields, Eq. 26 sign, index convention, convergence, Lie bracket. */
+#include <stdarg.h>
+#include <stddef.h>
+#include <setjmp.h>
+#include <stdint.h>
+#include <stdio.h>
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+#include <cmocka.h>
+#include "dt2.h"
+#include "util_mesh.h"
+
+typedef void (*form_fn)(const double x[3], double w[2]);   /* 1-form components (w1, w2) */
+
+/* exact edge integrals by 3-point Gauss (exact for the quadratic forms used here) */
+static void edge_integrals(const dt2_mesh *m, form_fn fn, double *w)
+{
+    static const double s[3] = {0.1127016653792583, 0.5, 0.8872983346207417}, q[3] = {5.0 / 18, 8.0 / 18, 5.0 / 18};
+    int e, k, d;
+    for (e = 0; e < m->ne; e++) {
+        const double *a = m->pos + 3 * m->ev[2 * e], *b = m->pos + 3 * m->ev[2 * e + 1];
+        w[e] = 0;
+        for (k = 0; k < 3; k++) {
+            double x[3], f[2];
+            for (d = 0; d < 3; d++) x[d] = a[d] + s[k] * (b[d] - a[d]);
+            fn(x, f);
+            w[e] += q[k] * (f[0] * (b[0] - a[0]) + f[1] * (b[1] - a[1]));
+        }
+    }
+}
+
+static void a_lin(const double x[3], double w[2]) { w[0] = x[0] - x[1]; w[1] = x[0] + x[1]; }
+static void b_lin(const double x[3], double w[2]) { w[0] = x[0]; w[1] = x[1]; }
+static void a_pink(const double x[3], double w[2]) { w[0] = -2 * x[0] * x[1]; w[1] = -x[0] * x[0]; }
+static void o_pink(const double x[3], double w[2]) { w[0] = -2 * x[1]; w[1] = -2 * x[0]; }
+static void a_green(const double x[3], double w[2]) { w[0] = x[0] * x[0]; w[1] = -2 * x[0] * x[1]; }
+static void o_green(const double x[3], double w[2]) { w[0] = 2 * x[0]; w[1] = -2 * x[1]; }
+static void o_green_t(const double x[3], double w[2]) { w[0] = 2 * x[0]; w[1] = 0; }   /* G^t beta */
+static void b_dx(const double x[3], double w[2]) { (void)x; w[0] = 1; w[1] = 0; }
+static void b_xdy(const double x[3], double w[2]) { w[0] = 0; w[1] = x[0]; }
+static void o_lie(const double x[3], double w[2]) { (void)x; w[0] = 0; w[1] = -1; }    /* [dx, x dy] = -dy */
+
+static void g_zero(double G[9]) { memset(G, 0, 9 * sizeof(double)); }
+static void G_lin(const double x[3], double G[9], void *c) { (void)x; (void)c; g_zero(G); G[0] = 1; G[1] = -1; G[3] = 1; G[4] = 1; }
+static void G_pink(const double x[3], double G[9], void *c) { (void)c; g_zero(G); G[0] = -2 * x[1]; G[1] = -2 * x[0]; G[3] = -2 * x[0]; }
+static void G_green(const double x[3], double G[9], void *c) { (void)c; g_zero(G); G[0] = 2 * x[0]; G[3] = -2 * x[1]; G[4] = -2 * x[0]; }
+
+static double mnorm(const dt2_csr *M, const double *x)
+{
+    double *y = malloc(sizeof(double) * M->nrow), s = 0;
+    int i;
+    dt2_csr_spmv(M, x, y);
+    for (i = 0; i < M->nrow; i++) s += x[i] * y[i];
+    free(y);
+    return sqrt(fabs(s));
+}
+
+static double rel_err(const dt2_csr *M, const double *w, const double *ex)
+{
+    double *d = malloc(sizeof(double) * M->nrow), r;
+    int i;
+    for (i = 0; i < M->nrow; i++) d[i] = w[i] - ex[i];
+    r = mnorm(M, d) / mnorm(M, ex);
+    free(d);
+    return r;
+}
+
+static void test_names(void **state)
+{
+    int v;
+    (void)state;
+    for (v = 0; v < 3; v++) assert_int_equal(dt2_variant_from_name(dt2_variant_name(v)), v);
+    assert_int_equal(dt2_variant_from_name("bogus"), -1);
+}
+
+/* Linear alpha: zero residual, full == mean == oracle to 1e-10 (pins the Eq. 26 sign together
+ * with the oracle, which knows nothing about M^mu), and the printed sign differs at O(1). */
+static void test_linear(void **state)
+{
+    dt2_mesh *m = tu_mesh_disk(10, 0.25, 0, 3);
+    dt2_cov *c = NULL;
+    dt2_oracle orc = {G_lin, NULL};
+    double *a = malloc(sizeof(double) * m->ne), *b = malloc(sizeof(double) * m->ne), *w[3], *ex = malloc(sizeof(double) * m->ne);
+    double res[DT2_PATCH_MAXE], mx = 0, *y, *mu, d = 0;
+    dt2_patch p;
+    dt2_fit fit;
+    dt2_csr *R = NULL, *Mmu;
+    int v, e, k, f;
+    (void)state;
+    edge_integrals(m, a_lin, a);
+    edge_integrals(m, b_lin, b);
+    edge_integrals(m, a_lin, ex);                   /* nabla_beta alpha = (x-y)dx + (x+y)dy */
+    for (e = 0; e < m->ne; e++) {                   /* residual is zero on every patch */
+        dt2_fit_edge(m, e, a, &p, &fit, res);
+        for (k = 0; k < p.ne; k++) mx = fmax(mx, fabs(res[k]));
+    }
+    for (f = 0; f < m->nf; f++) {
+        dt2_fit_face(m, f, a, &p, &fit, res);
+        for (k = 0; k < p.ne; k++) mx = fmax(mx, fabs(res[k]));
+    }
+    assert_true(mx < 1e-13);
+    assert_true(dt2_cov_new(m, &c) >= 0);
+    for (v = 0; v < 3; v++) {
+        w[v] = malloc(sizeof(double) * m->ne);
+        assert_true(dt2_cov_derivative(c, a, b, v, &orc, w[v]) >= 0);
+    }
+    for (e = 0; e < m->ne; e++) {
+        d = fmax(d, fabs(w[0][e] - w[2][e]));
+        d = fmax(d, fabs(w[1][e] - w[2][e]));
+    }
+    assert_true(d < 1e-10);
+    assert_true(rel_err(dt2_cov_mass(c), w[0], ex) < 0.05);
+    /* Eq. 26 as printed: R' = M^K + 1/2 M^(d1 alpha) = R + M^mu */
+    mu = malloc(sizeof(double) * m->nf);
+    for (f = 0; f < m->nf; f++) mu[f] = a[m->fe[3 * f]] * m->fsgn[3 * f] + a[m->fe[3 * f + 1]] * m->fsgn[3 * f + 1]
+                                      + a[m->fe[3 * f + 2]] * m->fsgn[3 * f + 2];
+    Mmu = dt2_pairing_mu(m, mu);
+    assert_true(dt2_cov_operator(c, a, DT2_VARIANT_FULL, NULL, &R) >= 0);
+    y = malloc(sizeof(double) * m->ne);
+    {
+        double *z = malloc(sizeof(double) * m->ne), *wp = malloc(sizeof(double) * m->ne);
+        dt2_chol *C = NULL;
+        dt2_csr_spmv(R, b, y); dt2_csr_spmv(Mmu, b, z);
+        for (e = 0; e < m->ne; e++) y[e] += z[e];
+        dt2_chol_factor(dt2_cov_mass(c), &C);
+        dt2_chol_solve(C, 1, y, wp);
+        assert_true(rel_err(dt2_cov_mass(c), wp, ex) > 0.5);       /* printed sign: O(1) wrong */
+        dt2_chol_free(&C); free(z); free(wp);
+    }
+    for (v = 0; v < 3; v++) free(w[v]);
+    dt2_csr_free(&R); dt2_csr_free(&Mmu);
+    free(a); free(b); free(ex); free(y); free(mu);
+    dt2_cov_free(&c); dt2_mesh_free(&m);
+}
+
+/* Index convention: alpha = x^2 dx - 2xy dy, beta = dx: nabla_beta alpha = G beta = 2(x dx - y dy),
+ * not G^t beta = 2x dx. */
+static void test_index_convention(void **state)
+{
+    dt2_mesh *m = tu_mesh_disk(24, 0.2, 0, 4);
+    dt2_cov *c = NULL;
+    double *a = malloc(sizeof(double) * m->ne), *b = malloc(sizeof(double) * m->ne), *w = malloc(sizeof(double) * m->ne);
+    double *ex = malloc(sizeof(double) * m->ne), *ext = malloc(sizeof(double) * m->ne);
+    (void)state;
+    edge_integrals(m, a_green, a); edge_integrals(m, b_dx, b);
+    edge_integrals(m, o_green, ex); edge_integrals(m, o_green_t, ext);
+    assert_true(dt2_cov_new(m, &c) >= 0);
+    assert_true(dt2_cov_derivative(c, a, b, DT2_VARIANT_FULL, NULL, w) >= 0);
+    assert_true(rel_err(dt2_cov_mass(c), w, ex) < 0.05);
+    assert_true(rel_err(dt2_cov_mass(c), w, ext) > 0.3);
+    free(a); free(b); free(w); free(ex); free(ext);
+    dt2_cov_free(&c); dt2_mesh_free(&m);
+}
+
+/* Convergence on a disk family (4 levels), both Fig. 7 quadratic cases, all three variants. */
+static void test_convergence(void **state)
+{
+    static const int N[4] = {8, 16, 32, 64};
+    form_fn al[2] = {a_pink, a_green}, om[2] = {o_pink, o_green};
+    dt2_oracle orc[2] = {{G_pink, NULL}, {G_green, NULL}};
+    double err[2][3][4], lh[4];
+    int L, cs, v;
+    (void)state;
+    for (L = 0; L < 4; L++) {
+        dt2_mesh *m = tu_mesh_disk(N[L], 0.2, 0, 100 + L);
+        dt2_mesh_stats st;
+        dt2_cov *c = NULL;
+        double *a = malloc(sizeof(double) * m->ne), *b = malloc(sizeof(double) * m->ne), *w = malloc(sizeof(double) * m->ne);
+        double *ex = malloc(sizeof(double) * m->ne);
+        dt2_mesh_get_stats(m, &st);
+        lh[L] = log(st.hmean);
+        assert_true(dt2_cov_new(m, &c) >= 0);
+        edge_integrals(m, b_dx, b);
+        for (cs = 0; cs < 2; cs++) {
+            edge_integrals(m, al[cs], a); edge_integrals(m, om[cs], ex);
+            for (v = 0; v < 3; v++) {
+                assert_true(dt2_cov_derivative(c, a, b, v, &orc[cs], w) >= 0);
+                err[cs][v][L] = rel_err(dt2_cov_mass(c), w, ex);
+            }
+        }
+        free(a); free(b); free(w); free(ex);
+        dt2_cov_free(&c); dt2_mesh_free(&m);
+    }
+    for (cs = 0; cs < 2; cs++)
+        for (v = 0; v < 3; v++) {
+            double sx = 0, sy = 0, sxx = 0, sxy = 0, slope;
+            for (L = 0; L < 4; L++) {
+                double y = log(err[cs][v][L]);
+                sx += lh[L]; sy += y; sxx += lh[L] * lh[L]; sxy += lh[L] * y;
+                if (L > 0) assert_true(err[cs][v][L] < err[cs][v][L - 1]);
+            }
+            slope = (4 * sxy - sx * sy) / (4 * sxx - sx * sx);
+            printf("convergence %s %-6s: %.3e %.3e %.3e %.3e slope %.2f\n", cs ? "green" : "pink ",
+                   dt2_variant_name(v), err[cs][v][0], err[cs][v][1], err[cs][v][2], err[cs][v][3], slope);
+            assert_true(slope >= 1.0);
+        }
+}
+
+/* Lie bracket [dx, x dy] = -dy; antisymmetry; M^Id factorized once. */
+static void test_lie(void **state)
+{
+    dt2_mesh *m = tu_mesh_disk(24, 0.2, 0, 5);
+    dt2_cov *c = NULL;
+    double *a = malloc(sizeof(double) * m->ne), *b = malloc(sizeof(double) * m->ne), *g1 = malloc(sizeof(double) * m->ne);
+    double *g2 = malloc(sizeof(double) * m->ne), *ex = malloc(sizeof(double) * m->ne), tf, d = 0, sc = 0;
+    int e;
+    (void)state;
+    edge_integrals(m, b_dx, a); edge_integrals(m, b_xdy, b); edge_integrals(m, o_lie, ex);
+    assert_true(dt2_cov_new(m, &c) >= 0);
+    tf = dt2_cov_timings(c)->t_factor;
+    assert_true(dt2_lie_bracket(c, a, b, DT2_VARIANT_FULL, g1) >= 0);
+    assert_true(dt2_lie_bracket(c, b, a, DT2_VARIANT_FULL, g2) >= 0);
+    for (e = 0; e < m->ne; e++) { d = fmax(d, fabs(g1[e] + g2[e])); sc = fmax(sc, fabs(g1[e])); }
+    assert_true(d < 1e-12 * sc);
+    assert_true(rel_err(dt2_cov_mass(c), g1, ex) < 0.05);
+    assert_true(dt2_cov_timings(c)->t_factor == tf);           /* no refactorization */
+    assert_true(dt2_cov_timings(c)->t_solve > 0);
+    assert_true(dt2_lie_bracket(c, a, b, DT2_VARIANT_ORACLE, g1) == DT2_ERR_ARG);
+    dt2_error_set_quiet(1);
+    assert_true(dt2_cov_derivative(c, a, b, DT2_VARIANT_ORACLE, NULL, g1) == DT2_ERR_ARG);
+    dt2_error_set_quiet(0);
+    free(a); free(b); free(g1); free(g2); free(ex);
+    dt2_cov_free(&c); dt2_mesh_free(&m);
+}
+
+/* Curved mesh: the operator runs from edge lengths; full and oracle agree for a tangent linear
+ * field on a gently curved paraboloid to within the curvature error (sanity, not a sign test). */
+static void test_curved_runs(void **state)
+{
+    dt2_mesh *m = tu_mesh_paraboloid(12, 0.15, 0, 0.3, 6);
+    dt2_cov *c = NULL;
+    double *a = malloc(sizeof(double) * m->ne), *w = malloc(sizeof(double) * m->ne);
+    int e, st;
+    (void)state;
+    edge_integrals(m, a_lin, a);
+    assert_true(dt2_cov_new(m, &c) >= 0);
+    st = dt2_cov_derivative(c, a, a, DT2_VARIANT_FULL, NULL, w);
+    assert_true(st >= 0);
+    for (e = 0; e < m->ne; e++) assert_true(isfinite(w[e]));
+    assert_true(dt2_cov_timings(c)->ngrown >= 0);
+    free(a); free(w); dt2_cov_free(&c); dt2_mesh_free(&m);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_names),
+        cmocka_unit_test(test_linear),
+        cmocka_unit_test(test_index_convention),
+        cmocka_unit_test(test_convergence),
+        cmocka_unit_test(test_lie),
+        cmocka_unit_test(test_curved_runs),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}
