@@ -632,13 +632,6 @@ static int cmd_ellipticity(const opts *o)
 /* Lie bracket (Sec. 6.2, Fig. 5)                                          */
 /* ---------------------------------------------------------------------- */
 
-/* Until core/src/covariant.c lands the bracket entry points may be missing:
- * weak references keep the tool linking, and the command says so. */
-#pragma weak dt2_cov_new
-#pragma weak dt2_cov_free
-#pragma weak dt2_cov_mass
-#pragma weak dt2_lie_bracket
-
 typedef struct { double R, r, zamp; } torus_t;
 
 static void torus_uv(const torus_t *T, const double *p, double *u, double *v)
@@ -710,10 +703,6 @@ static int cmd_bracket(const opts *o)
     T.R = o->R; T.r = o->r; T.zamp = o->zamp;
     variant = dt2_variant_from_name(o->variant ? o->variant : "full");
     if (variant != DT2_VARIANT_FULL && variant != DT2_VARIANT_MEAN) { fprintf(stderr, "dt2-apps: bracket --variant full|mean\n"); usage(); }
-    if (!dt2_lie_bracket || !dt2_cov_new) {
-        fprintf(stderr, "dt2-apps: bracket: dt2_lie_bracket is not in this build (core/src/covariant.c missing)\n");
-        return 1;
-    }
     m = load(o);
     dt2_mesh_get_stats(m, &ms);
     a = xcalloc((size_t)m->ne, sizeof(double)); b = xcalloc((size_t)m->ne, sizeof(double));
