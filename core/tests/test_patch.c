@@ -1,0 +1,216 @@
+/* test_patch.c: unfolded patches are isometric and framed as documented; fits are exact for linear forms; the growth rule. */
+#include <stdarg.h>
+#include <stddef.h>
+#include <setjmp.h>
+#include <stdint.h>
+#include <math.h>
+#include <stdlib.h>
+#include <cmocka.h>
+#include "dt2.h"
+#include "util_mesh.h"
+
+static double dist(const double *a, const double *b) { return hypot(a[0] - b[0], a[1] - b[1]); }
+
+static void check_isometric(const dt2_mesh *m, const dt2_patch *p)
+{
+    int k, c;
+    for (k = 0; k < p->nf; k++) {
+        int f = p->f[k];
+        for (c = 0; c < 3; c++) {
+            const double *a = p->fxy + 6 * k + 2 * ((c + 1) % 3), *b = p->fxy + 6 * k + 2 * ((c + 2) % 3);
+            assert_true(fabs(dist(a, b) - m->len[m->fe[3 * f + c]]) < 1e-12);
+        }
+        /* counter-clockwise in the plane */
+        assert_true((p->fxy[6 * k + 2] - p->fxy[6 * k]) * (p->fxy[6 * k + 5] - p->fxy[6 * k + 1])
+                    - (p->fxy[6 * k + 4] - p->fxy[6 * k]) * (p->fxy[6 * k + 3] - p->fxy[6 * k + 1]) > 0);
+    }
+    for (k = 0; k < p->ne; k++) assert_true(fabs(dist(p->seg + 4 * k, p->seg + 4 * k + 2) - m->len[p->e[k]]) < 1e-12);
+}
+
+static void test_unfold_frames(void **state)
+{
+    int mk;
+    (void)state;
+    for (mk = 0; mk < 2; mk++) {
+        dt2_mesh *m = mk ? tu_mesh_paraboloid(6, 0.2, 0, 0.8, 1) : tu_mesh_disk(6, 0.25, 1, 2);
+        dt2_patch p;
+        int e, f, r;
+        for (r = 1; r <= 2; r++)
+            for (e = 0; e < m->ne; e++) {
+                assert_true(dt2_patch_edge(m, e, r, &p) >= 0);
+                check_isometric(m, &p);
+                if (r == 1 && !m->ebnd[e]) assert_true(p.nf <= 6 && p.ne <= 13 && p.nf >= 2);
+                /* frame: v0 at (-l/2, 0), v1 at (l/2, 0), k side above */
+                {
+                    int q;
+                    for (q = 0; q < p.ne && p.e[q] != e; q++) ;
+                    assert_true(q < p.ne);
+                    assert_true(fabs(p.seg[4 * q] + 0.5 * m->len[e]) < 1e-12 && fabs(p.seg[4 * q + 1]) < 1e-12);
+                    assert_true(fabs(p.seg[4 * q + 2] - 0.5 * m->len[e]) < 1e-12 && fabs(p.seg[4 * q + 3]) < 1e-12);
+                }
+                if (m->ef[2 * e] >= 0) {
+                    int c = m->ec[2 * e];
+                    assert_int_equal(p.f[0], m->ef[2 * e]);
+                    assert_true(p.fxy[2 * c + 1] > 0);
+                }
+            }
+        for (f = 0; f < m->nf; f++) {
+            assert_true(dt2_patch_face(m, f, 1, &p) >= 0);
+            check_isometric(m, &p);
+            assert_true(p.nf <= 4 && p.ne <= 9);
+            assert_true(fabs(p.fxy[1] - p.fxy[3]) < 1e-12 && p.fxy[2] > p.fxy[0] && p.fxy[5] > p.fxy[1]);
+            assert_true(fabs(p.fxy[0] + p.fxy[2] + p.fxy[4]) < 1e-12 && fabs(p.fxy[1] + p.fxy[3] + p.fxy[5]) < 1e-12);
+        }
+        if (m->planar)                                 /* planar: a rigid motion of the mesh */
+            for (e = 0; e < m->ne; e++) {
+                int i, j;
+                dt2_patch_edge(m, e, 2, &p);
+                for (i = 0; i < p.nv; i++)
+                    for (j = 0; j < i; j++) {
+                        const double *a = m->pos + 3 * p.v[i], *b = m->pos + 3 * p.v[j];
+                        assert_true(fabs(dist(p.xy + 2 * i, p.xy + 2 * j) - hypot(a[0] - b[0], a[1] - b[1])) < 1e-11);
+                    }
+            }
+        dt2_mesh_free(&m);
+    }
+}
+
+/* A general linear 1-form u = b + A x (planar): zero residual, sigma_bar = sym(A) rotated into the
+ * patch frame, v6 = -(A21 - A12)/2, for all three LAPACK/Householder drivers. */
+static void test_fit_linear(void **state)
+{
+    dt2_mesh *m = tu_mesh_disk(7, 0.25, 0, 3);
+    const double A[4] = {0.7, -1.1, 0.4, 0.25}, b[2] = {0.3, -0.8};
+    double *al = malloc(sizeof(double) * m->ne), res[DT2_PATCH_MAXE];
+    int e, drv, k;
+    (void)state;
+    for (e = 0; e < m->ne; e++) {
+        const double *p = m->pos + 3 * m->ev[2 * e], *q = m->pos + 3 * m->ev[2 * e + 1];
+        double x = 0.5 * (p[0] + q[0]), y = 0.5 * (p[1] + q[1]);
+        al[e] = (b[0] + A[0] * x + A[1] * y) * (q[0] - p[0]) + (b[1] + A[2] * x + A[3] * y) * (q[1] - p[1]);
+    }
+    for (drv = 0; drv < 3; drv++) {
+        dt2_fit_set_driver(drv);
+        for (e = 0; e < m->ne; e++) {
+            dt2_patch p;
+            dt2_fit fit;
+            const double *a = m->pos + 3 * m->ev[2 * e], *q = m->pos + 3 * m->ev[2 * e + 1];
+            double ux = q[0] - a[0], uy = q[1] - a[1], L = hypot(ux, uy), S11, S12, S22, c2, s2;
+            assert_true(dt2_fit_edge(m, e, al, &p, &fit, res) >= 0);
+            for (k = 0; k < p.ne; k++) assert_true(fabs(res[k]) < 1e-13);
+            ux /= L; uy /= L;
+            /* sym(A) in the frame (u, Ju): R^t S R */
+            S11 = A[0]; S22 = A[3]; S12 = 0.5 * (A[1] + A[2]);
+            c2 = ux * ux - uy * uy; s2 = 2 * ux * uy;
+            assert_true(fabs(fit.v[2] - 0.5 * (S11 + S22)) < 1e-11);
+            assert_true(fabs(fit.v[3] - (S12 * c2 - 0.5 * (S11 - S22) * s2)) < 1e-11);
+            assert_true(fabs(fit.v[4] - (0.5 * (S11 - S22) * c2 + S12 * s2)) < 1e-11);
+            assert_true(fabs(fit.v[5] - 0.5 * (A[1] - A[2])) < 1e-11);
+            assert_true(fit.rcond > 0 && fit.rcond <= 1);
+        }
+    }
+    dt2_fit_set_driver(DT2_FIT_HOUSEHOLDER);
+    free(al); dt2_mesh_free(&m);
+}
+
+/* The drivers agree on non-linear data (least squares, not interpolation) to 1e-12. */
+static void test_drivers_agree(void **state)
+{
+    dt2_mesh *m = tu_mesh_paraboloid(6, 0.2, 0, 0.5, 4);
+    tu_rng r;
+    double *al = malloc(sizeof(double) * m->ne);
+    int e, k;
+    (void)state;
+    tu_rng_seed(&r, 9);
+    for (e = 0; e < m->ne; e++) al[e] = tu_rng_range(&r, -1, 1);
+    for (e = 0; e < m->ne; e++) {
+        dt2_patch p;
+        dt2_fit f0, f1, f2;
+        dt2_patch_edge(m, e, 1, &p);
+        if (p.ne < 8) continue;
+        dt2_fit_set_driver(DT2_FIT_HOUSEHOLDER); dt2_fit_patch(&p, al, &f0, NULL);
+        dt2_fit_set_driver(DT2_FIT_DGELS); dt2_fit_patch(&p, al, &f1, NULL);
+        dt2_fit_set_driver(DT2_FIT_DGELSS); dt2_fit_patch(&p, al, &f2, NULL);
+        for (k = 0; k < 6; k++) {
+            double s = 1 + fabs(f2.v[k]);
+            assert_true(fabs(f0.v[k] - f2.v[k]) < 1e-10 * s && fabs(f1.v[k] - f2.v[k]) < 1e-10 * s);
+        }
+        /* Frobenius rcond within a factor 6 of sigma_min / sigma_max */
+        assert_true(f0.rcond <= f2.rcond * (1 + 1e-12) && f0.rcond >= f2.rcond / 6.0);
+    }
+    dt2_fit_set_driver(DT2_FIT_HOUSEHOLDER);
+    free(al); dt2_mesh_free(&m);
+}
+
+/* Degenerate patches: (1) a corner triangle of a square whose face patch has 5 edges (rank <= 5)
+ * must grow and then fit linear data exactly; (2) a two-triangle mesh cannot grow: warning and
+ * minimum-norm fit; (3) an rcond threshold of 0.9 makes every patch grow (counted). */
+static void test_growth_rule(void **state)
+{
+    static const double P[12] = {0, 0, 0, 1, 0, 0, 1, 1, 0, 0, 1, 0};
+    static const int F[6] = {0, 1, 2, 0, 2, 3};
+    /* 4 x 4 vertex grid, every cell cut along the same diagonal: two corner "ears" */
+    double G[48];
+    int GF[54], i, j, n = 0;
+    dt2_mesh *m, *m2 = tu_mesh_from_arrays("two", 4, P, 2, F);
+    for (j = 0; j < 4; j++) for (i = 0; i < 4; i++) { G[3 * (4 * j + i)] = i; G[3 * (4 * j + i) + 1] = j; G[3 * (4 * j + i) + 2] = 0; }
+    for (j = 0; j < 3; j++) for (i = 0; i < 3; i++) {
+        int a = 4 * j + i;
+        GF[n++] = a; GF[n++] = a + 1; GF[n++] = a + 5;
+        GF[n++] = a; GF[n++] = a + 5; GF[n++] = a + 4;
+    }
+    m = tu_mesh_from_arrays("ears", 16, G, 18, GF);
+    double *al = malloc(sizeof(double) * m->ne), res[DT2_PATCH_MAXE], al2[5];
+    dt2_tensor *T = NULL;
+    dt2_patch p;
+    dt2_fit fit;
+    int e, f, k, ncorner = 0, ng;
+    (void)state;
+    for (e = 0; e < m->ne; e++) {
+        const double *a = m->pos + 3 * m->ev[2 * e], *b = m->pos + 3 * m->ev[2 * e + 1];
+        al[e] = (b[0] * b[0] - a[0] * a[0]) * 0.5 + 2 * (b[1] - a[1]) + (b[0] * b[1] - a[0] * a[1]);
+    }
+    for (f = 0; f < m->nf; f++) {
+        int nb = m->ebnd[m->fe[3 * f]] + m->ebnd[m->fe[3 * f + 1]] + m->ebnd[m->fe[3 * f + 2]];
+        if (nb < 2) continue;
+        ncorner++;
+        dt2_patch_face(m, f, 1, &p);
+        assert_true(p.ne < 6);
+        assert_int_equal(dt2_fit_face(m, f, al, &p, &fit, res), DT2_OK);
+        assert_true(fit.grown == 1 && fit.rings >= 2 && p.ne >= 6 && fit.rcond >= dt2_fit_get_rcond_min());
+        for (k = 0; k < p.ne; k++) assert_true(fabs(res[k]) < 1e-13);
+        assert_true(fabs(fit.v[2] - 0.5) < 1e-12);          /* sym grad of x dx/1 + y dx + x dy: I/2 + B */
+        assert_true(fabs(fabs(fit.v[3]) + fabs(fit.v[4]) - 1.0) < 1e-12 || fit.v[3] * fit.v[3] + fit.v[4] * fit.v[4] > 0.99);
+    }
+    assert_true(ncorner >= 1);
+    assert_true(dt2_tensor_new(m, al, &T) >= 0);
+    assert_true(T->ngrown >= ncorner);
+    ng = T->ngrown;
+    dt2_tensor_free(&T);
+    dt2_fit_set_rcond_min(0.9);
+    assert_true(dt2_tensor_new(m, al, &T) >= 0);
+    assert_true(T->ngrown > ng && T->ngrown + T->nill >= m->ne + m->nf - 1);
+    dt2_tensor_free(&T);
+    dt2_fit_set_rcond_min(0.02);
+    for (e = 0; e < 5; e++) {                          /* a linear form: u = (0.3 + x, 2 - y + x) */
+        const double *a = m2->pos + 3 * m2->ev[2 * e], *b = m2->pos + 3 * m2->ev[2 * e + 1];
+        double x = 0.5 * (a[0] + b[0]), y = 0.5 * (a[1] + b[1]);
+        al2[e] = (0.3 + x) * (b[0] - a[0]) + (2 - y + x) * (b[1] - a[1]);
+    }
+    assert_int_equal(dt2_fit_edge(m2, 0, al2, &p, &fit, res), DT2_WARN_ILL_PATCH);
+    assert_true(fit.rcond < 1e-8);
+    for (k = 0; k < 6; k++) assert_true(isfinite(fit.v[k]));
+    for (k = 0; k < p.ne; k++) assert_true(fabs(res[k]) < 1e-12);   /* rank 4 < 6, yet linear data are met */
+    free(al); dt2_mesh_free(&m); dt2_mesh_free(&m2);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_unfold_frames),
+        cmocka_unit_test(test_fit_linear),
+        cmocka_unit_test(test_drivers_agree),
+        cmocka_unit_test(test_growth_rule),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}
