@@ -397,7 +397,7 @@ static int cmd_heat(const opts *o)
     }
     if (o->peer) peer = read_peer(o, m->nv, &tps, &tpl);
     if (o->header)
-        printf("mesh\tnv\th\tsigma\tvariant\tbc\ttscale\teps\tsource\trel_l2\trel_max\taspect_fit\taspect_exact\tlevel\tnpts\tdpeer\tt_setup\tt_solve\n");
+        printf("mesh\tnv\th\tsigma\tvariant\tbc\ttscale\teps\tsource\trel_l2\trel_max\taspect_fit\taspect_exact\tlevel\tnpts\tdpeer\tzneg\tt_setup\tt_solve\n");
     for (k = 0; k < nvar; k++) {
         dt2_heat *h = NULL;
         dt2_heat_opts ho;
@@ -424,9 +424,9 @@ static int cmd_heat(const opts *o)
             for (v = 0; v < m->nv; v++) { emax = fmax(emax, fabs(dvar[variants[k]][v] - peer[v])); dmax = fmax(dmax, fabs(peer[v])); }
             dp = dmax > 0 ? emax / dmax : NAN;
         }
-        printf("%s\t%d\t%.6e\t%s\t%s\t%s\t%.6e\t%.6e\t%d\t%.6e\t%.6e\t%.6e\t%.6e\t%.6e\t%d\t%.6e\t%.6e\t%.6e\n",
+        printf("%s\t%d\t%.6e\t%s\t%s\t%s\t%.6e\t%.6e\t%d\t%.6e\t%.6e\t%.6e\t%.6e\t%.6e\t%d\t%.6e\t%.6e\t%.6e\t%.6e\n",
                base(o->mesh), m->nv, ms.hmean, lab, vname[variants[k]], o->bc ? o->bc : "robin", o->tscale,
-               st->eps, src, l2, mx, asp, aspect_ex, lev, npts, dp, st->t_setup, tsolve);
+               st->eps, src, l2, mx, asp, aspect_ex, lev, npts, dp, (double)st->nzneg / m->nv, st->t_setup, tsolve);
         dt2_heat_free(&h);
     }
     if (peer) {
@@ -436,9 +436,9 @@ static int cmd_heat(const opts *o)
             errors(m, s0, peer, ex, &l2, &mx);
             if (lev > 0 && !strcmp(o->exact, "plane")) asp = levelset_aspect(m, peer, src, lev, &npts);
         }
-        printf("%s\t%d\t%.6e\t%s\t%s\t%s\t%.6e\t%.6e\t%d\t%.6e\t%.6e\t%.6e\t%.6e\t%.6e\t%d\t%.6e\t%.6e\t%.6e\n",
+        printf("%s\t%d\t%.6e\t%s\t%s\t%s\t%.6e\t%.6e\t%d\t%.6e\t%.6e\t%.6e\t%.6e\t%.6e\t%d\t%.6e\t%.6e\t%.6e\t%.6e\n",
                base(o->mesh), m->nv, ms.hmean, lab, "cgal", "neumann", 1.0, ms.hmean * ms.hmean, src, l2, mx, asp,
-               aspect_ex, lev, npts, 0.0, tps, tpl);
+               aspect_ex, lev, npts, 0.0, NAN, tps, tpl);
     }
     if (o->dist_out) {
         FILE *fp = fopen(o->dist_out, "w");

@@ -521,6 +521,7 @@ typedef struct {
     double t_setup;  /* seconds: assembly + factorizations */
     double t_solve;  /* seconds: all dt2_heat_distance calls */
     int nsolve;      /* number of dt2_heat_distance calls */
+    int nzneg;       /* last call: vertices with z <= 0 after step 1 (lost maximum principle) */
 } dt2_heat_stats;
 typedef struct dt2_heat dt2_heat;
 void dt2_heat_opts_default(dt2_heat_opts *o);   /* paper, robin, tscale 1 */

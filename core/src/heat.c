@@ -223,6 +223,8 @@ int dt2_heat_distance(dt2_heat *h, int nsrc, const int *src, double *dist)
         if (useN && useD) for (v = 0; v < m->nv; v++) dist[v] *= 0.5;   /* Robin: the average */
         memcpy(z, dist, (size_t)m->nv * sizeof(double));
     }
+    h->st.nzneg = 0;
+    for (v = 0; v < m->nv; v++) h->st.nzneg += !(z[v] > 0);
     /* step 2a: X = -grad z / |grad z| per face (Euclidean or sigma norm), b = div X */
     for (v = 0; v < m->nv; v++) b[v] = 0.0;
     for (f = 0; f < m->nf; f++) {

@@ -1,0 +1,39 @@
+# apps_conv.gp: convergence plots of the applications (data from scripts/apps_report.py):
+# heat_conv.png (anisotropic heat, both variants), tscale.png, poisson_conv.png, bracket_conv.png.
+#   gnuplot -e "resdir='results/apps'; outdir='plots/apps'" plots/apps_conv.gp
+if (!exists("resdir")) resdir = "results/apps"
+if (!exists("outdir")) outdir = "plots/apps"
+pd = resdir."/plotdata/"
+pngterm = strstrt(GPVAL_TERMINALS, "pngcairo") > 0 ? "pngcairo" : "png"
+set terminal @pngterm size 760,520 enhanced font "Sans,10"
+set logscale xy; set grid; set format y "10^{%L}"
+set key outside right top font ",9"
+set xlabel "h (mean edge length)"
+
+set output outdir."/heat_conv.png"
+set title "Anisotropic heat method on the disk: relative L2 error vs exact distance"
+set ylabel "relative L2 error"
+ratios = "1 0.5 0.3 0.2 0.1"
+cols = "#000000 #1f77b4 #2ca02c #ff7f0e #d62728"
+plot for [i=1:5] pd."heat_metric_".word(ratios,i).".dat" using 1:2 with linespoints lw 2 pt 7 lc rgb word(cols,i) title "metric, ratio ".word(ratios,i), \
+     for [i=1:5] pd."heat_paper_".word(ratios,i).".dat" using 1:2 with linespoints lw 1 dt 2 pt 6 lc rgb word(cols,i) title "paper, ratio ".word(ratios,i)
+
+set output outdir."/tscale.png"
+set title "Time-step factor T (eps = T h_sigma^2), ratio 0.3, metric variant"
+ts = "4 16 64"
+plot pd."heat_metric_0.3.dat" using 1:2 with linespoints lw 2 pt 7 title "T = 1 (paper)", \
+     for [t in ts] pd."tscale_metric_".t.".dat" using 1:2 with linespoints lw 2 pt 7 title "T = ".t, \
+     x*x*20 dt 3 lc rgb "grey" title "h^2", x*0.3 dt 4 lc rgb "grey" title "h"
+
+set output outdir."/poisson_conv.png"
+set title "-div(sigma grad u) = f on the disk (Dirichlet)"
+set ylabel "error"
+plot for [c in "const kbar face"] pd."poisson_".c.".dat" using 1:2 with linespoints lw 2 pt 7 title c." L2", \
+     for [c in "const kbar face"] pd."poisson_".c.".dat" using 1:3 with linespoints lw 1 dt 2 pt 6 title c." max", \
+     x*x*0.3 dt 3 lc rgb "grey" title "h^2"
+
+set output outdir."/bracket_conv.png"
+set title "Lie bracket torus example: relative M^{Id} error of [alpha, z beta]"
+set ylabel "relative error"
+plot for [v in "full mean"] pd."bracket_".v.".dat" using 1:2 with linespoints lw 2 pt 7 title v, \
+     x*x*2 dt 3 lc rgb "grey" title "h^2"

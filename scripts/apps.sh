@@ -1,0 +1,157 @@
+#!/usr/bin/env bash
+# apps.sh: the application families of the paper (Secs. 5.1, 6.2, 6.3; Figs. 4-6), measured.
+#
+#   scripts/apps.sh [--full] [--jobs N] [--no-build]
+#
+# Meshes go to meshes/apps/ (meshgen disk/sphere; tools/param-mesh torus, icosphere,
+# ellipsoid), rows to results/apps/*.tsv (one dt2-apps call per row), the Markdown
+# section to results/apps/section.md and the plots to plots/apps/ (plots/apps_*.gp).
+#   poisson.tsv      -div(sigma grad u) = f on the disk, Dirichlet: constant sigma, sigma =
+#                    I + Kbar(d0 w) (tensor core's H^Kbar) and the per-face analytic sigma
+#   ellipticity.tsv  H^sigma sign / diagonal dominance / Cholesky for constant and Kbar tensors
+#   refusal.txt      the Poisson solver on a non-PSD tensor (must exit 1 with a clear line)
+#   heat_aniso.tsv   heat method vs the exact anisotropic distance, ratios 1 .. 0.1, both step-2
+#                    variants; heat_tscale.tsv the time-step factor sweep (ratio 0.3)
+#   heat_iso.tsv     sigma = I on the disk and the sphere, with CGAL Heat_method_3 as a peer
+#   bracket.tsv      the torus Lie bracket example, full and mean tensors
+#   fig4_*.seg, fig6_*.vtk  iso-contours (Fig. 4) and curvature-driven distances (Fig. 6)
+# --full adds one finer level to each family.  --jobs N runs N dt2-apps calls at once
+# (default: nproc).  Environment: BUILD (default build), PYTHON (default python3).
+set -u
+cd "$(dirname "$0")/.." || exit 2
+FULL=0 JOBS="" NO_BUILD=0
+while [ $# -gt 0 ]; do
+    case "$1" in
+        --full) FULL=1 ;;
+        --jobs) [ $# -ge 2 ] || { echo "apps.sh: --jobs needs a value" >&2; exit 2; }; JOBS=$2; shift ;;
+        --jobs=*) JOBS=${1#*=} ;;
+        --no-build) NO_BUILD=1 ;;
+        -h|--help) sed -n '2,20p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
+        *) echo "apps.sh: unknown argument '$1' (see --help)" >&2; exit 2 ;;
+    esac
+    shift
+done
+[ -z "$JOBS" ] && JOBS=$(nproc 2>/dev/null || echo 2)
+case "$JOBS" in ''|*[!0-9]*|0) echo "apps.sh: --jobs must be a positive integer" >&2; exit 2 ;; esac
+BUILD=${BUILD:-build}
+PY=${PYTHON:-python3}
+B=$BUILD/bin
+APPS=$B/dt2-apps MESHGEN=$B/meshgen PARAM=$B/param-mesh CGAL=$B/cgal-heat
+M=meshes/apps R=results/apps P=plots/apps
+say() { [ "${CI:-}" = true ] || echo "apps.sh: $*" >&2; }
+die() { echo "apps.sh: $*" >&2; exit 1; }
+
+if [ "$NO_BUILD" = 0 ]; then
+    ./scripts/deps.sh || die "deps.sh failed"
+    make --no-print-directory -s BUILD="$BUILD" "$APPS" "$PARAM" "$MESHGEN" "$CGAL" >&2 || die "build failed"
+fi
+for x in "$APPS" "$PARAM" "$MESHGEN"; do [ -x "$x" ] || die "missing $x (make BUILD=$BUILD all)"; done
+HAVE_CGAL=0; [ -x "$CGAL" ] && HAVE_CGAL=1
+mkdir -p "$M" "$R" "$P" "$R/tmp"
+rm -f "$R"/tmp/*
+
+# ---- meshes --------------------------------------------------------------
+NDISK=4; NSPH=3; TORI="24 48 96"; ICO="2 3 4 5"
+[ "$FULL" = 1 ] && { NDISK=5; NSPH=4; TORI="24 48 96 192"; ICO="2 3 4 5 6"; }
+say "meshes"
+if [ ! -f "$M/disk/level$((NDISK - 1)).off" ]; then
+    rm -rf "$M/disk"; "$MESHGEN" disk --levels "$NDISK" --h0 0.1 -o "$M/disk" >/dev/null || die "meshgen disk"
+fi
+if [ ! -f "$M/sphere/level$((NSPH - 1)).off" ]; then
+    rm -rf "$M/sphere"; "$MESHGEN" sphere --levels "$NSPH" --h0 0.2 -o "$M/sphere" >/dev/null || die "meshgen sphere"
+fi
+for n in $TORI; do
+    [ -f "$M/torus$n.off" ] || "$PARAM" torus --nu "$n" --nv $((n * 2 / 5)) --R 1 --r 0.4 -o "$M/torus$n.off" || die "param-mesh torus"
+done
+for l in $ICO; do [ -f "$M/ico$l.off" ] || "$PARAM" ellipsoid --level "$l" -o "$M/ico$l.off" || die "param-mesh ico"; done
+[ -f "$M/fig6_torus.off" ] || "$PARAM" torus --nu 160 --nv 48 --R 1 --r 0.3 -o "$M/fig6_torus.off" || die "param-mesh"
+[ -f "$M/fig6_ellipsoid.off" ] || "$PARAM" ellipsoid --level 5 --a 1 --b 0.6 --c 0.35 -o "$M/fig6_ellipsoid.off" || die "param-mesh"
+DISKS=$(seq 0 $((NDISK - 1)))
+SPHS=$(seq 0 $((NSPH - 1)))
+
+# ---- job list: one line = one command writing one tmp file ---------------
+J=$R/tmp/jobs.txt; : > "$J"
+job() { local out=$1; shift; printf '%s > %s 2>%s.err\n' "$*" "$R/tmp/$out" "$R/tmp/$out" >> "$J"; }
+for l in $DISKS; do
+    d=$M/disk/level$l.off
+    for c in const kbar face; do job "poisson.$c.$l" "$APPS" poisson --mesh "$d" --case "$c" --no-header; done
+    for r in 1 0.5 0.3 0.2 0.1; do
+        job "aniso.$r.$l" "$APPS" heat --mesh "$d" --ratio "$r" --exact plane --no-header
+    done
+    for t in 4 16 64; do job "tscale.$t.$l" "$APPS" heat --mesh "$d" --ratio 0.3 --tscale "$t" --exact plane --no-header; done
+done
+for n in $TORI; do
+    for v in full mean; do job "bracket.$v.$n" "$APPS" bracket --mesh "$M/torus$n.off" --R 1 --r 0.4 --variant "$v" --no-header; done
+done
+# ellipticity on the level-1 disk
+d=$M/disk/level1.off
+for a in 0 30; do for r in 1 0.5 0.2 0.1 0.05 0.01; do
+    job "ell.c$a.$r" "$APPS" ellipticity --mesh "$d" --ratio "$r" --angle "$a" --no-header
+done; done
+job "ell.neg" "$APPS" ellipticity --mesh "$d" --tensor 1,0,-0.5 --no-header
+for s in 0.5 1 1.2 1.5 2 3; do
+    job "ell.kbar.$s" "$APPS" ellipticity --mesh "$d" --case kbar --wscale "$s" --no-header
+    job "ell.face.$s" "$APPS" ellipticity --mesh "$d" --case face --wscale "$s" --no-header
+done
+# Fig. 4 contours (level 1) and Fig. 6 (curvature-driven vs isotropic)
+for r in 1 0.5 0.3 0.2 0.1; do
+    job "fig4.$r" "$APPS" heat --mesh "$d" --ratio "$r" --exact plane --contour-out "$R/fig4_$r.seg" --contour-step 0.1 --no-header
+done
+job "fig6.torus" "$APPS" heat --mesh "$M/fig6_torus.off" --curvature 0.1 --source 0 --vtk "$R/fig6_torus.vtk" --no-header
+job "fig6.torus.iso" "$APPS" heat --mesh "$M/fig6_torus.off" --iso --source 0 --vtk "$R/fig6_torus_iso.vtk" --no-header
+job "fig6.ell" "$APPS" heat --mesh "$M/fig6_ellipsoid.off" --curvature 0.1 --source-xyz 1,0,0 --vtk "$R/fig6_ellipsoid.vtk" --no-header
+job "fig6.ell.iso" "$APPS" heat --mesh "$M/fig6_ellipsoid.off" --iso --source-xyz 1,0,0 --vtk "$R/fig6_ellipsoid_iso.vtk" --no-header
+
+# isotropic: disk and sphere with the CGAL peer (same mesh, same source vertex)
+iso_job() {   # name mesh exact xyz
+    local name=$1 mesh=$2 ex=$3 xyz=$4 src peer=""
+    src=$("$APPS" heat --mesh "$mesh" --iso --source-xyz "$xyz" --variant paper --no-header | cut -f9) || die "$mesh"
+    if [ "$HAVE_CGAL" = 1 ]; then
+        "$CGAL" "$mesh" "$src" > "$R/tmp/$name.cgal" || die "cgal-heat $mesh"
+        peer="--peer $R/tmp/$name.cgal"
+    fi
+    job "iso.$name.robin" "$APPS" heat --mesh "$mesh" --iso --variant paper --exact "$ex" --source "$src" --nsrc 3 $peer --no-header
+    job "iso.$name.neumann" "$APPS" heat --mesh "$mesh" --iso --variant paper --bc neumann --exact "$ex" --source "$src" --nsrc 3 --no-header
+}
+say "CGAL peer runs"
+for l in $DISKS; do iso_job "disk$l" "$M/disk/level$l.off" plane 0,0,0; done
+for l in $SPHS; do iso_job "sphere$l" "$M/sphere/level$l.off" sphere 0,0,1; done
+for l in $ICO; do iso_job "ico$l" "$M/ico$l.off" sphere 0,0,1; done
+
+say "$(wc -l < "$J") runs on $JOBS jobs"
+xargs -P "$JOBS" -I{} sh -c '{}' < "$J"
+bad=0
+for e in "$R"/tmp/*.err; do
+    case "$e" in *poisson.*|*aniso.*|*tscale.*|*bracket.*|*ell.*|*fig*|*iso.*) ;; esac
+    if [ -s "$e" ]; then echo "apps.sh: $(basename "$e" .err): $(head -1 "$e")" >&2; bad=1; fi
+done
+
+# ---- collect --------------------------------------------------------------
+hdr() { "$APPS" "$@" 2>/dev/null | head -1; }
+cat_rows() { local out=$1 pat=$2; shift 2; { hdr "$@"; for f in $(ls "$R"/tmp/$pat 2>/dev/null | grep -v '\.err$' | sort -V); do cat "$f"; done; } > "$R/$out"; }
+D0=$M/disk/level0.off
+cat_rows poisson.tsv 'poisson.*' poisson --mesh "$D0" --case const
+cat_rows heat_aniso.tsv 'aniso.*' heat --mesh "$D0" --ratio 0.5 --exact plane
+cat_rows heat_tscale.tsv 'tscale.*' heat --mesh "$D0" --ratio 0.3 --exact plane
+cat_rows heat_iso.tsv 'iso.*' heat --mesh "$D0" --iso --variant paper --exact plane
+cat_rows bracket.tsv 'bracket.*' bracket --mesh "$M/torus24.off"
+cat_rows ellipticity.tsv 'ell.*' ellipticity --mesh "$D0"
+cat_rows fig46.tsv 'fig*' heat --mesh "$D0" --iso
+# refusal: a non-PSD tensor must be refused with one clear line and exit 1
+{
+    "$APPS" poisson --mesh "$d" --case face --wscale 2 --no-header; echo "exit status $?"
+    "$APPS" poisson --mesh "$d" --case kbar --wscale 3 --no-header; echo "exit status $?"
+    "$APPS" heat --mesh "$d" --tensor 1,0,-0.5 --no-header; echo "exit status $?"
+} > "$R/refusal.txt" 2>&1
+
+# ---- report and plots -------------------------------------------------------
+say "report"
+"$PY" scripts/apps_report.py "$R" "$P" || die "apps_report.py failed"
+if command -v gnuplot >/dev/null 2>&1; then
+    for g in plots/apps_*.gp; do gnuplot -e "resdir='$R'; outdir='$P'" "$g" || { echo "apps.sh: $g failed" >&2; bad=1; }; done
+else
+    echo "apps.sh: gnuplot not found; plots skipped" >&2
+fi
+rm -rf "$R/tmp"
+say "done: $R/section.md"
+exit $bad

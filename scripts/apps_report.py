@@ -1,0 +1,320 @@
+#!/usr/bin/env python3
+"""apps_report.py: results/apps/*.tsv -> results/apps/section.md (tables, rates, verdicts) and plot data.
+
+    scripts/apps_report.py RESDIR PLOTDIR
+
+Rates are least-squares slopes of log(error) against log(h) over all levels
+("LS") and between the two finest levels ("last").  Plot data go to
+RESDIR/plotdata/ for plots/apps_*.gp.  Standard library only.
+"""
+import csv
+import math
+import os
+import sys
+
+
+def read(path):
+    if not os.path.exists(path):
+        return []
+    with open(path) as fp:
+        rows = list(csv.DictReader(fp, delimiter="\t"))
+    for r in rows:
+        for k, v in list(r.items()):
+            try:
+                r[k] = float(v) if any(c in v for c in ".en") and k not in ("mesh", "sigma", "variant", "bc", "case") else int(v)
+            except (TypeError, ValueError):
+                pass
+    return rows
+
+
+def f(x, fmt="%.3e"):
+    if isinstance(x, (int, float)) and not (isinstance(x, float) and math.isnan(x)):
+        return fmt % x
+    return "n/a"
+
+
+def slope(hs, es):
+    pts = [(math.log(h), math.log(e)) for h, e in zip(hs, es) if h > 0 and e > 0 and not math.isnan(e)]
+    if len(pts) < 2:
+        return float("nan")
+    n = len(pts)
+    mx = sum(p[0] for p in pts) / n
+    my = sum(p[1] for p in pts) / n
+    sxx = sum((p[0] - mx) ** 2 for p in pts)
+    return sum((p[0] - mx) * (p[1] - my) for p in pts) / sxx if sxx > 0 else float("nan")
+
+
+def rates(rows, key):
+    rows = sorted(rows, key=lambda r: -r["h"])
+    hs = [r["h"] for r in rows]
+    es = [r[key] for r in rows]
+    return slope(hs, es), slope(hs[-2:], es[-2:]) if len(rows) >= 2 else float("nan")
+
+
+def ratio_of(sig):
+    # "ratio0.3@0" -> 0.3
+    return float(sig[5:].split("@")[0]) if sig.startswith("ratio") else 1.0
+
+
+def table(head, rows):
+    out = ["| " + " | ".join(head) + " |", "|" + "---|" * len(head)]
+    out += ["| " + " | ".join(str(c) for c in r) + " |" for r in rows]
+    return "\n".join(out)
+
+
+def write_series(pd, name, pts):
+    with open(os.path.join(pd, name), "w") as fp:
+        for p in pts:
+            fp.write("\t".join("%.6e" % x for x in p) + "\n")
+
+
+def vtk_to_tri(src, dst, field):
+    """dt2-apps VTK -> gnuplot pm3d blocks (one triangle = two scans of two points)."""
+    if not os.path.exists(src):
+        return False
+    with open(src) as fp:
+        tok = fp.read().split("\n")
+    i = 0
+    pts, tris, vals = [], [], {}
+    while i < len(tok):
+        line = tok[i].split()
+        if line and line[0] == "POINTS":
+            n = int(line[1])
+            pts = [list(map(float, tok[i + 1 + k].split())) for k in range(n)]
+            i += n
+        elif line and line[0] == "POLYGONS":
+            n = int(line[1])
+            tris = [list(map(int, tok[i + 1 + k].split()[1:])) for k in range(n)]
+            i += n
+        elif line and line[0] == "SCALARS":
+            name = line[1]
+            n = len(pts)
+            vals[name] = [float(tok[i + 2 + k]) for k in range(n)]
+            i += n + 1
+        i += 1
+    if field not in vals:
+        return False
+    d = vals[field]
+    with open(dst, "w") as fp:
+        for t in tris:
+            a, b, c = (pts[t[0]], pts[t[1]], pts[t[2]])
+            fp.write("%g %g %g %g\n%g %g %g %g\n\n" % (*a, d[t[0]], *b, d[t[1]]))
+            fp.write("%g %g %g %g\n%g %g %g %g\n\n\n" % (*c, d[t[2]], *c, d[t[2]]))
+    return True
+
+
+def main():
+    if len(sys.argv) != 3:
+        sys.stderr.write("usage: apps_report.py RESDIR PLOTDIR\n")
+        return 2
+    R, P = sys.argv[1], sys.argv[2]
+    pd = os.path.join(R, "plotdata")
+    os.makedirs(pd, exist_ok=True)
+    md = ["## Applications: generalized Laplacian, anisotropic heat geodesics, Lie bracket", "",
+          "Produced by `scripts/apps.sh` (driver `dt2-apps`; conventions in `docs/applications.md`). "
+          "Rates are least-squares slopes of log(error) vs log(h) over all levels (LS) and between "
+          "the two finest levels (last); h is the mean edge length.", ""]
+
+    # ---------------- Poisson ----------------
+    po = read(os.path.join(R, "poisson.tsv"))
+    md += ["### Generalized Laplacian: -div(sigma grad u) = f on the unit disk, Dirichlet (Sec. 5.1)", "",
+           "u = exp(x) sin 2y + x y^2.  `const`: sigma = [[1, 0.3], [0.3, 0.4]].  `kbar`: sigma = I + "
+           "Kbar(d0 w), w = 0.3 exp(x) cos y, with H^sigma = H^Id + the tensor core's App. C H^Kbar "
+           "(`dt2_hsigma_Kbar`, the paper's star-conjugate J Hess(w) J; divergence-free).  `face`: the "
+           "same continuous sigma sampled at face centroids (`dt2_aniso_weights`).  Errors are absolute "
+           "(L2 with vertex areas; max over vertices).  linprec = max |Delta^sigma z| / max |H| at "
+           "interior vertices for a linear z.", ""]
+    prow, verdict = [], []
+    for c in ("const", "kbar", "face"):
+        rs = sorted([r for r in po if r.get("case") == c], key=lambda r: -r["h"])
+        if not rs:
+            continue
+        s2, l2 = rates(rs, "l2")
+        sm, lm = rates(rs, "max")
+        for r in rs:
+            prow.append([c, r["nv"], f(r["h"]), f(r["l2"]), f(r["max"]), f(r["linprec"], "%.1e")])
+        prow.append([c, "**rate**", "", "LS %.2f / last %.2f" % (s2, l2), "LS %.2f / last %.2f" % (sm, lm),
+                     ""])
+        write_series(pd, "poisson_%s.dat" % c, [(r["h"], r["l2"], r["max"]) for r in rs])
+        verdict.append("`%s`: L2 rate %.2f, max rate %.2f (%s); linear precision residual %s at the finest level."
+                       % (c, s2, sm, "second order" if s2 > 1.8 else "below second order",
+                          f(rs[-1]["linprec"], "%.1e")))
+    md += [table(["case", "nv", "h", "L2 error", "max error", "linprec"], prow), ""]
+    md += ["Verdict: " + " ".join(verdict), "",
+           "Linear precision (Sec. 2.4): with the tensor core's divergence-free H^Kbar it holds to "
+           "round-off; the per-face sampled tensor is not divergence-free discretely and only "
+           "approximates it (residual shrinks with h).  Pinned by `test_aniso` "
+           "(`test_linear_precision_kbar`, `test_tensor_core_agrees`).", ""]
+
+    # ---------------- ellipticity ----------------
+    el = read(os.path.join(R, "ellipticity.tsv"))
+    if el:
+        md += ["### Ellipticity check (Sec. 5.1), level-1 disk", "",
+               "`nneg`: edges with H_e < 0; `sufficient`: H >= 0, so Delta^sigma is diagonally dominant "
+               "with a non-negative diagonal (PSD); `tensor_nbad`: faces whose tangential tensor is not "
+               "PSD (-1: no per-face tensor, H only); `chol_pd`: the Dirichlet block of Delta^sigma is "
+               "positive definite (CHOLMOD LL^t).", ""]
+        er = [[r["sigma"], r["nneg"], f(r["frac_neg"], "%.3f"), f(r["hmin"]), r["ndd_fail"], r["sufficient"],
+               r["tensor_nbad"], r["chol_pd"]] for r in el]
+        md += [table(["sigma", "nneg", "frac neg", "min H", "rows not DD", "sufficient", "tensor_nbad",
+                      "chol_pd"], er), ""]
+        aniso_nd = [r for r in el if r["sigma"].startswith("ratio") and r["nneg"] > 0 and r["chol_pd"] == 1]
+        md += ["Verdict: diagonal dominance is only sufficient: %d of the constant PSD tensors above lose it "
+               "(negative weights) while Delta^sigma stays positive definite; indefinite tensors fail both "
+               "and are refused by the solver:" % len(aniso_nd), ""]
+    ref = os.path.join(R, "refusal.txt")
+    if os.path.exists(ref):
+        md += ["```", open(ref).read().rstrip(), "```", ""]
+
+    # ---------------- anisotropic heat ----------------
+    ha = read(os.path.join(R, "heat_aniso.tsv"))
+    if ha:
+        md += ["### Anisotropic heat method vs the exact distance (Sec. 6.3, Fig. 4)", "",
+               "Unit disk, source at the centre vertex, sigma = diag(1, ratio) (larger magnitude along x), "
+               "exact d(x) = sqrt(x^T sigma^-1 x); eps = (mean edge length in sigma^-1)^2, Robin step 1 "
+               "(mean of Neumann and Dirichlet).  `paper`: step 2 unchanged (Euclidean normalization, "
+               "cotan Laplacian); `metric`: |grad z|_sigma normalization and Delta^sigma.  Errors relative "
+               "(L2 with vertex areas; max).  Aspect: minor/major axis of the conic fitted to the level "
+               "set d = 0.6 (exact: sqrt(ratio)).", ""]
+        hrow, summary = [], {}
+        for var in ("paper", "metric"):
+            for ratio in (1.0, 0.5, 0.3, 0.2, 0.1):
+                rs = sorted([r for r in ha if r["variant"] == var and abs(ratio_of(r["sigma"]) - ratio) < 1e-9],
+                            key=lambda r: -r["h"])
+                if not rs:
+                    continue
+                s2, l2 = rates(rs, "rel_l2")
+                sm, _ = rates(rs, "rel_max")
+                summary[(var, ratio)] = (rs, s2, sm)
+                hrow.append([var, "%g" % ratio] + [f(r["rel_l2"], "%.4f") for r in rs] +
+                            ["%.2f" % s2, "%.2f" % sm, f(rs[-1]["aspect_fit"], "%.4f"), f(rs[-1]["aspect_exact"], "%.4f")])
+                write_series(pd, "heat_%s_%g.dat" % (var, ratio), [(r["h"], r["rel_l2"], r["rel_max"]) for r in rs])
+        nlev = max(len(v[0]) for v in summary.values())
+        lev = sorted({r["h"] for r in ha}, reverse=True)
+        md += [table(["variant", "ratio"] + ["rel L2, h=%.4f" % h for h in lev[:nlev]] +
+                     ["LS rate L2", "LS rate max", "aspect (finest)", "aspect exact"], hrow), ""]
+        ts = read(os.path.join(R, "heat_tscale.tsv"))
+        trow = []
+        for var in ("paper", "metric"):
+            for t in sorted({r["tscale"] for r in ts}):
+                rs = sorted([r for r in ts if r["variant"] == var and r["tscale"] == t], key=lambda r: -r["h"])
+                s2, _ = rates(rs, "rel_l2")
+                trow.append([var, "%g" % t] + [f(r["rel_l2"], "%.4f") for r in rs] + ["%.2f" % s2])
+                write_series(pd, "tscale_%s_%g.dat" % (var, t), [(r["h"], r["rel_l2"]) for r in rs])
+        for var in ("paper", "metric"):
+            if (var, 0.3) in summary:
+                rs, s2, _ = summary[(var, 0.3)]
+                trow.insert(0 if var == "paper" else len([x for x in trow if x[0] == "paper"]),
+                            [var, "1"] + [f(r["rel_l2"], "%.4f") for r in rs] + ["%.2f" % s2])
+        if trow:
+            md += ["Time-step factor (eps = T x the paper's), ratio 0.3, relative L2 error per level:", "",
+                   table(["variant", "T"] + ["h=%.4f" % h for h in lev[:nlev]] + ["LS rate"], trow), ""]
+        # verdicts
+        met = [summary[k] for k in summary if k[0] == "metric"]
+        pap = [summary[(v, r)] for (v, r) in summary if v == "paper" and r < 1]
+        if met and pap:
+            mworst = max(v[0][-1]["rel_l2"] for v in met)
+            mrate = min(v[1] for v in met)
+            pbest = min(v[0][-1]["rel_l2"] for v in pap)
+            prate = max(v[1] for v in pap)
+            tsm = [x for x in trow if x[0] == "metric" and x[1] != "1"]
+            best_t = max(tsm, key=lambda x: float(x[-1])) if tsm else None
+            md += ["Verdict, `metric`: converges to the exact anisotropic distance in the sense that the "
+                   "error is small at every ratio (finest level: at most %.2f%% relative L2) and does not "
+                   "grow with anisotropy, but with the paper's time step eps = h_sigma^2 the decay stalls "
+                   "(smallest LS rate %.2f) - the same plateau as the isotropic heat method (ratio 1 row, "
+                   "and CGAL below).  With a larger factor it converges: T = %s gives LS rate %s."
+                   % (100 * mworst, mrate, best_t[1] if best_t else "n/a", best_t[-1] if best_t else "n/a"), "",
+                   "Verdict, `paper`: does not converge for ratio < 1: the relative L2 error stays at "
+                   "%.1f%% or more on the finest level (largest LS rate %.2f), because normalizing grad z "
+                   "in the Euclidean norm makes |grad phi| = 1 instead of |grad phi|_sigma = 1; the level "
+                   "sets are ellipses of roughly the right orientation but the wrong aspect ratio and scale "
+                   "(aspect column)." % (100 * pbest, prate), ""]
+        md += ["![Fig. 4](../../plots/apps/fig4.png)", "", "![heat convergence](../../plots/apps/heat_conv.png)", ""]
+
+    # ---------------- isotropic + CGAL ----------------
+    hi = read(os.path.join(R, "heat_iso.tsv"))
+    if hi:
+        md += ["### Isotropic sanity and the CGAL Heat_method_3 peer", "",
+               "sigma = I, same mesh and source vertex for all rows.  disk: exact |x - x0|; sphere "
+               "(meshgen irregular) and ico (icosphere): great-circle distance.  `cgal`: CGAL "
+               "Heat_method_3 (t = h^2, Neumann, default direct Laplacian).  dpeer = max |d - d_cgal| / "
+               "max d_cgal.  Times in seconds: setup = assembly + factorization, solve = one source "
+               "(factorization reused).", ""]
+        irow = []
+        def fam(mesh):
+            return "disk" if mesh.startswith("level") and "sphere" not in mesh else mesh
+        for r in hi:
+            irow.append([r["mesh"], r["nv"], f(r["h"], "%.4f"), r["variant"], r["bc"], f(r["rel_l2"], "%.4f"),
+                         f(r["rel_max"], "%.4f"), f(r["dpeer"], "%.1e"), f(r["t_setup"], "%.4f"), f(r["t_solve"], "%.5f")])
+        md += [table(["mesh", "nv", "h", "method", "bc", "rel L2", "rel max", "dpeer", "t setup", "t solve"], irow), ""]
+        neu = [r for r in hi if r["variant"] == "paper" and r["bc"] == "neumann"]
+        cg = {(r["mesh"], r["nv"]): r for r in hi if r["variant"] == "cgal"}
+        pairs = [(r, cg[(r["mesh"], r["nv"])]) for r in neu if (r["mesh"], r["nv"]) in cg]
+        rob = {(r["mesh"], r["nv"]): r for r in hi if r["variant"] == "paper" and r["bc"] == "robin"}
+        if pairs:
+            dmax = max(abs(a["rel_l2"] - b["rel_l2"]) for a, b in pairs)
+            peer = max(rob[k]["dpeer"] for k in rob if not math.isnan(rob[k]["dpeer"])) if rob else float("nan")
+            sp = [b["t_setup"] / a["t_setup"] for a, b in pairs if a["t_setup"] > 0]
+            so = [b["t_solve"] / a["t_solve"] for a, b in pairs if a["t_solve"] > 0]
+            md += ["Verdict: with the same boundary condition as CGAL (Neumann) our isotropic distance and "
+                   "CGAL's agree to %.1e in relative L2 error against the exact distance on every mesh; the "
+                   "Robin rows differ from CGAL by at most %.1e (max, relative) near the boundary.  CGAL/ours "
+                   "time ratio: setup %.2f-%.2f, solve %.2f-%.2f.  Both show the heat method's slow "
+                   "convergence at t = h^2."
+                   % (dmax, peer, min(sp), max(sp), min(so), max(so)), ""]
+
+    # ---------------- bracket ----------------
+    br = read(os.path.join(R, "bracket.tsv"))
+    if br:
+        md += ["### Lie bracket on the torus (Sec. 6.2, Fig. 5)", "",
+               "Torus R = 1, r = 0.4 (param-mesh grid); alpha = flat(d_u), beta = flat(d_v) (commuting), "
+               "z = 1 + 0.5 sin u.  dt2's bracket is [a, b] = nabla_(b#) a - nabla_(a#) b (Sec. 6.2), so "
+               "[alpha, z beta] = -alpha#(z) beta (the usual [X, zY] = X(z) Y with the opposite sign "
+               "convention).  rel err M: M^Id-norm error of the 1-form; rel err vec: L2 error of the "
+               "Whitney vector at face centroids; angle to beta (between lines) over faces where "
+               "|gamma| > 0.2 max; sign_ok: fraction of those faces with the expected orientation; "
+               "antisym = |[a,b] + [b,a]| / |[a,b]|, self = |[a,a]| / |a| (M^Id norms).", ""]
+        brow, bv = [], []
+        for v in ("full", "mean"):
+            rs = sorted([r for r in br if r["variant"] == v], key=lambda r: -r["h"])
+            if not rs:
+                continue
+            s1, l1 = rates(rs, "rel_err_M")
+            sa, _ = rates(rs, "angle_mean_deg")
+            for r in rs:
+                brow.append([v, r["nv"], f(r["h"], "%.4f"), f(r["rel_err_M"], "%.4f"), f(r["rel_err_vec"], "%.4f"),
+                             f(r["angle_mean_deg"], "%.2f"), f(r["angle_max_deg"], "%.1f"), f(r["sign_ok"], "%.3f"),
+                             f(r["antisym"], "%.1e"), f(r["self"], "%.1e")])
+            brow.append([v, "**rate**", "", "LS %.2f / last %.2f" % (s1, l1), "", "LS %.2f" % sa, "", "", "", ""])
+            write_series(pd, "bracket_%s.dat" % v, [(r["h"], r["rel_err_M"], r["angle_mean_deg"]) for r in rs])
+            bv.append("`%s`: relative error %.2f%% on the finest mesh, rate %.2f, mean angle to beta %.2f deg"
+                      % (v, 100 * rs[-1]["rel_err_M"], s1, rs[-1]["angle_mean_deg"]))
+        md += [table(["tensor", "nv", "h", "rel err M", "rel err vec", "angle mean", "angle max", "sign_ok",
+                      "antisym", "self"], brow), ""]
+        md += ["Verdict: " + "; ".join(bv) + ".  The bracket is parallel to beta with the expected sign, "
+               "and antisymmetry and [a, a] = 0 hold to round-off (also pinned by `test_bracket`).", "",
+               "![bracket](../../plots/apps/bracket_conv.png)", ""]
+
+    # ---------------- Fig. 6 ----------------
+    ok = []
+    for name in ("torus", "ellipsoid"):
+        a = vtk_to_tri(os.path.join(R, "fig6_%s_iso.vtk" % name), os.path.join(pd, "fig6_%s_iso.tri" % name), "distance_paper")
+        b = vtk_to_tri(os.path.join(R, "fig6_%s.vtk" % name), os.path.join(pd, "fig6_%s_paper.tri" % name), "distance_paper")
+        c = vtk_to_tri(os.path.join(R, "fig6_%s.vtk" % name), os.path.join(pd, "fig6_%s_metric.tri" % name), "distance_metric")
+        ok.append(a and b and c)
+    if any(ok):
+        md += ["### Curvature-driven distance (Fig. 6)", "",
+               "sigma_e = (I + 0.1 Lambda_e^2)^-1 per edge, Lambda_e the Cohen-Steiner-Morvan shape operator "
+               "averaged over the edge's two faces (`dt2_aniso_curvature_metric`), on a torus (R = 1, r = 0.3) "
+               "and an ellipsoid (1, 0.6, 0.35).  Left: isotropic heat distance; middle: curvature-driven "
+               "(paper's step 2); right: curvature-driven (metric step 2).  Distances grow faster (level sets "
+               "bunch up) where the curvature is large.  VTK files with per-vertex distances: "
+               "`results/apps/fig6_*.vtk`.", "", "![Fig. 6](../../plots/apps/fig6.png)", ""]
+    with open(os.path.join(R, "section.md"), "w") as fp:
+        fp.write("\n".join(md) + "\n")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
