@@ -72,5 +72,5 @@ for fam in $FAMS; do
         rm -f "$log"
     fi
 done
-printf 'mkmeshes: all families: %.2f s wall\n' "$(awk -v a="$total0" -v b="$(now)" 'BEGIN { print b - a }')"
+printf "mkmeshes: total (all families%s): %.2f s wall\n" "$([ "$CHECK" = 1 ] && echo ", with checks")" "$(awk -v a="$total0" -v b="$(now)" 'BEGIN { print b - a }')"
 exit $rc
