@@ -19,11 +19,13 @@ plot for [i=1:5] pd."heat_metric_".word(ratios,i).".dat" using 1:2 with linespoi
      for [i=1:5] pd."heat_paper_".word(ratios,i).".dat" using 1:2 with linespoints lw 1 dt 2 pt 6 lc rgb word(cols,i) title "paper, ratio ".word(ratios,i)
 
 set output outdir."/tscale.png"
-set title "Time-step factor T (eps = T h_sigma^2), ratio 0.3, metric variant"
+set title "Time-step factor T (eps = T h_sigma^2), metric variant: ratio 0.3 (solid), 0.1 (dashed)"
 ts = "4 16 64"
-plot pd."heat_metric_0.3.dat" using 1:2 with linespoints lw 2 pt 7 title "T = 1 (paper)", \
-     for [t in ts] pd."tscale_metric_".t.".dat" using 1:2 with linespoints lw 2 pt 7 title "T = ".t, \
-     x*x*20 dt 3 lc rgb "grey" title "h^2", x*0.3 dt 4 lc rgb "grey" title "h"
+plot pd."heat_metric_0.3.dat" using 1:2 with linespoints lw 2 pt 7 lc 1 title "0.3, T = 1 (paper)", \
+     for [i=1:3] pd."tscale_metric_0.3_".word(ts,i).".dat" using 1:2 with linespoints lw 2 pt 7 lc i+1 title "0.3, T = ".word(ts,i), \
+     pd."heat_metric_0.1.dat" using 1:2 with linespoints lw 1 dt 2 pt 6 lc 1 title "0.1, T = 1", \
+     for [i=1:3] pd."tscale_metric_0.1_".word(ts,i).".dat" using 1:2 with linespoints lw 1 dt 2 pt 6 lc i+1 title "0.1, T = ".word(ts,i), \
+     x*0.3 dt 4 lc rgb "grey" title "h"
 
 set output outdir."/poisson_conv.png"
 set title "-div(sigma grad u) = f on the disk (Dirichlet)"

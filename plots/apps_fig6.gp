@@ -1,5 +1,5 @@
 # apps_fig6.gp: Fig. 6: isotropic vs curvature-driven heat distance on a torus and an ellipsoid
-# (sigma = (I + 0.1 Lambda^2)^-1 per edge), coloured by distance with iso-bands.
+# (sigma = (I + 0.1 Lambda^2)^-1 per edge); one colour scale per shape, 16 bands = iso-distance bands.
 #   gnuplot -e "resdir='results/apps'; outdir='plots/apps'" plots/apps_fig6.gp
 if (!exists("resdir")) resdir = "results/apps"
 if (!exists("outdir")) outdir = "plots/apps"
@@ -7,13 +7,25 @@ pd = resdir."/plotdata/"
 pngterm = strstrt(GPVAL_TERMINALS, "pngcairo") > 0 ? "pngcairo" : "png"
 set terminal @pngterm size 1500,900 enhanced font "Sans,10"
 set output outdir."/fig6.png"
-set multiplot layout 2,3 title "Fig. 6: isotropic (left) vs curvature-driven distance, paper step 2 (middle) and metric step 2 (right)"
-unset key; unset border; unset xtics; unset ytics; unset ztics; unset colorbox
+set multiplot layout 2,3 title "Fig. 6: heat distance (16 colour bands over one scale per row) from a source on the outer equator / the x tip: isotropic (left), curvature-driven with the paper's step 2 (middle) and the metric step 2 (right)"
+unset key; unset border; unset xtics; unset ytics; unset ztics
 set view equal xyz
-set pm3d depthorder border lc rgb "#00000000"
-set palette defined (0 "#30123b", 0.1 "#4686fb", 0.2 "#1be5b5", 0.3 "#a4fc3c", 0.4 "#fbb938", 0.5 "#e4460a", 0.6 "#30123b", 0.7 "#4686fb", 0.8 "#1be5b5", 0.9 "#a4fc3c", 1 "#fbb938")
+set pm3d depthorder noborder
+set palette rgb 33,13,10 maxcolors 16
+unset colorbox
 do for [shape in "torus ellipsoid"] {
-    if (shape eq "torus") { set view 55, 30, 1.5 } else { set view 70, 20, 1.6 }
+    stats pd."fig6_".shape."_paper.tri" using 4 nooutput
+    dmax = STATS_max
+    stats pd."fig6_".shape."_iso.tri" using 4 nooutput
+    dmax = (STATS_max > dmax) ? STATS_max : dmax
+    stats pd."fig6_".shape."_metric.tri" using 4 nooutput
+    dmax = (STATS_max > dmax) ? STATS_max : dmax
+    set cbrange [0:dmax]
+    if (shape eq "torus") {
+        set view 50, 20, 1.5
+    } else {
+        set view 60, 340, 1.6
+    }
     do for [v in "iso paper metric"] {
         set title shape." ".v
         splot pd."fig6_".shape."_".v.".tri" using 1:2:3:4 with pm3d

@@ -11,7 +11,7 @@
 #   ellipticity.tsv  H^sigma sign / diagonal dominance / Cholesky for constant and Kbar tensors
 #   refusal.txt      the Poisson solver on a non-PSD tensor (must exit 1 with a clear line)
 #   heat_aniso.tsv   heat method vs the exact anisotropic distance, ratios 1 .. 0.1, both step-2
-#                    variants; heat_tscale.tsv the time-step factor sweep (ratio 0.3)
+#                    variants; heat_tscale.tsv the time-step factor sweep (ratios 0.3, 0.1)
 #   heat_iso.tsv     sigma = I on the disk and the sphere, with CGAL Heat_method_3 as a peer
 #   bracket.tsv      the torus Lie bracket example, full and mean tensors
 #   fig4_*.seg, fig6_*.vtk  iso-contours (Fig. 4) and curvature-driven distances (Fig. 6)
@@ -54,11 +54,14 @@ rm -f "$R"/tmp/*
 NDISK=4; NSPH=3; TORI="24 48 96"; ICO="2 3 4 5"
 [ "$FULL" = 1 ] && { NDISK=5; NSPH=4; TORI="24 48 96 192"; ICO="2 3 4 5 6"; }
 say "meshes"
-if [ ! -f "$M/disk/level$((NDISK - 1)).off" ]; then
-    rm -rf "$M/disk"; "$MESHGEN" disk --levels "$NDISK" --h0 0.1 -o "$M/disk" >/dev/null || die "meshgen disk"
+# file names carry the family: they are the "mesh" column of every table
+if [ ! -f "$M/disk$((NDISK - 1)).off" ]; then
+    rm -rf "$M/disk.d"; "$MESHGEN" disk --levels "$NDISK" --h0 0.1 -o "$M/disk.d" >/dev/null || die "meshgen disk"
+    for l in $(seq 0 $((NDISK - 1))); do cp "$M/disk.d/level$l.off" "$M/disk$l.off"; done
 fi
-if [ ! -f "$M/sphere/level$((NSPH - 1)).off" ]; then
-    rm -rf "$M/sphere"; "$MESHGEN" sphere --levels "$NSPH" --h0 0.2 -o "$M/sphere" >/dev/null || die "meshgen sphere"
+if [ ! -f "$M/sphere$((NSPH - 1)).off" ]; then
+    rm -rf "$M/sphere.d"; "$MESHGEN" sphere --levels "$NSPH" --h0 0.2 -o "$M/sphere.d" >/dev/null || die "meshgen sphere"
+    for l in $(seq 0 $((NSPH - 1))); do cp "$M/sphere.d/level$l.off" "$M/sphere$l.off"; done
 fi
 for n in $TORI; do
     [ -f "$M/torus$n.off" ] || "$PARAM" torus --nu "$n" --nv $((n * 2 / 5)) --R 1 --r 0.4 -o "$M/torus$n.off" || die "param-mesh torus"
@@ -72,19 +75,22 @@ SPHS=$(seq 0 $((NSPH - 1)))
 # ---- job list: one line = one command writing one tmp file ---------------
 J=$R/tmp/jobs.txt; : > "$J"
 job() { local out=$1; shift; printf '%s > %s 2>%s.err\n' "$*" "$R/tmp/$out" "$R/tmp/$out" >> "$J"; }
+# note: "J=FILE job ..." appends to FILE instead
 for l in $DISKS; do
-    d=$M/disk/level$l.off
+    d=$M/disk$l.off
     for c in const kbar face; do job "poisson.$c.$l" "$APPS" poisson --mesh "$d" --case "$c" --no-header; done
     for r in 1 0.5 0.3 0.2 0.1; do
         job "aniso.$r.$l" "$APPS" heat --mesh "$d" --ratio "$r" --exact plane --no-header
     done
-    for t in 4 16 64; do job "tscale.$t.$l" "$APPS" heat --mesh "$d" --ratio 0.3 --tscale "$t" --exact plane --no-header; done
+    for t in 4 16 64; do for r in 0.3 0.1; do
+        job "tscale.$r.$t.$l" "$APPS" heat --mesh "$d" --ratio "$r" --tscale "$t" --exact plane --no-header
+    done; done
 done
 for n in $TORI; do
     for v in full mean; do job "bracket.$v.$n" "$APPS" bracket --mesh "$M/torus$n.off" --R 1 --r 0.4 --variant "$v" --no-header; done
 done
 # ellipticity on the level-1 disk
-d=$M/disk/level1.off
+d=$M/disk1.off
 for a in 0 30; do for r in 1 0.5 0.2 0.1 0.05 0.01; do
     job "ell.c$a.$r" "$APPS" ellipticity --mesh "$d" --ratio "$r" --angle "$a" --no-header
 done; done
@@ -102,7 +108,9 @@ job "fig6.torus.iso" "$APPS" heat --mesh "$M/fig6_torus.off" --iso --source 0 --
 job "fig6.ell" "$APPS" heat --mesh "$M/fig6_ellipsoid.off" --curvature 0.1 --source-xyz 1,0,0 --vtk "$R/fig6_ellipsoid.vtk" --no-header
 job "fig6.ell.iso" "$APPS" heat --mesh "$M/fig6_ellipsoid.off" --iso --source-xyz 1,0,0 --vtk "$R/fig6_ellipsoid_iso.vtk" --no-header
 
-# isotropic: disk and sphere with the CGAL peer (same mesh, same source vertex)
+# isotropic: disk and sphere with the CGAL peer (same mesh, same source vertex); these
+# rows carry timings, so they run one at a time after the parallel batch
+JS=$R/tmp/jobs_serial.txt; : > "$JS"
 iso_job() {   # name mesh exact xyz
     local name=$1 mesh=$2 ex=$3 xyz=$4 src peer=""
     src=$("$APPS" heat --mesh "$mesh" --iso --source-xyz "$xyz" --variant paper --no-header | cut -f9) || die "$mesh"
@@ -110,26 +118,27 @@ iso_job() {   # name mesh exact xyz
         "$CGAL" "$mesh" "$src" > "$R/tmp/$name.cgal" || die "cgal-heat $mesh"
         peer="--peer $R/tmp/$name.cgal"
     fi
-    job "iso.$name.robin" "$APPS" heat --mesh "$mesh" --iso --variant paper --exact "$ex" --source "$src" --nsrc 3 $peer --no-header
-    job "iso.$name.neumann" "$APPS" heat --mesh "$mesh" --iso --variant paper --bc neumann --exact "$ex" --source "$src" --nsrc 3 --no-header
+    J=$JS job "iso.$name.robin" "$APPS" heat --mesh "$mesh" --iso --variant paper --exact "$ex" --source "$src" --nsrc 3 $peer --no-header
+    J=$JS job "iso.$name.neumann" "$APPS" heat --mesh "$mesh" --iso --variant paper --bc neumann --exact "$ex" --source "$src" --nsrc 3 --no-header
 }
 say "CGAL peer runs"
-for l in $DISKS; do iso_job "disk$l" "$M/disk/level$l.off" plane 0,0,0; done
-for l in $SPHS; do iso_job "sphere$l" "$M/sphere/level$l.off" sphere 0,0,1; done
+for l in $DISKS; do iso_job "disk$l" "$M/disk$l.off" plane 0,0,0; done
+for l in $SPHS; do iso_job "sphere$l" "$M/sphere$l.off" sphere 0,0,1; done
 for l in $ICO; do iso_job "ico$l" "$M/ico$l.off" sphere 0,0,1; done
 
 say "$(wc -l < "$J") runs on $JOBS jobs"
 xargs -P "$JOBS" -I{} sh -c '{}' < "$J"
+say "$(wc -l < "$JS") timed runs, one at a time"
+xargs -P 1 -I{} sh -c '{}' < "$JS"
 bad=0
 for e in "$R"/tmp/*.err; do
-    case "$e" in *poisson.*|*aniso.*|*tscale.*|*bracket.*|*ell.*|*fig*|*iso.*) ;; esac
     if [ -s "$e" ]; then echo "apps.sh: $(basename "$e" .err): $(head -1 "$e")" >&2; bad=1; fi
 done
 
 # ---- collect --------------------------------------------------------------
 hdr() { "$APPS" "$@" 2>/dev/null | head -1; }
 cat_rows() { local out=$1 pat=$2; shift 2; { hdr "$@"; for f in $(ls "$R"/tmp/$pat 2>/dev/null | grep -v '\.err$' | sort -V); do cat "$f"; done; } > "$R/$out"; }
-D0=$M/disk/level0.off
+D0=$M/disk0.off
 cat_rows poisson.tsv 'poisson.*' poisson --mesh "$D0" --case const
 cat_rows heat_aniso.tsv 'aniso.*' heat --mesh "$D0" --ratio 0.5 --exact plane
 cat_rows heat_tscale.tsv 'tscale.*' heat --mesh "$D0" --ratio 0.3 --exact plane

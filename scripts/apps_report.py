@@ -187,49 +187,65 @@ def main():
                 sm, _ = rates(rs, "rel_max")
                 summary[(var, ratio)] = (rs, s2, sm)
                 hrow.append([var, "%g" % ratio] + [f(r["rel_l2"], "%.4f") for r in rs] +
-                            ["%.2f" % s2, "%.2f" % sm, f(rs[-1]["aspect_fit"], "%.4f"), f(rs[-1]["aspect_exact"], "%.4f")])
+                            ["%.2f" % s2, "%.2f" % sm, f(rs[-1]["aspect_fit"], "%.4f"), f(rs[-1]["aspect_exact"], "%.4f"),
+                             f(max(r["zneg"] for r in rs), "%.3f")])
                 write_series(pd, "heat_%s_%g.dat" % (var, ratio), [(r["h"], r["rel_l2"], r["rel_max"]) for r in rs])
         nlev = max(len(v[0]) for v in summary.values())
         lev = sorted({r["h"] for r in ha}, reverse=True)
         md += [table(["variant", "ratio"] + ["rel L2, h=%.4f" % h for h in lev[:nlev]] +
-                     ["LS rate L2", "LS rate max", "aspect (finest)", "aspect exact"], hrow), ""]
+                     ["LS rate L2", "LS rate max", "aspect (finest)", "aspect exact", "max z<=0 frac"], hrow), "",
+               "`z<=0 frac`: fraction of vertices where the step-1 heat z is not positive (the discrete maximum "
+               "principle is lost when H^sigma has many negative weights, see the ellipticity table); there the "
+               "normalized gradient flips.", ""]
         ts = read(os.path.join(R, "heat_tscale.tsv"))
-        trow = []
-        for var in ("paper", "metric"):
-            for t in sorted({r["tscale"] for r in ts}):
-                rs = sorted([r for r in ts if r["variant"] == var and r["tscale"] == t], key=lambda r: -r["h"])
-                s2, _ = rates(rs, "rel_l2")
-                trow.append([var, "%g" % t] + [f(r["rel_l2"], "%.4f") for r in rs] + ["%.2f" % s2])
-                write_series(pd, "tscale_%s_%g.dat" % (var, t), [(r["h"], r["rel_l2"]) for r in rs])
-        for var in ("paper", "metric"):
-            if (var, 0.3) in summary:
-                rs, s2, _ = summary[(var, 0.3)]
-                trow.insert(0 if var == "paper" else len([x for x in trow if x[0] == "paper"]),
-                            [var, "1"] + [f(r["rel_l2"], "%.4f") for r in rs] + ["%.2f" % s2])
+        trow, tbest = [], {}
+        for ratio in (0.3, 0.1):
+            for var in ("paper", "metric"):
+                base_rows = summary.get((var, ratio))
+                if base_rows:
+                    trow.append([var, "%g" % ratio, "1"] + [f(r["rel_l2"], "%.4f") for r in base_rows[0]] +
+                                ["%.2f" % base_rows[1]])
+                for t in sorted({r["tscale"] for r in ts}):
+                    rs = sorted([r for r in ts if r["variant"] == var and r["tscale"] == t and
+                                 abs(ratio_of(r["sigma"]) - ratio) < 1e-9], key=lambda r: -r["h"])
+                    if not rs:
+                        continue
+                    s2, _ = rates(rs, "rel_l2")
+                    trow.append([var, "%g" % ratio, "%g" % t] + [f(r["rel_l2"], "%.4f") for r in rs] + ["%.2f" % s2])
+                    write_series(pd, "tscale_%s_%g_%g.dat" % (var, ratio, t), [(r["h"], r["rel_l2"]) for r in rs])
+                    if var == "metric":
+                        tbest.setdefault(ratio, []).append((t, s2, rs[-1]["rel_l2"]))
         if trow:
-            md += ["Time-step factor (eps = T x the paper's), ratio 0.3, relative L2 error per level:", "",
-                   table(["variant", "T"] + ["h=%.4f" % h for h in lev[:nlev]] + ["LS rate"], trow), ""]
-        # verdicts
-        met = [summary[k] for k in summary if k[0] == "metric"]
-        pap = [summary[(v, r)] for (v, r) in summary if v == "paper" and r < 1]
+            md += ["Time-step factor T (eps = T h_sigma^2; T = 1 is the paper's), relative L2 error per level:", "",
+                   table(["variant", "ratio", "T"] + ["h=%.4f" % h for h in lev[:nlev]] + ["LS rate"], trow), ""]
+        met = {k[1]: v for k, v in summary.items() if k[0] == "metric"}
+        pap = {k[1]: v for k, v in summary.items() if k[0] == "paper" and k[1] < 1}
         if met and pap:
-            mworst = max(v[0][-1]["rel_l2"] for v in met)
-            mrate = min(v[1] for v in met)
-            pbest = min(v[0][-1]["rel_l2"] for v in pap)
-            prate = max(v[1] for v in pap)
-            tsm = [x for x in trow if x[0] == "metric" and x[1] != "1"]
-            best_t = max(tsm, key=lambda x: float(x[-1])) if tsm else None
-            md += ["Verdict, `metric`: converges to the exact anisotropic distance in the sense that the "
-                   "error is small at every ratio (finest level: at most %.2f%% relative L2) and does not "
-                   "grow with anisotropy, but with the paper's time step eps = h_sigma^2 the decay stalls "
-                   "(smallest LS rate %.2f) - the same plateau as the isotropic heat method (ratio 1 row, "
-                   "and CGAL below).  With a larger factor it converges: T = %s gives LS rate %s."
-                   % (100 * mworst, mrate, best_t[1] if best_t else "n/a", best_t[-1] if best_t else "n/a"), "",
-                   "Verdict, `paper`: does not converge for ratio < 1: the relative L2 error stays at "
-                   "%.1f%% or more on the finest level (largest LS rate %.2f), because normalizing grad z "
-                   "in the Euclidean norm makes |grad phi| = 1 instead of |grad phi|_sigma = 1; the level "
-                   "sets are ellipses of roughly the right orientation but the wrong aspect ratio and scale "
-                   "(aspect column)." % (100 * pbest, prate), ""]
+            good = [r for r in met if r >= 0.2]
+            gworst = max(met[r][0][-1]["rel_l2"] for r in good) if good else float("nan")
+            grates = [met[r][1] for r in good]
+            line = ("Verdict, `metric`: close to the exact anisotropic distance for ratios 1 to 0.2 (finest "
+                    "level at most %.2f%% relative L2, level-set aspect within %.1f%% of sqrt(ratio)), but with the "
+                    "paper's eps = h_sigma^2 the error plateaus instead of vanishing (LS rates %.2f to %.2f) - the "
+                    "plateau of the isotropic heat method itself (ratio 1 row; CGAL below). "
+                    % (100 * gworst, 100 * max(abs(met[r][0][-1]["aspect_fit"] / met[r][0][-1]["aspect_exact"] - 1) for r in good),
+                       min(grates), max(grates)))
+            if 0.1 in met:
+                rs = met[0.1][0]
+                line += ("At ratio 0.1 it breaks down at T = 1 (%.1f%% on the finest level, non-monotone) because "
+                         "z <= 0 on up to %.1f%% of the vertices. " % (100 * rs[-1]["rel_l2"], 100 * max(r["zneg"] for r in rs)))
+            for ratio, lst in sorted(tbest.items(), reverse=True):
+                t, s2, e = max(lst, key=lambda x: x[1])
+                line += "Ratio %g with T = %g: LS rate %.2f, %.2f%% on the finest level. " % (ratio, t, s2, 100 * e)
+            line += ("So the metric variant converges once eps/h^2 grows (T >= 16 here; the heat method needs "
+                     "t/h^2 -> infinity as t -> 0), and never with the paper's fixed factor.")
+            md += [line, "",
+                   "Verdict, `paper`: does not converge for any ratio < 1: the relative L2 error is %.1f%% to %.1f%% "
+                   "on the finest level and independent of h (LS rates %.2f to %.2f) and of T, because "
+                   "normalizing grad z in the Euclidean norm makes |grad phi| = 1 instead of |grad phi|_sigma = 1; "
+                   "its level sets are ellipses with the right axes but the wrong aspect ratio (aspect column)."
+                   % (100 * min(v[0][-1]["rel_l2"] for v in pap.values()), 100 * max(v[0][-1]["rel_l2"] for v in pap.values()),
+                      min(v[1] for v in pap.values()), max(v[1] for v in pap.values())), ""]
         md += ["![Fig. 4](../../plots/apps/fig4.png)", "", "![heat convergence](../../plots/apps/heat_conv.png)", ""]
 
     # ---------------- isotropic + CGAL ----------------
@@ -255,14 +271,21 @@ def main():
         if pairs:
             dmax = max(abs(a["rel_l2"] - b["rel_l2"]) for a, b in pairs)
             peer = max(rob[k]["dpeer"] for k in rob if not math.isnan(rob[k]["dpeer"])) if rob else float("nan")
-            sp = [b["t_setup"] / a["t_setup"] for a, b in pairs if a["t_setup"] > 0]
-            so = [b["t_solve"] / a["t_solve"] for a, b in pairs if a["t_solve"] > 0]
+            fin = {}
+            for a, b in pairs:                       # finest mesh of each family
+                fam = a["mesh"].rstrip("0123456789.off") or a["mesh"]
+                if fam not in fin or a["nv"] > fin[fam][0]["nv"]:
+                    fin[fam] = (a, b)
+            times = "; ".join("%s (nv %d): setup %.3f s vs CGAL %.3f s, solve %.4f s vs %.4f s"
+                              % (a["mesh"], a["nv"], a["t_setup"], b["t_setup"], a["t_solve"], b["t_solve"])
+                              for a, b in fin.values())
             md += ["Verdict: with the same boundary condition as CGAL (Neumann) our isotropic distance and "
                    "CGAL's agree to %.1e in relative L2 error against the exact distance on every mesh; the "
-                   "Robin rows differ from CGAL by at most %.1e (max, relative) near the boundary.  CGAL/ours "
-                   "time ratio: setup %.2f-%.2f, solve %.2f-%.2f.  Both show the heat method's slow "
-                   "convergence at t = h^2."
-                   % (dmax, peer, min(sp), max(sp), min(so), max(so)), ""]
+                   "Robin rows differ from CGAL by at most %.1e (max, relative), near the boundary.  Both "
+                   "have the heat method's slow convergence at t = h^2 (about 1.2%% -> 0.8%% on the disk, "
+                   "2.3%% -> 0.7%% on the icosphere).  Times on the finest meshes (ours, Neumann row; one "
+                   "source, factorization reused; the machine is shared, so timings are indicative): %s."
+                   % (dmax, peer, times), ""]
 
     # ---------------- bracket ----------------
     br = read(os.path.join(R, "bracket.tsv"))

@@ -118,9 +118,7 @@ static dt2_mesh *load(const opts *o)
 {
     dt2_mesh *m = NULL;
     int st;
-    dt2_error_set_quiet(1);
     st = dt2_mesh_read(o->mesh, &m);
-    dt2_error_set_quiet(0);
     if (st < 0) { fprintf(stderr, "dt2-apps: %s\n", dt2_last_error()); exit(1); }
     return m;
 }
@@ -575,9 +573,7 @@ static int cmd_poisson(const opts *o)
         g[v] = u_fun(x, y);
         z[v] = 0.3 + 1.7 * x - 0.9 * y;
     }
-    dt2_error_set_quiet(1);
     st = (cs == 1) ? dt2_aniso_poisson(m, H, f, g, u) : dt2_aniso_poisson_field(m, &fld, f, g, u);
-    dt2_error_set_quiet(0);
     if (st < 0) fail(o, "Poisson solve");
     dt2_star0(m, s0);
     for (v = 0; v < m->nv; v++) {
@@ -618,6 +614,7 @@ static int cmd_ellipticity(const opts *o)
         if (dt2_aniso_weights(m, &fld, H) < 0) fail(o, "H^sigma");
     }
     if (dt2_aniso_ellipticity(m, H, fld.S ? &fld : NULL, &r) < 0) fail(o, "ellipticity");
+    dt2_error_set_quiet(1);                 /* the report un-silences the funnel */
     if (o->header)
         printf("mesh\tnv\tne\tsigma\tnneg\tfrac_neg\thmin\thmax\tndd_fail\tdd_margin\tsufficient\ttensor_nbad\ttensor_lmin_rel\tchol_pd\n");
     printf("%s\t%d\t%d\t%s\t%d\t%.6e\t%.6e\t%.6e\t%d\t%.6e\t%d\t%d\t%.6e\t%d\n", base(o->mesh), m->nv, m->ne, lab,
@@ -782,6 +779,7 @@ int main(int argc, char **argv)
 {
     opts o;
     parse(argc, argv, &o);
+    dt2_error_set_quiet(1);                 /* failures are printed once, by fail() */
     if (!strcmp(o.cmd, "heat")) return cmd_heat(&o);
     if (!strcmp(o.cmd, "poisson")) return cmd_poisson(&o);
     if (!strcmp(o.cmd, "ellipticity")) return cmd_ellipticity(&o);
