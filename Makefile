@@ -96,7 +96,7 @@ test: deps
 	@BUILD=$(BUILD) ./tests/run_tests.sh
 
 bench: all
-	@./scripts/bench.sh
+	@BUILD=$(BUILD) ./scripts/bench.sh
 
 gate: all
 	@./run_all.sh --gate

@@ -125,6 +125,8 @@ static void test_linear(void **state)
         for (e = 0; e < m->ne; e++) y[e] += z[e];
         dt2_chol_factor(dt2_cov_mass(c), &C);
         dt2_chol_solve(C, 1, y, wp);
+        printf("linear case: rel. error %.3e with the corrected Eq. 26 sign, %.3e with the printed one\n",
+               rel_err(dt2_cov_mass(c), w[0], ex), rel_err(dt2_cov_mass(c), wp, ex));
         assert_true(rel_err(dt2_cov_mass(c), wp, ex) > 0.5);       /* printed sign: O(1) wrong */
         dt2_chol_free(&C); free(z); free(wp);
     }
@@ -147,6 +149,8 @@ static void test_index_convention(void **state)
     edge_integrals(m, o_green, ex); edge_integrals(m, o_green_t, ext);
     assert_true(dt2_cov_new(m, &c) >= 0);
     assert_true(dt2_cov_derivative(c, a, b, DT2_VARIANT_FULL, NULL, w) >= 0);
+    printf("index convention: rel. error %.3e against G beta, %.3e against G^t beta\n",
+           rel_err(dt2_cov_mass(c), w, ex), rel_err(dt2_cov_mass(c), w, ext));
     assert_true(rel_err(dt2_cov_mass(c), w, ex) < 0.05);
     assert_true(rel_err(dt2_cov_mass(c), w, ext) > 0.3);
     free(a); free(b); free(w); free(ex); free(ext);
