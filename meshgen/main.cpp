@@ -177,7 +177,8 @@ Kind kind_of(const Args &a)
     return PLANAR;
 }
 
-int ico_frequency(double h) { return int(std::max(1.0, std::ceil(ICOSA_EDGE / h - 1e-9))); }
+// Clamped so that absurd h cannot overflow; the vertex cap rejects those.
+int ico_frequency(double h) { return int(std::min(1e6, std::max(1.0, std::ceil(ICOSA_EDGE / h - 1e-9)))); }
 
 // Estimated vertex count, for the cap.  Calibrated on the default families
 // (level 5: disk 90189 vs 92.1k estimated, concave 90540 vs 92.8k, sphere
@@ -270,6 +271,7 @@ TempFile open_temp(const std::string &final_path)
     const std::string dir = slash == std::string::npos ? "" : final_path.substr(0, slash + 1);
     const std::string base = slash == std::string::npos ? final_path : final_path.substr(slash + 1);
     std::string tmpl = dir + "." + base + ".tmp.XXXXXX";
+    if (tmpl.size() >= PATH_MAX || g_ntemps >= MAX_TRACK) throw Error("cannot write " + final_path + ": path too long");
     std::vector<char> buf(tmpl.begin(), tmpl.end());
     buf.push_back('\0');
     // block signals between creating the file and recording it
@@ -476,10 +478,12 @@ int run(const Args &a)
         return 0;
     }
     // family: check the finest level against the cap before writing anything
-    const int n0 = ico_frequency(a.h0);
-    if (double(n0) * std::ldexp(1.0, a.levels - 1) > 1e6) throw Error("--levels too large for --h0");
+    const bool ico = kind_of(a) == ICOSPHERE;
+    const int n0 = ico ? ico_frequency(a.h0) : 1;
+    const double n_fine = double(n0) * std::ldexp(1.0, a.levels - 1);
     const double h_fine = a.h0 / std::ldexp(1.0, a.levels - 1);
-    check_cap(a, raw, h_fine, n0 << (a.levels - 1));
+    if (ico && n_fine > 1e6) check_cap(a, raw, h_fine, 1000000);  // over any sane cap
+    check_cap(a, raw, h_fine, ico ? int(n_fine) : 1);
     make_dirs(a.out);
     std::vector<TempFile> files;
     std::string index =
@@ -506,7 +510,17 @@ int run(const Args &a)
     files.push_back(open_temp(ipath));
     std::fputs(index.c_str(), files.back().fp);
     close_temp(files.back());
-    for (TempFile &t : files) commit_temp(t);
+    // rename the whole family with signals blocked, so it is replaced as a unit
+    sigset_t all, old;
+    sigfillset(&all);
+    sigprocmask(SIG_BLOCK, &all, &old);
+    try {
+        for (TempFile &t : files) commit_temp(t);
+    } catch (...) {
+        sigprocmask(SIG_SETMASK, &old, nullptr);
+        throw;
+    }
+    sigprocmask(SIG_SETMASK, &old, nullptr);
     return 0;
 }
 
