@@ -104,7 +104,12 @@ meshes() {  # levels
         rm -rf "meshes/$fam"
         if [ -x scripts/mkmeshes.sh ] && [ -z "${NO_MKMESHES:-}" ]; then
             say "meshing $fam ($1 levels) with scripts/mkmeshes.sh"
-            ./scripts/mkmeshes.sh --levels "$1" "$fam" >&2 || die "scripts/mkmeshes.sh $fam failed"
+            if [ "$VERBOSE" = 1 ]; then
+                MESHGEN=$MESHGEN ./scripts/mkmeshes.sh --levels "$1" "$fam" >&2 || die "scripts/mkmeshes.sh $fam failed"
+            else
+                MESHGEN=$MESHGEN ./scripts/mkmeshes.sh --levels "$1" "$fam" > results/tmp/mkmeshes.log 2>&1 ||
+                    { cat results/tmp/mkmeshes.log >&2; die "scripts/mkmeshes.sh $fam failed"; }
+            fi
         else
             [ -x "$MESHGEN" ] || die "$MESHGEN not found (build meshgen, or set MESHGEN)"
             eval "h0=\$H0_$fam"; eval "st=\${STYLE_$fam:-}"

@@ -34,7 +34,7 @@ do for [fmt in formats] {
     set logscale xy
     set format y "10^{%L}"
     set format x "%g"
-    set xtics ("0.001" 0.001, "0.002" 0.002, "0.005" 0.005, "0.01" 0.01, "0.02" 0.02, "0.05" 0.05, \
+    set xtics ("0.001" 0.001, "0.002" 0.002, "0.005" 0.005, "0.01" 0.01, "0.02" 0.02, "0.03" 0.03, "0.05" 0.05, \
                "0.1" 0.1, "0.2" 0.2, "0.5" 0.5, "1" 1)
     set grid xtics ytics mxtics mytics lc rgb "#dddddd"
     set key outside right top font ",9" noenhanced

@@ -30,19 +30,19 @@ pngterm = strstrt(GPVAL_TERMINALS, "pngcairo") > 0 ? "pngcairo" : "png"
 
 do for [fmt in formats] {
     if (fmt eq "png") {
-        set terminal @pngterm size 1650,560 enhanced font "Sans,11"
+        set terminal @pngterm size 1650,640 enhanced font "Sans,11"
     } else {
-        set terminal svg size 1650,560 enhanced font "Sans,11" background "white"
+        set terminal svg size 1650,640 enhanced font "Sans,11" background "white"
     }
     set output out.".".fmt
     set multiplot layout 1,3 title sprintf("Fig. 7: convergence of the discrete covariant derivative (%s, column %s)", mname, metric) noenhanced
     set logscale xy
     set format x "%g"
-    set xtics ("0.001" 0.001, "0.002" 0.002, "0.005" 0.005, "0.01" 0.01, "0.02" 0.02, "0.05" 0.05, \
+    set xtics ("0.001" 0.001, "0.002" 0.002, "0.005" 0.005, "0.01" 0.01, "0.02" 0.02, "0.03" 0.03, "0.05" 0.05, \
                "0.1" 0.1, "0.2" 0.2, "0.5" 0.5, "1" 1)
     set format y "10^{%L}"
     set grid xtics ytics mxtics mytics lc rgb "#dddddd"
-    set key top left font ",9" spacing 1.1 samplen 3 box opaque
+    set key inside top left Left reverse font ",8" spacing 1.0 samplen 2.5 noenhanced nobox opaque
     set xlabel "mean edge length h"
     set ylabel mname noenhanced
     do for [i=1:3] {
@@ -64,13 +64,13 @@ do for [fmt in formats] {
             set label 1 "1" at first sqrt(xa*xb), ya*0.86 center font ",10"
             set label 2 "1" at first xb*1.06, sqrt(ya*yb) left font ",10"
             set xrange [X_min/1.25:X_max*1.25]
-            set yrange [exp(ly0)*0.55:Y_max*4]
+            set yrange [exp(ly0)*0.55:Y_max*exp(0.55*(log(Y_max)-ly0))]
             plot for [c in cl] rows(c, "full", d) using "h_mean":metric with linespoints lw 2.2 dt 1 pt 7 ps 0.7 lc rgb field_of(c, 5) title field_of(c, 3) noenhanced, \
                  for [c in cl] rows(c, "mean", d) using "h_mean":metric with linespoints lw 2.0 dt 2 pt 6 ps 0.7 lc rgb field_of(c, 5) notitle, \
                  for [c in cl] rows(c, "oracle", d) using "h_mean":metric with linespoints lw 1.0 dt 3 pt 1 ps 0.6 lc rgb field_of(c, 5) notitle, \
-                 keyentry with lines lw 2.2 dt 1 lc rgb "black" title "full (mean + Dirac residuals)", \
-                 keyentry with lines lw 2.0 dt 2 lc rgb "black" title "mean tensor only", \
-                 keyentry with lines lw 1.0 dt 3 lc rgb "black" title "oracle (analytic tensor)"
+                 keyentry with lines lw 2.2 dt 1 lc rgb "black" title (i == 3 ? "full (mean + Dirac residuals)" : ""), \
+                 keyentry with lines lw 2.0 dt 2 lc rgb "black" title (i == 3 ? "mean tensor only" : ""), \
+                 keyentry with lines lw 1.0 dt 3 lc rgb "black" title (i == 3 ? "oracle (analytic tensor)" : "")
             set xrange [*:*]; set yrange [*:*]
         } else {
             set label 1 sprintf("no results for %s", d) at graph 0.5, 0.5 center

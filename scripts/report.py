@@ -33,6 +33,7 @@ SLOPE_MIN = 0.9                    # claim 1: LS slope of the full variant >= 0.
 DIRAC_LO, DIRAC_HI = 0.02, 0.27    # claim 2: err_mean / err_full - 1 in [2 %, 27 %]
 FIG1_CLAIM = [(173, 0.007), (609, 0.001)]   # claim 3: |V| and relative error
 FIG1_FACTOR = 2.0                  # claim 3: measured within a factor 2 of the stated error
+EQUAL_TOL = 5e-4                   # claim 2 wording only: |mean/full - 1| below this is reported as "equal"
 
 
 def sh(cmd):
@@ -259,9 +260,15 @@ class Report:
                 verdict = "**partly reproduced**: the residuals help in every case, but %d of %d cases lie outside " \
                           "[2 %%, 27 %%] (%s)" % (len(out), len(rr), ", ".join("%s %s" % (c, pct(r)) for c, r in out))
             else:
-                bad = [(c, r) for c, r, _ in rr if r <= 0]
-                verdict = "**not reproduced**: the mean-only variant is as good or better in %s" % ", ".join(
-                    "%s (%s)" % (c, pct(r)) for c, r in bad)
+                better = [(c, r) for c, r, _ in rr if r < -EQUAL_TOL]
+                equal = [(c, r) for c, r, _ in rr if -EQUAL_TOL <= r <= 0]
+                parts = []
+                if better:
+                    parts.append("the mean-only variant is better in %s" % ", ".join(
+                        "%s (%s)" % (c, pct(r)) for c, r in better))
+                if equal:
+                    parts.append("equal to within %s in %s" % (pct(EQUAL_TOL, "%.2f"), ", ".join(c for c, _ in equal)))
+                verdict = "**not reproduced**: " + "; ".join(parts)
             meas = "%s (%s) to %s (%s) at the finest level" % (pct(lo[1]), lo[0], pct(hi[1]), hi[0])
         else:
             verdict, meas = "**not measured**", "-"
@@ -307,8 +314,14 @@ class Report:
             t = []
             for c, r, nv in rr:
                 rf, rm = self.sm[(c, "full", m)], self.sm[(c, "mean", m)]
-                t.append([self.label(c), nv, e3(rf["err_finest"]), e3(rm["err_finest"]), pct(r)])
-            self.table(["case", "|V|", "full", "mean", "mean/full - 1"], t, ["l", "r", "r", "r", "r"])
+                fam = self.case_by_name[c]["domain"]
+                gf = {x["level"]: x[m] for x in self.groups.get((c, fam, "full"), [])}
+                gm = {x["level"]: x[m] for x in self.groups.get((c, fam, "mean"), [])}
+                per = [gm[L] / gf[L] - 1.0 for L in sorted(gf) if L in gm and gf[L] > 0]
+                t.append([self.label(c), nv, e3(rf["err_finest"]), e3(rm["err_finest"]), pct(r),
+                          ", ".join(pct(x) for x in per)])
+            self.table(["case", "|V|", "full", "mean", "mean/full - 1", "mean/full - 1 at each level (coarse to fine)"],
+                       t, ["l", "r", "r", "r", "r", "l"])
 
     def slopes(self):
         K = self.a.finest
