@@ -386,6 +386,11 @@ typedef struct {
     int ngrown;        /* patches grown by the boundary rule (last operator) */
 } dt2_timings;
 
+/* Index convention (pinned by test_covariant: test_index_convention): omega =
+ * nabla_(beta#) alpha = G beta# with G_ab = d_b alpha_a, i.e. beta contracts
+ * the second (differentiation) slot.  Timings accumulate over calls (take
+ * differences); ngrown is that of the last operator.  Full and mean fit every
+ * edge and face patch of alpha on each call (nothing is cached but M^Id). */
 typedef struct dt2_cov dt2_cov;
 /* Assemble M^Id and factorize it once; m must outlive the object. */
 int dt2_cov_new(const dt2_mesh *m, dt2_cov **out);
