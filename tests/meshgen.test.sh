@@ -101,6 +101,13 @@ else
     fail "polygon with holes: $(cat "$T/err" "$T/log" 2>/dev/null)"
 fi
 
+if "$MG" polygon --poly "$T/holes.poly" --style lloyd --h 0.1 -o "$T/holesl.off" 2> "$T/err" &&
+   BUILD=$BUILD sh "$CF" --planar --euler -1 --loops 3 --min-angle 20 "$T/holesl.off" > "$T/log"; then
+    pass "same polygon with --style lloyd: holes stay empty (Euler -1, 3 loops), min angle >= 20"
+else
+    fail "polygon with holes, lloyd: $(cat "$T/err" "$T/log" 2>/dev/null)"
+fi
+
 # ------------------------------------------------------------------ curved boundary
 if "$MG" disk --h 0.1 --boundary-spacing 1.5 -v -o "$T/bs.off" 2> "$T/bs.err"; then
     passes=$(sed -n 's/.* passes \([0-9]*\) .*/\1/p' "$T/bs.err")
