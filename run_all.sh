@@ -147,6 +147,8 @@ full_sweep() {
     if [ "$NO_FIG1" = 0 ] && [ -f cases/fig1-pink.ini ]; then
         say "Fig. 1: concave meshes near |V| = 173 and 609"
         "$PY" scripts/sweep.py fig1 --out results --jobs "$JOBS" --harness "$HARNESS" --meshgen "$MESHGEN" || rc=1
+    else
+        rm -f results/fig1.tsv results/fig1_meshes.tsv results/fig1_failures.tsv  # no stale Fig. 1 numbers
     fi
     T_FIG1=$(since "$t0")
     "$PY" scripts/sweep.py meshinfo --out results --levels "$LEVELS" --mesh-info "$MESH_INFO" || rc=1

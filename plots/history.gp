@@ -12,6 +12,10 @@ if (!exists("formats")) formats = "png"
 # columns of history.tsv: date commit case family variant metric levels finest_k slope err_finest ...
 cases = system(sprintf("awk -F'\t' 'NR>1 && $5==\"%s\" {print $3}' %s | sort -u", variant, hist))
 rows(c) = sprintf("< awk -F'\t' 'NR>1 && $3==\"%s\" && $5==\"%s\"' %s", c, variant, hist)
+# the time range (padded by half a day when there is a single nightly run)
+stats sprintf("< awk -F'\t' 'NR>1' %s", hist) using (strptime("%Y-%m-%dT%H:%M:%S", strcol(1))) nooutput name "T"
+t0 = T_min; t1 = T_max
+if (t1 - t0 < 3600) { t0 = t0 - 43200; t1 = t1 + 43200 }
 pngterm = strstrt(GPVAL_TERMINALS, "pngcairo") > 0 ? "pngcairo" : "png"
 do for [fmt in formats] {
     if (fmt eq "png") {
@@ -24,6 +28,7 @@ do for [fmt in formats] {
     set xdata time
     set timefmt "%Y-%m-%dT%H:%M:%S"
     set format x "%m-%d\n%H:%M"
+    set xrange [t0:t1]
     set grid
     set key outside right top font ",8" noenhanced
     set xlabel "date (UTC)"
