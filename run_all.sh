@@ -21,7 +21,7 @@ cd "$(dirname "$0")" || exit 2
 
 MODE=sweep LEVELS="" FULL=0 JOBS="" GATE_LEVELS=3 FINEST=3 SLOPE_TOL=0.1 ERR_TOL=0.05
 NO_BUILD=0 NO_FIG1=0
-usage() { sed -n '2,20p' "$0" | sed 's/^# \{0,1\}//'; exit "${1:-0}"; }
+usage() { sed -n '2,18p' "$0" | sed 's/^# \{0,1\}//'; exit "${1:-0}"; }
 need() { [ $# -ge 2 ] && [ -n "$2" ] || { echo "run_all.sh: $1 needs a value" >&2; exit 2; }; }
 while [ $# -gt 0 ]; do
     case "$1" in

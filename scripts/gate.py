@@ -79,11 +79,14 @@ def main(argv=None):
 
     # per-level errors
     ncmp = 0
+    mesh_changed = set()
     for k in sorted(set(bmap) & set(nmap)):
         b, n = bmap[k], nmap[k]
-        if b.get("nv") != n.get("nv"):
-            notes.append("%s level %d: |V| changed %s -> %s (the mesh changed; errors compare different meshes)"
-                         % (k[0], k[2], b.get("nv"), n.get("nv")))
+        if b.get("nv") != n.get("nv") and (b["family"], k[2]) not in mesh_changed:
+            mesh_changed.add((b["family"], k[2]))
+            notes.append("%s level %d: |V| changed %s -> %s (the mesh changed: errors compare different meshes; "
+                         "after an intended meshgen change, ./run_all.sh --update-baseline)"
+                         % (b["family"], k[2], b.get("nv"), n.get("nv")))
         for m in metrics:
             if m not in b or m not in n:
                 continue

@@ -104,8 +104,9 @@ def off_counts(path):
 
 
 class Runner:
-    def __init__(self, harness, jobs, verbose):
+    def __init__(self, harness, jobs, verbose, timeout=None):
         self.harness = harness
+        self.timeout = timeout if timeout and timeout > 0 else None
         self.jobs = max(1, jobs)
         self.verbose = verbose
         self.t0 = time.time()
@@ -117,8 +118,11 @@ class Runner:
                "--family", family, "--level", str(level), "--format", "tsv", "--header"]
         t = time.time()
         try:
-            p = subprocess.run(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+            p = subprocess.run(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
+                               timeout=self.timeout)
             rc, out, err = p.returncode, p.stdout, p.stderr
+        except subprocess.TimeoutExpired:
+            rc, out, err = 124, "", "timed out after %g s (sweep.py --timeout)" % self.timeout
         except OSError as ex:
             rc, out, err = 127, "", str(ex)
         return {"case": case["name"], "family": family, "level": level, "mesh": mesh,
@@ -234,7 +238,7 @@ def cmd_run(a):
         if os.path.exists(p):
             os.remove(p)
     t0 = time.time()
-    runner = Runner(a.harness, a.jobs, verbose)
+    runner = Runner(a.harness, a.jobs, verbose, a.timeout)
     res = runner.run_all(tasks)
     wall = time.time() - t0
     fails, header, nrows = collect(res, a.out)
@@ -343,7 +347,7 @@ def cmd_fig1(a):
         f.write("level\ttarget_nv\th_target\tnv\ttries\tmesh\n")
         for i, (tg, h, nv, path, nt) in enumerate(meshes):
             f.write("%d\t%d\t%.6g\t%d\t%d\t%s\n" % (i, tg, h, nv, nt, path))
-    runner = Runner(a.harness, a.jobs, verbose)
+    runner = Runner(a.harness, a.jobs, verbose, a.timeout)
     res = runner.run_all([(case, m[3], "fig1", i) for i, m in enumerate(meshes)])
     fails, _, _ = collect(res, a.out)
     for r, why in fails:
@@ -433,6 +437,8 @@ def main(argv=None):
         p.add_argument("--meshes", default="meshes")
         p.add_argument("--harness", default="build/bin/harness")
         p.add_argument("--jobs", type=int, default=os.cpu_count() or 1)
+        p.add_argument("--timeout", type=float, default=900.0,
+                       help="seconds before one harness run counts as failed (default 900; 0 = none)")
         if name == "run":
             p.add_argument("--levels", type=int, default=4)
         else:
