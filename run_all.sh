@@ -14,14 +14,16 @@
 #          --gate-levels N (default 3) --finest K (levels in the LS slope fit, default 3)
 #          --slope-tol X (default 0.1) --err-tol X (relative, default 0.05)
 #          --no-build (skip deps.sh and make)  --no-fig1 (skip the Fig. 1 meshes and runs)
+#          --no-apps (skip scripts/apps.sh, the applications of issue 6)
+#          --no-bench (skip the stage benchmark build/bin/bench-cov; --full runs its 600k-edge mesh)
 # Progress goes to stderr when stderr is a terminal; it is quiet under CI=true.
 # Environment: HARNESS, MESHGEN, MESH_INFO override the binaries (default build/bin/...).
 set -u
 cd "$(dirname "$0")" || exit 2
 
 MODE=sweep LEVELS="" FULL=0 JOBS="" GATE_LEVELS=3 FINEST=3 SLOPE_TOL=0.1 ERR_TOL=0.05
-NO_BUILD=0 NO_FIG1=0
-usage() { sed -n '2,18p' "$0" | sed 's/^# \{0,1\}//'; exit "${1:-0}"; }
+NO_BUILD=0 NO_FIG1=0 NO_APPS=0 NO_BENCH=0
+usage() { sed -n '2,20p' "$0" | sed 's/^# \{0,1\}//'; exit "${1:-0}"; }
 need() { [ $# -ge 2 ] && [ -n "$2" ] || { echo "run_all.sh: $1 needs a value" >&2; exit 2; }; }
 while [ $# -gt 0 ]; do
     case "$1" in
@@ -38,6 +40,8 @@ while [ $# -gt 0 ]; do
         --err-tol) need "$@"; ERR_TOL=$2; shift ;;
         --no-build) NO_BUILD=1 ;;
         --no-fig1) NO_FIG1=1 ;;
+        --no-apps) NO_APPS=1 ;;
+        --no-bench) NO_BENCH=1 ;;
         -h|--help) usage 0 ;;
         *) echo "run_all.sh: unknown argument '$1' (see --help)" >&2; exit 2 ;;
     esac
@@ -151,6 +155,23 @@ full_sweep() {
         rm -f results/fig1.tsv results/fig1_meshes.tsv results/fig1_failures.tsv  # no stale Fig. 1 numbers
     fi
     T_FIG1=$(since "$t0")
+    t0=$(now)
+    if [ "$NO_APPS" = 0 ]; then
+        say "applications: scripts/apps.sh"
+        # shellcheck disable=SC2046
+        ./scripts/apps.sh --no-build --jobs "$JOBS" $([ "$FULL" = 1 ] && echo --full) > results/tmp/apps.log 2>&1 ||
+            { tail -20 results/tmp/apps.log >&2; echo "run_all.sh: scripts/apps.sh failed (log: results/tmp/apps.log)" >&2; rc=1; }
+    fi
+    T_APPS=$(since "$t0")
+    t0=$(now)
+    if [ "$NO_BENCH" = 0 ]; then
+        say "benchmark: build/bin/bench-cov"
+        # shellcheck disable=SC2046
+        build/bin/bench-cov --tsv $([ "$FULL" = 1 ] && echo "--runs 5" || echo "--quick --runs 3") \
+            > results/bench.tsv.new 2> results/tmp/bench.log && mv results/bench.tsv.new results/bench.tsv ||
+            { cat results/tmp/bench.log >&2; echo "run_all.sh: bench-cov failed" >&2; rc=1; }
+    fi
+    T_BENCH=$(since "$t0")
     "$PY" scripts/sweep.py meshinfo --out results --levels "$LEVELS" --mesh-info "$MESH_INFO" || rc=1
     # shellcheck disable=SC2046
     "$PY" scripts/rates.py summary --finest "$FINEST" --tsv results/summary.tsv --json results/summary.json \
@@ -168,7 +189,7 @@ full_sweep() {
     T_PLOTS=$(since "$t0")
     say "REPORT.md"
     "$PY" scripts/report.py --results results --finest "$FINEST" --out REPORT.md \
-        --timing "build=$T_BUILD,meshing=$T_MESH,sweep=$T_SWEEP,fig1=$T_FIG1,plots=$T_PLOTS,total=$(since "$T_START")" \
+        --timing "build=$T_BUILD,meshing=$T_MESH,sweep=$T_SWEEP,fig1=$T_FIG1,apps=$T_APPS,bench=$T_BENCH,plots=$T_PLOTS,total=$(since "$T_START")" \
         --jobs "$JOBS" --levels "$LEVELS" || rc=1
     return $rc
 }

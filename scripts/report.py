@@ -457,6 +457,34 @@ class Report:
         self.table(["family", "level", "|V|", "load", "patches", "assembly", "factor", "solve", "run median",
                     "run max", "grown"], t, ["l"] + ["r"] * 10)
 
+    def bench_section(self):
+        rows = read_tsv(os.path.join(self.res, "bench.tsv"))
+        if not rows:
+            return
+        self.w("## Benchmark: stages of the covariant-derivative operator")
+        self.w()
+        self.w("`build/bin/bench-cov` (`results/bench.tsv`): jittered grids, alpha = -2xy dx - x^2 dy, variant `full`; "
+               "median of %s runs per stage. `operator` = patches and fits + assembly of M^K(alpha) and "
+               "M^(d1 alpha); `us/edge` = operator time per edge (constant when the stage scales linearly in |E|). "
+               "Peak RSS is the benchmark process's maximum so far. The default sweep runs the two smaller "
+               "grids, `--full` adds the 600k-edge one." % rows[0].get("runs", "?"))
+        self.w()
+        self.table(["mesh", "|V|", "|E|", "grown", "patches+fits (s)", "assembly (s)", "operator (s)", "us/edge",
+                    "factor M^Id (s)", "solve (s)", "peak RSS (MB)"],
+                   [[r["mesh"], r["nv"], r["ne"], r["ngrown"], r["t_patches"], r["t_assembly"], r["t_operator"],
+                     r["us_per_edge"], r["t_factor"], r["t_solve"], r["peak_rss_mb"]] for r in rows],
+                   ["l"] + ["r"] * 10)
+        self.w()
+
+    def apps_section(self):
+        p = os.path.join(self.res, "apps", "section.md")
+        if not os.path.exists(p):
+            return
+        with open(p) as f:
+            # section.md links are relative to results/apps/; REPORT.md sits at the top
+            self.w(f.read().rstrip("\n").replace("](../../", "]("))
+        self.w()
+
     def failure_section(self):
         self.w("## Failed runs")
         self.w()
@@ -477,7 +505,9 @@ class Report:
         self.fig1_section()
         self.mesh_section()
         self.timing_section()
+        self.bench_section()
         self.failure_section()
+        self.apps_section()
         self.w("---")
         self.w("Errata and deviations from the paper: [docs/errata.md](docs/errata.md). "
                "Regenerate with `./run_all.sh` (`--full` for all 6 levels).")

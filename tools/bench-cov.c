@@ -4,6 +4,7 @@
 #include <stdlib.h>
 #include <string.h>
 #include <time.h>
+#include <sys/resource.h>
 #include "dt2.h"
 
 static double now(void)
@@ -48,38 +49,66 @@ static dt2_mesh *grid(int n)
     return m;
 }
 
-static void bench(const char *name, dt2_mesh *m, int runs, int drivers)
+typedef struct {
+    int runs;      /* repetitions; medians are reported */
+    int drivers;   /* 1: also time every least-squares driver on the middle mesh */
+    int tsv;       /* 1: one TSV row per mesh instead of the human-readable line */
+} opts;
+
+static double peak_rss_mb(void)
+{
+    struct rusage u;
+    getrusage(RUSAGE_SELF, &u);
+    return (double)u.ru_maxrss / 1024.0;   /* Linux: kilobytes */
+}
+
+static int bench(const char *name, dt2_mesh *m, const opts *o, int drivers)
 {
     dt2_cov *c = NULL;
     double *a = malloc(sizeof(double) * m->ne), *b = malloc(sizeof(double) * m->ne), *w = malloc(sizeof(double) * m->ne);
     double tp[16], ta[16], tf[16], ts[16], tt[16];
-    int e, r, drv;
+    int e, r, drv, runs = o->runs;
+    if (!a || !b || !w) { fprintf(stderr, "bench: out of memory\n"); free(a); free(b); free(w); return 1; }
     for (e = 0; e < m->ne; e++) {      /* alpha = -2xy dx - x^2 dy, beta = dx (midpoint integrals) */
         const double *p = m->pos + 3 * m->ev[2 * e], *q = m->pos + 3 * m->ev[2 * e + 1];
         double x = 0.5 * (p[0] + q[0]), y = 0.5 * (p[1] + q[1]);
         a[e] = -2 * x * y * (q[0] - p[0]) - x * x * (q[1] - p[1]);
         b[e] = q[0] - p[0];
     }
-    if (dt2_cov_new(m, &c) < 0) { fprintf(stderr, "bench: cov_new failed: %s\n", dt2_last_error()); exit(1); }
+    if (dt2_cov_new(m, &c) < 0) {
+        fprintf(stderr, "bench: %s: cov_new failed: %s\n", name, dt2_last_error());
+        free(a); free(b); free(w);
+        return 1;
+    }
     for (r = 0; r < runs; r++) {
         dt2_csr *R = NULL;
         dt2_chol *L = NULL;
         double t0, *y = malloc(sizeof(double) * m->ne);
         dt2_timings T0 = *dt2_cov_timings(c);
         t0 = now();
-        dt2_cov_operator(c, a, DT2_VARIANT_FULL, NULL, &R);
+        if (!y || dt2_cov_operator(c, a, DT2_VARIANT_FULL, NULL, &R) < 0) { fprintf(stderr, "bench: operator failed\n"); exit(1); }
         tt[r] = now() - t0;
         tp[r] = dt2_cov_timings(c)->t_patches - T0.t_patches;
         ta[r] = dt2_cov_timings(c)->t_assembly - T0.t_assembly;
-        t0 = now(); dt2_chol_factor(dt2_cov_mass(c), &L); tf[r] = now() - t0;
+        t0 = now();
+        if (dt2_chol_factor(dt2_cov_mass(c), &L) < 0) { fprintf(stderr, "bench: factor failed\n"); exit(1); }
+        tf[r] = now() - t0;
         dt2_csr_spmv(R, b, y);
         t0 = now(); dt2_chol_solve(L, 1, y, w); ts[r] = now() - t0;
         dt2_chol_free(&L); dt2_csr_free(&R); free(y);
     }
-    printf("%-12s V=%-7d E=%-7d F=%-7d ngrown=%-5d patches+fits %8.4f s  assembly(M^K, M^d1a) %8.4f s  "
-           "operator total %8.4f s  factor(M^Id) %8.4f s  solve %8.4f s  (median of %d)\n",
-           name, m->nv, m->ne, m->nf, dt2_cov_timings(c)->ngrown, median(tp, runs), median(ta, runs),
-           median(tt, runs), median(tf, runs), median(ts, runs), runs);
+    {
+        double mp = median(tp, runs), ma = median(ta, runs), mt = median(tt, runs);
+        double mf = median(tf, runs), ms = median(ts, runs);
+        if (o->tsv)
+            printf("%s\t%d\t%d\t%d\t%d\t%.4f\t%.4f\t%.4f\t%.4f\t%.4f\t%.3f\t%.1f\t%d\n", name, m->nv, m->ne, m->nf,
+                   dt2_cov_timings(c)->ngrown, mp, ma, mt, mf, ms, 1e6 * mt / m->ne, peak_rss_mb(), runs);
+        else
+            printf("%-12s V=%-7d E=%-7d F=%-7d ngrown=%-5d patches+fits %8.4f s  assembly(M^K, M^d1a) %8.4f s  "
+                   "operator total %8.4f s (%.3f us/edge)  factor(M^Id) %8.4f s  solve %8.4f s  peak RSS %.0f MB  (median of %d)\n",
+                   name, m->nv, m->ne, m->nf, dt2_cov_timings(c)->ngrown, mp, ma, mt, 1e6 * mt / m->ne, mf, ms,
+                   peak_rss_mb(), runs);
+    }
     if (drivers)
         for (drv = 0; drv < 3; drv++) {
             static const char *dn[3] = {"householder", "dgels+dtrcon", "dgelss(svd)"};
@@ -91,38 +120,62 @@ static void bench(const char *name, dt2_mesh *m, int runs, int drivers)
                 tp[r] = dt2_cov_timings(c)->t_patches - T0.t_patches;
                 dt2_csr_free(&R);
             }
-            printf("    fit driver %-13s patches+fits %8.4f s = %.3f us per patch\n", dn[drv], median(tp, 3),
-                   1e6 * median(tp, 3) / (m->ne + m->nf));
+            fprintf(o->tsv ? stderr : stdout, "    fit driver %-13s patches+fits %8.4f s = %.3f us per patch\n", dn[drv],
+                    median(tp, 3), 1e6 * median(tp, 3) / (m->ne + m->nf));
             dt2_fit_set_driver(DT2_FIT_HOUSEHOLDER);
         }
     free(a); free(b); free(w); dt2_cov_free(&c);
+    return 0;
+}
+
+static void usage(FILE *fp)
+{
+    fprintf(fp, "usage: bench-cov [--quick] [--runs N] [--drivers] [--tsv] [mesh.off ...]\n"
+                "  no mesh: jittered grids of ~10k, ~100k vertices and 600k edges (--quick: the first two)\n"
+                "  --runs N   repetitions, medians reported (1..15, default 5)\n"
+                "  --drivers  also time the three least-squares drivers on the ~100k grid\n"
+                "  --tsv      one row per mesh: mesh nv ne nf ngrown t_patches t_assembly t_operator\n"
+                "             t_factor t_solve us_per_edge peak_rss_mb runs (peak RSS of the process so far)\n");
 }
 
 int main(int argc, char **argv)
 {
-    int runs = 5, i;
-    if (argc > 1 && !strcmp(argv[1], "-h")) {
-        printf("usage: bench-cov [mesh.off ...]   (no argument: jittered grids of ~10k, ~100k vertices and 600k edges)\n");
-        return 0;
+    opts o = {5, 0, 0};
+    int i, quick = 0, nmesh = 0, rc = 0;
+    for (i = 1; i < argc; i++) {
+        if (!strcmp(argv[i], "-h") || !strcmp(argv[i], "--help")) { usage(stdout); return 0; }
+        else if (!strcmp(argv[i], "--quick")) quick = 1;
+        else if (!strcmp(argv[i], "--drivers")) o.drivers = 1;
+        else if (!strcmp(argv[i], "--tsv")) o.tsv = 1;
+        else if (!strcmp(argv[i], "--runs") && i + 1 < argc) {
+            char *end;
+            long v = strtol(argv[++i], &end, 10);
+            if (*end || v < 1 || v > 15) { fprintf(stderr, "bench-cov: --runs must be 1..15\n"); return 2; }
+            o.runs = (int)v;
+        } else if (argv[i][0] == '-') { fprintf(stderr, "bench-cov: unknown option '%s'\n", argv[i]); usage(stderr); return 2; }
+        else nmesh++;
     }
-    if (argc > 1) {
-        for (i = 1; i < argc; i++) {
+    if (o.tsv)
+        printf("mesh\tnv\tne\tnf\tngrown\tt_patches\tt_assembly\tt_operator\tt_factor\tt_solve\tus_per_edge\tpeak_rss_mb\truns\n");
+    if (nmesh) {
+        for (i = 1; i < argc && !rc; i++) {
             dt2_mesh *m = NULL;
-            if (dt2_mesh_read(argv[i], &m) < 0) { fprintf(stderr, "bench: %s: %s\n", argv[i], dt2_last_error()); return 1; }
-            bench(argv[i], m, runs, 0);
+            if (argv[i][0] == '-') { if (!strcmp(argv[i], "--runs")) i++; continue; }
+            if (dt2_mesh_read(argv[i], &m) < 0) { fprintf(stderr, "bench-cov: %s: %s\n", argv[i], dt2_last_error()); return 1; }
+            rc = bench(argv[i], m, &o, 0);
             dt2_mesh_free(&m);
         }
-        return 0;
+        return rc;
     }
     {
         static const int n[3] = {100, 316, 447};
         static const char *nm[3] = {"grid-10k", "grid-100k", "grid-600kE"};
-        for (i = 0; i < 3; i++) {
+        for (i = 0; i < (quick ? 2 : 3) && !rc; i++) {
             dt2_mesh *m = grid(n[i]);
-            if (!m) { fprintf(stderr, "bench: grid failed: %s\n", dt2_last_error()); return 1; }
-            bench(nm[i], m, runs, i == 1);
+            if (!m) { fprintf(stderr, "bench-cov: grid failed: %s\n", dt2_last_error()); return 1; }
+            rc = bench(nm[i], m, &o, o.drivers && i == 1);
             dt2_mesh_free(&m);
         }
     }
-    return 0;
+    return rc;
 }
