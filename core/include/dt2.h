@@ -358,6 +358,12 @@ dt2_csr *dt2_delta_sigma(const dt2_mesh *m, const double *H, int antisym);
  * t_E phi_i ds (T = 0 on the boundary), size nv.  At interior vertices it
  * equals -(d0^t M^Id omega)_i, so it vanishes for omega = (M^Id)^-1 d1^t g. */
 int dt2_trace_K(const dt2_mesh *m, const double *omega, double *tr);
+/* Discrete trace of the mean-tensor part: tr_i = <phi_i, tr sigma_bar> with
+ * sigma_bar of each face patch (tr = 2 v3), i.e. sum over faces f at i of
+ * a_f/3 * 2 v3(f).  Input: fits T from dt2_tensor_new.  Output: tr (size nv).
+ * The full discrete trace of K(alpha) is dt2_trace_mean(fits of alpha) +
+ * dt2_trace_K(residual), the residual being patch-local. */
+int dt2_trace_mean(const dt2_mesh *m, const dt2_tensor *T, double *tr);
 
 /* ---------------------------------------------------------------------- */
 /* 7. covariant derivative and Lie bracket                                 */

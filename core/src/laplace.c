@@ -122,3 +122,14 @@ done:
     free(T); free(D);
     return status;
 }
+
+int dt2_trace_mean(const dt2_mesh *m, const dt2_tensor *T, double *tr)
+{
+    int f, c, v;
+    if (!m || !T || !tr || !T->ffit || T->nf != m->nf)
+        return DT2_ERROR(DT2_ERR_ARG, "trace_mean: NULL or mismatched argument");
+    for (v = 0; v < m->nv; v++) tr[v] = 0.0;
+    for (f = 0; f < m->nf; f++)              /* int_f phi_i = a_f / 3; tr(v3 I + v4 B + v5 C) = 2 v3 */
+        for (c = 0; c < 3; c++) tr[m->fv[3 * f + c]] += m->area[f] / 3.0 * 2.0 * T->ffit[f].v[2];
+    return DT2_OK;
+}

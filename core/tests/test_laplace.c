@@ -198,6 +198,45 @@ static void test_trace(void **state)
     }
 }
 
+/* Mean-tensor trace: alpha = x dx + y dy has K = I (trace 2), alpha = y dx + x dy
+ * has K = B (traceless); the fits are exact for linear forms, so the discrete
+ * trace is 2 star0 and 0 at every vertex, boundary included. */
+static void test_trace_mean(void **state)
+{
+    int k, i, e;
+    (void)state;
+    for (k = 0; k < NMESH; k++) {
+        dt2_mesh *m = mesh_k(k);
+        double *a = malloc(sizeof(double) * m->ne), *tr = malloc(sizeof(double) * m->nv);
+        double *s0 = malloc(sizeof(double) * m->nv), err = 0.0, err2 = 0.0;
+        dt2_tensor *T = NULL;
+        if (!m->planar) { free(a); free(tr); free(s0); dt2_mesh_free(&m); continue; }
+        dt2_star0(m, s0);
+        for (e = 0; e < m->ne; e++) {            /* exact edge integrals of x dx + y dy */
+            const double *p = m->pos + 3 * m->ev[2 * e], *q = m->pos + 3 * m->ev[2 * e + 1];
+            a[e] = 0.5 * (q[0] * q[0] - p[0] * p[0] + q[1] * q[1] - p[1] * p[1]);
+        }
+        assert_true(dt2_tensor_new(m, a, &T) >= 0);
+        assert_int_equal(dt2_trace_mean(m, T, tr), DT2_OK);
+        for (i = 0; i < m->nv; i++) err = fmax(err, fabs(tr[i] - 2.0 * s0[i]) / s0[i]);
+        assert_true(err < 1e-10);
+        dt2_tensor_free(&T);
+        for (e = 0; e < m->ne; e++) {            /* y dx + x dy = d(xy) */
+            const double *p = m->pos + 3 * m->ev[2 * e], *q = m->pos + 3 * m->ev[2 * e + 1];
+            a[e] = q[0] * q[1] - p[0] * p[1];
+        }
+        assert_true(dt2_tensor_new(m, a, &T) >= 0);
+        dt2_trace_mean(m, T, tr);
+        for (i = 0; i < m->nv; i++) err2 = fmax(err2, fabs(tr[i]) / s0[i]);
+        assert_true(err2 < 1e-10);
+        dt2_tensor_free(&T);
+        free(a); free(tr); free(s0); dt2_mesh_free(&m);
+    }
+    dt2_error_set_quiet(1);
+    assert_int_equal(dt2_trace_mean(NULL, NULL, NULL), DT2_ERR_ARG);
+    dt2_error_set_quiet(0);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -206,6 +245,7 @@ int main(void)
         cmocka_unit_test(test_h_b_printed_sign),
         cmocka_unit_test(test_app_b),
         cmocka_unit_test(test_trace),
+        cmocka_unit_test(test_trace_mean),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
