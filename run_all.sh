@@ -71,6 +71,9 @@ die() { printf 'run_all.sh: %s\n' "$*" >&2; exit 1; }
 now() { date +%s.%N; }
 since() { awk -v a="$1" -v b="$(now)" 'BEGIN { printf "%.1f", b - a }'; }
 T_START=$(now)
+# Runs go in parallel over the cores, so each run is single-threaded (OpenMP, OpenBLAS);
+# the benchmark below gets the whole machine back.
+if [ "$JOBS" -gt 1 ]; then export OMP_NUM_THREADS=1 OPENBLAS_NUM_THREADS=1; fi
 mkdir -p results/tmp
 
 # ------------------------------------------------------------------ build
@@ -167,7 +170,7 @@ full_sweep() {
     if [ "$NO_BENCH" = 0 ]; then
         say "benchmark: build/bin/bench-cov"
         # shellcheck disable=SC2046
-        build/bin/bench-cov --tsv $([ "$FULL" = 1 ] && echo "--runs 5" || echo "--quick --runs 3") \
+        env -u OMP_NUM_THREADS -u OPENBLAS_NUM_THREADS build/bin/bench-cov --tsv $([ "$FULL" = 1 ] && echo "--runs 5" || echo "--quick --runs 3") \
             > results/bench.tsv.new 2> results/tmp/bench.log && mv results/bench.tsv.new results/bench.tsv ||
             { cat results/tmp/bench.log >&2; echo "run_all.sh: bench-cov failed" >&2; rc=1; }
     fi
