@@ -688,6 +688,27 @@ static double mnorm2(const dt2_csr *M, const double *x, double *w)
     return s;
 }
 
+/* At the centroid of face f: the Whitney vector gh of g, the exact bracket ge
+ * (ambient), beta projected onto the face plane bt, and the face normal nrm. */
+static void bracket_face(const dt2_mesh *m, const torus_t *T, const double *g, int f,
+                         double gh[3], double ge[3], double bt[3], double nrm[3])
+{
+    static const double bc3[3] = {1.0 / 3, 1.0 / 3, 1.0 / 3};
+    double x[3] = {0, 0, 0}, u, v, gg[9], s;
+    int k;
+    for (k = 0; k < 3; k++) {
+        const double *p = m->pos + 3 * m->fv[3 * f + k];
+        x[0] += p[0] / 3; x[1] += p[1] / 3; x[2] += p[2] / 3;
+    }
+    torus_uv(T, x, &u, &v);
+    dt2_whitney_eval(m, g, f, bc3, gh);
+    form_vec(T, 2, u, v, ge);
+    form_vec(T, 1, u, v, bt);
+    dt2_face_gradients(m, f, gg, nrm);
+    s = bt[0] * nrm[0] + bt[1] * nrm[1] + bt[2] * nrm[2];
+    for (k = 0; k < 3; k++) bt[k] -= s * nrm[k];
+}
+
 static int cmd_bracket(const opts *o)
 {
     torus_t T;
@@ -720,38 +741,16 @@ static int cmd_bracket(const opts *o)
     {
         double vmax = 0;
         for (f = 0; f < m->nf; f++) {
-            const double bc3[3] = {1.0 / 3, 1.0 / 3, 1.0 / 3};
-            double x[3] = {0, 0, 0}, u, v, gh[3], ge[3], bt[3], nrm[3], gg[9], s;
-            for (k = 0; k < 3; k++) {
-                x[0] += m->pos[3 * m->fv[3 * f + k]] / 3; x[1] += m->pos[3 * m->fv[3 * f + k] + 1] / 3;
-                x[2] += m->pos[3 * m->fv[3 * f + k] + 2] / 3;
-            }
-            torus_uv(&T, x, &u, &v);
-            dt2_whitney_eval(m, g, f, bc3, gh);
-            form_vec(&T, 2, u, v, ge);
-            form_vec(&T, 1, u, v, bt);
-            dt2_face_gradients(m, f, gg, nrm);
-            s = ge[0] * nrm[0] + ge[1] * nrm[1] + ge[2] * nrm[2];          /* tangential parts */
+            double gh[3], ge[3], bt[3], nrm[3], s;
+            bracket_face(m, &T, g, f, gh, ge, bt, nrm);
+            s = ge[0] * nrm[0] + ge[1] * nrm[1] + ge[2] * nrm[2];          /* tangential part */
             for (k = 0; k < 3; k++) ge[k] -= s * nrm[k];
-            s = bt[0] * nrm[0] + bt[1] * nrm[1] + bt[2] * nrm[2];
-            for (k = 0; k < 3; k++) bt[k] -= s * nrm[k];
             for (k = 0; k < 3; k++) { l2v += m->area[f] * (gh[k] - ge[k]) * (gh[k] - ge[k]); l2vd += m->area[f] * ge[k] * ge[k]; }
             vmax = fmax(vmax, sqrt(ge[0] * ge[0] + ge[1] * ge[1] + ge[2] * ge[2]));
         }
         for (f = 0; f < m->nf; f++) {
-            const double bc3[3] = {1.0 / 3, 1.0 / 3, 1.0 / 3};
-            double x[3] = {0, 0, 0}, u, v, gh[3], ge[3], bt[3], nrm[3], gg[9], s, ang, nge, ngh, nb, cb;
-            for (k = 0; k < 3; k++) {
-                x[0] += m->pos[3 * m->fv[3 * f + k]] / 3; x[1] += m->pos[3 * m->fv[3 * f + k] + 1] / 3;
-                x[2] += m->pos[3 * m->fv[3 * f + k] + 2] / 3;
-            }
-            torus_uv(&T, x, &u, &v);
-            dt2_whitney_eval(m, g, f, bc3, gh);
-            form_vec(&T, 2, u, v, ge);
-            form_vec(&T, 1, u, v, bt);
-            dt2_face_gradients(m, f, gg, nrm);
-            s = bt[0] * nrm[0] + bt[1] * nrm[1] + bt[2] * nrm[2];
-            for (k = 0; k < 3; k++) bt[k] -= s * nrm[k];
+            double gh[3], ge[3], bt[3], nrm[3], ang, nge, ngh, nb, cb;
+            bracket_face(m, &T, g, f, gh, ge, bt, nrm);
             nge = sqrt(ge[0] * ge[0] + ge[1] * ge[1] + ge[2] * ge[2]);
             ngh = sqrt(gh[0] * gh[0] + gh[1] * gh[1] + gh[2] * gh[2]);
             nb = sqrt(bt[0] * bt[0] + bt[1] * bt[1] + bt[2] * bt[2]);
