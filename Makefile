@@ -83,7 +83,7 @@ $(BUILD)/obj/tests/%.o: core/tests/%.c $(wildcard core/tests/*.h) core/include/d
 $(BUILD)/tests/%: core/tests/%.c $(TU_OBJ) $(LIB)
 	@mkdir -p $(@D)
 	$(CC) $(CFLAGS) -Icore/tests $< -o $@ $(TU_OBJ) $(LIB) $(TLIBS) $(LDLIBS)
-$(BUILD)/tests/%: harness/tests/%.c $(TU_OBJ) $(HLIB) $(LIB)
+$(BUILD)/tests/%: harness/tests/%.c $(wildcard harness/tests/*.h) $(TU_OBJ) $(HLIB) $(LIB)
 	@mkdir -p $(@D)
 	$(CC) $(CFLAGS) -Icore/tests -Iharness $< -o $@ $(TU_OBJ) $(HLIB) $(LIB) $(HLIBS) $(TLIBS) $(LDLIBS)
 

@@ -21,13 +21,6 @@ static dt2_mesh *mesh_k(int k)
 }
 #define NMESH 4
 
-static double *rnd(tu_rng *r, int n)
-{
-    double *x = malloc((size_t)n * sizeof(double));
-    int i;
-    for (i = 0; i < n; i++) x[i] = tu_rng_range(r, -1, 1);
-    return x;
-}
 
 /* max |A - B| / max |B| over A's and B's entries */
 static double csr_rel_diff(const dt2_csr *A, const dt2_csr *B)
@@ -76,7 +69,7 @@ static void test_h_closed_vs_direct(void **state)
     tu_rng_seed(&r, 31);
     for (k = 0; k < NMESH; k++) {
         dt2_mesh *m = mesh_k(k);
-        double *ec = rnd(&r, 3 * m->ne), *w = rnd(&r, m->ne), *mu = rnd(&r, m->nf);
+        double *ec = tu_rng_vector(&r, 3 * m->ne), *w = tu_rng_vector(&r, m->ne), *mu = tu_rng_vector(&r, m->nf);
         double *H = malloc(sizeof(double) * m->ne), mx = 0, sc = 0;
         dt2_hsigma_const(m, ec, H);
         for (e = 0; e < m->ne; e++) { double d = td_h_const(m, e, ec); mx = fmax(mx, fabs(H[e] - d)); sc = fmax(sc, fabs(d)); }
@@ -131,7 +124,7 @@ static void test_app_b(void **state)
     tu_rng_seed(&r, 41);
     for (k = 0; k < NMESH; k++) {
         dt2_mesh *m = mesh_k(k);
-        double *w = rnd(&r, m->ne), *mu = rnd(&r, m->nf), *H = malloc(sizeof(double) * m->ne);
+        double *w = tu_rng_vector(&r, m->ne), *mu = tu_rng_vector(&r, m->nf), *H = malloc(sizeof(double) * m->ne);
         dt2_csr *M, *L1, *L2;
         M = dt2_mass1(m); L1 = d0t_M_d0(m, M); dt2_hsigma_id(m, H); L2 = dt2_delta_sigma(m, H, 0);
         assert_true(csr_rel_diff(L1, L2) < 1e-12);
@@ -178,7 +171,7 @@ static void test_trace(void **state)
     tu_rng_seed(&r, 51);
     for (k = 0; k < NMESH; k++) {
         dt2_mesh *m = mesh_k(k);
-        double *g = rnd(&r, m->nf), *fz = rnd(&r, m->nv), *b = malloc(sizeof(double) * m->ne), *w = malloc(sizeof(double) * m->ne);
+        double *g = tu_rng_vector(&r, m->nf), *fz = tu_rng_vector(&r, m->nv), *b = malloc(sizeof(double) * m->ne), *w = malloc(sizeof(double) * m->ne);
         double *tr = malloc(sizeof(double) * m->nv), mx = 0, mx2 = 0, sc = 0;
         dt2_csr *M = dt2_mass1(m), *D1 = dt2_d1(m), *D1t = dt2_csr_transpose(D1), *D0 = dt2_d0(m);
         dt2_chol *C = NULL;

@@ -21,13 +21,6 @@ static dt2_mesh *mesh_k(int k)
 }
 #define NMESH 4
 
-static double *rnd(tu_rng *r, int n)
-{
-    double *x = malloc((size_t)n * sizeof(double));
-    int i;
-    for (i = 0; i < n; i++) x[i] = tu_rng_range(r, -1, 1);
-    return x;
-}
 
 /* max |closed - direct| over the whole pattern (diagonal + pairs sharing a face) */
 static double cmp_all(const dt2_mesh *m, const dt2_csr *M, double (*dir)(const dt2_mesh *, int, int, void *), void *ctx,
@@ -92,7 +85,7 @@ static void test_bc(void **state)
     tu_rng_seed(&r, 5);
     for (k = 0; k < NMESH; k++) {
         dt2_mesh *m = mesh_k(k);
-        double *e1 = rnd(&r, 3 * m->ne), *f1 = rnd(&r, 3 * m->nf), sc, err;
+        double *e1 = tu_rng_vector(&r, 3 * m->ne), *f1 = tu_rng_vector(&r, 3 * m->nf), sc, err;
         cst_ctx q = {e1, f1};
         dt2_csr *M = dt2_pairing_const(m, e1, f1);
         err = cmp_all(m, M, dir_const, &q, &sc);
@@ -111,7 +104,7 @@ static void test_mu(void **state)
     tu_rng_seed(&r, 6);
     for (k = 0; k < NMESH; k++) {
         dt2_mesh *m = mesh_k(k);
-        double *mu = rnd(&r, m->nf), sc, err;
+        double *mu = tu_rng_vector(&r, m->nf), sc, err;
         dt2_csr *M = dt2_pairing_mu(m, mu);
         int f = m->nf / 2, a = m->fe[3 * f], b = m->fe[3 * f + 1];
         double printed = -mu[f] / (6 * m->area[f]) * m->fsgn[3 * f] * m->fsgn[3 * f + 1];
@@ -133,7 +126,7 @@ static void test_K(void **state)
     tu_rng_seed(&r, 7);
     for (k = 0; k < NMESH; k++) {
         dt2_mesh *m = mesh_k(k);
-        double *w = rnd(&r, m->ne), *T = malloc(sizeof(double) * m->ne), *d1 = malloc(sizeof(double) * m->nf), sc, err;
+        double *w = tu_rng_vector(&r, m->ne), *T = malloc(sizeof(double) * m->ne), *d1 = malloc(sizeof(double) * m->nf), sc, err;
         dt2_csr *M = dt2_pairing_K(m, w);
         int e, f, c, nint = 0;
         err = cmp_all(m, M, dir_K, w, &sc);
@@ -170,7 +163,7 @@ static void test_K_printed_typos(void **state)
     int e, f, found = 0;
     (void)state;
     tu_rng_seed(&r, 8);
-    w = rnd(&r, m->ne); T = malloc(sizeof(double) * m->ne); d1 = malloc(sizeof(double) * m->nf);
+    w = tu_rng_vector(&r, m->ne); T = malloc(sizeof(double) * m->ne); d1 = malloc(sizeof(double) * m->nf);
     dt2_dirac_T(m, w, T, NULL);
     for (f = 0; f < m->nf; f++) d1[f] = w[m->fe[3 * f]] * m->fsgn[3 * f] + w[m->fe[3 * f + 1]] * m->fsgn[3 * f + 1]
                                       + w[m->fe[3 * f + 2]] * m->fsgn[3 * f + 2];
@@ -205,7 +198,7 @@ static void test_Kbar(void **state)
     tu_rng_seed(&r, 9);
     for (k = 0; k < NMESH; k++) {
         dt2_mesh *m = mesh_k(k);
-        double *w = rnd(&r, m->ne), sc, err;
+        double *w = tu_rng_vector(&r, m->ne), sc, err;
         dt2_csr *M = dt2_pairing_Kbar(m, w);
         err = cmp_all(m, M, dir_Kbar, w, &sc);
         assert_true(sc > 0.1);

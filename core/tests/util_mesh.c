@@ -23,6 +23,15 @@ double tu_rng_uniform(tu_rng *r) { return (double)(tu_rng_next(r) >> 11) * 0x1.0
 
 double tu_rng_range(tu_rng *r, double a, double b) { return a + (b - a) * tu_rng_uniform(r); }
 
+double *tu_rng_vector(tu_rng *r, int n)
+{
+    double *x = malloc((size_t)(n > 0 ? n : 1) * sizeof(double));
+    int i;
+    if (!x) return NULL;
+    for (i = 0; i < n; i++) x[i] = tu_rng_range(r, -1, 1);
+    return x;
+}
+
 void tu_soup_free(tu_soup *s)
 {
     if (!s) return;

@@ -11,6 +11,7 @@ void tu_rng_seed(tu_rng *r, uint64_t seed);
 uint64_t tu_rng_next(tu_rng *r);
 double tu_rng_uniform(tu_rng *r);                   /* [0, 1) */
 double tu_rng_range(tu_rng *r, double a, double b); /* [a, b) */
+double *tu_rng_vector(tu_rng *r, int n);             /* n values in [-1, 1), malloc'd */
 
 /* A raw triangle soup: positions (3 per vertex) and faces (3 per face). */
 typedef struct {

@@ -31,30 +31,6 @@ static const char generic_plane[] =
     "[beta]\nx = 1 + y^2\ny = sin(x) - 0.4\n"
     "[omega]\nx = 0\ny = 0\n";
 
-static dt2h_case *parse_text(const char *text)
-{
-    char path[64];
-    snprintf(path, sizeof path, "/tmp/dt2h_fields_XXXXXX");
-    int fd = mkstemp(path);
-    assert_true(fd >= 0);
-    FILE *fp = fdopen(fd, "w");
-    fputs(text, fp);
-    fclose(fp);
-    dt2h_case *c = NULL;
-    assert_int_equal(dt2h_case_parse(path, &c), DT2_OK);
-    remove(path);
-    return c;
-}
-
-static dt2h_case *load(const char *path)
-{
-    dt2h_case *c = NULL;
-    int st = dt2h_case_load(path, &c);
-    if (st != DT2_OK) print_error("%s: %s\n", path, dt2h_last_error());
-    assert_int_equal(st, DT2_OK);
-    return c;
-}
-
 
 static void planar_fd(const dt2h_case *c)
 {
@@ -90,11 +66,11 @@ static void test_planar_symbolic_vs_fd(void **state)
 {
     (void)state;
     for (size_t i = 0; i < sizeof planar / sizeof planar[0]; i++) {
-        dt2h_case *c = load(planar[i]);
+        dt2h_case *c = test_case_load(planar[i]);
         planar_fd(c);
         dt2h_case_free(&c);
     }
-    dt2h_case *c = parse_text(generic_plane);
+    dt2h_case *c = test_case_from_text(generic_plane);
     planar_fd(c);
     dt2h_case_free(&c);
 }
@@ -182,11 +158,11 @@ static void test_sphere_symbolic_vs_fd(void **state)
 {
     (void)state;
     for (size_t i = 0; i < sizeof spherical / sizeof spherical[0]; i++) {
-        dt2h_case *c = load(spherical[i]);
+        dt2h_case *c = test_case_load(spherical[i]);
         sphere_fd(c);
         dt2h_case_free(&c);
     }
-    dt2h_case *c = parse_text(generic_sphere);
+    dt2h_case *c = test_case_from_text(generic_sphere);
     sphere_fd(c);
     dt2h_case_free(&c);
 }
@@ -212,7 +188,7 @@ static void test_oracle_at_pole(void **state)
 {
     (void)state;
     for (size_t i = 0; i < sizeof spherical / sizeof spherical[0]; i++) {
-        dt2h_case *c = load(spherical[i]);
+        dt2h_case *c = test_case_load(spherical[i]);
         const double xs[2][3] = {{0, 0, 1}, {0, 0, -1}};
         for (int k = 0; k < 2; k++) {
             double G[9];

@@ -109,21 +109,12 @@ static void dfxy(const double x[3], double v[3], void *ctx)
 
 static dt2h_case *sphere_case(const char *a, const char *b)
 {
-    char text[512], path[64];
+    char text[512];
     snprintf(text, sizeof text,
              "[case]\nname = s\ndomain = sphere\nframe = spherical\nlabel = l\ncolor = c\n"
              "[alpha]\ntheta = %s\nphi = %s\n[beta]\ntheta = 1\nphi = 0\n[omega]\ntheta = 0\nphi = 0\n",
              a, b);
-    snprintf(path, sizeof path, "/tmp/dt2h_forms_XXXXXX");
-    int fd = mkstemp(path);
-    assert_true(fd >= 0);
-    FILE *fp = fdopen(fd, "w");
-    fputs(text, fp);
-    fclose(fp);
-    dt2h_case *c = NULL;
-    assert_int_equal(dt2h_case_parse(path, &c), DT2_OK);
-    remove(path);
-    return c;
+    return test_case_from_text(text);
 }
 
 static void test_sphere_exact_form(void **state)

@@ -12,15 +12,6 @@
 #include "dt2h_test.h"
 #include "dt2h_testmesh.h"
 
-static dt2h_case *load(const char *path)
-{
-    dt2h_case *c = NULL;
-    int st = dt2h_case_load(path, &c);
-    if (st != DT2_OK) print_error("%s: %s\n", path, dt2h_last_error());
-    assert_int_equal(st, DT2_OK);
-    return c;
-}
-
 static void run(const dt2h_case *c, const dt2_mesh *m, int mask, dt2h_row *rows, int *n)
 {
     int st = dt2h_run(c, m, "test mesh", NULL, 3, 0.5, mask, rows, n);
@@ -32,7 +23,7 @@ static void run(const dt2h_case *c, const dt2_mesh *m, int mask, dt2h_row *rows,
 static void test_linear_alpha_variants_agree(void **state)
 {
     (void)state;
-    dt2h_case *c = load("cases/disk-blue.ini");
+    dt2h_case *c = test_case_load("cases/disk-blue.ini");
     dt2_mesh *m = NULL;
     assert_true(dt2_mesh_read("harness/tests/data/disk_h0.3.off", &m) >= 0);
     dt2h_row rows[3];
@@ -68,7 +59,7 @@ static void test_linear_alpha_variants_agree(void **state)
 
 static void converges(const char *casefile, dt2_mesh *coarse, dt2_mesh *fine)
 {
-    dt2h_case *c = load(casefile);
+    dt2h_case *c = test_case_load(casefile);
     dt2h_row r0[3], r1[3];
     int n0, n1;
     run(c, coarse, 7, r0, &n0);
@@ -104,7 +95,7 @@ static void test_errors_fall_with_h(void **state)
 static void test_mismatch_refused(void **state)
 {
     (void)state;
-    dt2h_case *c = load("cases/sphere-pink.ini");
+    dt2h_case *c = test_case_load("cases/sphere-pink.ini");
     dt2_mesh *g = testmesh_grid(4, 0.0);
     dt2h_row rows[3];
     int n = 5;
