@@ -309,6 +309,21 @@ class Report:
                        "%s/%s (%s -> %s)" % (s["case"], s["variant"], e3(s["err_coarsest"]), e3(s["err_finest"]))
                        for s in nondec)))
         self.w()
+        if len(self.fig1) and not self.fig1_fail:
+            f1 = {r["level"]: r for r in self.fig1 if r["variant"] == "full"}
+            sq = ["%s at |V| = %d" % (pct(f1[i][m] ** 2, "%.2f"), f1[i]["nv"]) for i in range(len(FIG1_CLAIM)) if i in f1]
+            if sq:
+                rate = "-"
+                if 0 in f1 and 1 in f1 and f1[0]["h_mean"] > f1[1]["h_mean"] > 0:
+                    rate = "%.2f" % (math.log(FIG1_CLAIM[0][1] / FIG1_CLAIM[1][1]) /
+                                     math.log(f1[0]["h_mean"] / f1[1]["h_mean"]))
+                self.w("Observation on claim 3, not a verdict: the paper does not define its \"numerical residual\". "
+                       "The *squared* relative error (`%s`^2) of `full` on the same meshes is %s, against the paper's "
+                       "0.7 %% and 0.1 %%. The paper's two numbers imply a rate of %s against the mean edge lengths "
+                       "of our two meshes, far above the linear convergence of Fig. 7, and a squared-norm ratio "
+                       "would fit them better than the norm ratio; we keep the norm ratio everywhere."
+                       % (m, " and ".join(sq), rate))
+                self.w()
         # per case table for claim 2
         if rr:
             self.w("Claim 2 per case (finest level, `%s`):" % m)
