@@ -155,13 +155,14 @@ int main(int argc, char **argv)
         } else if (argv[i][0] == '-') { fprintf(stderr, "bench-cov: unknown option '%s'\n", argv[i]); usage(stderr); return 2; }
         else nmesh++;
     }
+    dt2_error_set_quiet(1);                 /* failures are printed once, below */
     if (o.tsv)
         printf("mesh\tnv\tne\tnf\tngrown\tt_patches\tt_assembly\tt_operator\tt_factor\tt_solve\tus_per_edge\tpeak_rss_mb\truns\n");
     if (nmesh) {
         for (i = 1; i < argc && !rc; i++) {
             dt2_mesh *m = NULL;
             if (argv[i][0] == '-') { if (!strcmp(argv[i], "--runs")) i++; continue; }
-            if (dt2_mesh_read(argv[i], &m) < 0) { fprintf(stderr, "bench-cov: %s: %s\n", argv[i], dt2_last_error()); return 1; }
+            if (dt2_mesh_read(argv[i], &m) < 0) { fprintf(stderr, "bench-cov: %s\n", dt2_last_error()); return 1; }
             rc = bench(argv[i], m, &o, 0);
             dt2_mesh_free(&m);
         }

@@ -13,9 +13,10 @@
 
 #define PI 3.14159265358979323846
 
-static void usage(void)
+/* Print the usage to stderr and exit 2 (bad arguments), or to stdout and exit 0 (--help). */
+static void usage_exit(int code)
 {
-    fprintf(stderr,
+    fprintf(code ? stderr : stdout,
         "usage: dt2-apps heat        --mesh F.off [sigma] [--variant paper|metric|both] [--bc robin|neumann|dirichlet]\n"
         "                            [--tscale T] [--source V | --source-xyz X,Y,Z] [--exact none|plane|sphere]\n"
         "                            [--level C] [--nsrc N] [--peer FILE] [--dist-out FILE] [--contour-out FILE]\n"
@@ -25,8 +26,9 @@ static void usage(void)
         "       dt2-apps bracket     --mesh TORUS.off [--R 1] [--r 0.4] [--zamp 0.5] [--variant full|mean] [--no-header]\n"
         "  sigma: --iso | --ratio R [--angle DEG] (sigma = Rot diag(1,R) Rot^t) | --tensor SXX,SXY,SYY |\n"
         "         --curvature K (sigma_e = (I + K Lambda_e^2)^-1, Fig. 6)\n");
-    exit(2);
+    exit(code);
 }
+static void usage(void) { usage_exit(2); }
 
 /* ---------------------------------------------------------------------- */
 /* options                                                                 */
@@ -71,6 +73,12 @@ static void parse(int argc, char **argv, opts *o)
     o->R = 1.0; o->r = 0.4; o->zamp = 0.5; o->cstep = 0.0;
     if (argc < 2) usage();
     o->cmd = argv[1];
+    if (!strcmp(o->cmd, "-h") || !strcmp(o->cmd, "--help")) usage_exit(0);
+    if (strcmp(o->cmd, "heat") && strcmp(o->cmd, "poisson") && strcmp(o->cmd, "ellipticity") &&
+        strcmp(o->cmd, "bracket")) {
+        fprintf(stderr, "dt2-apps: unknown command '%s' (heat, poisson, ellipticity, bracket)\n", o->cmd);
+        usage();
+    }
     for (i = 2; i < argc; i++) {
         const char *k = argv[i], *v = i + 1 < argc ? argv[i + 1] : NULL;
 #define ARG (v ? (i++, v) : (usage(), (const char *)NULL))
