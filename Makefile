@@ -33,7 +33,7 @@ MESHGEN  := $(if $(MG_SRC),$(BUILD)/bin/meshgen)
 ASAN     := $(BUILD)/asan
 ASAN_FL   = -O1 -g -fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined
 
-.PHONY: all deps lib tools test check sanitize bench gate clean
+.PHONY: all deps lib tools test check sanitize bench gate clean peer
 all: $(LIB) $(TOOLS) $(HARNESS) $(MESHGEN)
 
 deps:
@@ -72,7 +72,9 @@ $(BUILD)/bin/meshgen: $(MG_SRC:meshgen/%.cpp=$(BUILD)/obj/meshgen/%.o)
 	@mkdir -p $(@D)
 	$(CXX) $(CXXFLAGS) $^ -o $@ $(MGLIBS)
 
-# The CGAL Heat_method_3 peer of the applications (scripts/apps.sh; needs Eigen); not in `all`.
+# The CGAL Heat_method_3 peer of the applications (scripts/apps.sh; CGAL's heat method
+# needs Eigen, the library does not): `make peer`, built by run_all.sh, not by `all`.
+peer: $(BUILD)/bin/cgal-heat
 $(BUILD)/bin/cgal-heat: peer/cgal-heat.cpp
 	@mkdir -p $(@D)
 	$(CXX) $(CXXFLAGS) -DCGAL_EIGEN3_ENABLED -I/usr/include/eigen3 $< -o $@ $(MGLIBS)

@@ -84,9 +84,9 @@ build() {
     ./scripts/deps.sh || die "scripts/deps.sh failed"
     say "make all"
     if [ "$VERBOSE" = 1 ]; then
-        make --no-print-directory all >&2 || die "make all failed"
+        make --no-print-directory -j"$JOBS" all peer >&2 || die "make all failed"
     else
-        make --no-print-directory all > results/tmp/build.log 2>&1 || { tail -30 results/tmp/build.log >&2; die "make all failed (log: results/tmp/build.log)"; }
+        make --no-print-directory -j"$JOBS" all peer > results/tmp/build.log 2>&1 || { tail -30 results/tmp/build.log >&2; die "make all failed (log: results/tmp/build.log)"; }
     fi
     T_BUILD=$(since "$t0")
 }
