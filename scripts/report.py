@@ -481,8 +481,10 @@ class Report:
         self.w("`build/bin/bench-cov` (`results/bench.tsv`): jittered grids, alpha = -2xy dx - x^2 dy, variant `full`; "
                "median of %s runs per stage. `operator` = patches and fits + assembly of M^K(alpha) and "
                "M^(d1 alpha); `us/edge` = operator time per edge (constant when the stage scales linearly in |E|). "
-               "Peak RSS is the benchmark process's maximum so far. The default sweep runs the two smaller "
-               "grids, `--full` adds the 600k-edge one." % rows[0].get("runs", "?"))
+               "Each run does what a user run does (assemble and factorize M^Id, build the operator, solve), and "
+               "the grids go from small to large, so the peak RSS of the process is that of one run on the "
+               "largest grid so far. The default sweep runs the two smaller grids, `--full` adds the 600k-edge "
+               "(200k-vertex) one." % rows[0].get("runs", "?"))
         self.w()
         self.table(["mesh", "|V|", "|E|", "grown", "patches+fits (s)", "assembly (s)", "operator (s)", "us/edge",
                     "factor M^Id (s)", "solve (s)", "peak RSS (MB)"],

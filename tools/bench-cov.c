@@ -75,27 +75,29 @@ static int bench(const char *name, dt2_mesh *m, const opts *o, int drivers)
         a[e] = -2 * x * y * (q[0] - p[0]) - x * x * (q[1] - p[1]);
         b[e] = q[0] - p[0];
     }
-    if (dt2_cov_new(m, &c) < 0) {
-        fprintf(stderr, "bench: %s: cov_new failed: %s\n", name, dt2_last_error());
-        free(a); free(b); free(w);
-        return 1;
-    }
+    /* each run is what a user run does: assemble and factorize M^Id (dt2_cov_new),
+     * build the operator, solve; so the peak RSS is that of one such run */
     for (r = 0; r < runs; r++) {
         dt2_csr *R = NULL;
-        dt2_chol *L = NULL;
-        double t0, *y = malloc(sizeof(double) * m->ne);
-        dt2_timings T0 = *dt2_cov_timings(c);
+        dt2_timings T0;
+        double t0;
+        if (dt2_cov_new(m, &c) < 0) {
+            fprintf(stderr, "bench-cov: %s: %s\n", name, dt2_last_error());
+            free(a); free(b); free(w);
+            return 1;
+        }
+        tf[r] = dt2_cov_timings(c)->t_factor;
+        T0 = *dt2_cov_timings(c);
         t0 = now();
-        if (!y || dt2_cov_operator(c, a, DT2_VARIANT_FULL, NULL, &R) < 0) { fprintf(stderr, "bench: operator failed\n"); exit(1); }
+        if (dt2_cov_operator(c, a, DT2_VARIANT_FULL, NULL, &R) < 0) { fprintf(stderr, "bench-cov: %s\n", dt2_last_error()); exit(1); }
         tt[r] = now() - t0;
         tp[r] = dt2_cov_timings(c)->t_patches - T0.t_patches;
         ta[r] = dt2_cov_timings(c)->t_assembly - T0.t_assembly;
-        t0 = now();
-        if (dt2_chol_factor(dt2_cov_mass(c), &L) < 0) { fprintf(stderr, "bench: factor failed\n"); exit(1); }
-        tf[r] = now() - t0;
-        dt2_csr_spmv(R, b, y);
-        t0 = now(); dt2_chol_solve(L, 1, y, w); ts[r] = now() - t0;
-        dt2_chol_free(&L); dt2_csr_free(&R); free(y);
+        dt2_csr_free(&R);
+        T0 = *dt2_cov_timings(c);
+        if (dt2_cov_derivative(c, a, b, DT2_VARIANT_FULL, NULL, w) < 0) { fprintf(stderr, "bench-cov: %s\n", dt2_last_error()); exit(1); }
+        ts[r] = dt2_cov_timings(c)->t_solve - T0.t_solve;
+        if (r < runs - 1) dt2_cov_free(&c);
     }
     {
         double mp = median(tp, runs), ma = median(ta, runs), mt = median(tt, runs);
@@ -135,7 +137,8 @@ static void usage(FILE *fp)
                 "  --runs N   repetitions, medians reported (1..15, default 5)\n"
                 "  --drivers  also time the three least-squares drivers on the ~100k grid\n"
                 "  --tsv      one row per mesh: mesh nv ne nf ngrown t_patches t_assembly t_operator\n"
-                "             t_factor t_solve us_per_edge peak_rss_mb runs (peak RSS of the process so far)\n");
+                "             t_factor t_solve us_per_edge peak_rss_mb runs (peak RSS of the process so far:\n"
+                "             one run = factorize M^Id, build the operator, solve; grids small to large)\n");
 }
 
 int main(int argc, char **argv)
