@@ -15,6 +15,7 @@
 #          --slope-tol X (default 0.1) --err-tol X (relative, default 0.05)
 #          --no-build (skip deps.sh and make)  --no-fig1 (skip the Fig. 1 meshes and runs)
 #          --no-apps (skip scripts/apps.sh, the applications of issue 6)
+#          --no-ablation (skip the rerun of the cases on Lloyd-smoothed / icosahedral meshes)
 #          --no-bench (skip the stage benchmark build/bin/bench-cov; --full runs its 600k-edge mesh)
 # Progress goes to stderr when stderr is a terminal; it is quiet under CI=true.
 # Environment: HARNESS, MESHGEN, MESH_INFO override the binaries (default build/bin/...).
@@ -22,8 +23,8 @@ set -u
 cd "$(dirname "$0")" || exit 2
 
 MODE=sweep LEVELS="" FULL=0 JOBS="" GATE_LEVELS=3 FINEST=3 SLOPE_TOL=0.1 ERR_TOL=0.05
-NO_BUILD=0 NO_FIG1=0 NO_APPS=0 NO_BENCH=0
-usage() { sed -n '2,20p' "$0" | sed 's/^# \{0,1\}//'; exit "${1:-0}"; }
+NO_BUILD=0 NO_FIG1=0 NO_APPS=0 NO_BENCH=0 NO_ABLATION=0
+usage() { sed -n '2,21p' "$0" | sed 's/^# \{0,1\}//'; exit "${1:-0}"; }
 need() { [ $# -ge 2 ] && [ -n "$2" ] || { echo "run_all.sh: $1 needs a value" >&2; exit 2; }; }
 while [ $# -gt 0 ]; do
     case "$1" in
@@ -41,6 +42,7 @@ while [ $# -gt 0 ]; do
         --no-build) NO_BUILD=1 ;;
         --no-fig1) NO_FIG1=1 ;;
         --no-apps) NO_APPS=1 ;;
+        --no-ablation) NO_ABLATION=1 ;;
         --no-bench) NO_BENCH=1 ;;
         -h|--help) usage 0 ;;
         *) echo "run_all.sh: unknown argument '$1' (see --help)" >&2; exit 2 ;;
@@ -103,10 +105,10 @@ mesh_family_fresh() {  # family levels
     for l in $(seq 0 $(($2 - 1))); do [ -s "$d/level$l.off" ] || return 1; done
     return 0
 }
-meshes() {  # levels
+meshes() {  # levels [families, default $FAMILIES]
     local t0 fam h0 st args
     t0=$(now)
-    for fam in $FAMILIES; do
+    for fam in ${2:-$FAMILIES}; do
         mesh_family_fresh "$fam" "$1" && continue
         rm -rf "meshes/$fam"
         if [ -x scripts/mkmeshes.sh ] && [ -z "${NO_MKMESHES:-}" ]; then
@@ -159,6 +161,19 @@ full_sweep() {
     fi
     T_FIG1=$(since "$t0")
     t0=$(now)
+    if [ "$NO_ABLATION" = 0 ]; then
+        # the same cases on smoother meshes (4 levels; 5 with --full: Lloyd's level 5 takes ~70 s)
+        local abl=4 tm=$T_MESH
+        [ "$FULL" = 1 ] && abl=5
+        [ "$LEVELS" -lt "$abl" ] && abl=$LEVELS
+        say "ablation: Lloyd-smoothed disk and concave, icosahedral sphere ($abl levels)"
+        meshes "$abl" "disk-lloyd concave-lloyd sphere-regular"
+        T_MESH=$tm
+        "$PY" scripts/sweep.py run --out results/ablation --levels "$abl" --jobs "$JOBS" --harness "$HARNESS" \
+            --family-map disk=disk-lloyd --family-map concave=concave-lloyd --family-map sphere=sphere-regular || rc=1
+    fi
+    T_ABL=$(since "$t0")
+    t0=$(now)
     if [ "$NO_APPS" = 0 ]; then
         say "applications: scripts/apps.sh"
         # shellcheck disable=SC2046
@@ -192,7 +207,7 @@ full_sweep() {
     T_PLOTS=$(since "$t0")
     say "REPORT.md"
     "$PY" scripts/report.py --results results --finest "$FINEST" --out REPORT.md \
-        --timing "build=$T_BUILD,meshing=$T_MESH,sweep=$T_SWEEP,fig1=$T_FIG1,apps=$T_APPS,bench=$T_BENCH,plots=$T_PLOTS,total=$(since "$T_START")" \
+        --timing "build=$T_BUILD,meshing=$T_MESH,sweep=$T_SWEEP,fig1=$T_FIG1,ablation=$T_ABL,apps=$T_APPS,bench=$T_BENCH,plots=$T_PLOTS,total=$(since "$T_START")" \
         --jobs "$JOBS" --levels "$LEVELS" || rc=1
     return $rc
 }

@@ -33,6 +33,8 @@ SLOPE_MIN = 0.9                    # claim 1: LS slope of the full variant >= 0.
 DIRAC_LO, DIRAC_HI = 0.02, 0.27    # claim 2: err_mean / err_full - 1 in [2 %, 27 %]
 FIG1_CLAIM = [(173, 0.007), (609, 0.001)]   # claim 3: |V| and relative error
 FIG1_FACTOR = 2.0                  # claim 3: measured within a factor 2 of the stated error
+FIG2_FACTOR = 2.0                  # Fig. 2: irregular vs uniform sphere errors within a factor 2 per level
+ABLATION = {"disk": "disk-lloyd", "concave": "concave-lloyd", "sphere": "sphere-regular"}
 EQUAL_TOL = 5e-4                   # claim 2 wording only: |mean/full - 1| below this is reported as "equal"
 
 
@@ -502,6 +504,81 @@ class Report:
             self.w(f.read().rstrip("\n").replace("](../../", "]("))
         self.w()
 
+    def ablation_section(self):
+        d = os.path.join(self.res, "ablation")
+        rows = []
+        for fam in ABLATION.values():
+            p = os.path.join(d, "%s.tsv" % fam)
+            if os.path.exists(p):
+                rows += rates.read_rows([p])
+        if not rows:
+            return
+        m, K = self.metric, self.a.finest
+        groups = rates.group(rows)
+        sm = {(x["case"], x["family"], x["variant"]): x for x in rates.summarize(rows, K, [m])}
+        base = {(x["case"], x["family"], x["variant"]): x for x in self.summary if x["metric"] == m}
+        self.w("## Mesh ablation: the same cases on smoother meshes")
+        self.w()
+        self.w("The cases of each domain rerun on a second mesh family (`results/ablation/`, `scripts/sweep.py run "
+               "--family-map`): %s. `mean/full - 1` is taken at the finest ablation level and, for comparison, at "
+               "the same level of the default family. Slopes: least squares over the finest %d levels of `%s`."
+               % (", ".join("%s -> `%s`" % (k, v) for k, v in ABLATION.items()), K, m))
+        self.w()
+        t = []
+        for c in self.cases:
+            fam = ABLATION.get(c["domain"])
+            key = (c["name"], fam, "full")
+            if key not in sm or (c["name"], fam, "mean") not in sm:
+                continue
+            f, mn = sm[key], sm[(c["name"], fam, "mean")]
+            o = sm.get((c["name"], fam, "oracle"))
+            L = f["level_finest"]
+            gf = {x["level"]: x[m] for x in self.groups.get((c["name"], c["domain"], "full"), [])}
+            gm = {x["level"]: x[m] for x in self.groups.get((c["name"], c["domain"], "mean"), [])}
+            dflt = pct(gm[L] / gf[L] - 1.0) if L in gf and L in gm and gf[L] > 0 else "-"
+            t.append([self.label(c["name"]), fam, f["nv_finest"], "%.2f" % f["slope"], "%.2f" % mn["slope"],
+                      "%.2f" % o["slope"] if o else "-", e3(f["err_finest"]), e3(mn["err_finest"]),
+                      pct(mn["err_finest"] / f["err_finest"] - 1.0), dflt])
+        self.table(["case", "family", "|V|", "slope full", "slope mean", "slope oracle", "full", "mean",
+                    "mean/full - 1", "same, default family"], t, ["l", "l"] + ["r"] * 8)
+        # Fig. 2: irregular (default sphere family) vs uniform (sphere-regular) meshes
+        irr = {x["level"]: x for x in self.groups.get(("fig2-sphere", "sphere", "full"), [])}
+        uni = {x["level"]: x for x in groups.get(("fig2-sphere", "sphere-regular", "full"), [])}
+        common = sorted(set(irr) & set(uni))
+        if not common:
+            return
+        self.w("**Fig. 2** (alpha = sin(theta) dtheta, beta = sin(theta) dphi, `cases/fig2-sphere.ini`): the paper "
+               "shows the result on an irregular and on a uniform sphere mesh and calls them consistent. "
+               "Criterion: consistent if the `full` error on the two families differs by less than a factor %g at "
+               "every common level and both converge (slope >= %.1f)." % (FIG2_FACTOR, SLOPE_MIN))
+        self.w()
+        t, ok = [], True
+        for L in common:
+            q = irr[L][m] / uni[L][m] if uni[L][m] > 0 else float("nan")
+            ok = ok and math.isfinite(q) and 1.0 / FIG2_FACTOR <= q <= FIG2_FACTOR
+            t.append([L, irr[L]["nv"], e3(irr[L][m]), uni[L]["nv"], e3(uni[L][m]), "%.2f" % q])
+        self.table(["level", "|V| irregular", "full, irregular", "|V| uniform", "full, uniform", "ratio"], t,
+                   ["r"] * 6)
+        si = base.get(("fig2-sphere", "sphere", "full"), {}).get("slope", float("nan"))
+        su = sm.get(("fig2-sphere", "sphere-regular", "full"), {}).get("slope", float("nan"))
+        conv = si >= SLOPE_MIN and su >= SLOPE_MIN
+        ratios = [irr[L][m] / uni[L][m] for L in common if uni[L][m] > 0]
+        if ok and conv:
+            verdict = "**reproduced** (consistent by the criterion above)"
+        else:
+            why = []
+            if not conv:
+                why.append("a family does not converge")
+            if not ok:
+                why.append("the error ratio irregular/uniform is %.2f to %.2f, outside [%.2f, %g]" % (
+                    min(ratios), max(ratios), 1.0 / FIG2_FACTOR, FIG2_FACTOR))
+            verdict = "**not reproduced** by this criterion: " + "; ".join(why)
+            if conv:
+                verdict += (". Both families converge to the exact answer, so the two results agree in the limit, "
+                            "but the uniform (icosahedral) family converges faster (slope %.2f against %.2f)" % (su, si))
+        self.w("Slopes: irregular %.2f, uniform %.2f. Verdict: %s." % (si, su, verdict))
+        self.w()
+
     def failure_section(self):
         self.w("## Failed runs")
         self.w()
@@ -523,6 +600,7 @@ class Report:
         self.mesh_section()
         self.timing_section()
         self.bench_section()
+        self.ablation_section()
         self.failure_section()
         self.apps_section()
         self.w("---")

@@ -2,6 +2,7 @@
 """sweep.py: run every case x level of the convergence study in parallel (python3 stdlib only).
 
   sweep.py run   --out DIR [--levels N] [--jobs J] [--cases DIR] [--meshes DIR] [--harness BIN]
+                 [--family-map DOMAIN=FAMILY ...]   (ablation: the DOMAIN cases on other meshes)
   sweep.py fig1  --out DIR [--meshes DIR] [--case FILE] [--targets 173,609] ...
   sweep.py cases [--cases DIR]              print the case table (name domain color fig7 file error)
   sweep.py meshinfo --out DIR [--levels N]  DIR/meshes.tsv: quality of every mesh (index.tsv + mesh-info)
@@ -219,21 +220,31 @@ def cmd_run(a):
         print("sweep.py: no case files in %s" % a.cases, file=sys.stderr)
         return 2
     write_cases_tsv(cases, os.path.join(a.out, "cases.tsv"))
+    fmap = {}
+    for kv in a.family_map or []:
+        dom, _, fam = kv.partition("=")
+        if not dom or not fam:
+            print("sweep.py: --family-map wants DOMAIN=FAMILY, got '%s'" % kv, file=sys.stderr)
+            return 2
+        fmap[dom] = fam
+    if fmap:   # only the cases of the mapped domains, run on the other family
+        cases = [c for c in cases if c["domain"] in fmap or c.get("error")]
+    family_of = lambda c: fmap.get(c["domain"], c["domain"])
     tasks, extra = [], []
     for c in cases:
         if c.get("error"):
             extra.append((c["name"], c["domain"], "-", c["error"]))
             continue
         for lev in range(a.levels):
-            m = mesh_path(a.meshes, c["domain"], lev)
+            m = mesh_path(a.meshes, family_of(c), lev)
             if not os.path.exists(m):
-                extra.append((c["name"], c["domain"], lev, "mesh not found: %s" % m))
+                extra.append((c["name"], family_of(c), lev, "mesh not found: %s" % m))
                 continue
-            tasks.append((c, m, c["domain"], lev))
+            tasks.append((c, m, family_of(c), lev))
     # Largest meshes first: the sweep's wall time is then close to total work / jobs.
     tasks.sort(key=lambda t: (-os.path.getsize(t[1]), t[0]["name"]))
     # Remove stale family files so a vanished case cannot survive in the results.
-    for fam in set(c["domain"] for c in cases):
+    for fam in set(family_of(c) for c in cases):
         p = os.path.join(a.out, "%s.tsv" % fam)
         if os.path.exists(p):
             os.remove(p)
@@ -441,6 +452,9 @@ def main(argv=None):
                        help="seconds before one harness run counts as failed (default 900; 0 = none)")
         if name == "run":
             p.add_argument("--levels", type=int, default=4)
+            p.add_argument("--family-map", action="append", metavar="DOMAIN=FAMILY",
+                           help="run the cases of DOMAIN on meshes/FAMILY instead (repeatable); "
+                                "only mapped domains are run")
         else:
             p.add_argument("--meshgen", default="build/bin/meshgen")
             p.add_argument("--case", default="cases/fig1-pink.ini")
