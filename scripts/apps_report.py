@@ -10,6 +10,7 @@ RESDIR/plotdata/ for plots/apps_*.gp.  Standard library only.
 import csv
 import math
 import os
+import re
 import sys
 
 
@@ -140,10 +141,17 @@ def main():
                        % (c, s2, sm, "second order" if s2 > 1.8 else "below second order",
                           f(rs[-1]["linprec"], "%.1e")))
     md += [table(["case", "nv", "h", "L2 error", "max error", "linprec"], prow), ""]
+    lp = {c: [r["linprec"] for r in sorted([r for r in po if r.get("case") == c], key=lambda r: -r["h"])]
+          for c in ("kbar", "face")}
+    lp_txt = []
+    if lp.get("kbar"):
+        lp_txt.append("with the tensor core's divergence-free H^Kbar the residual is at most %.1e (%s)"
+                      % (max(lp["kbar"]), "round-off" if max(lp["kbar"]) < 1e-12 else "not round-off"))
+    if lp.get("face"):
+        lp_txt.append("the per-face sampled tensor is not divergence-free discretely: %.1e on the coarsest "
+                      "level, %.1e on the finest" % (lp["face"][0], lp["face"][-1]))
     md += ["Verdict: " + " ".join(verdict), "",
-           "Linear precision (Sec. 2.4): with the tensor core's divergence-free H^Kbar it holds to "
-           "round-off; the per-face sampled tensor is not divergence-free discretely and only "
-           "approximates it (residual shrinks with h).  Pinned by `test_aniso` "
+           "Linear precision (Sec. 2.4): " + "; ".join(lp_txt) + ".  Pinned by `test_aniso` "
            "(`test_linear_precision_kbar`, `test_tensor_core_agrees`).", ""]
 
     # ---------------- ellipticity ----------------
@@ -224,28 +232,46 @@ def main():
             good = [r for r in met if r >= 0.2]
             gworst = max(met[r][0][-1]["rel_l2"] for r in good) if good else float("nan")
             grates = [met[r][1] for r in good]
-            line = ("Verdict, `metric`: close to the exact anisotropic distance for ratios 1 to 0.2 (finest "
-                    "level at most %.2f%% relative L2, level-set aspect within %.1f%% of sqrt(ratio)), but with the "
-                    "paper's eps = h_sigma^2 the error plateaus instead of vanishing (LS rates %.2f to %.2f) - the "
-                    "plateau of the isotropic heat method itself (ratio 1 row; CGAL below). "
-                    % (100 * gworst, 100 * max(abs(met[r][0][-1]["aspect_fit"] / met[r][0][-1]["aspect_exact"] - 1) for r in good),
-                       min(grates), max(grates)))
+            # verdicts from stated criteria: "converges" = LS rate >= CONV_RATE; "plateau" = rate < PLATEAU_RATE
+            CONV_RATE, PLATEAU_RATE = 0.7, 0.3
+            aspect = 100 * max(abs(met[r][0][-1]["aspect_fit"] / met[r][0][-1]["aspect_exact"] - 1) for r in good)
+            line = ("Verdict, `metric` (criteria: converges if the LS rate is >= %.1f, plateaus if < %.1f): for "
+                    "ratios %g to %g the finest level is at most %.2f%% relative L2 with level-set aspect within "
+                    "%.1f%% of sqrt(ratio); with the paper's eps = h_sigma^2 the LS rates are %.2f to %.2f, so it %s. "
+                    % (CONV_RATE, PLATEAU_RATE, max(good), min(good), 100 * gworst, aspect, min(grates), max(grates),
+                       "converges" if min(grates) >= CONV_RATE else
+                       "plateaus (as the isotropic heat method does at fixed t/h^2: ratio 1 row; CGAL below)"
+                       if max(grates) < PLATEAU_RATE else "converges slowly"))
             if 0.1 in met:
                 rs = met[0.1][0]
-                line += ("At ratio 0.1 it breaks down at T = 1 (%.1f%% on the finest level, non-monotone) because "
-                         "z <= 0 on up to %.1f%% of the vertices. " % (100 * rs[-1]["rel_l2"], 100 * max(r["zneg"] for r in rs)))
+                mono = all(rs[i + 1]["rel_l2"] < rs[i]["rel_l2"] for i in range(len(rs) - 1))
+                line += ("At ratio 0.1 and T = 1: %.1f%% on the finest level, %s, z <= 0 on up to %.1f%% of the "
+                         "vertices. " % (100 * rs[-1]["rel_l2"], "monotone" if mono else "non-monotone",
+                                         100 * max(r["zneg"] for r in rs)))
+            tconv = {}
             for ratio, lst in sorted(tbest.items(), reverse=True):
                 t, s2, e = max(lst, key=lambda x: x[1])
                 line += "Ratio %g with T = %g: LS rate %.2f, %.2f%% on the finest level. " % (ratio, t, s2, 100 * e)
-            line += ("So the metric variant converges once eps/h^2 grows (T >= 16 here; the heat method needs "
-                     "t/h^2 -> infinity as t -> 0), and never with the paper's fixed factor.")
+                ok = sorted(tt for tt, ss, _ in lst if ss >= CONV_RATE)
+                tconv[ratio] = ok[0] if ok else None
+            if tconv:
+                if all(v is not None for v in tconv.values()):
+                    line += ("The metric variant converges once eps/h_sigma^2 grows: the smallest T measured with an "
+                             "LS rate >= %.1f is %s." % (CONV_RATE, ", ".join("%g at ratio %g" % (v, k)
+                                                                          for k, v in sorted(tconv.items()))))
+                else:
+                    line += "No measured T gives an LS rate >= %.1f at ratio(s) %s." % (
+                        CONV_RATE, ", ".join("%g" % k for k, v in tconv.items() if v is None))
+            prates = [v[1] for v in pap.values()]
             md += [line, "",
-                   "Verdict, `paper`: does not converge for any ratio < 1: the relative L2 error is %.1f%% to %.1f%% "
-                   "on the finest level and independent of h (LS rates %.2f to %.2f) and of T, because "
-                   "normalizing grad z in the Euclidean norm makes |grad phi| = 1 instead of |grad phi|_sigma = 1; "
-                   "its level sets are ellipses with the right axes but the wrong aspect ratio (aspect column)."
+                   "Verdict, `paper`: for ratios < 1 the relative L2 error is %.1f%% to %.1f%% on the finest level "
+                   "with LS rates %.2f to %.2f, so it %s. Normalizing grad z in the Euclidean norm makes "
+                   "|grad phi| = 1 instead of |grad phi|_sigma = 1, which changes the aspect ratio of the level sets "
+                   "(aspect column)."
                    % (100 * min(v[0][-1]["rel_l2"] for v in pap.values()), 100 * max(v[0][-1]["rel_l2"] for v in pap.values()),
-                      min(v[1] for v in pap.values()), max(v[1] for v in pap.values())), ""]
+                      min(prates), max(prates),
+                      "does not converge" if max(prates) < PLATEAU_RATE else
+                      "converges" if min(prates) >= CONV_RATE else "converges only partly"), ""]
         md += ["![Fig. 4](../../plots/apps/fig4.png)", "", "![heat convergence](../../plots/apps/heat_conv.png)", ""]
 
     # ---------------- isotropic + CGAL ----------------
@@ -273,19 +299,25 @@ def main():
             peer = max(rob[k]["dpeer"] for k in rob if not math.isnan(rob[k]["dpeer"])) if rob else float("nan")
             fin = {}
             for a, b in pairs:                       # finest mesh of each family
-                fam = a["mesh"].rstrip("0123456789.off") or a["mesh"]
+                fam = re.sub(r"\d*\.off$", "", a["mesh"]) or a["mesh"]
                 if fam not in fin or a["nv"] > fin[fam][0]["nv"]:
                     fin[fam] = (a, b)
             times = "; ".join("%s (nv %d): setup %.3f s vs CGAL %.3f s, solve %.4f s vs %.4f s"
                               % (a["mesh"], a["nv"], a["t_setup"], b["t_setup"], a["t_solve"], b["t_solve"])
                               for a, b in fin.values())
+            span = {}                                # coarsest and finest rel L2 per mesh family
+            for a in sorted(neu, key=lambda r: r["nv"]):
+                fam = re.sub(r"\d*\.off$", "", a["mesh"]) or a["mesh"]
+                span.setdefault(fam, []).append(a["rel_l2"])
+            slow = ", ".join("%.1f%% -> %.1f%% on %s" % (100 * v[0], 100 * v[-1], fam)
+                             for fam, v in sorted(span.items()) if len(v) > 1)
             md += ["Verdict: with the same boundary condition as CGAL (Neumann) our isotropic distance and "
                    "CGAL's agree to %.1e in relative L2 error against the exact distance on every mesh; the "
                    "Robin rows differ from CGAL by at most %.1e (max, relative), near the boundary.  Both "
-                   "have the heat method's slow convergence at t = h^2 (about 1.2%% -> 0.8%% on the disk, "
-                   "2.3%% -> 0.7%% on the icosphere).  Times on the finest meshes (ours, Neumann row; one "
+                   "have the heat method's slow convergence at t = h^2 (relative L2, coarsest -> finest mesh: "
+                   "%s).  Times on the finest meshes (ours, Neumann row; one "
                    "source, factorization reused; the machine is shared, so timings are indicative): %s."
-                   % (dmax, peer, times), ""]
+                   % (dmax, peer, slow, times), ""]
 
     # ---------------- bracket ----------------
     br = read(os.path.join(R, "bracket.tsv"))
@@ -315,8 +347,12 @@ def main():
                       % (v, 100 * rs[-1]["rel_err_M"], s1, rs[-1]["angle_mean_deg"]))
         md += [table(["tensor", "nv", "h", "rel err M", "rel err vec", "angle mean", "angle max", "sign_ok",
                       "antisym", "self"], brow), ""]
-        md += ["Verdict: " + "; ".join(bv) + ".  The bracket is parallel to beta with the expected sign, "
-               "and antisymmetry and [a, a] = 0 hold to round-off (also pinned by `test_bracket`).", "",
+        sign = min(r["sign_ok"] for r in br)
+        anti = max(max(r["antisym"], r["self"]) for r in br)
+        fin_ang = max(r["angle_mean_deg"] for r in br if r["nv"] == max(x["nv"] for x in br))
+        md += ["Verdict: " + "; ".join(bv) + ".  On the finest mesh the mean angle to beta is at most %.2f deg; "
+               "the expected orientation holds on %.1f%% of the measured faces (worst mesh); antisymmetry and "
+               "[a, a] = 0 hold to %.1e (also pinned by `test_bracket`)." % (fin_ang, 100 * sign, anti), "",
                "![bracket](../../plots/apps/bracket_conv.png)", ""]
 
     # ---------------- Fig. 6 ----------------
