@@ -90,7 +90,12 @@ $(BUILD)/tests/%: harness/tests/%.c $(wildcard harness/tests/*.h) $(TU_OBJ) $(HL
 	$(CC) $(CFLAGS) -Icore/tests -Iharness $< -o $@ $(TU_OBJ) $(HLIB) $(LIB) $(HLIBS) $(TLIBS) $(LDLIBS)
 
 # A separate build of the library and the mesh tools under ASan + UBSan.
-sanitize: $(ASAN)/bin/mesh-info
+sanitize: $(ASAN)/bin/mesh-info $(ASAN)/bin/harness
+# The whole pipeline (patches, fits, pairings, solve, metrics) under ASan + UBSan too,
+# exercised by tests/sanitize_run.test.sh.
+$(ASAN)/bin/harness: harness/main.c $(H_SRC) $(LIB_SRC) core/include/dt2.h $(wildcard harness/*.h)
+	@mkdir -p $(@D)
+	$(CC) $(filter-out -O2,$(CFLAGS)) $(ASAN_FL) -Iharness harness/main.c $(H_SRC) $(LIB_SRC) -o $@ $(HLIBS) $(LDLIBS)
 $(ASAN)/bin/mesh-info: tools/mesh-info.c $(LIB_SRC) core/include/dt2.h
 	@mkdir -p $(@D)
 	$(CC) $(filter-out -O2,$(CFLAGS)) $(ASAN_FL) tools/mesh-info.c $(LIB_SRC) -o $@ $(LDLIBS)
