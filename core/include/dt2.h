@@ -407,8 +407,10 @@ int dt2_cov_operator(dt2_cov *c, const double *alpha, int variant,
 /* omega = nabla_(beta#) alpha (sizes ne). */
 int dt2_cov_derivative(dt2_cov *c, const double *alpha, const double *beta,
                        int variant, const dt2_oracle *orc, double *omega);
-/* gamma = [alpha, beta] = nabla_(beta#) alpha - nabla_(alpha#) beta (Sec. 6.2);
- * variant full or mean. */
+/* gamma = [alpha, beta] = nabla_(beta#) alpha - nabla_(alpha#) beta (Sec. 6.2's
+ * definition; it is minus the usual vector-field bracket [X, Y] = nabla_X Y -
+ * nabla_Y X with X = alpha#, Y = beta#).  Variant full or mean.  Inputs alpha,
+ * beta (size ne); output gamma (size ne).  M^Id's factor is reused. */
 int dt2_lie_bracket(dt2_cov *c, const double *alpha, const double *beta,
                     int variant, double *gamma);
 const dt2_csr *dt2_cov_mass(const dt2_cov *c);      /* M^Id, |E| x |E| */
