@@ -97,6 +97,9 @@ dt2_csr *dt2_csr_diag(int n, const double *d);                /* diag(d) */
 void dt2_csr_spmv(const dt2_csr *A, const double *x, double *y);
 double dt2_csr_get(const dt2_csr *A, int i, int j);           /* 0 if absent */
 void dt2_csr_free(dt2_csr **A);
+/* The symmetric submatrix of A on rows/cols with map[r] >= 0 (renumbered map[r]),
+ * nsub x nsub. */
+dt2_csr *dt2_csr_submatrix(const dt2_csr *A, const int *map, int nsub);
 
 /* A factorization of a symmetric positive definite matrix (CHOLMOD). */
 typedef struct dt2_chol dt2_chol;
@@ -161,6 +164,9 @@ typedef struct {
     double obtuse;    /* fraction of triangles with an angle > 90 degrees */
 } dt2_mesh_stats;
 void dt2_mesh_get_stats(const dt2_mesh *m, dt2_mesh_stats *s);
+/* Connected components over edges: comp (size nv) gets a component id per
+ * vertex; returns their number (or a negative status). */
+int dt2_mesh_components(const dt2_mesh *m, int *comp);
 
 /* ---------------------------------------------------------------------- */
 /* 4. DEC basics                                                           */
@@ -465,10 +471,6 @@ int dt2_aniso_psd_check(const dt2_mesh *m, const dt2_sym_field *s, int *bad, dou
  * averaged (in the square) over the incident faces.  Output lsig size ne.
  * DT2_ERR_NOT_PSD if sigma is not positive definite on some face. */
 int dt2_aniso_edge_lengths(const dt2_mesh *m, const dt2_sym_field *s, double *lsig);
-/* Connected components over edges: comp size nv; returns their number. */
-int dt2_mesh_components(const dt2_mesh *m, int *comp);
-/* The symmetric submatrix of A on rows/cols with map[r] >= 0 (renumbered map[r]). */
-dt2_csr *dt2_csr_submatrix(const dt2_csr *A, const int *map, int nsub);
 
 /* Per-edge shape operator (Cohen-Steiner & Morvan 2003) as an ambient 3x3 per
  * edge (Lam size 9*ne): Lambda_e = 1/|B| sum_(e' in B) w beta_e' l_e' p p^t over

@@ -202,53 +202,6 @@ int dt2_aniso_psd_check(const dt2_mesh *m, const dt2_sym_field *s, int *bad, dou
     return nbad;
 }
 
-int dt2_mesh_components(const dt2_mesh *m, int *comp)
-{
-    int v, nc = 0, e, top;
-    int *first = NULL, *next = NULL, *stack = NULL;
-    if (!m || !comp) return DT2_ERROR(DT2_ERR_ARG, "mesh_components: NULL argument");
-    /* vertex -> incident edge ends as linked lists; flood fill */
-    first = malloc((size_t)m->nv * sizeof(int));
-    next = malloc((size_t)(2 * m->ne + 1) * sizeof(int));
-    stack = malloc((size_t)m->nv * sizeof(int));
-    if (!first || !next || !stack) { nc = DT2_ERROR(DT2_ERR_NOMEM, "mesh_components: out of memory"); goto done; }
-    for (v = 0; v < m->nv; v++) { first[v] = -1; comp[v] = -1; }
-    for (e = 0; e < 2 * m->ne; e++) { next[e] = first[m->ev[e]]; first[m->ev[e]] = e; }
-    for (v = 0; v < m->nv; v++) {
-        if (comp[v] >= 0) continue;
-        comp[v] = nc; top = 0; stack[top++] = v;
-        while (top > 0) {
-            int a = stack[--top], q;
-            for (q = first[a]; q >= 0; q = next[q]) {
-                int b = m->ev[q ^ 1];
-                if (comp[b] < 0) { comp[b] = nc; stack[top++] = b; }
-            }
-        }
-        nc++;
-    }
-done:
-    free(first); free(next); free(stack);
-    return nc;
-}
-
-dt2_csr *dt2_csr_submatrix(const dt2_csr *A, const int *map, int nsub)
-{
-    dt2_triplet *T;
-    dt2_csr *B;
-    int r, k;
-    if (!A || !map) { DT2_ERROR(DT2_ERR_ARG, "submatrix: NULL argument"); return NULL; }
-    T = dt2_triplet_new(nsub, nsub, A->p[A->nrow] + 1);
-    if (!T) return NULL;
-    for (r = 0; r < A->nrow; r++) {
-        if (map[r] < 0) continue;
-        for (k = A->p[r]; k < A->p[r + 1]; k++)
-            if (map[A->j[k]] >= 0) dt2_triplet_add(T, map[r], map[A->j[k]], A->x[k]);
-    }
-    B = dt2_csr_from_triplet(T);
-    dt2_triplet_free(&T);
-    return B;
-}
-
 int dt2_aniso_ellipticity(const dt2_mesh *m, const double *H, const dt2_sym_field *s,
                           dt2_ellip_report *r)
 {

@@ -333,3 +333,32 @@ void dt2_mesh_get_stats(const dt2_mesh *m, dt2_mesh_stats *s)
     }
     s->obtuse = m->nf ? (double)nobt / m->nf : 0.0;
 }
+
+int dt2_mesh_components(const dt2_mesh *m, int *comp)
+{
+    int v, nc = 0, e, top;
+    int *first = NULL, *next = NULL, *stack = NULL;
+    if (!m || !comp) return DT2_ERROR(DT2_ERR_ARG, "mesh_components: NULL argument");
+    /* vertex -> incident edge ends as linked lists; flood fill */
+    first = malloc((size_t)m->nv * sizeof(int));
+    next = malloc((size_t)(2 * m->ne + 1) * sizeof(int));
+    stack = malloc((size_t)m->nv * sizeof(int));
+    if (!first || !next || !stack) { nc = DT2_ERROR(DT2_ERR_NOMEM, "mesh_components: out of memory"); goto done; }
+    for (v = 0; v < m->nv; v++) { first[v] = -1; comp[v] = -1; }
+    for (e = 0; e < 2 * m->ne; e++) { next[e] = first[m->ev[e]]; first[m->ev[e]] = e; }
+    for (v = 0; v < m->nv; v++) {
+        if (comp[v] >= 0) continue;
+        comp[v] = nc; top = 0; stack[top++] = v;
+        while (top > 0) {
+            int a = stack[--top], q;
+            for (q = first[a]; q >= 0; q = next[q]) {
+                int b = m->ev[q ^ 1];
+                if (comp[b] < 0) { comp[b] = nc; stack[top++] = b; }
+            }
+        }
+        nc++;
+    }
+done:
+    free(first); free(next); free(stack);
+    return nc;
+}

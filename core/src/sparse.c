@@ -255,3 +255,21 @@ double dt2_csr_get(const dt2_csr *A, int i, int j)
     }
     return 0.0;
 }
+
+dt2_csr *dt2_csr_submatrix(const dt2_csr *A, const int *map, int nsub)
+{
+    dt2_triplet *T;
+    dt2_csr *B;
+    int r, k;
+    if (!A || !map) { DT2_ERROR(DT2_ERR_ARG, "submatrix: NULL argument"); return NULL; }
+    T = dt2_triplet_new(nsub, nsub, A->p[A->nrow] + 1);
+    if (!T) return NULL;
+    for (r = 0; r < A->nrow; r++) {
+        if (map[r] < 0) continue;
+        for (k = A->p[r]; k < A->p[r + 1]; k++)
+            if (map[A->j[k]] >= 0) dt2_triplet_add(T, map[r], map[A->j[k]], A->x[k]);
+    }
+    B = dt2_csr_from_triplet(T);
+    dt2_triplet_free(&T);
+    return B;
+}
