@@ -28,13 +28,15 @@ TU_OBJ   := $(TU_SRC:core/tests/%.c=$(BUILD)/obj/tests/%.o)
 CT_SRC   := $(wildcard core/tests/test_*.c)
 HT_SRC   := $(wildcard harness/tests/test_*.c)
 TESTS    := $(CT_SRC:core/tests/%.c=$(BUILD)/tests/%) $(HT_SRC:harness/tests/%.c=$(BUILD)/tests/%)
+APPS_SRC := $(wildcard apps/*.c)
+APPS     := $(if $(APPS_SRC),$(BUILD)/bin/dt2-apps)
 MG_SRC   := $(wildcard meshgen/*.cpp)
 MESHGEN  := $(if $(MG_SRC),$(BUILD)/bin/meshgen)
 ASAN     := $(BUILD)/asan
 ASAN_FL   = -O1 -g -fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined
 
 .PHONY: all deps lib tools test check sanitize bench gate clean peer
-all: $(LIB) $(TOOLS) $(HARNESS) $(MESHGEN)
+all: $(LIB) $(TOOLS) $(HARNESS) $(APPS) $(MESHGEN)
 
 deps:
 	@./scripts/deps.sh
@@ -63,6 +65,11 @@ $(HLIB): $(H_OBJ)
 $(BUILD)/bin/harness: harness/main.c $(HLIB) $(LIB)
 	@mkdir -p $(@D)
 	$(CC) $(CFLAGS) -Iharness $< -o $@ $(HLIB) $(LIB) $(HLIBS) $(LDLIBS)
+
+# The application driver: one file per command (apps/).
+$(BUILD)/bin/dt2-apps: $(APPS_SRC) apps/dt2apps.h $(LIB)
+	@mkdir -p $(@D)
+	$(CC) $(CFLAGS) -Iapps $(APPS_SRC) -o $@ $(LIB) $(LDLIBS)
 
 # CGAL is compiled once per translation unit; keep them few.
 $(BUILD)/obj/meshgen/%.o: meshgen/%.cpp $(wildcard meshgen/*.hpp)

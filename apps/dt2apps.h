@@ -1,0 +1,41 @@
+/* dt2apps.h: the application driver dt2-apps: options, shared helpers, one function per command.
+ *
+ * Every subcommand reads one mesh (--mesh FILE.off) and prints TSV: a header row
+ * (unless --no-header) and one row per result, numbers as %.6e.  Bad flags:
+ * usage on stderr, exit 2.  Bad input (unreadable/invalid mesh, refused tensor):
+ * one line on stderr naming the file, exit 1.  See docs/applications.md.
+ */
+#ifndef DT2APPS_H
+#define DT2APPS_H
+
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include "dt2.h"
+
+#define PI 3.14159265358979323846
+
+typedef struct {
+    const char *cmd, *mesh, *variant, *bc, *exact, *peer, *dist_out, *contour_out, *vtk, *pcase;
+    int header, source, nsrc, have_xyz, have_sigma, iso, have_level;
+    double ratio, angle, tensor[3], curvature, tscale, xyz[3], level, cstep, wscale, R, r, zamp;
+    int sigma_kind;        /* 0 iso, 1 constant, 2 curvature */
+} opts;
+
+void da_usage(void);                                  /* usage on stderr, exit 2 */
+void da_parse(int argc, char **argv, opts *o);        /* exits on bad flags */
+const char *da_base(const char *p);                   /* file name without directories */
+dt2_mesh *da_load(const opts *o);                     /* --mesh, or one line and exit 1 */
+void da_fail(const opts *o, const char *what);        /* one line naming the mesh, exit 1 */
+void *da_xcalloc(size_t n, size_t s);                 /* calloc or exit 1 */
+void da_const_tensor(const opts *o, double s[3]);     /* (sxx, sxy, syy) of --ratio/--angle/--tensor */
+dt2_sym_field da_make_field(const opts *o, const dt2_mesh *m, double **S);  /* *S owned by caller */
+void da_sigma_label(const opts *o, char *buf, size_t n);
+
+int da_cmd_heat(const opts *o);          /* heat.c */
+int da_cmd_poisson(const opts *o);       /* poisson.c */
+int da_cmd_ellipticity(const opts *o);   /* poisson.c */
+int da_cmd_bracket(const opts *o);       /* bracket.c */
+
+#endif
