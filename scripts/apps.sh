@@ -15,7 +15,7 @@
 #   heat_iso.tsv     sigma = I on the disk and the sphere, with CGAL Heat_method_3 as a peer
 #   bracket.tsv      the torus Lie bracket example, full and mean tensors
 #   fig4_*.seg, fig6_*.vtk  iso-contours (Fig. 4) and curvature-driven distances (Fig. 6)
-# --full adds one finer level to each family.  --jobs N runs N dt2-apps calls at once
+# --full: 5 disk levels instead of 3 and one more sphere, torus and icosphere level.  --jobs N runs N dt2-apps calls at once
 # (default: nproc).  Environment: BUILD (default build), PYTHON (default python3).
 set -u
 cd "$(dirname "$0")/.." || exit 2
@@ -51,7 +51,7 @@ mkdir -p "$M" "$R" "$P" "$R/tmp"
 rm -f "$R"/tmp/*
 
 # ---- meshes --------------------------------------------------------------
-NDISK=4; NSPH=3; TORI="24 48 96"; ICO="2 3 4 5"
+NDISK=3; NSPH=3; TORI="24 48 96"; ICO="2 3 4 5"
 [ "$FULL" = 1 ] && { NDISK=5; NSPH=4; TORI="24 48 96 192"; ICO="2 3 4 5 6"; }
 say "meshes"
 # file names carry the family: they are the "mesh" column of every table
