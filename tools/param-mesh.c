@@ -16,6 +16,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include "dt2.h"
 
 #define PI 3.14159265358979323846
 
@@ -94,13 +95,7 @@ static int emap_get(emap *h, int a, int b, int *nv, double *p)
 
 static int ellipsoid(int level, double a, double b, double c, const char *out)
 {
-    static const int ico_f[60] = {0, 11, 5, 0, 5, 1, 0, 1, 7, 0, 7, 10, 0, 10, 11, 1, 5, 9, 5, 11, 4,
-                                  11, 10, 2, 10, 7, 6, 7, 1, 8, 3, 9, 4, 3, 4, 2, 3, 2, 6, 3, 6, 8,
-                                  3, 8, 9, 4, 9, 5, 2, 4, 11, 6, 2, 10, 8, 6, 7, 9, 8, 1};
-    double t = (1.0 + sqrt(5.0)) / 2.0;
-    double ico_p[36] = {-1, t, 0, 1, t, 0, -1, -t, 0, 1, -t, 0, 0, -1, t, 0, 1, t,
-                        0, -1, -t, 0, 1, -t, t, 0, -1, t, 0, 1, -t, 0, -1, -t, 0, 1};
-    int nf = 20, nv = 12, L, i, k, rc;
+    int nf = 20, nv = 12, L, i, rc;
     size_t maxf = 20, maxv;
     double *p;
     int *f, *g;
@@ -110,11 +105,7 @@ static int ellipsoid(int level, double a, double b, double c, const char *out)
     f = malloc(3 * maxf * sizeof(int));
     g = malloc(3 * maxf * sizeof(int));
     if (!p || !f || !g) { fprintf(stderr, "param-mesh: out of memory\n"); free(p); free(f); free(g); return 1; }
-    for (i = 0; i < 12; i++) {
-        double n = sqrt(ico_p[3 * i] * ico_p[3 * i] + ico_p[3 * i + 1] * ico_p[3 * i + 1] + ico_p[3 * i + 2] * ico_p[3 * i + 2]);
-        for (k = 0; k < 3; k++) p[3 * i + k] = ico_p[3 * i + k] / n;
-    }
-    memcpy(f, ico_f, sizeof ico_f);
+    dt2_icosahedron(p, f);
     for (L = 0; L < level; L++) {
         emap h;
         int *tmp;

@@ -167,6 +167,9 @@ void dt2_mesh_get_stats(const dt2_mesh *m, dt2_mesh_stats *s);
 /* Connected components over edges: comp (size nv) gets a component id per
  * vertex; returns their number (or a negative status). */
 int dt2_mesh_components(const dt2_mesh *m, int *comp);
+/* The regular icosahedron on the unit sphere: pos (12 x 3), fv (20 x 3, faces
+ * counter-clockwise seen from outside); the seed of every icosphere. */
+void dt2_icosahedron(double pos[36], int fv[60]);
 
 /* ---------------------------------------------------------------------- */
 /* 4. DEC basics                                                           */

@@ -362,3 +362,17 @@ done:
     free(first); free(next); free(stack);
     return nc;
 }
+
+void dt2_icosahedron(double pos[36], int fv[60])
+{
+    static const int F[60] = {0, 11, 5, 0, 5, 1, 0, 1, 7, 0, 7, 10, 0, 10, 11, 1, 5, 9, 5, 11, 4,
+                              11, 10, 2, 10, 7, 6, 7, 1, 8, 3, 9, 4, 3, 4, 2, 3, 2, 6, 3, 6, 8,
+                              3, 8, 9, 4, 9, 5, 2, 4, 11, 6, 2, 10, 8, 6, 7, 9, 8, 1};
+    const double t = (1.0 + sqrt(5.0)) / 2.0, n = sqrt(1.0 + t * t);   /* every vertex has |p| = n */
+    const double P[36] = {-1, t, 0, 1, t, 0, -1, -t, 0, 1, -t, 0, 0, -1, t, 0, 1, t,
+                          0, -1, -t, 0, 1, -t, t, 0, -1, t, 0, 1, -t, 0, -1, -t, 0, 1};
+    int k;
+    if (!pos || !fv) return;
+    for (k = 0; k < 36; k++) pos[k] = P[k] / n;
+    for (k = 0; k < 60; k++) fv[k] = F[k];
+}

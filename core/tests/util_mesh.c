@@ -139,17 +139,10 @@ static void tu_normalize(double *p)
 /* Subdivide via the library's own edge list: one new vertex per edge. */
 tu_soup tu_soup_icosphere(int level, double jitter, uint64_t seed)
 {
-    static const int F[60] = {0, 11, 5, 0, 5, 1, 0, 1, 7, 0, 7, 10, 0, 10, 11, 1, 5, 9, 5, 11, 4,
-                              11, 10, 2, 10, 7, 6, 7, 1, 8, 3, 9, 4, 3, 4, 2, 3, 2, 6, 3, 6, 8,
-                              3, 8, 9, 4, 9, 5, 2, 4, 11, 6, 2, 10, 8, 6, 7, 9, 8, 1};
-    double t = (1.0 + sqrt(5.0)) / 2.0;
-    double P[36] = {-1, t, 0, 1, t, 0, -1, -t, 0, 1, -t, 0, 0, -1, t, 0, 1, t,
-                    0, -1, -t, 0, 1, -t, t, 0, -1, t, 0, 1, -t, 0, -1, -t, 0, 1};
     tu_soup s = tu_soup_alloc(12, 20);
     tu_rng r;
     int v, l, f, c;
-    memcpy(s.pos, P, sizeof P); memcpy(s.fv, F, sizeof F);
-    for (v = 0; v < 12; v++) tu_normalize(s.pos + 3 * v);
+    dt2_icosahedron(s.pos, s.fv);
     for (l = 0; l < level; l++) {
         dt2_mesh *m = tu_mesh_from_arrays("icosphere", s.nv, s.pos, s.nf, s.fv);
         tu_soup n = tu_soup_alloc(m->nv + m->ne, 4 * m->nf);
