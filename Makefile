@@ -1,6 +1,12 @@
 # dt2: discrete 2-tensor fields on triangulations.  `make test` installs deps, builds, tests.
-CC       ?= gcc
-CXX      ?= g++
+# ccache is used automatically when installed (scripts/deps.sh installs it); CCACHE= disables it.
+CCACHE   ?= $(shell command -v ccache 2>/dev/null)
+ifeq ($(origin CC),default)
+CC        = $(CCACHE) gcc
+endif
+ifeq ($(origin CXX),default)
+CXX       = $(CCACHE) g++
+endif
 BUILD    ?= build
 WARN      = -Wall -Wextra -Wshadow -Wstrict-prototypes -Werror
 CFLAGS   ?= -O2
@@ -39,7 +45,7 @@ ASAN_FL   = -O1 -g -fsanitize=address,undefined -fno-omit-frame-pointer -fno-san
 all: $(LIB) $(TOOLS) $(HARNESS) $(APPS) $(MESHGEN)
 
 deps:
-	@./scripts/deps.sh
+	@./scripts/deps.sh base test
 lib: $(LIB)
 tools: $(TOOLS)
 # keep the test-utility objects (make would delete them as intermediates)
@@ -107,7 +113,8 @@ $(ASAN)/bin/mesh-info: tools/mesh-info.c $(LIB_SRC) core/include/dt2.h
 	@mkdir -p $(@D)
 	$(CC) $(filter-out -O2,$(CFLAGS)) $(ASAN_FL) tools/mesh-info.c $(LIB_SRC) -o $@ $(LDLIBS)
 
-test: deps
+test:
+	@./scripts/deps.sh base test
 	@$(MAKE) --no-print-directory all $(TESTS) sanitize
 	@BUILD=$(BUILD) ./tests/run_tests.sh
 

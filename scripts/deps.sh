@@ -1,11 +1,31 @@
 #!/bin/sh
 # deps.sh: install the Debian packages the project needs, skipping apt when all are present.
+#
+#   scripts/deps.sh [GROUP ...]      default group: base
+#
+# Groups (each a list of Debian packages; add a package to the group of the mode that needs it):
+#   base    build + ./run_all.sh default sweep (compilers, CHOLMOD, LAPACKE, CGAL, gmsh, gnuplot, ...)
+#   test    extra for `make test` (clang + libFuzzer runtime, VTK reader, GNU parallel, Slurm)
+#   full    extra for ./run_all.sh --full / --nightly (heavy cross-check peers)
+# The modes call it: run_all.sh -> base (+ full with --full/--nightly), make test -> base test.
 set -eu
-PKGS="gcc g++ make pkg-config libsuitesparse-dev liblapacke-dev libopenblas-dev \
+PKGS_base="gcc g++ make pkg-config ccache libsuitesparse-dev liblapacke-dev libopenblas-dev \
 libcgal-dev libgmp-dev libmpfr-dev libboost-dev gnuplot-nox libcmocka-dev \
-libinih-dev libmatheval-dev valgrind python3 libeigen3-dev"
+libinih-dev libmatheval-dev valgrind python3 libeigen3-dev gmsh"
+PKGS_test="clang libclang-rt-14-dev libfuzzer-14-dev python3-vtk9 python3-numpy parallel slurm-wlm munge"
+PKGS_full=""
+[ $# -eq 0 ] && set -- base
+want=""
+for g in "$@"; do
+    case $g in
+        base) want="$want $PKGS_base" ;;
+        test) want="$want $PKGS_test" ;;
+        full) want="$want $PKGS_full" ;;
+        *) echo "deps.sh: unknown group '$g' (base test full)" >&2; exit 2 ;;
+    esac
+done
 missing=""
-for p in $PKGS; do
+for p in $want; do
     dpkg -s "$p" >/dev/null 2>&1 || missing="$missing $p"
 done
 [ -z "$missing" ] && exit 0
@@ -15,6 +35,9 @@ if [ "$(id -u)" != 0 ]; then
     exit 1
 fi
 export DEBIAN_FRONTEND=noninteractive
+# one apt at a time, also when several runs in one machine call deps.sh at once
+exec 9>/tmp/dt2-deps.lock
+flock 9
 apt-get update -qq >&2
 # shellcheck disable=SC2086
 apt-get install -y -qq --no-install-recommends $missing >&2
