@@ -23,6 +23,14 @@ MGLIBS    = -lgmp -lmpfr
 LIB_SRC  := $(wildcard core/src/*.c)
 LIB_OBJ  := $(LIB_SRC:core/src/%.c=$(BUILD)/obj/core/%.o)
 LIB      := $(BUILD)/libdt2.a
+# Library version (shared library file name and dt2.pc); the soname carries the major.
+VERSION   = 0.1.0
+SOMAJOR   = $(firstword $(subst ., ,$(VERSION)))
+PIC_OBJ  := $(LIB_SRC:core/src/%.c=$(BUILD)/obj/pic/core/%.o)
+SHLIB    := $(BUILD)/libdt2.so.$(VERSION)
+PREFIX   ?= /usr/local
+LIBDIR   ?= $(PREFIX)/lib
+INCDIR   ?= $(PREFIX)/include
 TOOL_SRC := $(wildcard tools/*.c)
 TOOLS    := $(TOOL_SRC:tools/%.c=$(BUILD)/bin/%)
 H_SRC    := $(filter-out harness/main.c,$(wildcard harness/*.c))
@@ -41,12 +49,13 @@ MESHGEN  := $(if $(MG_SRC),$(BUILD)/bin/meshgen)
 ASAN     := $(BUILD)/asan
 ASAN_FL   = -O1 -g -fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined
 
-.PHONY: all deps lib tools test check sanitize bench gate clean peer
+.PHONY: all deps lib shared tools test check sanitize bench gate clean peer install
 all: $(LIB) $(TOOLS) $(HARNESS) $(APPS) $(MESHGEN)
 
 deps:
 	@./scripts/deps.sh base test
 lib: $(LIB)
+shared: $(SHLIB)
 tools: $(TOOLS)
 # keep the test-utility objects (make would delete them as intermediates)
 .SECONDARY: $(TU_OBJ)
@@ -57,6 +66,29 @@ $(BUILD)/obj/core/%.o: core/src/%.c core/include/dt2.h $(wildcard core/src/*.h)
 $(LIB): $(LIB_OBJ)
 	@mkdir -p $(@D)
 	rm -f $@ && ar rcs $@ $^
+
+# The shared library: the same sources compiled -fPIC into their own objects (the static
+# library and every binary of the project keep the non-PIC objects, so no number changes).
+# soname libdt2.so.$(SOMAJOR); libdt2.so.$(SOMAJOR) -> libdt2.so.$(VERSION) when installed.
+$(BUILD)/obj/pic/core/%.o: core/src/%.c core/include/dt2.h $(wildcard core/src/*.h)
+	@mkdir -p $(@D)
+	$(CC) $(CFLAGS) -fPIC -c $< -o $@
+$(SHLIB): $(PIC_OBJ)
+	@mkdir -p $(@D)
+	$(CC) $(CFLAGS) -shared -Wl,-soname,libdt2.so.$(SOMAJOR) $^ -o $@ $(LDLIBS)
+
+# make install [PREFIX=/usr/local] [DESTDIR=]: libdt2.so (versioned), libdt2.a, dt2.h and the
+# pkg-config file dt2.pc (`pkg-config --cflags --libs dt2`; examples/README.md).
+install: $(LIB) $(SHLIB) core/dt2.pc.in
+	install -d $(DESTDIR)$(LIBDIR)/pkgconfig $(DESTDIR)$(INCDIR)
+	install -m 644 $(LIB) $(DESTDIR)$(LIBDIR)/libdt2.a
+	install -m 755 $(SHLIB) $(DESTDIR)$(LIBDIR)/libdt2.so.$(VERSION)
+	ln -sf libdt2.so.$(VERSION) $(DESTDIR)$(LIBDIR)/libdt2.so.$(SOMAJOR)
+	ln -sf libdt2.so.$(SOMAJOR) $(DESTDIR)$(LIBDIR)/libdt2.so
+	install -m 644 core/include/dt2.h $(DESTDIR)$(INCDIR)/dt2.h
+	sed -e 's|@PREFIX@|$(PREFIX)|g' -e 's|@LIBDIR@|$(LIBDIR)|g' -e 's|@INCDIR@|$(INCDIR)|g' \
+	    -e 's|@VERSION@|$(VERSION)|g' core/dt2.pc.in > $(DESTDIR)$(LIBDIR)/pkgconfig/dt2.pc.tmp
+	mv $(DESTDIR)$(LIBDIR)/pkgconfig/dt2.pc.tmp $(DESTDIR)$(LIBDIR)/pkgconfig/dt2.pc
 
 $(BUILD)/bin/%: tools/%.c $(LIB)
 	@mkdir -p $(@D)

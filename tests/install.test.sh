@@ -1,0 +1,83 @@
+#!/bin/sh
+# install.test.sh: `make install PREFIX=tmp` (versioned libdt2.so, libdt2.a, dt2.h, dt2.pc);
+# examples/covariant.c built with `pkg-config --cflags --libs dt2` (shared and static) agrees
+# with the harness; dt2.h compiles and links as C++; every exported symbol is dt2_-prefixed.
+set -u
+cd "$(dirname "$0")/.." || exit 1
+BUILD=${BUILD:-build}
+T=$(mktemp -d)
+trap 'rm -rf "$T"' EXIT INT TERM
+fail() { echo "install.test.sh: FAIL: $*"; exit 1; }
+P=$T/prefix
+make --no-print-directory -s BUILD="$BUILD" install PREFIX="$P" > "$T/make.log" 2>&1 || { cat "$T/make.log"; fail "make install"; }
+V=$(sed -n 's/^VERSION *= *//p' Makefile)
+MAJ=${V%%.*}
+L=$P/lib
+for f in "$L/libdt2.a" "$L/libdt2.so.$V" "$P/include/dt2.h" "$L/pkgconfig/dt2.pc"; do
+    [ -f "$f" ] || fail "$f not installed"
+done
+[ "$(readlink "$L/libdt2.so")" = "libdt2.so.$MAJ" ] || fail "libdt2.so should link to libdt2.so.$MAJ"
+[ "$(readlink "$L/libdt2.so.$MAJ")" = "libdt2.so.$V" ] || fail "libdt2.so.$MAJ should link to libdt2.so.$V"
+readelf -d "$L/libdt2.so.$V" | grep -q "SONAME.*\[libdt2.so.$MAJ\]" || fail "soname is not libdt2.so.$MAJ"
+readelf -r "$L/libdt2.so.$V" | grep -q TEXTREL && fail "libdt2.so has text relocations (objects not -fPIC)"
+
+# exported symbols: all dt2_ (shared: dynamic table; static: global definitions of every object)
+nm -D --defined-only "$L/libdt2.so" | awk '{print $NF}' | sort -u > "$T/dsym"
+nm -g --defined-only "$L/libdt2.a" | awk 'NF == 3 {print $3}' | sort -u > "$T/asym"
+for s in dsym asym; do
+    grep -qx dt2_cov_derivative "$T/$s" || fail "$s: dt2_cov_derivative not exported"
+    bad=$(grep -v '^dt2_' "$T/$s" | tr '\n' ' ')
+    [ -z "$bad" ] || fail "symbols without the dt2_ prefix ($s): $bad"
+done
+cmp -s "$T/dsym" "$T/asym" || fail "libdt2.so and libdt2.a export different symbols: $(diff "$T/dsym" "$T/asym" | head -5 | tr '\n' ' ')"
+
+export PKG_CONFIG_PATH="$L/pkgconfig"
+[ "$(pkg-config --modversion dt2)" = "$V" ] || fail "pkg-config --modversion dt2"
+CFL=$(pkg-config --cflags dt2) || fail "pkg-config --cflags dt2"
+LIBS=$(pkg-config --libs dt2) || fail "pkg-config --libs dt2"
+SLIBS=$(pkg-config --static --libs dt2 | sed 's/-ldt2 /-l:libdt2.a /') || fail "pkg-config --static --libs dt2"
+# shellcheck disable=SC2086
+gcc -std=c11 -Wall -Wextra -Werror examples/covariant.c $CFL $LIBS -lm -o "$T/cov" 2> "$T/cc.log" ||
+    { cat "$T/cc.log"; fail "examples/covariant.c does not build with pkg-config --cflags --libs dt2"; }
+# shellcheck disable=SC2086
+gcc -std=c11 -Wall -Wextra -Werror examples/covariant.c $CFL $SLIBS -lm -o "$T/cov-static" 2> "$T/cc.log" ||
+    { cat "$T/cc.log"; fail "examples/covariant.c does not link statically (pkg-config --static)"; }
+LD_LIBRARY_PATH=$L ldd "$T/cov" | grep -q "libdt2.so.$MAJ => $L/" || fail "the example does not load $L/libdt2.so.$MAJ"
+ldd "$T/cov-static" | grep -q libdt2 && fail "the static example still needs libdt2.so"
+
+# the example's number is the harness's err_mass of disk-pink on the same mesh
+"$BUILD/bin/meshgen" disk --h 0.25 -o "$T/disk.off" > /dev/null 2>&1 || fail "meshgen disk"
+LD_LIBRARY_PATH=$L "$T/cov" "$T/disk.off" > "$T/out" || fail "the example failed"
+"$T/cov-static" "$T/disk.off" > "$T/out-static" || fail "the static example failed"
+cmp -s "$T/out" "$T/out-static" || fail "shared and static examples print different results"
+ex=$(sed -n 's/.*relative error \([^ ]*\)$/\1/p' "$T/out")
+hx=$("$BUILD/bin/harness" run --case cases/disk-pink.ini --mesh "$T/disk.off" --variant full | cut -f9)
+awk -v a="$ex" -v b="$hx" 'BEGIN { exit !(a > 0 && b > 0 && (a - b) / b < 1e-6 && (b - a) / b < 1e-6) }' ||
+    fail "example error '$ex' differs from the harness's err_mass '$hx'"
+# bad input: one line, exit 1
+LD_LIBRARY_PATH=$L "$T/cov" "$T/missing.off" > /dev/null 2> "$T/err"; rc=$?
+[ "$rc" -eq 1 ] && [ "$(wc -l < "$T/err")" -eq 1 ] && grep -q missing.off "$T/err" ||
+    fail "missing mesh: expected exit 1 and one line naming the file (rc $rc: $(cat "$T/err"))"
+
+# dt2.h from C++: compiles (extern "C", no C-only constructs) and links against the C library
+cat > "$T/cxx.cpp" <<'CXX'
+#include <dt2.h>
+#include <cstdio>
+int main()
+{
+    const double pos[] = {0, 0, 0, 1, 0, 0, 0, 1, 0};
+    const int fv[] = {0, 1, 2};
+    dt2_mesh *m = nullptr;
+    if (dt2_mesh_build("triangle", 3, pos, 1, fv, &m) != DT2_OK) return 1;
+    dt2_mesh_stats s;
+    dt2_mesh_get_stats(m, &s);
+    std::printf("%d %d %d %.1f\n", s.nv, s.ne, s.nf, s.amax_deg);
+    dt2_mesh_free(&m);
+    return m == nullptr ? 0 : 1;
+}
+CXX
+# shellcheck disable=SC2086
+g++ -std=c++11 -Wall -Wextra -Werror -pedantic "$T/cxx.cpp" $CFL $LIBS -o "$T/cxx" 2> "$T/cxx.log" ||
+    { cat "$T/cxx.log"; fail "dt2.h does not compile or link as C++"; }
+[ "$(LD_LIBRARY_PATH=$L "$T/cxx")" = "3 3 1 90.0" ] || fail "C++ program: unexpected output"
+echo "install.test.sh: ok"
