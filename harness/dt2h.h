@@ -199,6 +199,13 @@ int dt2h_mesh_check(const dt2h_case *c, const dt2_mesh *m, const char *mesh_path
 int dt2h_run(const dt2h_case *c, const dt2_mesh *m, const char *mesh_path,
              const char *family, int level, double t_load, int mask,
              dt2h_row *rows, int *nrows);
+/* dt2h_run reusing *cov: when *cov is NULL it is built from m (M^Id assembled
+ * and factorized: the one factorization) and left in *cov for the next case on
+ * the same m; the caller frees it (dt2_cov_free).  Rows are bitwise those of
+ * dt2h_run: the factor is only read. */
+int dt2h_run_cov(const dt2h_case *c, const dt2_mesh *m, dt2_cov **cov, const char *mesh_path,
+                 const char *family, int level, double t_load, int mask,
+                 dt2h_row *rows, int *nrows);
 
 double dt2h_now(void); /* monotonic seconds */
 

@@ -1,14 +1,16 @@
-/* main.c: harness run|check: one case on one mesh, omega_h = nabla_beta alpha per variant, as TSV or JSON. */
+/* main.c: harness run|check: cases on one mesh (M^Id factorized once), omega_h = nabla_beta alpha per variant, as TSV or JSON. */
 #include <errno.h>
+#include <glob.h>
 #include <limits.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
 #include "dt2h.h"
 
 static const char usage_text[] =
-    "usage: harness run --case FILE --mesh FILE.off --variant full|mean|oracle|all\n"
-    "                   [--family NAME] [--level N] [--format tsv|json] [--header]\n"
+    "usage: harness run --case FILE|DIR [--case ...] --mesh FILE.off --variant full|mean|oracle|all\n"
+    "                   [--family NAME] [--level N] [--format tsv|json] [--header] [--summary]\n"
     "       harness check --case FILE\n"
     "       harness --help\n"
     "\n"
@@ -20,6 +22,10 @@ static const char usage_text[] =
     "       err_edge_max t_load t_patches t_assembly t_factor t_solve ngrown\n"
     "       (--header: a header line first; level -1 and family = the case's domain\n"
     "       unless given; errors are relative; times in seconds).\n"
+    "       Several --case (or a directory: its *.ini in name order) run on the one\n"
+    "       mesh with M^Id factorized once: rows in case order; a case that fails is\n"
+    "       one line on stderr (exit 1) and the others still run.  --summary: a last\n"
+    "       stderr line 'harness: summary: ... M^Id factorized K time(s) (T s)'.\n"
     "check  reads the case and checks its omega only.\n"
     "\n"
     "exit status: 0 ok, 1 bad case, mesh or failed run (one line on stderr), 2 bad usage.\n"
@@ -69,83 +75,168 @@ static int cmd_check(int argc, char **argv)
     return 0;
 }
 
-static int cmd_run(int argc, char **argv)
+/* The case files of a --case value: the file itself, or a directory's *.ini
+ * files in name order.  Appends to list (room for DT2H_MAX_CASES). */
+#define DT2H_MAX_CASES 256
+static int add_cases(const char *arg, const char **list, char **owned, int *n, int *nown)
 {
-    const char *casep = NULL, *meshp = NULL, *var = NULL, *family = NULL, *lev = NULL,
-               *fmt = "tsv";
-    int header = 0, level = -1, mask = 0, format = DT2H_TSV;
-    for (int i = 2; i < argc; i++) {
+    struct stat sb;
+    if (stat(arg, &sb) != 0 || !S_ISDIR(sb.st_mode)) {
+        if (*n >= DT2H_MAX_CASES) return usage("too many --case files (at most 256)", arg);
+        list[(*n)++] = arg;
+        return 0;
+    }
+    char pat[4096];
+    glob_t g;
+    snprintf(pat, sizeof pat, "%s/*.ini", arg);
+    int st = glob(pat, 0, NULL, &g);
+    if (st != 0 || g.gl_pathc == 0) {
+        if (st == 0) globfree(&g);
+        fprintf(stderr, "harness: case directory %s: no *.ini files\n", arg);
+        return 1;
+    }
+    int rc = 0;
+    for (size_t k = 0; k < g.gl_pathc && !rc; k++) {
+        if (*n >= DT2H_MAX_CASES) rc = usage("too many --case files (at most 256)", arg);
+        else if (!(owned[*nown] = strdup(g.gl_pathv[k]))) {
+            fprintf(stderr, "harness: out of memory\n");
+            rc = 1;
+        } else list[(*n)++] = owned[(*nown)++];
+    }
+    globfree(&g);
+    return rc;
+}
+
+typedef struct {
+    const char *cases[DT2H_MAX_CASES]; /* case files in order */
+    char *owned[DT2H_MAX_CASES];       /* the strdup'ed ones (from directories) */
+    int ncase, nown;
+    const char *meshp, *family;
+    int header, level, mask, format, summary;
+} run_args;
+
+static int parse_level(const char *lev, int *level)
+{
+    char *end;
+    errno = 0;
+    long l = strtol(lev, &end, 10);
+    if (!*lev || *end || errno || l < -1 || l > INT_MAX)
+        return usage("--level needs an integer >= -1", lev);
+    *level = (int)l;
+    return 0;
+}
+
+/* Options of `run` into A; 0, or the exit status. */
+static int parse_run(int argc, char **argv, run_args *A)
+{
+    const char *var = NULL, *lev = NULL, *fmt = "tsv", *cp;
+    int rc = 0;
+    A->level = -1, A->format = DT2H_TSV;
+    for (int i = 2; i < argc && !rc; i++) {
         const char *a = argv[i];
-        if (is_opt(a, "--case")) casep = value_of(argc, argv, &i, "--case");
-        else if (is_opt(a, "--mesh")) meshp = value_of(argc, argv, &i, "--mesh");
+        if (is_opt(a, "--case")) {
+            cp = value_of(argc, argv, &i, "--case");
+            rc = !*cp ? usage("run needs --case FILE", NULL)
+                      : add_cases(cp, A->cases, A->owned, &A->ncase, &A->nown);
+        } else if (is_opt(a, "--mesh")) A->meshp = value_of(argc, argv, &i, "--mesh");
         else if (is_opt(a, "--variant")) var = value_of(argc, argv, &i, "--variant");
-        else if (is_opt(a, "--family")) family = value_of(argc, argv, &i, "--family");
+        else if (is_opt(a, "--family")) A->family = value_of(argc, argv, &i, "--family");
         else if (is_opt(a, "--level")) lev = value_of(argc, argv, &i, "--level");
         else if (is_opt(a, "--format")) fmt = value_of(argc, argv, &i, "--format");
-        else if (!strcmp(a, "--header")) header = 1;
+        else if (!strcmp(a, "--header")) A->header = 1;
+        else if (!strcmp(a, "--summary")) A->summary = 1;
         else if (!strcmp(a, "--help") || !strcmp(a, "-h")) {
             fputs(usage_text, stdout);
-            return 0;
-        } else return usage("unknown argument", a);
+            return -1;
+        } else rc = usage("unknown argument", a);
     }
-    if (!casep || !*casep) return usage("run needs --case FILE", NULL);
-    if (!meshp || !*meshp) return usage("run needs --mesh FILE.off", NULL);
+    if (rc) return rc;
+    if (!A->ncase) return usage("run needs --case FILE", NULL);
+    if (!A->meshp || !*A->meshp) return usage("run needs --mesh FILE.off", NULL);
     if (!var || !*var) return usage("run needs --variant full|mean|oracle|all", NULL);
-    if (!strcmp(var, "all")) mask = 7;
+    if (!strcmp(var, "all")) A->mask = 7;
     else {
         int v = dt2_variant_from_name(var);
         if (v < 0 || v > 2) return usage("unknown variant (expected full, mean, oracle, all)", var);
-        mask = 1 << v;
+        A->mask = 1 << v;
     }
-    if (!strcmp(fmt, "tsv")) format = DT2H_TSV;
-    else if (!strcmp(fmt, "json")) format = DT2H_JSON;
+    if (!strcmp(fmt, "tsv")) A->format = DT2H_TSV;
+    else if (!strcmp(fmt, "json")) A->format = DT2H_JSON;
     else return usage("unknown format (expected tsv, json)", fmt);
-    if (lev) {
-        char *end;
-        errno = 0;
-        long l = strtol(lev, &end, 10);
-        if (!*lev || *end || errno || l < -1 || l > INT_MAX)
-            return usage("--level needs an integer >= -1", lev);
-        level = (int)l;
-    }
-    if (family) {
-        int ok = *family && strlen(family) < 64;
-        for (const char *p = family; ok && *p; p++)
+    if (lev && (rc = parse_level(lev, &A->level))) return rc;
+    if (A->family) {
+        int ok = *A->family && strlen(A->family) < 64;
+        for (const char *p = A->family; ok && *p; p++)
             ok = (*p >= 'a' && *p <= 'z') || (*p >= 'A' && *p <= 'Z') ||
                  (*p >= '0' && *p <= '9') || strchr("_.-", *p);
-        if (!ok) return usage("--family needs a token of [A-Za-z0-9_.-]", family);
+        if (!ok) return usage("--family needs a token of [A-Za-z0-9_.-]", A->family);
     }
+    return 0;
+}
 
-    dt2h_case *c = NULL;
+/* Read the mesh (NULL on failure, one line on stderr); *t_load its seconds. */
+static dt2_mesh *load_mesh(const char *meshp, double *t_load)
+{
     dt2_mesh *m = NULL;
-    dt2h_row rows[3];
-    int nrows = 0, rc = 1;
-    dt2_error_set_quiet(1); /* library messages are re-issued with context */
-    if (dt2h_case_load(casep, &c) == DT2_OK) {
-        double t0 = dt2h_now();
-        int st = dt2_mesh_read(meshp, &m);
-        double t_load = dt2h_now() - t0;
-        if (st < 0 || !m) {
-            const char *msg = dt2_last_error();
-            if (strstr(msg, meshp)) /* the reader's line already names the file */
-                dt2h_error(st < 0 ? st : DT2_ERR_IO, "mesh %s", msg);
-            else
-                dt2h_error(st < 0 ? st : DT2_ERR_IO, "mesh %s: %s", meshp, msg);
-        } else {
-            if (st > 0) {
-                const char *msg = dt2_last_error();
-                fprintf(stderr, "harness: warning: mesh %s%s%s\n", strstr(msg, meshp) ? "" : meshp,
-                        strstr(msg, meshp) ? "" : ": ", msg);
-            }
-            if (dt2h_run(c, m, meshp, family, level, t_load, mask, rows, &nrows) == DT2_OK &&
-                dt2h_rows_print(stdout, format, header, rows, nrows) == DT2_OK &&
-                fflush(stdout) == 0)
-                rc = 0;
-        }
+    double t0 = dt2h_now();
+    int st = dt2_mesh_read(meshp, &m);
+    *t_load = dt2h_now() - t0;
+    const char *msg = dt2_last_error();
+    int named = strstr(msg, meshp) != NULL; /* the reader's line already names the file */
+    if (st < 0 || !m) {
+        if (named) dt2h_error(st < 0 ? st : DT2_ERR_IO, "mesh %s", msg);
+        else dt2h_error(st < 0 ? st : DT2_ERR_IO, "mesh %s: %s", meshp, msg);
+        dt2_mesh_free(&m);
+    } else if (st > 0) {
+        fprintf(stderr, "harness: warning: mesh %s%s%s\n", named ? "" : meshp, named ? "" : ": ", msg);
     }
+    return m;
+}
+
+/* Every case on one mesh, M^Id factorized once for all of them: the rows of
+ * the cases that ran, in case order; a failed case is one line on stderr and
+ * exit status 1, the others still run. */
+static int cmd_run(int argc, char **argv)
+{
+    run_args A = {0};
+    int rc = parse_run(argc, argv, &A);
+    dt2h_case **c = calloc((size_t)(A.ncase > 0 ? A.ncase : 1), sizeof *c);
+    dt2h_row *rows = calloc((size_t)(A.ncase > 0 ? A.ncase : 1) * 3, sizeof *rows);
+    dt2_mesh *m = NULL;
+    dt2_cov *cov = NULL;
+    int nrows = 0, nok = 0, nload = 0, nfactor = 0;
+    double t_load = 0.0;
+    if (rc == 0 && (!c || !rows)) rc = 1, fputs("harness: out of memory\n", stderr);
+    if (rc != 0) goto done;
+    dt2_error_set_quiet(1); /* library messages are re-issued with context */
+    for (int k = 0; k < A.ncase; k++) nload += dt2h_case_load(A.cases[k], &c[k]) == DT2_OK;
+    rc = nload < A.ncase;
+    if (nload > 0 && !(m = load_mesh(A.meshp, &t_load))) rc = 1;
+    for (int k = 0; m && k < A.ncase; k++) {
+        int n = 0, built = cov == NULL;
+        if (!c[k]) continue;
+        if (dt2h_run_cov(c[k], m, &cov, A.meshp, A.family, A.level, t_load, A.mask,
+                         rows + nrows, &n) != DT2_OK)
+            rc = 1;
+        else nrows += n, nok++;
+        nfactor += built && cov != NULL;
+    }
+    if (nrows > 0 && (dt2h_rows_print(stdout, A.format, A.header, rows, nrows) != DT2_OK ||
+                      fflush(stdout) != 0))
+        rc = 1;
+    if (A.summary)
+        fprintf(stderr, "harness: summary: mesh %s: %d case(s), %d ok, %d failed, %d row(s); "
+                        "M^Id factorized %d time(s) (%.3f s)\n",
+                A.meshp, A.ncase, nok, A.ncase - nok, nrows, nfactor,
+                cov ? dt2_cov_timings(cov)->t_factor : 0.0);
+done:
+    dt2_cov_free(&cov);
     dt2_mesh_free(&m);
-    dt2h_case_free(&c);
-    return rc;
+    for (int k = 0; c && k < A.ncase; k++) dt2h_case_free(&c[k]);
+    for (int k = 0; k < A.nown; k++) free(A.owned[k]);
+    free(c);
+    free(rows);
+    return rc < 0 ? 0 : rc;
 }
 
 int main(int argc, char **argv)

@@ -1,4 +1,4 @@
-/* run.c: one case on one mesh: alpha_e, beta_e = int_e, omega_h = nabla_beta alpha per variant, rows out. */
+/* run.c: one case on one mesh (M^Id's factor reusable across cases): alpha_e, beta_e = int_e, omega_h = nabla_beta alpha per variant, rows out. */
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
@@ -23,12 +23,23 @@ int dt2h_run(const dt2h_case *c, const dt2_mesh *m, const char *mesh_path,
              const char *family, int level, double t_load, int mask,
              dt2h_row *rows, int *nrows)
 {
+    dt2_cov *cov = NULL;
+    int status = dt2h_run_cov(c, m, &cov, mesh_path, family, level, t_load, mask, rows, nrows);
+    dt2_cov_free(&cov);
+    return status;
+}
+
+int dt2h_run_cov(const dt2h_case *c, const dt2_mesh *m, dt2_cov **covp, const char *mesh_path,
+                 const char *family, int level, double t_load, int mask,
+                 dt2h_row *rows, int *nrows)
+{
     double *alpha = NULL, *beta = NULL, *we = NULL, *wh = NULL;
     const double *sol[3];
     dt2h_errors err[3];
-    dt2_cov *cov = NULL;
+    dt2_cov *cov = covp ? *covp : NULL;
     int status = DT2_OK, loud = !dt2h_error_get_quiet(), nr = 0;
-    if (!c || !m || !rows || !nrows) return dt2h_error(DT2_ERR_ARG, "dt2h_run: NULL argument");
+    if (!c || !m || !covp || !rows || !nrows)
+        return dt2h_error(DT2_ERR_ARG, "dt2h_run: NULL argument");
     *nrows = 0;
     if (!mesh_path) mesh_path = "(mesh)";
     if (!family) family = c->domain;
@@ -52,11 +63,11 @@ int dt2h_run(const dt2h_case *c, const dt2_mesh *m, const char *mesh_path,
         status = dt2h_edge_integrals(m, sphere, dt2h_field_ambient, &F, dst[k]);
         if (status != DT2_OK) fail(status, loud, what[k], c, mesh_path, NULL, dt2h_last_error());
     }
-    /* M^Id assembled and factorized once for every variant */
-    if (status == DT2_OK) {
+    /* M^Id assembled and factorized once for every variant (and every case on m) */
+    if (status == DT2_OK && !cov) {
         status = dt2_cov_new(m, &cov);
         if (status < 0) fail(status, loud, "dt2_cov_new: ", c, mesh_path, NULL, dt2_last_error());
-        else status = DT2_OK;
+        else status = DT2_OK, *covp = cov;
     }
     double hsum = 0.0;
     for (int e = 0; e < m->ne; e++) hsum += m->len[e];
@@ -98,7 +109,6 @@ int dt2h_run(const dt2h_case *c, const dt2_mesh *m, const char *mesh_path,
     }
     for (int k = 0; status == DT2_OK && k < nr; k++) rows[k].err = err[k];
     dt2h_error_set_quiet(!loud);
-    dt2_cov_free(&cov);
     free(alpha);
     free(beta);
     free(we);

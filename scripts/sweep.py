@@ -7,13 +7,15 @@
   sweep.py cases [--cases DIR]              print the case table (name domain color fig7 file error)
   sweep.py meshinfo --out DIR [--levels N]  DIR/meshes.tsv: quality of every mesh (index.tsv + mesh-info)
 
-`run` calls `harness run --case C --mesh MESHES/<domain>/level<l>.off --variant all
---family <domain> --level l --format tsv --header` for every case file and level, the
+`run` calls `harness run --case C1 --case C2 ... --mesh MESHES/<domain>/level<l>.off
+--variant all --family <domain> --level l --format tsv --header --summary` once per mesh
+(every case of that domain in one process, so M^Id is factorized once per mesh), the
 largest meshes first, over J worker processes, and writes:
   DIR/<family>.tsv      every row of that family, sorted by case, level, variant
   DIR/failures.tsv      one row per run that failed (exit status, last stderr line); header only if none
   DIR/cases.tsv         the case table, used by the gnuplot scripts for labels and colours
-  DIR/run_info.json     levels, jobs, wall time of the sweep and of each run
+  DIR/run_info.json     levels, jobs, wall time of the sweep and of each run (one per mesh),
+                        factorizations of M^Id (from the harness's summary line)
 
 `fig1` meshes the concave polygon with `meshgen concave --h H` at |V| as close as it can
 get to each target (deterministic search on h), runs the Fig. 1 case on those meshes and
@@ -114,9 +116,13 @@ class Runner:
         self.done = 0
         self.total = 0
 
-    def one(self, case, mesh, family, level):
-        cmd = [self.harness, "run", "--case", case["file"], "--mesh", mesh, "--variant", "all",
-               "--family", family, "--level", str(level), "--format", "tsv", "--header"]
+    def one(self, cases, mesh, family, level):
+        """One harness process for every case in `cases` on one mesh (M^Id factorized once)."""
+        cmd = [self.harness, "run"]
+        for c in cases:
+            cmd += ["--case", c["file"]]
+        cmd += ["--mesh", mesh, "--variant", "all", "--family", family, "--level", str(level),
+                "--format", "tsv", "--header", "--summary"]
         t = time.time()
         try:
             p = subprocess.run(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
@@ -126,12 +132,20 @@ class Runner:
             rc, out, err = 124, "", "timed out after %g s (sweep.py --timeout)" % self.timeout
         except OSError as ex:
             rc, out, err = 127, "", str(ex)
-        return {"case": case["name"], "family": family, "level": level, "mesh": mesh,
-                "rc": rc, "stdout": out, "stderr": err, "seconds": time.time() - t,
-                "cmd": " ".join(cmd)}
+        summary = [ln for ln in err.splitlines() if ln.startswith("harness: summary:")]
+        err = "\n".join(ln for ln in err.splitlines() if not ln.startswith("harness: summary:"))
+        nfac = -1
+        if summary and "factorized " in summary[-1]:
+            try:
+                nfac = int(summary[-1].split("factorized ")[1].split()[0])
+            except (IndexError, ValueError):
+                pass
+        return {"cases": cases, "case": ",".join(c["name"] for c in cases), "family": family,
+                "level": level, "mesh": mesh, "rc": rc, "stdout": out, "stderr": err,
+                "seconds": time.time() - t, "factorizations": nfac, "cmd": " ".join(cmd)}
 
     def run_all(self, tasks):
-        """tasks: list of (case, mesh, family, level). Returns results in completion order."""
+        """tasks: list of (cases, mesh, family, level). Returns results in completion order."""
         self.total = len(tasks)
         res = []
         with ThreadPoolExecutor(max_workers=self.jobs) as ex:
@@ -148,9 +162,12 @@ class Runner:
 
 
 def parse_output(r, want_variants):
-    """Header and rows from a harness run; raises ValueError on a malformed output."""
+    """Header and rows from a harness run; raises ValueError on a malformed output.
+    No output at all is no rows (every case of the run failed)."""
     lines = [ln for ln in r["stdout"].splitlines() if ln.strip() and not ln.startswith("#")]
     if not lines:
+        if r["rc"] != 0:
+            return None, []
         raise ValueError("no output")
     header = lines[0].split("\t")
     if header[:len(rates.COLUMNS)] != rates.COLUMNS:
@@ -161,15 +178,25 @@ def parse_output(r, want_variants):
         if len(f) != len(header):
             raise ValueError("row with %d fields, header has %d" % (len(f), len(header)))
         rows.append(f)
-    got = sorted(set(f[3] for f in rows))
-    miss = [v for v in want_variants if v not in got]
-    if miss:
-        raise ValueError("variant(s) missing from output: %s" % ",".join(miss))
     for f in rows:
         for c, v in zip(header, f):
             if c.startswith("err_") and not math.isfinite(rates.to_float(v)):
                 raise ValueError("%s = %s for variant %s" % (c, v, f[3]))
     return header, rows
+
+
+def case_rows(r, rows, case, want_variants):
+    """The rows of one case of a run, or a ValueError saying why there are none."""
+    mine = [f for f in rows if f[0] == case["name"]]
+    if not mine:
+        said = [ln for ln in r["stderr"].splitlines() if case["file"] in ln]
+        why = last_line("\n".join(said)) or last_line(r["stderr"]) or last_line(r["stdout"])
+        raise ValueError("exit status %d: %s" % (r["rc"], why) if r["rc"] else "no rows for this case")
+    got = set(f[3] for f in mine)
+    miss = [v for v in want_variants if v not in got]
+    if miss:
+        raise ValueError("variant(s) missing from output: %s" % ",".join(miss))
+    return mine
 
 
 def last_line(s):
@@ -178,20 +205,26 @@ def last_line(s):
 
 
 def collect(results, out_dir, name_of=lambda fam: fam):
-    """Write <family>.tsv files; return (failures, header, nrows)."""
+    """Write <family>.tsv files; return (failures, header, nrows).  A failure is one
+    (result-like dict for one case, reason)."""
     fails, header, byfam = [], None, {}
     for r in results:
-        if r["rc"] != 0:
-            fails.append((r, "exit status %d: %s" % (r["rc"], last_line(r["stderr"]) or last_line(r["stdout"]))))
-            continue
         try:
             h, rows = parse_output(r, rates.VARIANTS)
         except ValueError as ex:
-            fails.append((r, "bad output: %s" % ex))
-            continue
+            h, rows, bad = None, [], "bad output: %s" % ex
+        else:
+            bad = None
         header = header or h
-        for f in rows:
-            byfam.setdefault(r["family"], []).append(f)
+        for c in r["cases"]:
+            one = dict(r, case=c["name"])
+            if bad:
+                fails.append((one, bad))
+                continue
+            try:
+                byfam.setdefault(r["family"], []).extend(case_rows(r, rows, c, rates.VARIANTS))
+            except ValueError as ex:
+                fails.append((one, str(ex)))
     header = header or rates.COLUMNS
     vorder = {v: i for i, v in enumerate(rates.VARIANTS)}
     for fam, rows in byfam.items():
@@ -241,8 +274,15 @@ def cmd_run(a):
                 extra.append((c["name"], family_of(c), lev, "mesh not found: %s" % m))
                 continue
             tasks.append((c, m, family_of(c), lev))
-    # Largest meshes first: the sweep's wall time is then close to total work / jobs.
-    tasks.sort(key=lambda t: (-os.path.getsize(t[1]), t[0]["name"]))
+    # One job per (family, level): every case of that mesh in one harness process, so
+    # M^Id is factorized once per mesh.  Largest meshes first: the sweep's wall time is
+    # then close to total work / jobs.
+    jobs = {}
+    for c, m, fam, lev in tasks:
+        jobs.setdefault((fam, lev, m), []).append(c)
+    ncase_runs = len(tasks)
+    tasks = sorted(((cs, m, fam, lev) for (fam, lev, m), cs in jobs.items()),
+                   key=lambda t: (-os.path.getsize(t[1]) * len(t[0]), t[2]))
     # Remove stale family files so a vanished case cannot survive in the results.
     for fam in set(family_of(c) for c in cases):
         p = os.path.join(a.out, "%s.tsv" % fam)
@@ -254,12 +294,14 @@ def cmd_run(a):
     wall = time.time() - t0
     fails, header, nrows = collect(res, a.out)
     write_failures(fails, os.path.join(a.out, "failures.tsv"), extra)
-    info = {"levels": a.levels, "jobs": a.jobs, "runs": len(tasks), "rows": nrows,
+    info = {"levels": a.levels, "jobs": a.jobs, "runs": len(tasks), "case_runs": ncase_runs,
+            "rows": nrows, "factorizations": sum(max(r["factorizations"], 0) for r in res),
             "failures": len(fails) + len(extra), "sweep_seconds": round(wall, 3),
             "cpu_seconds_in_runs": round(sum(r["seconds"] for r in res), 3),
             "per_run": sorted([{"case": r["case"], "family": r["family"], "level": r["level"],
-                                "seconds": round(r["seconds"], 3), "rc": r["rc"]} for r in res],
-                              key=lambda x: (x["case"], x["level"]))}
+                                "seconds": round(r["seconds"], 3), "rc": r["rc"],
+                                "factorizations": r["factorizations"]} for r in res],
+                              key=lambda x: (x["family"], x["level"]))}
     with open(os.path.join(a.out, "run_info.json"), "w") as f:
         json.dump(info, f, indent=1)
         f.write("\n")
@@ -269,8 +311,10 @@ def cmd_run(a):
             print("  command: %s" % r["cmd"], file=sys.stderr)
     for case, fam, lev, why in extra:
         print("sweep: FAILED %s %s level %s: %s" % (case, fam, lev, why), file=sys.stderr)
-    print("sweep: %d runs (%d cases x %d levels), %d rows, %d failed, %.1f s wall on %d jobs" % (
-        len(tasks), len(cases), a.levels, nrows, len(fails) + len(extra), wall, a.jobs), file=sys.stderr)
+    print("sweep: %d harness runs (%d cases x %d levels, one run per mesh), %d rows, %d failed, "
+          "M^Id factorized %d times, %.1f s wall on %d jobs" % (
+              len(tasks), len(cases), a.levels, nrows, len(fails) + len(extra), info["factorizations"],
+              wall, a.jobs), file=sys.stderr)
     return 1 if (fails or extra) else 0
 
 
@@ -359,7 +403,7 @@ def cmd_fig1(a):
         for i, (tg, h, nv, path, nt) in enumerate(meshes):
             f.write("%d\t%d\t%.6g\t%d\t%d\t%s\n" % (i, tg, h, nv, nt, path))
     runner = Runner(a.harness, a.jobs, verbose, a.timeout)
-    res = runner.run_all([(case, m[3], "fig1", i) for i, m in enumerate(meshes)])
+    res = runner.run_all([([case], m[3], "fig1", i) for i, m in enumerate(meshes)])
     fails, _, _ = collect(res, a.out)
     for r, why in fails:
         print("sweep.py fig1: FAILED level %s: %s" % (r["level"], why), file=sys.stderr)

@@ -74,17 +74,25 @@ for c in a b; do printf '[case]\nname = sw-%s\ndomain = disk ; comment\nlabel = 
 for l in 0 1 2; do printf 'OFF\n%d 1 0\n' $((100 * (4 << (2 * l)) / 4)) > "$T/sw/meshes/disk/level$l.off"; done
 cat > "$T/sw/harness" <<'EOF'
 #!/bin/sh
-# stand-in harness: run --case C --mesh M --variant all --family F --level L --format tsv --header
-while [ $# -gt 0 ]; do case "$1" in --case) c=$2; shift ;; --mesh) m=$2; shift ;; --family) f=$2; shift ;; --level) l=$2; shift ;; esac; shift; done
-name=$(sed -n 's/^name *= *//p' "$c")
-[ -n "${FAIL_CASE:-}" ] && [ "$name" = "$FAIL_CASE" ] && [ "$l" = 1 ] && { echo "harness: simulated crash" >&2; exit 1; }
+# stand-in harness: run --case C [--case C2 ...] --mesh M --variant all --family F --level L
+#                   --format tsv --header --summary (every case on the one mesh, as the real one)
+cs=""
+while [ $# -gt 0 ]; do case "$1" in --case) cs="$cs $2"; shift ;; --mesh) m=$2; shift ;; --family) f=$2; shift ;; --level) l=$2; shift ;; esac; shift; done
 nv=$(sed -n 2p "$m" | cut -d' ' -f1)
-printf 'case\tfamily\tlevel\tvariant\tnv\tne\tnf\th_mean\terr_mass\terr_l2\terr_edge_l2\terr_edge_max\tt_load\tt_patches\tt_assembly\tt_factor\tt_solve\tngrown\n'
-for v in full mean oracle; do
-    awk -v n="$name" -v f="$f" -v l="$l" -v v="$v" -v nv="$nv" 'BEGIN { h = 2 / sqrt(nv); e = 0.3 * h;
-        if (n == ENVIRON["BAD_CASE"] && v == "mean") { printf "%s\t%s\t%s\t%s\t%d\tgarbage\n", n, f, l, v, nv; exit }
-        printf "%s\t%s\t%s\t%s\t%d\t%d\t%d\t%.6e\t%.6e\t%.6e\t%.6e\t%.6e\t1e-3\t1e-3\t1e-3\t1e-3\t1e-3\t0\n", n, f, l, v, nv, 3 * nv, 2 * nv, h, e, e, e, e }'
+rc=0 hdr=0
+for c in $cs; do
+    name=$(sed -n 's/^name *= *//p' "$c")
+    [ -n "${FAIL_CASE:-}" ] && [ "$name" = "$FAIL_CASE" ] && [ "$l" = 1 ] && { echo "harness: case $c: simulated crash" >&2; rc=1; continue; }
+    [ $hdr = 1 ] || printf 'case\tfamily\tlevel\tvariant\tnv\tne\tnf\th_mean\terr_mass\terr_l2\terr_edge_l2\terr_edge_max\tt_load\tt_patches\tt_assembly\tt_factor\tt_solve\tngrown\n'
+    hdr=1
+    for v in full mean oracle; do
+        awk -v n="$name" -v f="$f" -v l="$l" -v v="$v" -v nv="$nv" 'BEGIN { h = 2 / sqrt(nv); e = 0.3 * h;
+            if (n == ENVIRON["BAD_CASE"] && v == "mean") { printf "%s\t%s\t%s\t%s\t%d\tgarbage\n", n, f, l, v, nv; exit }
+            printf "%s\t%s\t%s\t%s\t%d\t%d\t%d\t%.6e\t%.6e\t%.6e\t%.6e\t%.6e\t1e-3\t1e-3\t1e-3\t1e-3\t1e-3\t0\n", n, f, l, v, nv, 3 * nv, 2 * nv, h, e, e, e, e }'
+    done
 done
+echo "harness: summary: mesh $m: factorized 1 time(s) (0.001 s)" >&2
+exit $rc
 EOF
 chmod +x "$T/sw/harness"
 sw() { CI=true "$PY" scripts/sweep.py run --cases "$T/sw/cases" --meshes "$T/sw/meshes" --harness "$T/sw/harness" --levels 3 --jobs 2 --out "$1" 2> "$T/sw.err"; }
@@ -94,7 +102,10 @@ sw "$T/sw/base" || { cat "$T/sw.err"; fail "sweep with the stand-in harness fail
 [ -s "$T/sw.err" ] && ! grep -q '^\[' "$T/sw.err" || fail "sweep: progress lines printed under CI=true"
 gate --baseline "$T/sw/base/disk.tsv" --failures "$T/sw/base/failures.tsv" "$T/sw/base/disk.tsv" || { cat "$T/out"; fail "gate on the sweep's own output"; }
 FAIL_CASE=sw-b sw "$T/sw/crash" && fail "sweep.py should exit non-zero when a run fails"
-grep -q "^sw-b	disk	1	exit status 1: harness: simulated crash" "$T/sw/crash/failures.tsv" || fail "crash not in failures.tsv"
+grep -q "^sw-b	disk	1	exit status 1: harness: case .*/b.ini: simulated crash" "$T/sw/crash/failures.tsv" || { cat "$T/sw/crash/failures.tsv"; fail "crash not in failures.tsv"; }
+# one run per mesh: the other case of the crashed run keeps its rows; one factorization per mesh
+[ "$(grep -c '^sw-a	disk	1	' "$T/sw/crash/disk.tsv")" -eq 3 ] || fail "sweep: sw-a's rows lost with sw-b's crash"
+grep -q '"factorizations": 3,' "$T/sw/base/run_info.json" || { cat "$T/sw/base/run_info.json"; fail "sweep: 3 meshes, 3 factorizations expected"; }
 if gate --baseline "$T/sw/base/disk.tsv" --failures "$T/sw/crash/failures.tsv" "$T/sw/crash/disk.tsv"; then fail "gate passed a crashed run"; fi
 grep -q "run-failed *sw-b" "$T/out" && grep -q "missing *sw-b" "$T/out" || { cat "$T/out"; fail "crashed run not reported"; }
 BAD_CASE=sw-a sw "$T/sw/bad" && fail "sweep.py should exit non-zero on a malformed row"
