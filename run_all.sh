@@ -17,14 +17,15 @@
 #          --no-apps (skip scripts/apps.sh, the applications of issue 6)
 #          --no-ablation (skip the rerun of the cases on Lloyd-smoothed / icosahedral meshes)
 #          --no-bench (skip the stage benchmark build/bin/bench-cov; --full runs its 600k-edge mesh)
+#          --no-figures (skip scripts/figures.sh, the pictures of Figs. 1, 2, 3, 5)
 # Progress goes to stderr when stderr is a terminal; it is quiet under CI=true.
 # Environment: HARNESS, MESHGEN, MESH_INFO override the binaries (default build/bin/...).
 set -u
 cd "$(dirname "$0")" || exit 2
 
 MODE=sweep LEVELS="" FULL=0 JOBS="" GATE_LEVELS=3 FINEST=3 SLOPE_TOL=0.1 ERR_TOL=0.05
-NO_BUILD=0 NO_FIG1=0 NO_APPS=0 NO_BENCH=0 NO_ABLATION=0
-usage() { sed -n '2,21p' "$0" | sed 's/^# \{0,1\}//'; exit "${1:-0}"; }
+NO_BUILD=0 NO_FIG1=0 NO_APPS=0 NO_BENCH=0 NO_ABLATION=0 NO_FIGURES=0
+usage() { sed -n '2,22p' "$0" | sed 's/^# \{0,1\}//'; exit "${1:-0}"; }
 need() { [ $# -ge 2 ] && [ -n "$2" ] || { echo "run_all.sh: $1 needs a value" >&2; exit 2; }; }
 while [ $# -gt 0 ]; do
     case "$1" in
@@ -44,6 +45,7 @@ while [ $# -gt 0 ]; do
         --no-apps) NO_APPS=1 ;;
         --no-ablation) NO_ABLATION=1 ;;
         --no-bench) NO_BENCH=1 ;;
+        --no-figures) NO_FIGURES=1 ;;
         -h|--help) usage 0 ;;
         *) echo "run_all.sh: unknown argument '$1' (see --help)" >&2; exit 2 ;;
     esac
@@ -182,6 +184,14 @@ full_sweep() {
     fi
     T_APPS=$(since "$t0")
     t0=$(now)
+    if [ "$NO_FIGURES" = 0 ]; then
+        say "figures: scripts/figures.sh"
+        # shellcheck disable=SC2046
+        ./scripts/figures.sh --no-build $([ "$FULL" = 1 ] && echo --full) > results/tmp/figures.log 2>&1 ||
+            { tail -20 results/tmp/figures.log >&2; echo "run_all.sh: scripts/figures.sh failed (log: results/tmp/figures.log)" >&2; rc=1; }
+    fi
+    T_FIGURES=$(since "$t0")
+    t0=$(now)
     if [ "$NO_BENCH" = 0 ]; then
         say "benchmark: build/bin/bench-cov"
         # shellcheck disable=SC2046
@@ -207,7 +217,7 @@ full_sweep() {
     T_PLOTS=$(since "$t0")
     say "REPORT.md"
     "$PY" scripts/report.py --results results --finest "$FINEST" --out REPORT.md \
-        --timing "build=$T_BUILD,meshing=$T_MESH,sweep=$T_SWEEP,fig1=$T_FIG1,ablation=$T_ABL,apps=$T_APPS,bench=$T_BENCH,plots=$T_PLOTS,total=$(since "$T_START")" \
+        --timing "build=$T_BUILD,meshing=$T_MESH,sweep=$T_SWEEP,fig1=$T_FIG1,ablation=$T_ABL,apps=$T_APPS,figures=$T_FIGURES,bench=$T_BENCH,plots=$T_PLOTS,total=$(since "$T_START")" \
         --jobs "$JOBS" --levels "$LEVELS" || rc=1
     return $rc
 }

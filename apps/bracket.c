@@ -144,6 +144,11 @@ int da_cmd_bracket(const opts *o)
     printf("%s\t%d\t%.6e\t%s\t%.6e\t%.6e\t%.6e\t%.6e\t%.6e\t%.6e\t%.6e\t%.6e\n", da_base(o->mesh), m->nv, ms.hmean,
            dt2_variant_name(variant), T.zamp, l2m, sqrt(l2v / l2vd), angw > 0 ? angm / angw : NAN, angmax,
            sgn_n ? (double)sgn_ok / sgn_n : NAN, anti, self);
+    if (o->vtk) {   /* ParaView / Fig. 5: the four 1-forms as per-face vectors */
+        dt2_vtk_array arr[4] = {{"alpha", DT2_VTK_FORM, a}, {"z_beta", DT2_VTK_FORM, b},
+                                {"bracket", DT2_VTK_FORM, g}, {"bracket_exact", DT2_VTK_FORM, gex}};
+        if (dt2_vtk_write(o->vtk, m, "dt2-apps bracket", 4, arr) != DT2_OK) da_fail(o, "--vtk");
+    }
     dt2_cov_free(&c);
     free(a); free(b); free(g); free(g2); free(gs); free(gex); free(d); free(w);
     dt2_mesh_free(&m);

@@ -10,7 +10,7 @@ static void da_usage_exit(int code)
         "                            [--contour-step S] [--vtk FILE] [--no-header]\n"
         "       dt2-apps poisson     --mesh F.off --case const|kbar|face [--tensor A,B,C] [--wscale S] [--no-header]\n"
         "       dt2-apps ellipticity --mesh F.off [sigma] [--case const|kbar|face] [--wscale S] [--no-header]\n"
-        "       dt2-apps bracket     --mesh TORUS.off [--R 1] [--r 0.4] [--zamp 0.5] [--variant full|mean] [--no-header]\n"
+        "       dt2-apps bracket     --mesh TORUS.off [--R 1] [--r 0.4] [--zamp 0.5] [--variant full|mean] [--vtk FILE] [--no-header]\n"
         "  sigma: --iso | --ratio R [--angle DEG] (sigma = Rot diag(1,R) Rot^t) | --tensor SXX,SXY,SYY |\n"
         "         --curvature K (sigma_e = (I + K Lambda_e^2)^-1, Fig. 6)\n");
     exit(code);

@@ -2,7 +2,7 @@
  *
  * Sections: 1 errors, 2 cases (INI + libmatheval), 3 analytic fields and the
  * exact tensor, 4 discrete 1-forms (Gauss-Legendre edge integrals), 5 metrics,
- * 6 runs and output rows.
+ * 6 runs and output rows, 7 VTK output.
  *
  * Conventions (those of dt2.h, plus):
  *  - A case is planar (frame cartesian: components on dx, dy in variables x, y)
@@ -208,5 +208,19 @@ int dt2h_run_cov(const dt2h_case *c, const dt2_mesh *m, dt2_cov **cov, const cha
                  dt2h_row *rows, int *nrows);
 
 double dt2h_now(void); /* monotonic seconds */
+
+/* ---------------------------------------------------------------------- */
+/* 7. VTK output (vtkout.c)                                                */
+/* ---------------------------------------------------------------------- */
+
+/* DIR/<case>_<mesh file name without .off/.obj>.vtk into buf (size n). */
+int dt2h_vtk_path(const char *dir, const dt2h_case *c, const char *mesh_path, char *buf, size_t n);
+/* Write alpha, beta, omega_exact (1-forms: cell VECTORS by Whitney interpolation at
+ * the barycenters + point SCALARS <name>_norm), omega_analytic (cell VECTORS: the
+ * analytic field at the barycenters, projected on the face) and, per variant in
+ * mask, omega_<variant> and err_<variant> (cell SCALARS |W(wh) - omega| / max|omega|
+ * at the barycenters) to dt2h_vtk_path(dir, ...), creating dir if needed. */
+int dt2h_write_vtk(const dt2h_case *c, const dt2_mesh *m, const char *mesh_path, int mask,
+                   const char *dir);
 
 #endif

@@ -11,6 +11,7 @@
 static const char usage_text[] =
     "usage: harness run --case FILE|DIR [--case ...] --mesh FILE.off --variant full|mean|oracle|all\n"
     "                   [--family NAME] [--level N] [--format tsv|json] [--header] [--summary]\n"
+    "                   [--vtk DIR]\n"
     "       harness check --case FILE\n"
     "       harness --help\n"
     "\n"
@@ -26,6 +27,9 @@ static const char usage_text[] =
     "       mesh with M^Id factorized once: rows in case order; a case that fails is\n"
     "       one line on stderr (exit 1) and the others still run.  --summary: a last\n"
     "       stderr line 'harness: summary: ... M^Id factorized K time(s) (T s)'.\n"
+    "       --vtk DIR also writes DIR/<case>_<mesh>.vtk (legacy VTK, ParaView) per case:\n"
+    "       alpha, beta, the exact omega and omega_h of each variant as per-face vectors\n"
+    "       (Whitney at barycenters) and per-vertex magnitudes, per-face errors.\n"
     "check  reads the case and checks its omega only.\n"
     "\n"
     "exit status: 0 ok, 1 bad case, mesh or failed run (one line on stderr), 2 bad usage.\n"
@@ -111,7 +115,7 @@ typedef struct {
     const char *cases[DT2H_MAX_CASES]; /* case files in order */
     char *owned[DT2H_MAX_CASES];       /* the strdup'ed ones (from directories) */
     int ncase, nown;
-    const char *meshp, *family;
+    const char *meshp, *family, *vtk;
     int header, level, mask, format, summary;
 } run_args;
 
@@ -145,6 +149,7 @@ static int parse_run(int argc, char **argv, run_args *A)
         else if (is_opt(a, "--format")) fmt = value_of(argc, argv, &i, "--format");
         else if (!strcmp(a, "--header")) A->header = 1;
         else if (!strcmp(a, "--summary")) A->summary = 1;
+        else if (is_opt(a, "--vtk")) A->vtk = value_of(argc, argv, &i, "--vtk");
         else if (!strcmp(a, "--help") || !strcmp(a, "-h")) {
             fputs(usage_text, stdout);
             return -1;
@@ -154,6 +159,7 @@ static int parse_run(int argc, char **argv, run_args *A)
     if (!A->ncase) return usage("run needs --case FILE", NULL);
     if (!A->meshp || !*A->meshp) return usage("run needs --mesh FILE.off", NULL);
     if (!var || !*var) return usage("run needs --variant full|mean|oracle|all", NULL);
+    if (A->vtk && !*A->vtk) return usage("--vtk needs a directory", NULL);
     if (!strcmp(var, "all")) A->mask = 7;
     else {
         int v = dt2_variant_from_name(var);
@@ -217,6 +223,8 @@ static int cmd_run(int argc, char **argv)
         if (!c[k]) continue;
         if (dt2h_run_cov(c[k], m, &cov, A.meshp, A.family, A.level, t_load, A.mask,
                          rows + nrows, &n) != DT2_OK)
+            rc = 1;
+        else if (A.vtk && dt2h_write_vtk(c[k], m, A.meshp, A.mask, A.vtk) != DT2_OK)
             rc = 1;
         else nrows += n, nok++;
         nfactor += built && cov != NULL;

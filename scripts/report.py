@@ -495,12 +495,12 @@ class Report:
                    ["l"] + ["r"] * 10)
         self.w()
 
-    def apps_section(self):
-        p = os.path.join(self.res, "apps", "section.md")
+    def apps_section(self, sub="apps"):
+        p = os.path.join(self.res, sub, "section.md")
         if not os.path.exists(p):
             return
         with open(p) as f:
-            # section.md links are relative to results/apps/; REPORT.md sits at the top
+            # section.md links are relative to results/<sub>/; REPORT.md sits at the top
             self.w(f.read().rstrip("\n").replace("](../../", "]("))
         self.w()
 
@@ -603,6 +603,7 @@ class Report:
         self.ablation_section()
         self.failure_section()
         self.apps_section()
+        self.apps_section("figures")
         self.w("---")
         self.w("Errata and deviations from the paper: [docs/errata.md](docs/errata.md). "
                "Regenerate with `./run_all.sh` (`--full` for all 6 levels).")

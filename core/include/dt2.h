@@ -3,7 +3,7 @@
  * Sections: 1 status and errors, 2 sparse matrices and CHOLMOD, 3 mesh model,
  * 4 DEC basics, 5 discrete 2-tensors (patches, fits, Dirac residuals),
  * 6 pairing and Laplacian weights, 7 covariant derivative and Lie bracket,
- * 8 heat method.
+ * 8 heat method, 9 VTK output, 10 Hodge Laplacian on 1-forms, 11 integral curves.
  *
  * Conventions (pinned by tests):
  *  - Indices are 0-based int.  Edge e = (v0,v1) with v0 < v1 is oriented v0 -> v1.
@@ -554,6 +554,34 @@ int dt2_heat_new(const dt2_mesh *m, const dt2_sym_field *s, const double *H,
 int dt2_heat_distance(dt2_heat *h, int nsrc, const int *src, double *dist);
 const dt2_heat_stats *dt2_heat_get_stats(const dt2_heat *h);
 void dt2_heat_free(dt2_heat **h);
+
+/* ---------------------------------------------------------------------- */
+/* 9. field output (VTK) and sampling of 1-forms                           */
+/* ---------------------------------------------------------------------- */
+/* core/src/vtk.c.  Legacy ASCII VTK (UNSTRUCTURED_GRID of triangles; one SCALARS
+ * or VECTORS block per array), readable by ParaView, VTK and meshio; written to
+ * PATH.tmp and renamed. */
+
+/* Whitney interpolation of alpha (size ne) at every face barycenter: vec
+ * (size 3*nf, ambient vectors). */
+void dt2_form_face_vectors(const dt2_mesh *m, const double *alpha, double *vec);
+/* Area-weighted mean over the incident faces: fval (size nf) -> vval (size nv). */
+void dt2_face_to_vertex(const dt2_mesh *m, const double *fval, double *vval);
+
+enum { DT2_VTK_POINT_SCALAR = 0, /* data size nv */
+       DT2_VTK_CELL_SCALAR = 1,  /* data size nf */
+       DT2_VTK_CELL_VECTOR = 2,  /* data size 3*nf, ambient vectors */
+       DT2_VTK_FORM = 3          /* 1-form, size ne: cell VECTORS <name> (Whitney at the
+                                    barycenters) and point SCALARS <name>_norm */ };
+typedef struct {
+    const char *name;    /* [A-Za-z0-9_.-]+ */
+    int kind;            /* DT2_VTK_* */
+    const double *data;  /* not owned */
+} dt2_vtk_array;
+/* Write mesh m with n arrays a to path; title is the header line.  Refuses bad
+ * names and non-finite values (nothing is left at path then). */
+int dt2_vtk_write(const char *path, const dt2_mesh *m, const char *title, int n,
+                  const dt2_vtk_array *a);
 
 #ifdef __cplusplus
 }

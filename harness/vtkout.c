@@ -1,0 +1,111 @@
+/* vtkout.c: harness run --vtk DIR: alpha, beta, the exact omega and omega_h per variant as one
+ * legacy VTK file (per-face Whitney vectors, per-vertex magnitudes, per-face errors). */
+#include <errno.h>
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+#include "dt2h.h"
+
+/* The analytic field at the barycenter of every face (sphere: at x/|x|), projected
+ * onto the face's plane: out size 3*nf. */
+static void analytic_face_vectors(const dt2_mesh *m, int sphere, int which, const dt2h_case *c,
+                                  double *out)
+{
+    dt2h_field_ctx F = {c, which};
+    for (int f = 0; f < m->nf; f++) {
+        double x[3] = {0, 0, 0}, g[9], n[3], *v = out + 3 * f, r = 0, vn = 0;
+        for (int k = 0; k < 3; k++)
+            for (int i = 0; i < 3; i++) x[i] += m->pos[3 * m->fv[3 * f + k] + i] / 3.0;
+        if (sphere) {
+            for (int i = 0; i < 3; i++) r += x[i] * x[i];
+            for (int i = 0; i < 3; i++) x[i] /= sqrt(r);
+        }
+        dt2h_field_ambient(x, v, &F);
+        dt2_face_gradients(m, f, g, n);
+        for (int i = 0; i < 3; i++) vn += v[i] * n[i];
+        for (int i = 0; i < 3; i++) v[i] -= vn * n[i];
+    }
+}
+
+int dt2h_vtk_path(const char *dir, const dt2h_case *c, const char *mesh_path, char *buf, size_t n)
+{
+    const char *base = strrchr(mesh_path, '/');
+    base = base ? base + 1 : mesh_path;
+    size_t bl = strlen(base);
+    if (bl > 4 && !strcmp(base + bl - 4, ".off")) bl -= 4;
+    else if (bl > 4 && !strcmp(base + bl - 4, ".obj")) bl -= 4;
+    int k = snprintf(buf, n, "%s/%s_%.*s.vtk", dir, c->name, (int)bl, base);
+    if (k < 0 || (size_t)k >= n) return dt2h_error(DT2_ERR_ARG, "--vtk %s: path too long", dir);
+    return DT2_OK;
+}
+
+/* Per-face error |W(wh) - omega| at the barycenter, relative to max |omega|. */
+static void face_error(const dt2_mesh *m, const double *wv, const double *ev, double *err)
+{
+    double emax = 0;
+    for (int f = 0; f < m->nf; f++) {
+        const double *e = ev + 3 * f;
+        emax = fmax(emax, sqrt(e[0] * e[0] + e[1] * e[1] + e[2] * e[2]));
+    }
+    for (int f = 0; f < m->nf; f++) {
+        double d = 0;
+        for (int i = 0; i < 3; i++) d += (wv[3 * f + i] - ev[3 * f + i]) * (wv[3 * f + i] - ev[3 * f + i]);
+        err[f] = emax > 0 ? sqrt(d) / emax : sqrt(d);
+    }
+}
+
+int dt2h_write_vtk(const dt2h_case *c, const dt2_mesh *m, const char *mesh_path, int mask,
+                   const char *dir)
+{
+    char path[4096], names[3][2][32];
+    int sphere = c->frame == DT2H_SPHERICAL, status = DT2_OK, na = 0;
+    size_t ne = (size_t)m->ne, nf = (size_t)m->nf;
+    double *buf = NULL;
+    dt2_cov *cov = NULL;
+    dt2_vtk_array a[12];
+    if (mkdir(dir, 0777) != 0 && errno != EEXIST)
+        return dt2h_error(DT2_ERR_IO, "--vtk %s: cannot create the directory", dir);
+    status = dt2h_vtk_path(dir, c, mesh_path, path, sizeof path);
+    if (status != DT2_OK) return status;
+    /* alpha, beta, we (ne each); wh x3 (ne); analytic omega, Whitney of wh (3 nf); err x3 (nf) */
+    buf = calloc(6 * ne + 6 * nf + 3 * nf + 1, sizeof(double));
+    if (!buf) return dt2h_error(DT2_ERR_NOMEM, "--vtk: out of memory");
+    double *form[3] = {buf, buf + ne, buf + 2 * ne}, *wh = buf + 3 * ne;
+    double *ev = buf + 6 * ne, *wv = ev + 3 * nf, *err = wv + 3 * nf;
+    for (int k = 0; status == DT2_OK && k < 3; k++) {
+        dt2h_field_ctx F = {c, k};
+        status = dt2h_edge_integrals(m, sphere, dt2h_field_ambient, &F, form[k]);
+    }
+    if (status == DT2_OK && dt2_cov_new(m, &cov) < 0)
+        status = dt2h_error(DT2_ERR_NUMERIC, "--vtk: %s", dt2_last_error());
+    static const char *const fname[3] = {"alpha", "beta", "omega_exact"};
+    for (int k = 0; k < 3; k++) a[na++] = (dt2_vtk_array){fname[k], DT2_VTK_FORM, form[k]};
+    analytic_face_vectors(m, sphere, DT2H_OMEGA, c, ev);
+    a[na++] = (dt2_vtk_array){"omega_analytic", DT2_VTK_CELL_VECTOR, ev};
+    dt2_oracle orc = {dt2h_oracle_grad, (void *)c};
+    for (int v = 0, nv = 0; status == DT2_OK && v < 3; v++) {
+        if (!(mask & (1 << v))) continue;
+        double *w = wh + (size_t)nv * ne, *er = err + (size_t)nv * nf;
+        if (dt2_cov_derivative(cov, form[0], form[1], v, v == DT2_VARIANT_ORACLE ? &orc : NULL, w) < 0) {
+            status = dt2h_error(DT2_ERR_NUMERIC, "--vtk: %s", dt2_last_error());
+            break;
+        }
+        dt2_form_face_vectors(m, w, wv);
+        face_error(m, wv, ev, er);
+        snprintf(names[nv][0], 32, "omega_%s", dt2_variant_name(v));
+        snprintf(names[nv][1], 32, "err_%s", dt2_variant_name(v));
+        a[na++] = (dt2_vtk_array){names[nv][0], DT2_VTK_FORM, w};
+        a[na++] = (dt2_vtk_array){names[nv][1], DT2_VTK_CELL_SCALAR, er};
+        nv++;
+    }
+    if (status == DT2_OK) {
+        char title[256];
+        snprintf(title, sizeof title, "dt2 harness: case %s, mesh %s", c->name, mesh_path);
+        if (dt2_vtk_write(path, m, title, na, a) != DT2_OK)
+            status = dt2h_error(DT2_ERR_IO, "--vtk: %s", dt2_last_error());
+    }
+    dt2_cov_free(&cov);
+    free(buf);
+    return status;
+}

@@ -1,0 +1,89 @@
+#!/usr/bin/env bash
+# figures.sh: the paper's vector-field figures as pictures (Figs. 1, 2, 3, 5), PNG + SVG.
+#
+#   scripts/figures.sh [--full] [--no-build] [--vtk-only]
+#
+# Fig. 1  harness run --vtk on the concave meshes at |V| = 173 and 609 (meshes/fig1/, made by
+#         run_all.sh's Fig. 1 step; remade here from results/fig1_meshes.tsv's h if missing)
+# Fig. 2  harness run --vtk on an irregular and a uniform sphere mesh (meshgen, ~650 vertices)
+# Fig. 5  dt2-apps bracket --vtk on the torus (param-mesh, 48 x 19)
+# Each: VTK files in results/figures/vtk/ (gitignored; open them in ParaView), one numbers row
+# per run in results/figures/figures.tsv (errors only: byte-stable), the pictures
+# plots/figures/figN.{png,svg} (scripts/figures.py + plots/figures_style.gp) and the REPORT.md
+# section results/figures/section.md.  --vtk-only: stop after the VTK files.
+# Environment: BUILD (default build), PYTHON (a python3 with numpy; default: the first of
+# python3, /usr/bin/python3 that imports numpy).
+set -u
+cd "$(dirname "$0")/.." || exit 2
+FULL=0 NO_BUILD=0 VTK_ONLY=0
+while [ $# -gt 0 ]; do
+    case "$1" in
+        --full) FULL=1 ;;
+        --no-build) NO_BUILD=1 ;;
+        --vtk-only) VTK_ONLY=1 ;;
+        -h|--help) sed -n '2,17p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
+        *) echo "figures.sh: unknown argument '$1' (see --help)" >&2; exit 2 ;;
+    esac
+    shift
+done
+BUILD=${BUILD:-build}
+B=$BUILD/bin
+M=meshes/figures R=results/figures V=results/figures/vtk P=plots/figures T=results/tmp/figures
+die() { echo "figures.sh: $*" >&2; exit 1; }
+PY=""
+for p in ${PYTHON:-} python3 /usr/bin/python3; do
+    "$p" -c 'import numpy' 2>/dev/null && { PY=$p; break; }
+done
+[ -n "$PY" ] || die "no python3 with numpy (Debian: python3-numpy, scripts/deps.sh base)"
+if [ "$NO_BUILD" = 0 ]; then
+    make --no-print-directory -s BUILD="$BUILD" "$B/harness" "$B/dt2-apps" "$B/param-mesh" "$B/meshgen" >&2 || die "build failed"
+fi
+for x in harness dt2-apps param-mesh meshgen; do [ -x "$B/$x" ] || die "missing $B/$x (make all)"; done
+mkdir -p "$M" "$R" "$V" "$P" "$T"
+rm -f "$T"/*
+
+# ---- meshes ---------------------------------------------------------------
+for n in 173 609; do
+    f=meshes/fig1/v$n.off
+    if [ ! -s "$f" ]; then
+        h=$(awk -F'\t' -v n="$n" 'NR > 1 && $2 == n { print $3 }' results/fig1_meshes.tsv 2>/dev/null)
+        [ -n "$h" ] || die "$f missing and no h for |V| = $n in results/fig1_meshes.tsv"
+        mkdir -p meshes/fig1
+        "$B/meshgen" concave --h "$h" -o "$f" >/dev/null || die "meshgen concave --h $h"
+    fi
+done
+if [ ! -s "$M/sphere_uniform.off" ]; then
+    "$B/meshgen" sphere --style irregular --levels 2 --h0 0.4 -o "$M/sph-irr" >/dev/null || die "meshgen sphere"
+    "$B/meshgen" sphere --style regular --levels 2 --h0 0.3 -o "$M/sph-reg" >/dev/null || die "meshgen sphere"
+    cp "$M/sph-irr/level1.off" "$M/sphere_irregular.off" && cp "$M/sph-reg/level1.off" "$M/sphere_uniform.off" || die "cp"
+fi
+[ -s "$M/torus48.off" ] || "$B/param-mesh" torus --nu 48 --nv 19 --R 1 --r 0.4 -o "$M/torus48.off" || die "param-mesh torus"
+
+# ---- runs: VTK files and numbers ------------------------------------------
+rows=$T/rows.tsv
+printf 'figure\tmesh\tnv\tvariant\terr_mass\terr_l2\n' > "$rows"
+harness_vtk() {  # figure case mesh
+    local out
+    out=$("$B/harness" run --case "$2" --mesh "$3" --variant full --vtk "$V") || die "harness on $3 failed"
+    printf '%s\n' "$out" | awk -F'\t' -v fig="$1" -v mesh="${3##*/}" '{ print fig "\t" mesh "\t" $5 "\t" $4 "\t" $9 "\t" $10 }' >> "$rows"
+}
+harness_vtk fig1 cases/fig1-pink.ini meshes/fig1/v173.off
+harness_vtk fig1 cases/fig1-pink.ini meshes/fig1/v609.off
+harness_vtk fig2 cases/fig2-sphere.ini "$M/sphere_irregular.off"
+harness_vtk fig2 cases/fig2-sphere.ini "$M/sphere_uniform.off"
+out=$("$B/dt2-apps" bracket --mesh "$M/torus48.off" --vtk "$V/bracket_torus48.vtk" --no-header) || die "dt2-apps bracket failed"
+printf '%s\n' "$out" | awk -F'\t' '{ print "fig5\t" $1 "\t" $2 "\t" $4 "\t" $6 "\t" $7 }' >> "$rows"
+mv "$rows" "$R/figures.tsv"
+[ "$VTK_ONLY" = 1 ] && exit 0
+
+# ---- pictures -------------------------------------------------------------
+"$PY" scripts/figures.py planar --vtk "$V/fig1-pink_v173.vtk" --vtk "$V/fig1-pink_v609.vtk" \
+    --fields alpha,beta,omega_full,omega_analytic,%err_full --titles "α;β = dx;ω_h = ∇_β α;ω exact;|ω_h - ω| / max|ω|" \
+    --row-titles "|V| = 173;|V| = 609" --spacing 1.0 --out "$P/fig1" --tmp "$T" || die "Fig. 1 failed"
+"$PY" scripts/figures.py surface --vtk "$V/fig2-sphere_sphere_irregular.vtk" --vtk "$V/fig2-sphere_sphere_uniform.vtk" \
+    --fields alpha,beta,omega_full,omega_analytic,%err_full --titles "α = sin θ dθ;β = sin θ dφ;ω_h;ω exact;|ω_h - ω| / max|ω|" \
+    --row-titles "irregular;uniform" --spacing 1.6 --out "$P/fig2" --tmp "$T" || die "Fig. 2 failed"
+"$PY" scripts/figures.py surface --vtk "$V/bracket_torus48.vtk" --fields alpha,z_beta,bracket,bracket_exact \
+    --titles "α = (∂_u)^♭;z β, z = 1 + sin(u)/2;[α, z β]_h;[α, z β] exact" --view=-60,40 --spacing 1.5 --aspect 0.7 \
+    --out "$P/fig5" --tmp "$T" || die "Fig. 5 failed"
+"$PY" scripts/figures.py section --rows "$R/figures.tsv" --out "$R/section.md" || die "section failed"

@@ -1,0 +1,88 @@
+#!/bin/sh
+# figures.test.sh: harness run --vtk and dt2-apps bracket --vtk files opened by readers we did not
+# write (VTK's vtkUnstructuredGridReader from python3-vtk9, and meshio), arrays checked against the
+# harness's own numbers; scripts/figures.py renders PNG + SVG from them; bad --vtk targets fail
+# with one line.
+set -u
+cd "$(dirname "$0")/.." || exit 1
+B=${BUILD:-build}/bin
+T=$(mktemp -d)
+trap 'rm -rf "$T"' EXIT INT TERM
+fail() { echo "figures.test.sh: FAIL: $*"; exit 1; }
+PY=""
+for p in ${PYTHON:-} python3 /usr/bin/python3; do
+    "$p" -c 'import numpy, vtk' 2>/dev/null && { PY=$p; break; }
+done
+[ -n "$PY" ] || fail "no python3 with numpy and vtk (python3-vtk9)"
+
+M=harness/tests/data/concave_h0.3.off
+"$B/harness" run --case cases/fig1-pink.ini --mesh "$M" --variant all --vtk "$T/v" > "$T/rows.tsv" || fail "harness --vtk"
+F=$T/v/fig1-pink_concave_h0.3.vtk
+[ -s "$F" ] || fail "no $F"
+ls "$T/v" | grep -q tmp && fail "temp file left behind"
+"$PY" - "$F" "$M" <<'PYEOF' || fail "VTK arrays (vtk reader)"
+import sys
+import numpy as np
+import vtk
+from vtk.util.numpy_support import vtk_to_numpy
+r = vtk.vtkUnstructuredGridReader(); r.SetFileName(sys.argv[1]); r.ReadAllScalarsOn(); r.ReadAllVectorsOn(); r.Update()
+pd = r.GetOutput()
+with open(sys.argv[2]) as f:
+    w = f.read().split()
+nv, nf = int(w[1]), int(w[2])
+assert pd.GetNumberOfPoints() == nv and pd.GetNumberOfCells() == nf, (pd.GetNumberOfPoints(), pd.GetNumberOfCells())
+cd, pt = pd.GetCellData(), pd.GetPointData()
+names = {cd.GetArrayName(i) for i in range(cd.GetNumberOfArrays())}
+need = {"alpha", "beta", "omega_exact", "omega_analytic", "omega_full", "omega_mean", "omega_oracle", "err_full", "err_mean", "err_oracle"}
+assert need <= names, names
+beta = vtk_to_numpy(cd.GetArray("beta"))
+assert beta.shape == (nf, 3) and np.abs(beta - [1, 0, 0]).max() < 1e-7   # beta = dx exactly
+ex, om = vtk_to_numpy(cd.GetArray("omega_analytic")), vtk_to_numpy(cd.GetArray("omega_full"))
+err = vtk_to_numpy(cd.GetArray("err_full"))
+assert err.shape == (nf,) and np.allclose(err, np.linalg.norm(om - ex, axis=1) / np.linalg.norm(ex, axis=1).max(), atol=1e-7)
+# omega = -2y dx - 2x dy at the barycenters (the analytic field, on a planar mesh)
+P = vtk_to_numpy(pd.GetPoints().GetData())
+C = vtk_to_numpy(pd.GetCells().GetData()).reshape(-1, 4)[:, 1:]
+b = P[C].mean(1)
+assert np.abs(ex[:, 0] + 2 * b[:, 1]).max() < 1e-7 and np.abs(ex[:, 1] + 2 * b[:, 0]).max() < 1e-7
+assert pt.GetArray("alpha_norm").GetNumberOfTuples() == nv and pt.GetArray("omega_full_norm") is not None
+assert 0 < err.mean() < 0.5
+PYEOF
+"$PY" -c 'import meshio' 2>/dev/null && { "$PY" - "$F" <<'PYEOF' || fail "VTK arrays (meshio)"
+import sys
+import meshio
+m = meshio.read(sys.argv[1])
+assert m.cells[0].type == "triangle"
+assert m.cell_data["omega_full"][0].shape[1] == 3 and "alpha_norm" in m.point_data
+PYEOF
+}
+# figures.py renders it
+"$PY" scripts/figures.py planar --vtk "$F" --fields alpha,omega_full,%err_full --titles "a;b;c" --out "$T/fig" --tmp "$T/tmp" ||
+    fail "figures.py planar"
+[ -s "$T/fig.png" ] && [ -s "$T/fig.svg" ] || fail "no PNG/SVG"
+grep -q "<svg" "$T/fig.svg" || fail "not an SVG"
+"$PY" scripts/figures.py planar --vtk "$F" --fields nosuch --titles "a" --out "$T/fig2" --tmp "$T/tmp" 2> "$T/err" && fail "unknown array accepted"
+grep -q "no cell array 'nosuch'" "$T/err" || fail "unknown array message: $(cat "$T/err")"
+# the bracket's VTK on a torus, rendered as a surface
+"$B/param-mesh" torus --nu 16 --nv 7 -o "$T/t.off" || fail "param-mesh"
+"$B/dt2-apps" bracket --mesh "$T/t.off" --vtk "$T/b.vtk" > /dev/null || fail "bracket --vtk"
+"$PY" - "$T/b.vtk" <<'PYEOF' || fail "bracket VTK arrays"
+import sys
+import vtk
+r = vtk.vtkUnstructuredGridReader(); r.SetFileName(sys.argv[1]); r.ReadAllScalarsOn(); r.ReadAllVectorsOn(); r.Update()
+cd = r.GetOutput().GetCellData()
+for n in ("alpha", "z_beta", "bracket", "bracket_exact"):
+    assert cd.GetArray(n) is not None and cd.GetArray(n).GetNumberOfTuples() == 16 * 7 * 2, n
+PYEOF
+"$PY" scripts/figures.py surface --vtk "$T/b.vtk" --fields bracket --titles "g" --out "$T/s" --tmp "$T/tmp" || fail "figures.py surface"
+[ -s "$T/s.png" ] || fail "no surface PNG"
+# bad --vtk targets: one line, exit 1
+: > "$T/file"
+"$B/harness" run --case cases/fig1-pink.ini --mesh "$M" --variant full --vtk "$T/file/sub" > /dev/null 2> "$T/err"
+[ $? -eq 1 ] || fail "harness --vtk into a file: exit status"
+[ "$(wc -l < "$T/err")" -eq 1 ] && grep -q "$T/file/sub" "$T/err" || fail "harness --vtk message: $(cat "$T/err")"
+"$B/harness" run --case cases/fig1-pink.ini --mesh "$M" --variant full --vtk > /dev/null 2>&1
+[ $? -eq 2 ] || fail "--vtk without a value accepted"
+"$B/dt2-apps" bracket --mesh "$T/t.off" --vtk "$T/file/x.vtk" > /dev/null 2> "$T/err"
+[ $? -eq 1 ] && grep -q "x.vtk" "$T/err" || fail "bracket --vtk bad path: $(cat "$T/err")"
+exit 0
