@@ -13,7 +13,7 @@ CFLAGS   ?= -O2
 # OpenMP parallelizes the per-patch passes of the covariant operator (2 threads:
 # 0.51 s vs 0.93 s at 600k edges); results do not depend on the thread count.
 CFLAGS   += -fopenmp -std=c11 $(WARN) -Icore/include -I/usr/include/suitesparse -D_POSIX_C_SOURCE=200809L
-LDLIBS    = -lcholmod -lsuitesparseconfig -llapacke -llapack -lopenblas -lm
+LDLIBS    = -larpack -lcholmod -lsuitesparseconfig -llapacke -llapack -lopenblas -lm
 HLIBS     = -linih -lmatheval
 TLIBS     = -lcmocka
 CXXFLAGS ?= -O2

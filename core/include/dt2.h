@@ -583,6 +583,73 @@ typedef struct {
 int dt2_vtk_write(const char *path, const dt2_mesh *m, const char *title, int n,
                   const dt2_vtk_array *a);
 
+/* ---------------------------------------------------------------------- */
+/* 10. Hodge Laplacian on 1-forms                                          */
+/* ---------------------------------------------------------------------- */
+/* core/src/hodge.c; docs/hodge.md.  Delta_1 = d0 M0^-1 d0^t M1 + M1^-1 d1^t M2 d1
+ * with M0 = dt2_star0 (barycentric vertex areas), M1 = M^Id (dt2_mass1, Whitney
+ * Galerkin) and M2 = diag(1 / face area).  Its eigenpairs solve K x = lambda M1 x,
+ * K = M1 d0 M0^-1 d0^t M1 + d1^t M2 d1 (symmetric PSD; kernel = the discrete
+ * harmonic 1-forms, of dimension 2g on a closed surface of genus g).  On a closed
+ * mesh the exact eigenforms d0 f have the eigenvalues of the cotan Laplacian
+ * (d0^t M1 d0 f = lambda M0 f); the coexact ones M1^-1 d1^t g those of a face-based
+ * Laplacian; both tend to the continuous spectrum. */
+typedef struct {
+    double shift;  /* s < 0 of the shift-invert (K - s M1)^-1 M1; 0: -0.04 pi / area */
+    double tol;    /* ARPACK relative tolerance (default 1e-12) */
+    int maxit;     /* ARPACK iteration limit (default 3000) */
+} dt2_hodge_opts;
+typedef struct {
+    int nconv;       /* converged Ritz values */
+    int niter;       /* Arnoldi update iterations */
+    int nops;        /* solves with the factor */
+    double shift;    /* shift used */
+    double t_factor; /* seconds: assembly + LDL^t factorization */
+    double t_total;  /* seconds: everything */
+} dt2_hodge_stats;
+void dt2_hodge_opts_default(dt2_hodge_opts *o);
+/* The nev smallest eigenpairs, by ARPACK-NG (dsaupd/dseupd, mode 3, B = M1) with
+ * the CHOLMOD LDL^t factor of the shifted operator (a sparse quasi-definite
+ * augmented form of K - s M1).  Inputs: m, nev in [1, ne - 1), o (NULL:
+ * defaults).  Outputs: lambda (size nev, ascending), X (size ne * nev, column k
+ * = eigenvector k, M1-orthonormal), st (may be NULL).  DT2_ERR_NUMERIC (with
+ * ARPACK's code) if the iteration does not converge. */
+int dt2_hodge1_eigs(const dt2_mesh *m, int nev, const dt2_hodge_opts *o, double *lambda,
+                    double *X, dt2_hodge_stats *st);
+/* The two parts of a 1-form x (size ne): dx = d1 x (size nf, may be NULL) and
+ * deltax = M0^-1 d0^t M1 x (size nv, may be NULL; the codifferential up to sign).
+ * A harmonic form has both zero. */
+int dt2_hodge1_parts(const dt2_mesh *m, const double *x, double *dx, double *deltax);
+
+/* ---------------------------------------------------------------------- */
+/* 11. integral curves                                                     */
+/* ---------------------------------------------------------------------- */
+/* core/src/trace.c.  Unit-speed integral curves of the Whitney interpolant of a
+ * 1-form (its sharp): midpoint steps inside a face, cut where the step leaves the
+ * face and continued in the neighbour across that edge (points on shared edges are
+ * shared, so curves are continuous across faces and exact straight lines for a
+ * constant field on a planar mesh). */
+enum { DT2_TRACE_STEPS = 0,    /* max_steps or the point capacity reached */
+       DT2_TRACE_LENGTH = 1,   /* max_length reached */
+       DT2_TRACE_BOUNDARY = 2, /* left the mesh through a boundary edge */
+       DT2_TRACE_ZERO = 3,     /* the field vanishes */
+       DT2_TRACE_SINK = 4,     /* the field turns back at an edge (convergence line) */
+       DT2_TRACE_CLOSED = 5    /* back within step/2 of the seed (closed orbit) */ };
+typedef struct {
+    double step;       /* arc length per step (> 0) */
+    double max_length; /* total arc length (> 0) */
+    int max_steps;     /* iteration limit, face crossings included (>= 1; default 10000) */
+    int direction;     /* +1 along the field, -1 against it */
+    int stop_closed;   /* 1 (default): stop when the curve closes */
+} dt2_trace_opts;
+void dt2_trace_opts_default(dt2_trace_opts *o);  /* step, max_length 0: must be set */
+/* Trace from barycentric point b0 (size 3, >= 0, sum 1) of face f0 along alpha
+ * (size ne).  Outputs: pts (3 * maxpts, ambient points, the seed first), pface
+ * (maxpts face ids, may be NULL), *npts (>= 1), *why (DT2_TRACE_*, may be NULL).
+ * Always terminates: at most max_steps iterations. */
+int dt2_trace(const dt2_mesh *m, const double *alpha, int f0, const double b0[3],
+              const dt2_trace_opts *o, int maxpts, double *pts, int *pface, int *npts, int *why);
+
 #ifdef __cplusplus
 }
 #endif
