@@ -85,7 +85,8 @@ T_BUILD=0
 build() {
     [ "$NO_BUILD" = 1 ] && return 0
     local t0; t0=$(now)
-    ./scripts/deps.sh || die "scripts/deps.sh failed"
+    # shellcheck disable=SC2046
+    ./scripts/deps.sh base $([ "$FULL" = 1 ] && echo full) || die "scripts/deps.sh failed"
     say "make all"
     if [ "$VERBOSE" = 1 ]; then
         make --no-print-directory -j"$JOBS" all peer >&2 || die "make all failed"
@@ -200,6 +201,13 @@ full_sweep() {
             { cat results/tmp/bench.log >&2; echo "run_all.sh: bench-cov failed" >&2; rc=1; }
     fi
     T_BENCH=$(since "$t0")
+    if [ "$FULL" = 1 ]; then  # FEniCSx peer check of M^Id and Delta^sigma (Debian's python, dolfinx)
+        say "peer check: scripts/peer_fenicsx.py"
+        set -- disk=meshes/disk/level2.off concave=meshes/concave/level2.off sphere=meshes/sphere/level2.off
+        [ -f meshes/sphere-regular/level2.off ] && set -- "$@" sphere-regular=meshes/sphere-regular/level2.off
+        /usr/bin/python3 scripts/peer_fenicsx.py --dump-ops build/bin/dump-ops "$@" > results/tmp/peer.log 2>&1 ||
+            { tail -5 results/tmp/peer.log >&2; echo "run_all.sh: scripts/peer_fenicsx.py failed (log: results/tmp/peer.log)" >&2; rc=1; }
+    fi
     "$PY" scripts/sweep.py meshinfo --out results --levels "$LEVELS" --mesh-info "$MESH_INFO" || rc=1
     # shellcheck disable=SC2046
     "$PY" scripts/rates.py summary --finest "$FINEST" --tsv results/summary.tsv --json results/summary.json \

@@ -504,6 +504,14 @@ class Report:
             self.w(f.read().rstrip("\n").replace("](../../", "]("))
         self.w()
 
+    def peer_section(self):
+        """results/peer_fenicsx.md (scripts/peer_fenicsx.py, --full and --nightly only)."""
+        p = os.path.join(self.res, "peer_fenicsx.md")
+        if os.path.exists(p):
+            with open(p) as f:
+                self.w(f.read().rstrip("\n"))
+            self.w()
+
     def ablation_section(self):
         d = os.path.join(self.res, "ablation")
         rows = []
@@ -601,6 +609,7 @@ class Report:
         self.timing_section()
         self.bench_section()
         self.ablation_section()
+        self.peer_section()
         self.failure_section()
         self.apps_section()
         self.apps_section("figures")
