@@ -1,7 +1,8 @@
 /* dt2h.h: convergence harness: omega = nabla_beta alpha from case files, measured on meshes.
  *
  * Sections: 1 errors, 2 cases (INI + libmatheval), 3 analytic fields and the
- * exact tensor, 4 discrete 1-forms (Gauss-Legendre edge integrals), 5 metrics,
+ * exact tensor, 4 discrete 1-forms (Gauss-Legendre edge integrals), 5 metrics
+ * (global, and restricted to the interior / away from the poles),
  * 6 runs and output rows, 7 VTK output.
  *
  * Conventions (those of dt2.h, plus):
@@ -139,6 +140,13 @@ typedef struct {
     double err_l2;       /* |W(wh) - omega|_L2 / |omega|_L2 (Whitney reconstruction) */
     double err_edge_l2;  /* |wh - we|_2 / |we|_2 */
     double err_edge_max; /* max |wh - we| / max |we| */
+    /* the same restricted to the faces of a region (dt2h_face_regions), each relative to the
+     * exact omega's norm on that region; NaN when the region is empty or not computed */
+    double err_mass_in;  /* M^Id norm (= L2 of the Whitney field of wh - we) on the "in" faces */
+    double err_mass_out; /* the same on the other faces (boundary layer / polar caps) */
+    double err_l2_in;    /* err_l2 on the "in" faces */
+    double err_l2_out;   /* err_l2 on the other faces */
+    double share_out;    /* fraction of the squared M^Id error norm on the "out" faces */
 } dt2h_errors;
 
 /* Degree-5 7-point triangle rule (barycentric b[3*q..], weights sum to 1). */
@@ -153,10 +161,35 @@ int dt2h_errors_compute(const dt2_mesh *m, const dt2_csr *M, const double *wh,
                         const double *we, int sphere, dt2h_field_fn f, void *ctx,
                         dt2h_errors *err);
 /* The same for nsol solutions wh[k] at once (one pass over the analytic
- * field); err[k] for each. */
+ * field); err[k] for each (the region fields NaN). */
 int dt2h_errors_compute_n(const dt2_mesh *m, const dt2_csr *M, int nsol,
                           const double *const *wh, const double *we, int sphere,
                           dt2h_field_fn f, void *ctx, dt2h_errors *err);
+/* dt2h_errors_compute_n plus the region-restricted errors: in (size nf, 1 = face in the
+ * "in" region, from dt2h_face_regions; NULL: no regions, their fields NaN). */
+int dt2h_errors_compute_regions(const dt2_mesh *m, const dt2_csr *M, int nsol,
+                                const double *const *wh, const double *we, int sphere,
+                                dt2h_field_fn f, void *ctx, const unsigned char *in,
+                                dt2h_errors *err);
+
+/* Where the error lives (regions.c; docs/metrics.md explains the choice of the constants).
+ * Planar: a face is "in" (interior) when its centroid is at distance >= layer from every
+ * boundary edge of the mesh, "out" (the boundary layer) otherwise.  Sphere: "in" when the
+ * centroid's direction is at geodesic distance >= cap (radians) from both poles (+-z), "out"
+ * (the two polar caps) otherwise.  Both are fixed regions of the domain, the same at every
+ * level, so the restricted errors have rates of their own. */
+#define DT2H_LAYER_D 0.1  /* planar boundary layer width (the unit disk: 19 % of the area) */
+#define DT2H_POLE_CAP 0.3 /* polar cap radius, rad (17.2 deg; the omega check samples [0.3, pi-0.3]) */
+typedef struct {
+    double layer;        /* planar: boundary layer width d */
+    double cap;          /* sphere: polar cap radius, radians */
+} dt2h_opts;
+void dt2h_opts_default(dt2h_opts *o);
+/* in[f] (size nf) = 1 for the faces of the "in" region at distance r (layer or cap, >= 0);
+ * *nin (may be NULL) = their number, *area_out (may be NULL) = the area fraction of the
+ * other faces.  Linear time (boundary edges bucketed in a grid of cells of size >= r). */
+int dt2h_face_regions(const dt2_mesh *m, int sphere, double r, unsigned char *in, int *nin,
+                      double *area_out);
 
 /* ---------------------------------------------------------------------- */
 /* 6. runs and rows                                                        */
@@ -176,6 +209,9 @@ typedef struct {
     double t_factor;     /* seconds: factorization of M^Id (shared) */
     double t_solve;      /* seconds: solves (this variant) */
     int ngrown;          /* patches grown by the boundary rule */
+    double region_r;     /* the region's distance: layer width (planar) or cap radius (sphere) */
+    int nf_in;           /* faces in the "in" region (interior / away from the poles) */
+    double area_out;     /* area fraction of the "out" faces (boundary layer / polar caps) */
 } dt2h_row;
 
 enum { DT2H_TSV = 0, DT2H_JSON = 1 };
@@ -206,6 +242,13 @@ int dt2h_run(const dt2h_case *c, const dt2_mesh *m, const char *mesh_path,
 int dt2h_run_cov(const dt2h_case *c, const dt2_mesh *m, dt2_cov **cov, const char *mesh_path,
                  const char *family, int level, double t_load, int mask,
                  dt2h_row *rows, int *nrows);
+/* dt2h_run / dt2h_run_cov with options o (NULL: dt2h_opts_default). */
+int dt2h_run_opts(const dt2h_case *c, const dt2_mesh *m, const char *mesh_path,
+                  const char *family, int level, double t_load, int mask,
+                  const dt2h_opts *o, dt2h_row *rows, int *nrows);
+int dt2h_run_cov_opts(const dt2h_case *c, const dt2_mesh *m, dt2_cov **cov, const char *mesh_path,
+                      const char *family, int level, double t_load, int mask,
+                      const dt2h_opts *o, dt2h_row *rows, int *nrows);
 
 double dt2h_now(void); /* monotonic seconds */
 

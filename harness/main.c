@@ -2,6 +2,7 @@
 #include <errno.h>
 #include <glob.h>
 #include <limits.h>
+#include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -11,7 +12,7 @@
 static const char usage_text[] =
     "usage: harness run --case FILE|DIR [--case ...] --mesh FILE.off --variant full|mean|oracle|all\n"
     "                   [--family NAME] [--level N] [--format tsv|json] [--header] [--summary]\n"
-    "                   [--vtk DIR]\n"
+    "                   [--vtk DIR] [--layer D] [--cap R]\n"
     "       harness check --case FILE\n"
     "       harness --help\n"
     "\n"
@@ -21,6 +22,7 @@ static const char usage_text[] =
     "       oracle, with M^Id factorized once) and prints one row per variant:\n"
     "       case family level variant nv ne nf h_mean err_mass err_l2 err_edge_l2\n"
     "       err_edge_max t_load t_patches t_assembly t_factor t_solve ngrown\n"
+    "       region_r nf_in area_out err_mass_in err_mass_out err_l2_in err_l2_out share_out\n"
     "       (--header: a header line first; level -1 and family = the case's domain\n"
     "       unless given; errors are relative; times in seconds).\n"
     "       Several --case (or a directory: its *.ini in name order) run on the one\n"
@@ -30,6 +32,12 @@ static const char usage_text[] =
     "       --vtk DIR also writes DIR/<case>_<mesh>.vtk (legacy VTK, ParaView) per case:\n"
     "       alpha, beta, the exact omega and omega_h of each variant as per-face vectors\n"
     "       (Whitney at barycenters) and per-vertex magnitudes, per-face errors.\n"
+    "       Where the error lives: *_in are the errors on the faces whose centroid is at\n"
+    "       distance >= D (--layer, default 0.1) from the mesh boundary (planar) or at\n"
+    "       geodesic distance >= R radians (--cap, default 0.3) from both poles (sphere),\n"
+    "       *_out on the other faces (each relative to the exact omega on its region; nan\n"
+    "       if empty); region_r = D or R, area_out = area fraction outside, share_out =\n"
+    "       fraction of the squared M^Id error outside (docs/metrics.md).\n"
     "check  reads the case and checks its omega only.\n"
     "\n"
     "exit status: 0 ok, 1 bad case, mesh or failed run (one line on stderr), 2 bad usage.\n"
@@ -117,7 +125,21 @@ typedef struct {
     int ncase, nown;
     const char *meshp, *family, *vtk;
     int header, level, mask, format, summary;
+    dt2h_opts opts;                    /* --layer, --cap */
 } run_args;
+
+/* --layer D / --cap R: a number >= 0 into *x; 0, or the exit status. */
+static int parse_region(const char *opt, const char *val, double *x)
+{
+    char *end;
+    errno = 0;
+    double v = strtod(val, &end);
+    if (!*val || *end || errno || !isfinite(v) || v < 0.0)
+        return usage(!strcmp(opt, "--cap") ? "--cap needs a number >= 0 (radians)" : "--layer needs a number >= 0",
+                     val);
+    *x = v;
+    return 0;
+}
 
 static int parse_level(const char *lev, int *level)
 {
@@ -136,6 +158,7 @@ static int parse_run(int argc, char **argv, run_args *A)
     const char *var = NULL, *lev = NULL, *fmt = "tsv", *cp;
     int rc = 0;
     A->level = -1, A->format = DT2H_TSV;
+    dt2h_opts_default(&A->opts);
     for (int i = 2; i < argc && !rc; i++) {
         const char *a = argv[i];
         if (is_opt(a, "--case")) {
@@ -150,6 +173,8 @@ static int parse_run(int argc, char **argv, run_args *A)
         else if (!strcmp(a, "--header")) A->header = 1;
         else if (!strcmp(a, "--summary")) A->summary = 1;
         else if (is_opt(a, "--vtk")) A->vtk = value_of(argc, argv, &i, "--vtk");
+        else if (is_opt(a, "--layer")) rc = parse_region("--layer", value_of(argc, argv, &i, "--layer"), &A->opts.layer);
+        else if (is_opt(a, "--cap")) rc = parse_region("--cap", value_of(argc, argv, &i, "--cap"), &A->opts.cap);
         else if (!strcmp(a, "--help") || !strcmp(a, "-h")) {
             fputs(usage_text, stdout);
             return -1;
@@ -221,8 +246,8 @@ static int cmd_run(int argc, char **argv)
     for (int k = 0; m && k < A.ncase; k++) {
         int n = 0, built = cov == NULL;
         if (!c[k]) continue;
-        if (dt2h_run_cov(c[k], m, &cov, A.meshp, A.family, A.level, t_load, A.mask,
-                         rows + nrows, &n) != DT2_OK)
+        if (dt2h_run_cov_opts(c[k], m, &cov, A.meshp, A.family, A.level, t_load, A.mask, &A.opts,
+                              rows + nrows, &n) != DT2_OK)
             rc = 1;
         else if (A.vtk && dt2h_write_vtk(c[k], m, A.meshp, A.mask, A.vtk) != DT2_OK)
             rc = 1;

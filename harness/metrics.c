@@ -1,6 +1,7 @@
-/* metrics.c: relative errors of omega_h: M^Id norm, Whitney L2, edge l2 and max. */
+/* metrics.c: relative errors of omega_h: M^Id norm, Whitney L2, edge l2 and max; the same restricted to regions. */
 #include <math.h>
 #include <stdlib.h>
+#include <string.h>
 #include "dt2h.h"
 
 void dt2h_triangle_rule(double b[3 * DT2H_TRI_POINTS], double w[DT2H_TRI_POINTS])
@@ -27,18 +28,26 @@ static double dot3(const double a[3], const double b[3])
 
 #define NSOL_MAX 8
 
-/* num[k] = sum of w |W(wh[k]) - omega|^2, den = sum of w |omega|^2 */
-static int l2_sums(const dt2_mesh *m, int nsol, const double *const *wh, int sphere,
-                   dt2h_field_fn fn, void *ctx, double *num, double *den)
+/* Quadrature sums over the faces, split by region (index 1: in[f] = 1, index 0: the rest; all
+ * faces in index 1 when in is NULL): l2n[2k+r] = sum of w |W(wh[k]) - omega|^2, l2d[r] = sum of
+ * w |omega|^2, mn[2k+r] = sum of w |W(wh[k]) - W(we)|^2, md[r] = sum of w |W(we)|^2 (the M^Id
+ * norms restricted to the region: the rule is exact for the quadratic |W|^2 on a flat face). */
+typedef struct {
+    double l2n[2 * NSOL_MAX], l2d[2], mn[2 * NSOL_MAX], md[2], area[2];
+    double tn[NSOL_MAX], td; /* the unsplit L2 sums, accumulated in face order as always */
+} region_sums;
+
+static int l2_sums(const dt2_mesh *m, int nsol, const double *const *wh, const double *we,
+                   int sphere, dt2h_field_fn fn, void *ctx, const unsigned char *in, region_sums *S)
 {
     double b[3 * DT2H_TRI_POINTS], w[DT2H_TRI_POINTS];
     dt2h_triangle_rule(b, w);
-    *den = 0.0;
-    for (int k = 0; k < nsol; k++) num[k] = 0.0;
+    memset(S, 0, sizeof *S);
     for (int f = 0; f < m->nf; f++) {
         const double *x0 = m->pos + 3 * m->fv[3 * f], *x1 = m->pos + 3 * m->fv[3 * f + 1],
                      *x2 = m->pos + 3 * m->fv[3 * f + 2];
         double u[3], v[3], n[3];
+        int r = in ? in[f] != 0 : 1;
         for (int i = 0; i < 3; i++) u[i] = x1[i] - x0[i], v[i] = x2[i] - x0[i];
         n[0] = u[1] * v[2] - u[2] * v[1];
         n[1] = u[2] * v[0] - u[0] * v[2];
@@ -46,13 +55,14 @@ static int l2_sums(const dt2_mesh *m, int nsol, const double *const *wh, int sph
         double nn = sqrt(dot3(n, n)), area = 0.5 * nn;
         if (!(nn > 0.0)) return dt2h_error(DT2_ERR_MESH, "face %d is degenerate", f);
         for (int i = 0; i < 3; i++) n[i] /= nn;
+        S->area[r] += area;
         for (int q = 0; q < DT2H_TRI_POINTS; q++) {
             const double *bq = b + 3 * q;
-            double p[3], ex[3];
+            double p[3], ex[3], wx[3];
             for (int i = 0; i < 3; i++) p[i] = bq[0] * x0[i] + bq[1] * x1[i] + bq[2] * x2[i];
             if (sphere) {
-                double r = sqrt(dot3(p, p));
-                for (int i = 0; i < 3; i++) p[i] /= r;
+                double rr = sqrt(dot3(p, p));
+                for (int i = 0; i < 3; i++) p[i] /= rr;
             }
             fn(p, ex, ctx);
             if (sphere) { /* the analytic field at x/|x|, projected onto the face */
@@ -63,16 +73,41 @@ static int l2_sums(const dt2_mesh *m, int nsol, const double *const *wh, int sph
             if (!isfinite(e2))
                 return dt2h_error(DT2_ERR_NUMERIC, "the exact omega is not finite at (%.6g, %.6g, %.6g) in face %d",
                                   p[0], p[1], p[2], f);
-            *den += aw * e2;
+            dt2_whitney_eval(m, we, f, bq, wx);
+            S->l2d[r] += aw * e2;
+            S->td += aw * e2;
+            S->md[r] += aw * dot3(wx, wx);
             for (int k = 0; k < nsol; k++) {
-                double wv[3], d2 = 0.0;
+                double wv[3], d2 = 0.0, m2 = 0.0;
                 dt2_whitney_eval(m, wh[k], f, bq, wv);
-                for (int i = 0; i < 3; i++) d2 += (wv[i] - ex[i]) * (wv[i] - ex[i]);
-                num[k] += aw * d2;
+                for (int i = 0; i < 3; i++) {
+                    d2 += (wv[i] - ex[i]) * (wv[i] - ex[i]);
+                    m2 += (wv[i] - wx[i]) * (wv[i] - wx[i]);
+                }
+                S->l2n[2 * k + r] += aw * d2;
+                S->tn[k] += aw * d2;
+                S->mn[2 * k + r] += aw * m2;
             }
         }
     }
     return DT2_OK;
+}
+
+/* sqrt(num / den), NaN for an empty region (den = 0) */
+static double ratio(double num, double den)
+{
+    return den > 0.0 ? sqrt(num / den) : NAN;
+}
+
+/* The region-restricted errors of solution k from the sums. */
+static void region_errors(const region_sums *S, int k, dt2h_errors *e)
+{
+    double tot = S->mn[2 * k] + S->mn[2 * k + 1];
+    e->err_mass_in = ratio(S->mn[2 * k + 1], S->md[1]);
+    e->err_mass_out = ratio(S->mn[2 * k], S->md[0]);
+    e->err_l2_in = ratio(S->l2n[2 * k + 1], S->l2d[1]);
+    e->err_l2_out = ratio(S->l2n[2 * k], S->l2d[0]);
+    e->share_out = tot > 0.0 ? S->mn[2 * k] / tot : NAN;
 }
 
 /* the edge-based errors of one solution; d and Md are workspace (size ne) */
@@ -99,17 +134,21 @@ static int edge_errors(const dt2_mesh *m, const dt2_csr *M, const double *wh, co
     return DT2_OK;
 }
 
-int dt2h_errors_compute_n(const dt2_mesh *m, const dt2_csr *M, int nsol,
-                          const double *const *wh, const double *we, int sphere,
-                          dt2h_field_fn f, void *ctx, dt2h_errors *err)
+int dt2h_errors_compute_regions(const dt2_mesh *m, const dt2_csr *M, int nsol,
+                                const double *const *wh, const double *we, int sphere,
+                                dt2h_field_fn f, void *ctx, const unsigned char *in,
+                                dt2h_errors *err)
 {
-    double *d = NULL, *Md = NULL, num[NSOL_MAX], den = 0.0, wmass = 0.0, wl2 = 0.0;
+    double *d = NULL, *Md = NULL, wmass = 0.0, wl2 = 0.0;
+    region_sums S;
     int status = DT2_OK;
     if (!m || !M || !wh || !we || !f || !err || nsol < 1 || nsol > NSOL_MAX)
         return dt2h_error(DT2_ERR_ARG, "dt2h_errors_compute: bad argument");
     for (int k = 0; k < nsol; k++) {
         if (!wh[k]) return dt2h_error(DT2_ERR_ARG, "dt2h_errors_compute: solution %d is NULL", k);
         err[k].err_mass = err[k].err_l2 = err[k].err_edge_l2 = err[k].err_edge_max = NAN;
+        err[k].err_mass_in = err[k].err_mass_out = err[k].err_l2_in = err[k].err_l2_out = NAN;
+        err[k].share_out = NAN;
     }
     if (M->nrow != m->ne || M->ncol != m->ne)
         return dt2h_error(DT2_ERR_ARG, "dt2h_errors_compute: M^Id is %d x %d, mesh has %d edges",
@@ -132,11 +171,12 @@ int dt2h_errors_compute_n(const dt2_mesh *m, const dt2_csr *M, int nsol,
     }
     for (int k = 0; status == DT2_OK && k < nsol; k++)
         status = edge_errors(m, M, wh[k], we, wmass, d, Md, err + k);
-    if (status == DT2_OK) status = l2_sums(m, nsol, wh, sphere, f, ctx, num, &den);
-    if (status == DT2_OK && !(den > 0.0))
+    if (status == DT2_OK) status = l2_sums(m, nsol, wh, we, sphere, f, ctx, in, &S);
+    if (status == DT2_OK && !(S.td > 0.0))
         status = dt2h_error(DT2_ERR_NUMERIC, "the exact omega has zero L2 norm: relative errors are undefined");
     for (int k = 0; status == DT2_OK && k < nsol; k++) {
-        err[k].err_l2 = sqrt(num[k] / den);
+        err[k].err_l2 = sqrt(S.tn[k] / S.td);
+        if (in) region_errors(&S, k, err + k);
         if (!isfinite(err[k].err_mass) || !isfinite(err[k].err_l2) ||
             !isfinite(err[k].err_edge_l2) || !isfinite(err[k].err_edge_max))
             status = dt2h_error(DT2_ERR_NUMERIC, "an error metric is not finite");
@@ -144,6 +184,13 @@ int dt2h_errors_compute_n(const dt2_mesh *m, const dt2_csr *M, int nsol,
     free(d);
     free(Md);
     return status;
+}
+
+int dt2h_errors_compute_n(const dt2_mesh *m, const dt2_csr *M, int nsol,
+                          const double *const *wh, const double *we, int sphere,
+                          dt2h_field_fn f, void *ctx, dt2h_errors *err)
+{
+    return dt2h_errors_compute_regions(m, M, nsol, wh, we, sphere, f, ctx, NULL, err);
 }
 
 int dt2h_errors_compute(const dt2_mesh *m, const dt2_csr *M, const double *wh,

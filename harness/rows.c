@@ -7,7 +7,10 @@
 const char *const dt2h_columns[] = {
     "case", "family", "level", "variant", "nv", "ne", "nf", "h_mean",
     "err_mass", "err_l2", "err_edge_l2", "err_edge_max", "t_load", "t_patches",
-    "t_assembly", "t_factor", "t_solve", "ngrown", NULL};
+    "t_assembly", "t_factor", "t_solve", "ngrown",
+    /* where the error lives (dt2h_face_regions): appended, so readers of the first 18 keep working */
+    "region_r", "nf_in", "area_out", "err_mass_in", "err_mass_out", "err_l2_in", "err_l2_out",
+    "share_out", NULL};
 
 double dt2h_now(void)
 {
@@ -29,6 +32,13 @@ static void json_str(FILE *fp, const char *s)
     fputc('"', fp);
 }
 
+/* ", "key": value" with null for a NaN (an empty region): JSON has no NaN */
+static void json_num(FILE *fp, const char *key, double x)
+{
+    if (isfinite(x)) fprintf(fp, ", \"%s\": %.6e", key, x);
+    else fprintf(fp, ", \"%s\": null", key);
+}
+
 int dt2h_rows_print(FILE *fp, int format, int header, const dt2h_row *rows, int n)
 {
     if (!fp || (n > 0 && !rows)) return dt2h_error(DT2_ERR_ARG, "dt2h_rows_print: NULL argument");
@@ -39,11 +49,14 @@ int dt2h_rows_print(FILE *fp, int format, int header, const dt2h_row *rows, int 
         for (int r = 0; r < n; r++) {
             const dt2h_row *w = rows + r;
             fprintf(fp, "%s\t%s\t%d\t%s\t%d\t%d\t%d\t%.6e\t%.6e\t%.6e\t%.6e\t%.6e\t"
-                        "%.6e\t%.6e\t%.6e\t%.6e\t%.6e\t%d\n",
+                        "%.6e\t%.6e\t%.6e\t%.6e\t%.6e\t%d\t"
+                        "%.6g\t%d\t%.6e\t%.6e\t%.6e\t%.6e\t%.6e\t%.6e\n",
                     w->casename, w->family, w->level, w->variant, w->nv, w->ne, w->nf,
                     w->h_mean, w->err.err_mass, w->err.err_l2, w->err.err_edge_l2,
                     w->err.err_edge_max, w->t_load, w->t_patches, w->t_assembly,
-                    w->t_factor, w->t_solve, w->ngrown);
+                    w->t_factor, w->t_solve, w->ngrown, w->region_r, w->nf_in, w->area_out,
+                    w->err.err_mass_in, w->err.err_mass_out, w->err.err_l2_in,
+                    w->err.err_l2_out, w->err.share_out);
         }
     } else if (format == DT2H_JSON) {
         fputs("[", fp);
@@ -59,7 +72,12 @@ int dt2h_rows_print(FILE *fp, int format, int header, const dt2h_row *rows, int 
             json_str(fp, w->variant);
             fprintf(fp, ", \"nv\": %d, \"ne\": %d, \"nf\": %d", w->nv, w->ne, w->nf);
             for (int k = 0; k < 10; k++) fprintf(fp, ", \"%s\": %.6e", dt2h_columns[7 + k], x[k]);
-            fprintf(fp, ", \"ngrown\": %d}", w->ngrown);
+            fprintf(fp, ", \"ngrown\": %d, \"region_r\": %.6g, \"nf_in\": %d", w->ngrown,
+                    w->region_r, w->nf_in);
+            const double y[] = {w->area_out, w->err.err_mass_in, w->err.err_mass_out,
+                                w->err.err_l2_in, w->err.err_l2_out, w->err.share_out};
+            for (int k = 0; k < 6; k++) json_num(fp, dt2h_columns[20 + k], y[k]);
+            fputs("}", fp);
         }
         fputs(n ? "\n]\n" : "]\n", fp);
     } else {

@@ -23,8 +23,15 @@ int dt2h_run(const dt2h_case *c, const dt2_mesh *m, const char *mesh_path,
              const char *family, int level, double t_load, int mask,
              dt2h_row *rows, int *nrows)
 {
+    return dt2h_run_opts(c, m, mesh_path, family, level, t_load, mask, NULL, rows, nrows);
+}
+
+int dt2h_run_opts(const dt2h_case *c, const dt2_mesh *m, const char *mesh_path,
+                  const char *family, int level, double t_load, int mask,
+                  const dt2h_opts *o, dt2h_row *rows, int *nrows)
+{
     dt2_cov *cov = NULL;
-    int status = dt2h_run_cov(c, m, &cov, mesh_path, family, level, t_load, mask, rows, nrows);
+    int status = dt2h_run_cov_opts(c, m, &cov, mesh_path, family, level, t_load, mask, o, rows, nrows);
     dt2_cov_free(&cov);
     return status;
 }
@@ -33,7 +40,17 @@ int dt2h_run_cov(const dt2h_case *c, const dt2_mesh *m, dt2_cov **covp, const ch
                  const char *family, int level, double t_load, int mask,
                  dt2h_row *rows, int *nrows)
 {
-    double *alpha = NULL, *beta = NULL, *we = NULL, *wh = NULL;
+    return dt2h_run_cov_opts(c, m, covp, mesh_path, family, level, t_load, mask, NULL, rows, nrows);
+}
+
+int dt2h_run_cov_opts(const dt2h_case *c, const dt2_mesh *m, dt2_cov **covp, const char *mesh_path,
+                      const char *family, int level, double t_load, int mask,
+                      const dt2h_opts *o, dt2h_row *rows, int *nrows)
+{
+    double *alpha = NULL, *beta = NULL, *we = NULL, *wh = NULL, area_out = NAN;
+    unsigned char *in = NULL;
+    dt2h_opts defaults;
+    int nin = 0;
     const double *sol[3];
     dt2h_errors err[3];
     dt2_cov *cov = covp ? *covp : NULL;
@@ -43,6 +60,7 @@ int dt2h_run_cov(const dt2h_case *c, const dt2_mesh *m, dt2_cov **covp, const ch
     *nrows = 0;
     if (!mesh_path) mesh_path = "(mesh)";
     if (!family) family = c->domain;
+    if (!o) dt2h_opts_default(&defaults), o = &defaults;
     if (mask <= 0 || mask > 7) return dt2h_error(DT2_ERR_ARG, "dt2h_run: bad variant mask %d", mask);
     status = dt2h_mesh_check(c, m, mesh_path);
     if (status != DT2_OK) return status;
@@ -52,10 +70,16 @@ int dt2h_run_cov(const dt2h_case *c, const dt2_mesh *m, dt2_cov **covp, const ch
     beta = malloc(ne * sizeof(double));
     we = malloc(ne * sizeof(double));
     wh = malloc(3 * ne * sizeof(double));
-    if (!alpha || !beta || !we || !wh)
+    in = malloc((size_t)(m->nf > 0 ? m->nf : 1));
+    if (!alpha || !beta || !we || !wh || !in)
         status = fail(DT2_ERR_NOMEM, loud, "", c, mesh_path, NULL, "out of memory");
     /* the discrete 1-forms: integrals along the oriented edges */
     int sphere = c->frame == DT2H_SPHERICAL;
+    double region_r = sphere ? o->cap : o->layer;
+    if (status == DT2_OK) {
+        status = dt2h_face_regions(m, sphere, region_r, in, &nin, &area_out);
+        if (status != DT2_OK) fail(status, loud, "regions: ", c, mesh_path, NULL, dt2h_last_error());
+    }
     double *dst[3] = {alpha, beta, we};
     static const char *const what[3] = {"alpha: ", "beta: ", "omega: "};
     for (int k = 0; status == DT2_OK && k < 3; k++) {
@@ -98,13 +122,16 @@ int dt2h_run_cov(const dt2h_case *c, const dt2_mesh *m, dt2_cov **covp, const ch
         r->t_factor = T->t_factor;
         r->t_solve = T->t_solve - before.t_solve;
         r->ngrown = T->ngrown;
+        r->region_r = region_r;
+        r->nf_in = nin;
+        r->area_out = area_out;
         sol[nr++] = w;
     }
     /* the errors of every variant in one pass over the analytic omega */
     if (status == DT2_OK) {
         dt2h_field_ctx F = {c, DT2H_OMEGA};
-        status = dt2h_errors_compute_n(m, dt2_cov_mass(cov), nr, sol, we, sphere,
-                                       dt2h_field_ambient, &F, err);
+        status = dt2h_errors_compute_regions(m, dt2_cov_mass(cov), nr, sol, we, sphere,
+                                             dt2h_field_ambient, &F, in, err);
         if (status != DT2_OK) fail(status, loud, "", c, mesh_path, NULL, dt2h_last_error());
     }
     for (int k = 0; status == DT2_OK && k < nr; k++) rows[k].err = err[k];
@@ -113,6 +140,7 @@ int dt2h_run_cov(const dt2h_case *c, const dt2_mesh *m, dt2_cov **covp, const ch
     free(beta);
     free(we);
     free(wh);
+    free(in);
     *nrows = status == DT2_OK ? nr : 0;
     return status;
 }

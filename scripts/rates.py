@@ -30,8 +30,14 @@ import sys
 COLUMNS = ["case", "family", "level", "variant", "nv", "ne", "nf", "h_mean",
            "err_mass", "err_l2", "err_edge_l2", "err_edge_max",
            "t_load", "t_patches", "t_assembly", "t_factor", "t_solve", "ngrown"]
+# Appended by the harness after COLUMNS (harness/regions.c, docs/metrics.md): the errors restricted to
+# the interior (planar: faces at distance >= region_r from the boundary) or to the faces away from the
+# poles (sphere: geodesic distance >= region_r), "_out" the boundary layer / polar caps; nan if empty.
+REGION_COLUMNS = ["region_r", "nf_in", "area_out", "err_mass_in", "err_mass_out", "err_l2_in",
+                  "err_l2_out", "share_out"]
+REGION_METRICS = ["err_mass_in", "err_mass_out", "err_l2_in", "err_l2_out"]
 KEY_COLUMNS = ["case", "family", "variant"]
-INT_COLUMNS = ["level", "nv", "ne", "nf", "ngrown"]
+INT_COLUMNS = ["level", "nv", "ne", "nf", "ngrown", "nf_in"]
 METRICS = ["err_mass", "err_l2", "err_edge_l2", "err_edge_max"]
 TIMINGS = ["t_load", "t_patches", "t_assembly", "t_factor", "t_solve"]
 VARIANTS = ["full", "mean", "oracle"]

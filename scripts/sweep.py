@@ -180,7 +180,8 @@ def parse_output(r, want_variants):
         rows.append(f)
     for f in rows:
         for c, v in zip(header, f):
-            if c.startswith("err_") and not math.isfinite(rates.to_float(v)):
+            # the global metrics must be finite; a region-restricted one is nan when its region is empty
+            if c in rates.METRICS and not math.isfinite(rates.to_float(v)):
                 raise ValueError("%s = %s for variant %s" % (c, v, f[3]))
     return header, rows
 

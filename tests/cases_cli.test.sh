@@ -46,7 +46,7 @@ done
     fail "wrong omega: message"
 
 # run --variant all: the fixed header, one row per variant, finite numbers
-cols="case family level variant nv ne nf h_mean err_mass err_l2 err_edge_l2 err_edge_max t_load t_patches t_assembly t_factor t_solve ngrown"
+cols="case family level variant nv ne nf h_mean err_mass err_l2 err_edge_l2 err_edge_max t_load t_patches t_assembly t_factor t_solve ngrown region_r nf_in area_out err_mass_in err_mass_out err_l2_in err_l2_out share_out"
 for spec in "disk-pink disk_h0.3" "concave-green concave_h0.3" "sphere-yellow sphere_regular_h0.3"; do
     set -- $spec
     "$H" run --case "cases/$1.ini" --mesh "$D/$2.off" --variant all --header --level 7 >"$tmp/out" 2>"$tmp/err" ||
@@ -54,11 +54,13 @@ for spec in "disk-pink disk_h0.3" "concave-green concave_h0.3" "sphere-yellow sp
     [ "$(head -1 "$tmp/out")" = "$(echo "$cols" | tr ' ' '\t')" ] || fail "run $1: header is $(head -1 "$tmp/out")"
     [ "$(wc -l <"$tmp/out")" -eq 4 ] || fail "run $1: not 3 rows"
     awk -F'\t' -v c="$1" 'NR > 1 {
-        if (NF != 18) { print "row " NR ": " NF " columns"; exit 1 }
+        if (NF != 26) { print "row " NR ": " NF " columns"; exit 1 }
         if ($1 != c || $3 != "7") { print "row " NR ": case/level " $1 "/" $3; exit 1 }
         split("full mean oracle", v, " "); if ($4 != v[NR - 1]) { print "row " NR ": variant " $4; exit 1 }
-        for (i = 5; i <= 18; i++) if ($i !~ /^-?[0-9]/ || tolower($i) ~ /nan|inf/) { print "row " NR ": column " i " = " $i; exit 1 }
+        for (i = 5; i <= 26; i++) if ($i !~ /^-?[0-9]/ || tolower($i) ~ /nan|inf/) { print "row " NR ": column " i " = " $i; exit 1 }
         for (i = 9; i <= 12; i++) if ($i + 0 < 0 || $i + 0 > 1) { print "row " NR ": error " i " = " $i; exit 1 }
+        if ($20 <= 0 || $20 >= $7) { print "row " NR ": nf_in " $20 " of " $7 " faces: a region is empty"; exit 1 }
+        for (i = 21; i <= 26; i += 5) if ($i + 0 < 0 || $i + 0 > 1) { print "row " NR ": fraction " i " = " $i; exit 1 }
     }' "$tmp/out" >"$tmp/awk" || fail "run $1: $(cat "$tmp/awk")"
 done
 # the family defaults to the case's domain, the level to -1

@@ -345,6 +345,9 @@ static void test_rows(void **state)
     r.level = -1, r.nv = 10, r.ne = 20, r.nf = 11, r.h_mean = 0.125;
     r.err.err_mass = 1.5e-3, r.err.err_l2 = 2e-3, r.err.err_edge_l2 = 3e-3, r.err.err_edge_max = 0.25;
     r.t_load = 0.001, r.t_factor = 2.5, r.ngrown = 4;
+    r.region_r = 0.1, r.nf_in = 7, r.area_out = 0.25;
+    r.err.err_mass_in = 1e-3, r.err.err_mass_out = NAN, r.err.err_l2_in = 2.5e-3;
+    r.err.err_l2_out = 4e-3, r.err.share_out = 0.5; /* NaN: an empty region */
     char *buf = NULL;
     size_t len = 0;
     FILE *fp = open_memstream(&buf, &len);
@@ -352,10 +355,12 @@ static void test_rows(void **state)
     fclose(fp);
     assert_string_equal(buf,
         "case\tfamily\tlevel\tvariant\tnv\tne\tnf\th_mean\terr_mass\terr_l2\terr_edge_l2\t"
-        "err_edge_max\tt_load\tt_patches\tt_assembly\tt_factor\tt_solve\tngrown\n"
+        "err_edge_max\tt_load\tt_patches\tt_assembly\tt_factor\tt_solve\tngrown\t"
+        "region_r\tnf_in\tarea_out\terr_mass_in\terr_mass_out\terr_l2_in\terr_l2_out\tshare_out\n"
         "disk-pink\tdisk\t-1\tfull\t10\t20\t11\t1.250000e-01\t1.500000e-03\t2.000000e-03\t"
         "3.000000e-03\t2.500000e-01\t1.000000e-03\t0.000000e+00\t0.000000e+00\t2.500000e+00\t"
-        "0.000000e+00\t4\n");
+        "0.000000e+00\t4\t0.1\t7\t2.500000e-01\t1.000000e-03\tnan\t2.500000e-03\t"
+        "4.000000e-03\t5.000000e-01\n");
     free(buf);
     fp = open_memstream(&buf, &len);
     assert_int_equal(dt2h_rows_print(fp, DT2H_JSON, 0, &r, 1), DT2_OK);
@@ -365,11 +370,14 @@ static void test_rows(void **state)
         "\"nv\": 10, \"ne\": 20, \"nf\": 11, \"h_mean\": 1.250000e-01, \"err_mass\": 1.500000e-03, "
         "\"err_l2\": 2.000000e-03, \"err_edge_l2\": 3.000000e-03, \"err_edge_max\": 2.500000e-01, "
         "\"t_load\": 1.000000e-03, \"t_patches\": 0.000000e+00, \"t_assembly\": 0.000000e+00, "
-        "\"t_factor\": 2.500000e+00, \"t_solve\": 0.000000e+00, \"ngrown\": 4}\n]\n");
+        "\"t_factor\": 2.500000e+00, \"t_solve\": 0.000000e+00, \"ngrown\": 4, "
+        "\"region_r\": 0.1, \"nf_in\": 7, \"area_out\": 2.500000e-01, \"err_mass_in\": 1.000000e-03, "
+        "\"err_mass_out\": null, \"err_l2_in\": 2.500000e-03, \"err_l2_out\": 4.000000e-03, "
+        "\"share_out\": 5.000000e-01}\n]\n");
     free(buf);
     int ncol = 0;
     while (dt2h_columns[ncol]) ncol++;
-    assert_int_equal(ncol, 18);
+    assert_int_equal(ncol, 26);
 }
 
 static void test_mesh_check(void **state)

@@ -1,4 +1,4 @@
-/* test_harness_run.c: dt2h_run end to end: variants agree on a linear alpha, errors fall as h halves, rows. */
+/* test_harness_run.c: dt2h_run end to end: variants agree on a linear alpha, errors fall as h halves, rows, regions. */
 #include <math.h>
 #include <setjmp.h>
 #include <stdarg.h>
@@ -109,6 +109,116 @@ static void test_mismatch_refused(void **state)
     dt2h_case_free(&c);
 }
 
+/* Brute force: distance from the centroid of f to the nearest boundary edge (planar). */
+static double centroid_boundary_dist(const dt2_mesh *m, int f)
+{
+    double c[2] = {0.0, 0.0}, best = INFINITY;
+    for (int k = 0; k < 3; k++)
+        for (int i = 0; i < 2; i++) c[i] += m->pos[3 * m->fv[3 * f + k] + i] / 3.0;
+    for (int e = 0; e < m->ne; e++) {
+        if (!m->ebnd[e]) continue;
+        const double *a = m->pos + 3 * m->ev[2 * e], *b = m->pos + 3 * m->ev[2 * e + 1];
+        double ux = b[0] - a[0], uy = b[1] - a[1], t = ((c[0] - a[0]) * ux + (c[1] - a[1]) * uy) / (ux * ux + uy * uy);
+        t = t < 0.0 ? 0.0 : (t > 1.0 ? 1.0 : t);
+        best = fmin(best, hypot(c[0] - a[0] - t * ux, c[1] - a[1] - t * uy));
+    }
+    return best;
+}
+
+/* The regions: planar faces by the distance of their centroid to the boundary (the grid
+ * search agrees with brute force, area_out adds up), sphere faces by the polar angle. */
+static void test_regions_classify(void **state)
+{
+    (void)state;
+    static const char *const planar[2] = {"harness/tests/data/disk_h0.3.off", "harness/tests/data/concave_h0.3.off"};
+    static const double d[3] = {0.0, 0.1, 0.25};
+    for (int p = 0; p < 2; p++) {
+        dt2_mesh *m = NULL;
+        assert_true(dt2_mesh_read(planar[p], &m) >= 0);
+        unsigned char *in = malloc((size_t)m->nf);
+        for (int k = 0; k < 3; k++) {
+            int nin = -1, count = 0;
+            double aout = -1.0, a = 0.0, atot = 0.0;
+            assert_int_equal(dt2h_face_regions(m, 0, d[k], in, &nin, &aout), DT2_OK);
+            for (int f = 0; f < m->nf; f++) {
+                assert_int_equal(in[f], centroid_boundary_dist(m, f) >= d[k]);
+                count += in[f];
+                atot += m->area[f];
+                if (!in[f]) a += m->area[f];
+            }
+            assert_int_equal(nin, count);
+            assert_true(fabs(aout - a / atot) < 1e-14);
+            if (k == 0) assert_int_equal(nin, m->nf);
+            if (k > 0) assert_true(nin > 0 && nin < m->nf);
+        }
+        free(in);
+        dt2_mesh_free(&m);
+    }
+    dt2_mesh *s = testmesh_icosphere(3);
+    unsigned char *in = malloc((size_t)s->nf);
+    int nin = 0;
+    assert_int_equal(dt2h_face_regions(s, 1, 0.3, in, &nin, NULL), DT2_OK);
+    for (int f = 0; f < s->nf; f++) {
+        double c[3] = {0.0, 0.0, 0.0};
+        for (int k = 0; k < 3; k++)
+            for (int i = 0; i < 3; i++) c[i] += s->pos[3 * s->fv[3 * f + k] + i];
+        double t = acos(c[2] / sqrt(c[0] * c[0] + c[1] * c[1] + c[2] * c[2]));
+        assert_int_equal(in[f], fmin(t, acos(-1.0) - t) >= 0.3);
+    }
+    assert_true(nin > 0 && nin < s->nf);
+    dt2h_error_set_quiet(1);
+    assert_true(dt2h_face_regions(s, 1, -1.0, in, &nin, NULL) < 0);
+    assert_true(dt2h_face_regions(s, 1, NAN, in, &nin, NULL) < 0);
+    dt2h_error_set_quiet(0);
+    free(in);
+    dt2_mesh_free(&s);
+}
+
+/* The restricted errors add up: with an empty boundary layer err_mass_in = err_mass, err_l2_in
+ * = err_l2 (quadrature of |W(wh - we)|^2 against the M^Id norm), the outside is empty (NaN) and
+ * share_out = 0; with a layer wider than the domain the roles swap; in between, both regions'
+ * squared errors, weighted by the exact omega's squared norm on them, sum to the global one. */
+static void test_region_errors_add_up(void **state)
+{
+    (void)state;
+    dt2h_case *c = test_case_load("cases/disk-pink.ini");
+    dt2_mesh *m = NULL;
+    assert_true(dt2_mesh_read("harness/tests/data/disk_h0.3.off", &m) >= 0);
+    dt2h_opts o;
+    dt2h_opts_default(&o);
+    assert_true(o.layer == DT2H_LAYER_D && o.cap == DT2H_POLE_CAP);
+    dt2h_row r0[3], r1[3], r2[3];
+    int n = 0;
+    o.layer = 0.0;
+    assert_int_equal(dt2h_run_opts(c, m, "disk", NULL, 0, 0.0, 3, &o, r0, &n), DT2_OK);
+    o.layer = 10.0;
+    assert_int_equal(dt2h_run_opts(c, m, "disk", NULL, 0, 0.0, 3, &o, r1, &n), DT2_OK);
+    assert_int_equal(dt2h_run_opts(c, m, "disk", NULL, 0, 0.0, 3, NULL, r2, &n), DT2_OK);
+    for (int k = 0; k < 2; k++) {
+        const dt2h_errors *e = &r0[k].err;
+        assert_int_equal(r0[k].nf_in, m->nf);
+        assert_true(fabs(e->err_mass_in - e->err_mass) < 1e-12 * e->err_mass);
+        assert_true(fabs(e->err_l2_in - e->err_l2) < 1e-12 * e->err_l2);
+        assert_true(isnan(e->err_mass_out) && isnan(e->err_l2_out) && e->share_out == 0.0);
+        assert_true(r0[k].area_out == 0.0 && r0[k].region_r == 0.0);
+        e = &r1[k].err;
+        assert_int_equal(r1[k].nf_in, 0);
+        assert_true(fabs(e->err_mass_out - e->err_mass) < 1e-12 * e->err_mass);
+        assert_true(isnan(e->err_mass_in) && e->share_out == 1.0 && r1[k].area_out == 1.0);
+        e = &r2[k].err;
+        assert_true(r2[k].region_r == DT2H_LAYER_D && r2[k].nf_in > 0 && r2[k].nf_in < m->nf);
+        assert_true(e->share_out > 0.0 && e->share_out < 1.0);
+        /* err_in^2 W_in + err_out^2 W_out = err^2 (W_in + W_out), W_* the exact squared norms:
+         * two unknowns W_in/W and W_out/W = 1 - W_in/W, so solve and check they are in (0, 1) */
+        double a = e->err_mass_in * e->err_mass_in, b = e->err_mass_out * e->err_mass_out,
+               g = e->err_mass * e->err_mass, win = (g - b) / (a - b);
+        assert_true(win > 0.0 && win < 1.0);
+        assert_true(fabs(e->share_out - (1.0 - win) * b / g) < 1e-10);
+    }
+    dt2_mesh_free(&m);
+    dt2h_case_free(&c);
+}
+
 int main(void)
 {
     dt2_error_set_quiet(1);
@@ -116,6 +226,8 @@ int main(void)
         cmocka_unit_test(test_linear_alpha_variants_agree),
         cmocka_unit_test(test_errors_fall_with_h),
         cmocka_unit_test(test_mismatch_refused),
+        cmocka_unit_test(test_regions_classify),
+        cmocka_unit_test(test_region_errors_add_up),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
