@@ -212,6 +212,7 @@ full_sweep() {
     # shellcheck disable=SC2046
     "$PY" scripts/rates.py summary --finest "$FINEST" --tsv results/summary.tsv --json results/summary.json \
         $(for f in $(family_files results); do [ -f "$f" ] && echo "$f"; done) || rc=1
+    "$PY" scripts/regions.py --results results --finest "$FINEST" || rc=1  # where the error lives (docs/metrics.md)
     t0=$(now)
     say "plots"
     gnuplot plots/fig7.gp || rc=1

@@ -504,9 +504,10 @@ class Report:
             self.w(f.read().rstrip("\n").replace("](../../", "]("))
         self.w()
 
-    def peer_section(self):
-        """results/peer_fenicsx.md (scripts/peer_fenicsx.py, --full and --nightly only)."""
-        p = os.path.join(self.res, "peer_fenicsx.md")
+    def md_section(self, name):
+        """A section written by another script into results/: regions.md (scripts/regions.py), peer_fenicsx.md
+        (scripts/peer_fenicsx.py, --full and --nightly only)."""
+        p = os.path.join(self.res, name)
         if os.path.exists(p):
             with open(p) as f:
                 self.w(f.read().rstrip("\n"))
@@ -603,13 +604,14 @@ class Report:
         self.fig7()
         self.claims()
         self.slopes()
+        self.md_section("regions.md")
         self.domain_tables()
         self.fig1_section()
         self.mesh_section()
         self.timing_section()
         self.bench_section()
         self.ablation_section()
-        self.peer_section()
+        self.md_section("peer_fenicsx.md")
         self.failure_section()
         self.apps_section()
         self.apps_section("figures")
