@@ -91,6 +91,8 @@ int da_cmd_bracket(const opts *o)
     dt2_mesh *m;
     dt2_mesh_stats ms;
     dt2_cov *c = NULL;
+    dt2_tensor *Ta = NULL, *Tb = NULL;
+    dt2_tensor_opts to = DT2_TENSOR_OPTS_INIT;
     const dt2_csr *M;
     double *a, *b, *g, *g2, *gs, *gex, *d, *w, l2m, l2v = 0, l2vd = 0, angm = 0, angw = 0, angmax = 0, anti, self;
     int variant, e, f, k, sgn_ok = 0, sgn_n = 0;
@@ -104,9 +106,11 @@ int da_cmd_bracket(const opts *o)
     gs = da_xcalloc((size_t)m->ne, sizeof(double)); gex = da_xcalloc((size_t)m->ne, sizeof(double));
     d = da_xcalloc((size_t)m->ne, sizeof(double)); w = da_xcalloc((size_t)m->ne, sizeof(double));
     deram(&T, m, 0, a); deram(&T, m, 1, b); deram(&T, m, 2, gex);
+    to.variant = variant;
     if (dt2_cov_new(m, &c) < 0) da_fail(o, "covariant derivative");
-    if (dt2_lie_bracket(c, a, b, variant, g) < 0 || dt2_lie_bracket(c, b, a, variant, g2) < 0 ||
-        dt2_lie_bracket(c, a, a, variant, gs) < 0) da_fail(o, "Lie bracket");
+    if (dt2_tensor_new(m, a, &to, &Ta) < 0 || dt2_tensor_new(m, b, &to, &Tb) < 0) da_fail(o, "discrete 2-tensor");
+    if (dt2_lie_bracket(c, Ta, Tb, g) < 0 || dt2_lie_bracket(c, Tb, Ta, g2) < 0 ||
+        dt2_lie_bracket(c, Ta, Ta, gs) < 0) da_fail(o, "Lie bracket");
     M = dt2_cov_mass(c);
     for (e = 0; e < m->ne; e++) d[e] = g[e] - gex[e];
     l2m = sqrt(mnorm2(M, d, w) / mnorm2(M, gex, w));
@@ -150,6 +154,7 @@ int da_cmd_bracket(const opts *o)
         if (dt2_vtk_write(o->vtk, m, "dt2-apps bracket", 4, arr) != DT2_OK) da_fail(o, "--vtk");
     }
     dt2_cov_free(&c);
+    dt2_tensor_free(&Ta); dt2_tensor_free(&Tb);
     free(a); free(b); free(g); free(g2); free(gs); free(gex); free(d); free(w);
     dt2_mesh_free(&m);
     return 0;

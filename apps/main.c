@@ -5,7 +5,6 @@ int main(int argc, char **argv)
 {
     opts o;
     da_parse(argc, argv, &o);
-    dt2_error_set_quiet(1);                 /* failures are printed once, by da_fail() */
     if (!strcmp(o.cmd, "heat")) return da_cmd_heat(&o);
     if (!strcmp(o.cmd, "poisson")) return da_cmd_poisson(&o);
     if (!strcmp(o.cmd, "ellipticity")) return da_cmd_ellipticity(&o);

@@ -108,14 +108,15 @@ dt2_mesh *da_load(const opts *o)
     dt2_mesh *m = NULL;
     int st;
     st = dt2_mesh_read(o->mesh, &m);
-    if (st < 0) { fprintf(stderr, "dt2-apps: %s\n", dt2_last_error()); exit(1); }
+    if (st < 0) { dt2_error_print(stderr, "dt2-apps"); exit(1); }
     return m;
 }
 
 /* One line naming the file, exit 1 (a refused tensor is bad input too). */
 void da_fail(const opts *o, const char *what)
 {
-    fprintf(stderr, "dt2-apps: %s: %s: %s\n", o->mesh, what, dt2_last_error());
+    dt2_error_context(dt2_last_status(), "%s: %s", o->mesh, what);
+    dt2_error_print(stderr, "dt2-apps");
     exit(1);
 }
 

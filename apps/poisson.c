@@ -147,7 +147,6 @@ int da_cmd_ellipticity(const opts *o)
         if (dt2_aniso_weights(m, &fld, H) < 0) da_fail(o, "H^sigma");
     }
     if (dt2_aniso_ellipticity(m, H, fld.S ? &fld : NULL, &r) < 0) da_fail(o, "ellipticity");
-    dt2_error_set_quiet(1);                 /* the report un-silences the funnel */
     if (o->header)
         printf("mesh\tnv\tne\tsigma\tnneg\tfrac_neg\thmin\thmax\tndd_fail\tdd_margin\tsufficient\ttensor_nbad\ttensor_lmin_rel\tchol_pd\n");
     printf("%s\t%d\t%d\t%s\t%d\t%.6e\t%.6e\t%.6e\t%d\t%.6e\t%d\t%d\t%.6e\t%d\n", da_base(o->mesh), m->nv, m->ne, lab,

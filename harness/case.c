@@ -174,33 +174,33 @@ static int build(parse_state *S, dt2h_case *c)
     for (int k = 0; k < NCASEKEY; k++) {
         if (k == K_FIG7 || S->val[k]) continue;
         if (S->sec_line[S_CASE])
-            return dt2h_error(DT2_ERR_PARSE, "%s:%d: [case] is missing key '%s'", P,
+            return DT2_ERROR(DT2_ERR_PARSE, "%s:%d: [case] is missing key '%s'", P,
                               S->sec_line[S_CASE], case_key[k]);
-        return dt2h_error(DT2_ERR_PARSE, "%s: missing section [case] (key '%s')", P,
+        return DT2_ERROR(DT2_ERR_PARSE, "%s: missing section [case] (key '%s')", P,
                           case_key[k]);
     }
     if (!token_ok(S->val[K_NAME], "_.-"))
-        return dt2h_error(DT2_ERR_PARSE, "%s:%d: name '%s' is not a token of [A-Za-z0-9_.-] (under 64 characters)",
+        return DT2_ERROR(DT2_ERR_PARSE, "%s:%d: name '%s' is not a token of [A-Za-z0-9_.-] (under 64 characters)",
                           P, S->val_line[K_NAME], S->val[K_NAME]);
     if (!token_ok(S->val[K_COLOR], "#"))
-        return dt2h_error(DT2_ERR_PARSE, "%s:%d: color '%s' is not a token of [A-Za-z0-9#]",
+        return DT2_ERROR(DT2_ERR_PARSE, "%s:%d: color '%s' is not a token of [A-Za-z0-9#]",
                           P, S->val_line[K_COLOR], S->val[K_COLOR]);
     if (strchr(S->val[K_LABEL], '\t') || strchr(S->val[K_LABEL], '"') ||
         strchr(S->val[K_LABEL], '\\'))
-        return dt2h_error(DT2_ERR_PARSE, "%s:%d: label must not contain tabs, quotes or backslashes",
+        return DT2_ERROR(DT2_ERR_PARSE, "%s:%d: label must not contain tabs, quotes or backslashes",
                           P, S->val_line[K_LABEL]);
     const char *dom = S->val[K_DOMAIN];
     if (strcmp(dom, "disk") && strcmp(dom, "concave") && strcmp(dom, "sphere"))
-        return dt2h_error(DT2_ERR_PARSE, "%s:%d: unknown domain '%s' (expected disk, concave, sphere)",
+        return DT2_ERROR(DT2_ERR_PARSE, "%s:%d: unknown domain '%s' (expected disk, concave, sphere)",
                           P, S->val_line[K_DOMAIN], dom);
     const char *fr = S->val[K_FRAME];
     if (strcmp(fr, "cartesian") == 0) c->frame = DT2H_CARTESIAN;
     else if (strcmp(fr, "spherical") == 0) c->frame = DT2H_SPHERICAL;
     else
-        return dt2h_error(DT2_ERR_PARSE, "%s:%d: unknown frame '%s' (expected cartesian, spherical)",
+        return DT2_ERROR(DT2_ERR_PARSE, "%s:%d: unknown frame '%s' (expected cartesian, spherical)",
                           P, S->val_line[K_FRAME], fr);
     if ((strcmp(dom, "sphere") == 0) != (c->frame == DT2H_SPHERICAL))
-        return dt2h_error(DT2_ERR_PARSE, "%s:%d: domain '%s' needs frame = %s", P,
+        return DT2_ERROR(DT2_ERR_PARSE, "%s:%d: domain '%s' needs frame = %s", P,
                           S->val_line[K_FRAME], dom,
                           strcmp(dom, "sphere") == 0 ? "spherical" : "cartesian");
     c->fig7 = 1;
@@ -208,7 +208,7 @@ static int build(parse_state *S, dt2h_case *c)
         if (strcmp(S->val[K_FIG7], "yes") == 0) c->fig7 = 1;
         else if (strcmp(S->val[K_FIG7], "no") == 0) c->fig7 = 0;
         else
-            return dt2h_error(DT2_ERR_PARSE, "%s:%d: fig7 must be yes or no, not '%s'", P,
+            return DT2_ERROR(DT2_ERR_PARSE, "%s:%d: fig7 must be yes or no, not '%s'", P,
                               S->val_line[K_FIG7], S->val[K_FIG7]);
     }
     c->name = strdup(S->val[K_NAME]);
@@ -216,13 +216,13 @@ static int build(parse_state *S, dt2h_case *c)
     c->label = strdup(S->val[K_LABEL]);
     c->color = strdup(S->val[K_COLOR]);
     if (!c->name || !c->domain || !c->label || !c->color)
-        return dt2h_error(DT2_ERR_NOMEM, "%s: out of memory", P);
+        return DT2_ERROR(DT2_ERR_NOMEM, "%s: out of memory", P);
 
     int off = c->frame == DT2H_SPHERICAL ? 2 : 0; /* this frame's keys */
     for (int f = 0; f < 3; f++) {
         for (int k = 0; k < 4; k++) {
             if (S->comp[f][k] && (k < off || k >= off + 2))
-                return dt2h_error(DT2_ERR_PARSE, "%s:%d: key '%s' in [%s] does not belong to frame %s (expected %s, %s)",
+                return DT2_ERROR(DT2_ERR_PARSE, "%s:%d: key '%s' in [%s] does not belong to frame %s (expected %s, %s)",
                                   P, S->comp_line[f][k], comp_key[k], field_name[f], fr,
                                   frame_vars[c->frame][0], frame_vars[c->frame][1]);
         }
@@ -231,16 +231,16 @@ static int build(parse_state *S, dt2h_case *c)
             int L = S->comp_line[f][off + k];
             if (!src) {
                 if (S->sec_line[f + 1])
-                    return dt2h_error(DT2_ERR_PARSE, "%s:%d: [%s] is missing key '%s'", P,
+                    return DT2_ERROR(DT2_ERR_PARSE, "%s:%d: [%s] is missing key '%s'", P,
                                       S->sec_line[f + 1], field_name[f], comp_key[off + k]);
-                return dt2h_error(DT2_ERR_PARSE, "%s: missing section [%s]", P, field_name[f]);
+                return DT2_ERROR(DT2_ERR_PARSE, "%s: missing section [%s]", P, field_name[f]);
             }
             c->src[f][k] = strdup(src);
             c->line[f][k] = L;
-            if (!c->src[f][k]) return dt2h_error(DT2_ERR_NOMEM, "%s: out of memory", P);
+            if (!c->src[f][k]) return DT2_ERROR(DT2_ERR_NOMEM, "%s: out of memory", P);
             c->ev[f][k] = evaluator_create(c->src[f][k]);
             if (!c->ev[f][k])
-                return dt2h_error(DT2_ERR_PARSE, "%s:%d: [%s] %s: cannot parse expression '%s'",
+                return DT2_ERROR(DT2_ERR_PARSE, "%s:%d: [%s] %s: cannot parse expression '%s'",
                                   P, L, field_name[f], comp_key[off + k], src);
             char **names;
             int nn;
@@ -248,7 +248,7 @@ static int build(parse_state *S, dt2h_case *c)
             for (int j = 0; j < nn; j++)
                 if (strcmp(names[j], frame_vars[c->frame][0]) &&
                     strcmp(names[j], frame_vars[c->frame][1]))
-                    return dt2h_error(DT2_ERR_PARSE, "%s:%d: [%s] %s: unknown variable '%s' (frame %s has %s, %s)",
+                    return DT2_ERROR(DT2_ERR_PARSE, "%s:%d: [%s] %s: unknown variable '%s' (frame %s has %s, %s)",
                                       P, L, field_name[f], comp_key[off + k], names[j], fr,
                                       frame_vars[c->frame][0], frame_vars[c->frame][1]);
         }
@@ -257,7 +257,7 @@ static int build(parse_state *S, dt2h_case *c)
         for (int b = 0; b < 2; b++) {
             c->dalpha[a][b] = evaluator_derivative(c->ev[DT2H_ALPHA][a], frame_vars[c->frame][b]);
             if (!c->dalpha[a][b])
-                return dt2h_error(DT2_ERR_PARSE, "%s:%d: [alpha] %s: cannot differentiate '%s' in %s",
+                return DT2_ERROR(DT2_ERR_PARSE, "%s:%d: [alpha] %s: cannot differentiate '%s' in %s",
                                   P, c->line[DT2H_ALPHA][a], comp_key[off + a],
                                   c->src[DT2H_ALPHA][a], frame_vars[c->frame][b]);
         }
@@ -269,31 +269,31 @@ static int load(const char *path, int check, dt2h_case **out)
     parse_state S;
     dt2h_case *c = NULL;
     int status = DT2_OK;
-    if (!out) return dt2h_error(DT2_ERR_ARG, "dt2h_case_load: out is NULL");
+    if (!out) return DT2_ERROR(DT2_ERR_ARG, "dt2h_case_load: out is NULL");
     *out = NULL;
-    if (!path) return dt2h_error(DT2_ERR_ARG, "dt2h_case_load: path is NULL");
+    if (!path) return DT2_ERROR(DT2_ERR_ARG, "dt2h_case_load: path is NULL");
     memset(&S, 0, sizeof S);
     S.path = path;
     S.fp = fopen(path, "r");
-    if (!S.fp) return dt2h_error(DT2_ERR_IO, "case %s: cannot open: %s", path, strerror(errno));
+    if (!S.fp) return DT2_ERROR(DT2_ERR_IO, "case %s: cannot open: %s", path, strerror(errno));
     bool ml = ini_allow_multiline;
     ini_allow_multiline = false; /* an indented line is a line of its own */
     int rc = ini_parse_stream(reader, &S, handler, &S);
     ini_allow_multiline = ml;
     if (ferror(S.fp)) {
-        status = dt2h_error(DT2_ERR_IO, "case %s: read error", path);
+        status = DT2_ERROR(DT2_ERR_IO, "case %s: read error", path);
     } else if (S.err_line && (rc <= 0 || S.err_line <= rc)) {
-        status = dt2h_error(DT2_ERR_PARSE, "%s:%d: %s", path, S.err_line, S.err);
+        status = DT2_ERROR(DT2_ERR_PARSE, "%s:%d: %s", path, S.err_line, S.err);
     } else if (rc > 0) {
-        status = dt2h_error(DT2_ERR_PARSE, "%s:%d: malformed line (expected [section] or key = value)",
+        status = DT2_ERROR(DT2_ERR_PARSE, "%s:%d: malformed line (expected [section] or key = value)",
                             path, rc);
     } else if (rc < 0) {
-        status = dt2h_error(DT2_ERR_NOMEM, "case %s: out of memory while parsing", path);
+        status = DT2_ERROR(DT2_ERR_NOMEM, "case %s: out of memory while parsing", path);
     }
     if (status == DT2_OK) {
         c = calloc(1, sizeof *c);
         if (!c || !(c->path = strdup(path)))
-            status = dt2h_error(DT2_ERR_NOMEM, "case %s: out of memory", path);
+            status = DT2_ERROR(DT2_ERR_NOMEM, "case %s: out of memory", path);
     }
     if (status == DT2_OK) status = build(&S, c);
     if (status == DT2_OK && check) status = dt2h_case_check(c, DT2H_CHECK_TOL);
@@ -378,7 +378,7 @@ static int finite2(const double v[2]) { return isfinite(v[0]) && isfinite(v[1]);
 int dt2h_case_check(const dt2h_case *c, double tol)
 {
     double pts[2 * DT2H_MAX_SAMPLES];
-    if (!c) return dt2h_error(DT2_ERR_ARG, "dt2h_case_check: case is NULL");
+    if (!c) return DT2_ERROR(DT2_ERR_ARG, "dt2h_case_check: case is NULL");
     int n = dt2h_case_samples(c, pts);
     const char *v0 = frame_vars[c->frame][0], *v1 = frame_vars[c->frame][1];
     for (int i = 0; i < n; i++) {
@@ -387,18 +387,18 @@ int dt2h_case_check(const dt2h_case *c, double tol)
         for (int f = 0; f < 3; f++) {
             dt2h_eval(c, f, q, v[f]);
             if (!finite2(v[f]))
-                return dt2h_error(DT2_ERR_NUMERIC, "case %s: %s is not finite at (%s,%s) = (%.6g, %.6g)",
+                return DT2_ERROR(DT2_ERR_NUMERIC, "case %s: %s is not finite at (%s,%s) = (%.6g, %.6g)",
                                   c->path, field_name[f], v0, v1, q[0], q[1]);
         }
         dt2h_eval_dalpha(c, q, D);
         dt2h_covariant(c, q, w);
         if (!finite2(D) || !finite2(D + 2) || !finite2(w))
-            return dt2h_error(DT2_ERR_NUMERIC, "case %s: the derivative of alpha is not finite at (%s,%s) = (%.6g, %.6g)",
+            return DT2_ERROR(DT2_ERR_NUMERIC, "case %s: the derivative of alpha is not finite at (%s,%s) = (%.6g, %.6g)",
                               c->path, v0, v1, q[0], q[1]);
         double diff = hypot(v[DT2H_OMEGA][0] - w[0], v[DT2H_OMEGA][1] - w[1]);
         double lim = tol * fmax(1.0, hypot(w[0], w[1]));
         if (!(diff <= lim))
-            return dt2h_error(DT2_ERR_NUMERIC, "case %s: omega disagrees with nabla_beta alpha at (%s,%s) = (%.6g, %.6g): |diff| = %.3e, tolerance %.3e",
+            return DT2_ERROR(DT2_ERR_NUMERIC, "case %s: omega disagrees with nabla_beta alpha at (%s,%s) = (%.6g, %.6g): |diff| = %.3e, tolerance %.3e",
                               c->path, v0, v1, q[0], q[1], diff, lim);
     }
     return DT2_OK;

@@ -25,16 +25,10 @@
 /* 1. errors                                                               */
 /* ---------------------------------------------------------------------- */
 
-/* Record a one-line message (retrievable by dt2h_last_error) and, unless
- * quiet, print "harness: <message>" to stderr.  Returns status. */
-int dt2h_error(int status, const char *fmt, ...)
-#if defined(__GNUC__)
-    __attribute__((format(printf, 2, 3)))
-#endif
-    ;
-const char *dt2h_last_error(void);
-void dt2h_error_set_quiet(int quiet);
-int dt2h_error_get_quiet(void);
+/* The harness raises its own errors through the library's funnel (DT2_ERROR:
+ * recorded in the calling thread's context, silent), adds context on the way
+ * up with dt2_error_context, and main prints the one line "harness: <message>"
+ * with dt2_error_print where it gives up. */
 
 /* ---------------------------------------------------------------------- */
 /* 2. cases                                                                */
@@ -250,7 +244,6 @@ int dt2h_run_cov_opts(const dt2h_case *c, const dt2_mesh *m, dt2_cov **cov, cons
                       const char *family, int level, double t_load, int mask,
                       const dt2h_opts *o, dt2h_row *rows, int *nrows);
 
-double dt2h_now(void); /* monotonic seconds */
 
 /* ---------------------------------------------------------------------- */
 /* 7. VTK output (vtkout.c)                                                */

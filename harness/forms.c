@@ -20,7 +20,7 @@ int dt2h_edge_integrals(const dt2_mesh *m, int sphere, dt2h_field_fn f, void *ct
                         double *out)
 {
     double t[DT2H_GL_POINTS], w[DT2H_GL_POINTS];
-    if (!m || !f || !out) return dt2h_error(DT2_ERR_ARG, "dt2h_edge_integrals: NULL argument");
+    if (!m || !f || !out) return DT2_ERROR(DT2_ERR_ARG, "dt2h_edge_integrals: NULL argument");
     dt2h_gauss_legendre01(t, w);
     for (int e = 0; e < m->ne; e++) {
         const double *p0 = m->pos + 3 * m->ev[2 * e], *q0 = m->pos + 3 * m->ev[2 * e + 1];
@@ -35,7 +35,7 @@ int dt2h_edge_integrals(const dt2_mesh *m, int sphere, dt2h_field_fn f, void *ct
                        p[0] * q[0] + p[1] * q[1] + p[2] * q[2]);
             s = sin(th);
             if (!(s > 1e-14))
-                return dt2h_error(DT2_ERR_MESH, "edge %d (%d -> %d): endpoints coincide or are antipodal on the sphere",
+                return DT2_ERROR(DT2_ERR_MESH, "edge %d (%d -> %d): endpoints coincide or are antipodal on the sphere",
                                   e, m->ev[2 * e], m->ev[2 * e + 1]);
         }
         for (int k = 0; k < DT2H_GL_POINTS; k++) {
@@ -57,7 +57,7 @@ int dt2h_edge_integrals(const dt2_mesh *m, int sphere, dt2h_field_fn f, void *ct
             f(x, v, ctx);
             double d = v[0] * dx[0] + v[1] * dx[1] + v[2] * dx[2];
             if (!isfinite(d))
-                return dt2h_error(DT2_ERR_NUMERIC, "field is not finite at (%.6g, %.6g, %.6g) on edge %d",
+                return DT2_ERROR(DT2_ERR_NUMERIC, "field is not finite at (%.6g, %.6g, %.6g) on edge %d",
                                   x[0], x[1], x[2], e);
             sum += w[k] * d;
         }

@@ -80,7 +80,10 @@ static int cmd_check(int argc, char **argv)
     }
     if (!casep || !*casep) return usage("check needs --case FILE", NULL);
     dt2h_case *c = NULL;
-    if (dt2h_case_load(casep, &c) != DT2_OK) return 1;
+    if (dt2h_case_load(casep, &c) != DT2_OK) {
+        dt2_error_print(stderr, "harness");
+        return 1;
+    }
     printf("case %s: ok (%s, domain %s, frame %s)\n", casep, c->name, c->domain,
            c->frame == DT2H_SPHERICAL ? "spherical" : "cartesian");
     dt2h_case_free(&c);
@@ -209,14 +212,15 @@ static int parse_run(int argc, char **argv, run_args *A)
 static dt2_mesh *load_mesh(const char *meshp, double *t_load)
 {
     dt2_mesh *m = NULL;
-    double t0 = dt2h_now();
+    double t0 = dt2_now();
     int st = dt2_mesh_read(meshp, &m);
-    *t_load = dt2h_now() - t0;
+    *t_load = dt2_now() - t0;
     const char *msg = dt2_last_error();
     int named = strstr(msg, meshp) != NULL; /* the reader's line already names the file */
     if (st < 0 || !m) {
-        if (named) dt2h_error(st < 0 ? st : DT2_ERR_IO, "mesh %s", msg);
-        else dt2h_error(st < 0 ? st : DT2_ERR_IO, "mesh %s: %s", meshp, msg);
+        if (named) DT2_ERROR(st < 0 ? st : DT2_ERR_IO, "mesh %s", msg);
+        else dt2_error_context(st < 0 ? st : DT2_ERR_IO, "mesh %s", meshp);
+        dt2_error_print(stderr, "harness");
         dt2_mesh_free(&m);
     } else if (st > 0) {
         fprintf(stderr, "harness: warning: mesh %s%s%s\n", named ? "" : meshp, named ? "" : ": ", msg);
@@ -239,8 +243,10 @@ static int cmd_run(int argc, char **argv)
     double t_load = 0.0;
     if (rc == 0 && (!c || !rows)) rc = 1, fputs("harness: out of memory\n", stderr);
     if (rc != 0) goto done;
-    dt2_error_set_quiet(1); /* library messages are re-issued with context */
-    for (int k = 0; k < A.ncase; k++) nload += dt2h_case_load(A.cases[k], &c[k]) == DT2_OK;
+    for (int k = 0; k < A.ncase; k++) {   /* a bad case: one line, the others still run */
+        if (dt2h_case_load(A.cases[k], &c[k]) == DT2_OK) nload++;
+        else dt2_error_print(stderr, "harness");
+    }
     rc = nload < A.ncase;
     if (nload > 0 && !(m = load_mesh(A.meshp, &t_load))) rc = 1;
     for (int k = 0; m && k < A.ncase; k++) {
@@ -248,15 +254,15 @@ static int cmd_run(int argc, char **argv)
         if (!c[k]) continue;
         if (dt2h_run_cov_opts(c[k], m, &cov, A.meshp, A.family, A.level, t_load, A.mask, &A.opts,
                               rows + nrows, &n) != DT2_OK)
-            rc = 1;
+            rc = 1, dt2_error_print(stderr, "harness");
         else if (A.vtk && dt2h_write_vtk(c[k], m, A.meshp, A.mask, A.vtk) != DT2_OK)
-            rc = 1;
+            rc = 1, dt2_error_print(stderr, "harness");
         else nrows += n, nok++;
         nfactor += built && cov != NULL;
     }
     if (nrows > 0 && (dt2h_rows_print(stdout, A.format, A.header, rows, nrows) != DT2_OK ||
-                      fflush(stdout) != 0))
-        rc = 1;
+                      (fflush(stdout) != 0 && DT2_ERROR(DT2_ERR_IO, "cannot write the results"))))
+        rc = 1, dt2_error_print(stderr, "harness");
     if (A.summary)
         fprintf(stderr, "harness: summary: mesh %s: %d case(s), %d ok, %d failed, %d row(s); "
                         "M^Id factorized %d time(s) (%.3f s)\n",

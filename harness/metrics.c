@@ -53,7 +53,7 @@ static int l2_sums(const dt2_mesh *m, int nsol, const double *const *wh, const d
         n[1] = u[2] * v[0] - u[0] * v[2];
         n[2] = u[0] * v[1] - u[1] * v[0];
         double nn = sqrt(dot3(n, n)), area = 0.5 * nn;
-        if (!(nn > 0.0)) return dt2h_error(DT2_ERR_MESH, "face %d is degenerate", f);
+        if (!(nn > 0.0)) return DT2_ERROR(DT2_ERR_MESH, "face %d is degenerate", f);
         for (int i = 0; i < 3; i++) n[i] /= nn;
         S->area[r] += area;
         for (int q = 0; q < DT2H_TRI_POINTS; q++) {
@@ -71,7 +71,7 @@ static int l2_sums(const dt2_mesh *m, int nsol, const double *const *wh, const d
             }
             double e2 = dot3(ex, ex), aw = area * w[q];
             if (!isfinite(e2))
-                return dt2h_error(DT2_ERR_NUMERIC, "the exact omega is not finite at (%.6g, %.6g, %.6g) in face %d",
+                return DT2_ERROR(DT2_ERR_NUMERIC, "the exact omega is not finite at (%.6g, %.6g, %.6g) in face %d",
                                   p[0], p[1], p[2], f);
             dt2_whitney_eval(m, we, f, bq, wx);
             S->l2d[r] += aw * e2;
@@ -117,7 +117,7 @@ static int edge_errors(const dt2_mesh *m, const dt2_csr *M, const double *wh, co
     double l2n = 0.0, l2d = 0.0, mxn = 0.0, mxd = 0.0, num = 0.0;
     for (int e = 0; e < m->ne; e++) {
         if (!isfinite(wh[e]))
-            return dt2h_error(DT2_ERR_NUMERIC, "omega_h is not finite on edge %d", e);
+            return DT2_ERROR(DT2_ERR_NUMERIC, "omega_h is not finite on edge %d", e);
         d[e] = wh[e] - we[e];
         l2n += d[e] * d[e];
         l2d += we[e] * we[e];
@@ -127,7 +127,7 @@ static int edge_errors(const dt2_mesh *m, const dt2_csr *M, const double *wh, co
     dt2_csr_spmv(M, d, Md);
     for (int e = 0; e < m->ne; e++) num += d[e] * Md[e];
     if (!(num >= -1e-14 * wmass))
-        return dt2h_error(DT2_ERR_NUMERIC, "M^Id norm of the error is negative (%.3e)", num);
+        return DT2_ERROR(DT2_ERR_NUMERIC, "M^Id norm of the error is negative (%.3e)", num);
     err->err_mass = sqrt(fmax(num, 0.0) / wmass);
     err->err_edge_l2 = sqrt(l2n / l2d);
     err->err_edge_max = mxn / mxd;
@@ -143,43 +143,43 @@ int dt2h_errors_compute_regions(const dt2_mesh *m, const dt2_csr *M, int nsol,
     region_sums S;
     int status = DT2_OK;
     if (!m || !M || !wh || !we || !f || !err || nsol < 1 || nsol > NSOL_MAX)
-        return dt2h_error(DT2_ERR_ARG, "dt2h_errors_compute: bad argument");
+        return DT2_ERROR(DT2_ERR_ARG, "dt2h_errors_compute: bad argument");
     for (int k = 0; k < nsol; k++) {
-        if (!wh[k]) return dt2h_error(DT2_ERR_ARG, "dt2h_errors_compute: solution %d is NULL", k);
+        if (!wh[k]) return DT2_ERROR(DT2_ERR_ARG, "dt2h_errors_compute: solution %d is NULL", k);
         err[k].err_mass = err[k].err_l2 = err[k].err_edge_l2 = err[k].err_edge_max = NAN;
         err[k].err_mass_in = err[k].err_mass_out = err[k].err_l2_in = err[k].err_l2_out = NAN;
         err[k].share_out = NAN;
     }
     if (M->nrow != m->ne || M->ncol != m->ne)
-        return dt2h_error(DT2_ERR_ARG, "dt2h_errors_compute: M^Id is %d x %d, mesh has %d edges",
+        return DT2_ERROR(DT2_ERR_ARG, "dt2h_errors_compute: M^Id is %d x %d, mesh has %d edges",
                           M->nrow, M->ncol, m->ne);
     d = malloc(sizeof(double) * (size_t)(m->ne > 0 ? m->ne : 1));
     Md = malloc(sizeof(double) * (size_t)(m->ne > 0 ? m->ne : 1));
-    if (!d || !Md) status = dt2h_error(DT2_ERR_NOMEM, "dt2h_errors_compute: out of memory");
+    if (!d || !Md) status = DT2_ERROR(DT2_ERR_NOMEM, "dt2h_errors_compute: out of memory");
     for (int e = 0; status == DT2_OK && e < m->ne; e++) {
         if (!isfinite(we[e]))
-            status = dt2h_error(DT2_ERR_NUMERIC, "omega (exact) is not finite on edge %d", e);
+            status = DT2_ERROR(DT2_ERR_NUMERIC, "omega (exact) is not finite on edge %d", e);
         wl2 += we[e] * we[e];
     }
     if (status == DT2_OK && !(wl2 > 0.0))
-        status = dt2h_error(DT2_ERR_NUMERIC, "the exact omega is zero on every edge: relative errors are undefined");
+        status = DT2_ERROR(DT2_ERR_NUMERIC, "the exact omega is zero on every edge: relative errors are undefined");
     if (status == DT2_OK) {
         dt2_csr_spmv(M, we, Md);
         for (int e = 0; e < m->ne; e++) wmass += we[e] * Md[e];
         if (!(wmass > 0.0))
-            status = dt2h_error(DT2_ERR_NUMERIC, "M^Id norm of the exact omega is not positive (%.3e)", wmass);
+            status = DT2_ERROR(DT2_ERR_NUMERIC, "M^Id norm of the exact omega is not positive (%.3e)", wmass);
     }
     for (int k = 0; status == DT2_OK && k < nsol; k++)
         status = edge_errors(m, M, wh[k], we, wmass, d, Md, err + k);
     if (status == DT2_OK) status = l2_sums(m, nsol, wh, we, sphere, f, ctx, in, &S);
     if (status == DT2_OK && !(S.td > 0.0))
-        status = dt2h_error(DT2_ERR_NUMERIC, "the exact omega has zero L2 norm: relative errors are undefined");
+        status = DT2_ERROR(DT2_ERR_NUMERIC, "the exact omega has zero L2 norm: relative errors are undefined");
     for (int k = 0; status == DT2_OK && k < nsol; k++) {
         err[k].err_l2 = sqrt(S.tn[k] / S.td);
         if (in) region_errors(&S, k, err + k);
         if (!isfinite(err[k].err_mass) || !isfinite(err[k].err_l2) ||
             !isfinite(err[k].err_edge_l2) || !isfinite(err[k].err_edge_max))
-            status = dt2h_error(DT2_ERR_NUMERIC, "an error metric is not finite");
+            status = DT2_ERROR(DT2_ERR_NUMERIC, "an error metric is not finite");
     }
     free(d);
     free(Md);

@@ -106,9 +106,9 @@ int dt2h_face_regions(const dt2_mesh *m, int sphere, double r, unsigned char *in
     double aout = 0.0, atot = 0.0;
     int n = 0, status = DT2_OK;
     if (!m || !in || !(r >= 0.0) || !isfinite(r))
-        return dt2h_error(DT2_ERR_ARG, "dt2h_face_regions: bad argument (r = %g)", r);
+        return DT2_ERROR(DT2_ERR_ARG, "dt2h_face_regions: bad argument (r = %g)", r);
     if (!sphere && (status = grid_build(m, r, &g)) != DT2_OK)
-        status = dt2h_error(status, "dt2h_face_regions: out of memory");
+        status = DT2_ERROR(status, "dt2h_face_regions: out of memory");
     for (int f = 0; status == DT2_OK && f < m->nf; f++) {
         double c[3] = {0.0, 0.0, 0.0};
         for (int k = 0; k < 3; k++)

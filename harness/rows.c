@@ -1,7 +1,6 @@
 /* rows.c: one output row per (case, mesh, variant): TSV (fixed columns) or JSON; mesh/case fit. */
 #include <math.h>
 #include <string.h>
-#include <time.h>
 #include "dt2h.h"
 
 const char *const dt2h_columns[] = {
@@ -11,13 +10,6 @@ const char *const dt2h_columns[] = {
     /* where the error lives (dt2h_face_regions): appended, so readers of the first 18 keep working */
     "region_r", "nf_in", "area_out", "err_mass_in", "err_mass_out", "err_l2_in", "err_l2_out",
     "share_out", NULL};
-
-double dt2h_now(void)
-{
-    struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
-}
 
 /* JSON string: the names are tokens, but escape anyway */
 static void json_str(FILE *fp, const char *s)
@@ -41,7 +33,7 @@ static void json_num(FILE *fp, const char *key, double x)
 
 int dt2h_rows_print(FILE *fp, int format, int header, const dt2h_row *rows, int n)
 {
-    if (!fp || (n > 0 && !rows)) return dt2h_error(DT2_ERR_ARG, "dt2h_rows_print: NULL argument");
+    if (!fp || (n > 0 && !rows)) return DT2_ERROR(DT2_ERR_ARG, "dt2h_rows_print: NULL argument");
     if (format == DT2H_TSV) {
         if (header)
             for (int k = 0; dt2h_columns[k]; k++)
@@ -81,19 +73,19 @@ int dt2h_rows_print(FILE *fp, int format, int header, const dt2h_row *rows, int 
         }
         fputs(n ? "\n]\n" : "]\n", fp);
     } else {
-        return dt2h_error(DT2_ERR_ARG, "dt2h_rows_print: unknown format %d", format);
+        return DT2_ERROR(DT2_ERR_ARG, "dt2h_rows_print: unknown format %d", format);
     }
-    if (ferror(fp)) return dt2h_error(DT2_ERR_IO, "cannot write the results");
+    if (ferror(fp)) return DT2_ERROR(DT2_ERR_IO, "cannot write the results");
     return DT2_OK;
 }
 
 int dt2h_mesh_check(const dt2h_case *c, const dt2_mesh *m, const char *mesh_path)
 {
-    if (!c || !m) return dt2h_error(DT2_ERR_ARG, "dt2h_mesh_check: NULL argument");
+    if (!c || !m) return DT2_ERROR(DT2_ERR_ARG, "dt2h_mesh_check: NULL argument");
     if (!mesh_path) mesh_path = "(mesh)";
     if (c->frame == DT2H_CARTESIAN) {
         if (!m->planar)
-            return dt2h_error(DT2_ERR_MESH, "mesh %s: not planar (z != 0), but case %s is cartesian",
+            return DT2_ERROR(DT2_ERR_MESH, "mesh %s: not planar (z != 0), but case %s is cartesian",
                               mesh_path, c->path);
         return DT2_OK;
     }
@@ -101,7 +93,7 @@ int dt2h_mesh_check(const dt2h_case *c, const dt2_mesh *m, const char *mesh_path
         const double *x = m->pos + 3 * v;
         double r = sqrt(x[0] * x[0] + x[1] * x[1] + x[2] * x[2]);
         if (!(fabs(r - 1.0) <= DT2H_SPHERE_TOL))
-            return dt2h_error(DT2_ERR_MESH, "mesh %s: vertex %d is not on the unit sphere (|x| = %.12g), but case %s is spherical",
+            return DT2_ERROR(DT2_ERR_MESH, "mesh %s: vertex %d is not on the unit sphere (|x| = %.12g), but case %s is spherical",
                               mesh_path, v, r, c->path);
     }
     return DT2_OK;

@@ -4,19 +4,12 @@
 #include <string.h>
 #include "dt2h.h"
 
-/* Re-issue the recorded inner message with context, once. */
-static int fail(int status, int loud, const char *who, const dt2h_case *c,
-                const char *mesh, const char *variant, const char *msg)
+/* Add the run's context to the recorded message (main prints it once). */
+static int fail(int status, const char *who, const dt2h_case *c, const char *mesh, const char *variant)
 {
-    char buf[1024];
-    snprintf(buf, sizeof buf, "%s", msg);
-    dt2h_error_set_quiet(!loud);
-    if (variant)
-        dt2h_error(status, "case %s, mesh %s, variant %s: %s%s", c->path, mesh, variant, who, buf);
-    else
-        dt2h_error(status, "case %s, mesh %s: %s%s", c->path, mesh, who, buf);
-    dt2h_error_set_quiet(1); /* back inside dt2h_run's quiet region */
-    return status;
+    if (variant) return dt2_error_context(status, "case %s, mesh %s, variant %s%s%s", c->path, mesh, variant,
+                                          *who ? ": " : "", who);
+    return dt2_error_context(status, "case %s, mesh %s%s%s", c->path, mesh, *who ? ": " : "", who);
 }
 
 int dt2h_run(const dt2h_case *c, const dt2_mesh *m, const char *mesh_path,
@@ -54,17 +47,16 @@ int dt2h_run_cov_opts(const dt2h_case *c, const dt2_mesh *m, dt2_cov **covp, con
     const double *sol[3];
     dt2h_errors err[3];
     dt2_cov *cov = covp ? *covp : NULL;
-    int status = DT2_OK, loud = !dt2h_error_get_quiet(), nr = 0;
+    int status = DT2_OK, nr = 0;
     if (!c || !m || !covp || !rows || !nrows)
-        return dt2h_error(DT2_ERR_ARG, "dt2h_run: NULL argument");
+        return DT2_ERROR(DT2_ERR_ARG, "dt2h_run: NULL argument");
     *nrows = 0;
     if (!mesh_path) mesh_path = "(mesh)";
     if (!family) family = c->domain;
     if (!o) dt2h_opts_default(&defaults), o = &defaults;
-    if (mask <= 0 || mask > 7) return dt2h_error(DT2_ERR_ARG, "dt2h_run: bad variant mask %d", mask);
+    if (mask <= 0 || mask > 7) return DT2_ERROR(DT2_ERR_ARG, "dt2h_run: bad variant mask %d", mask);
     status = dt2h_mesh_check(c, m, mesh_path);
     if (status != DT2_OK) return status;
-    dt2h_error_set_quiet(1);
     size_t ne = (size_t)(m->ne > 0 ? m->ne : 1);
     alpha = malloc(ne * sizeof(double));
     beta = malloc(ne * sizeof(double));
@@ -72,25 +64,25 @@ int dt2h_run_cov_opts(const dt2h_case *c, const dt2_mesh *m, dt2_cov **covp, con
     wh = malloc(3 * ne * sizeof(double));
     in = malloc((size_t)(m->nf > 0 ? m->nf : 1));
     if (!alpha || !beta || !we || !wh || !in)
-        status = fail(DT2_ERR_NOMEM, loud, "", c, mesh_path, NULL, "out of memory");
+        status = fail(DT2_ERROR(DT2_ERR_NOMEM, "out of memory"), "", c, mesh_path, NULL);
     /* the discrete 1-forms: integrals along the oriented edges */
     int sphere = c->frame == DT2H_SPHERICAL;
     double region_r = sphere ? o->cap : o->layer;
     if (status == DT2_OK) {
         status = dt2h_face_regions(m, sphere, region_r, in, &nin, &area_out);
-        if (status != DT2_OK) fail(status, loud, "regions: ", c, mesh_path, NULL, dt2h_last_error());
+        if (status != DT2_OK) fail(status, "regions", c, mesh_path, NULL);
     }
     double *dst[3] = {alpha, beta, we};
-    static const char *const what[3] = {"alpha: ", "beta: ", "omega: "};
+    static const char *const what[3] = {"alpha", "beta", "omega"};
     for (int k = 0; status == DT2_OK && k < 3; k++) {
         dt2h_field_ctx F = {c, k};
         status = dt2h_edge_integrals(m, sphere, dt2h_field_ambient, &F, dst[k]);
-        if (status != DT2_OK) fail(status, loud, what[k], c, mesh_path, NULL, dt2h_last_error());
+        if (status != DT2_OK) fail(status, what[k], c, mesh_path, NULL);
     }
     /* M^Id assembled and factorized once for every variant (and every case on m) */
     if (status == DT2_OK && !cov) {
         status = dt2_cov_new(m, &cov);
-        if (status < 0) fail(status, loud, "dt2_cov_new: ", c, mesh_path, NULL, dt2_last_error());
+        if (status < 0) fail(status, "dt2_cov_new", c, mesh_path, NULL);
         else status = DT2_OK, *covp = cov;
     }
     double hsum = 0.0;
@@ -102,9 +94,11 @@ int dt2h_run_cov_opts(const dt2h_case *c, const dt2_mesh *m, dt2_cov **covp, con
         const dt2_timings *T = dt2_cov_timings(cov);
         dt2_timings before = *T;
         double *w = wh + (size_t)nr * ne;
-        status = dt2_cov_derivative(cov, alpha, beta, v, v == DT2_VARIANT_ORACLE ? &orc : NULL, w);
+        dt2_tensor_opts to = DT2_TENSOR_OPTS_INIT;
+        to.variant = v;
+        status = dt2_cov_derivative(cov, alpha, beta, &to, v == DT2_VARIANT_ORACLE ? &orc : NULL, w);
         if (status < 0) {
-            fail(status, loud, "", c, mesh_path, vname, dt2_last_error());
+            fail(status, "", c, mesh_path, vname);
             break;
         }
         status = DT2_OK;
@@ -132,10 +126,9 @@ int dt2h_run_cov_opts(const dt2h_case *c, const dt2_mesh *m, dt2_cov **covp, con
         dt2h_field_ctx F = {c, DT2H_OMEGA};
         status = dt2h_errors_compute_regions(m, dt2_cov_mass(cov), nr, sol, we, sphere,
                                              dt2h_field_ambient, &F, in, err);
-        if (status != DT2_OK) fail(status, loud, "", c, mesh_path, NULL, dt2h_last_error());
+        if (status != DT2_OK) fail(status, "", c, mesh_path, NULL);
     }
     for (int k = 0; status == DT2_OK && k < nr; k++) rows[k].err = err[k];
-    dt2h_error_set_quiet(!loud);
     free(alpha);
     free(beta);
     free(we);

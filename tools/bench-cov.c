@@ -3,16 +3,8 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <time.h>
 #include <sys/resource.h>
 #include "dt2.h"
-
-static double now(void)
-{
-    struct timespec t;
-    clock_gettime(CLOCK_MONOTONIC, &t);
-    return (double)t.tv_sec + 1e-9 * (double)t.tv_nsec;
-}
 
 static int cmpd(const void *a, const void *b)
 {
@@ -62,11 +54,27 @@ static double peak_rss_mb(void)
     return (double)u.ru_maxrss / 1024.0;   /* Linux: kilobytes */
 }
 
+/* The operator of alpha with options o: both passes (tensor, assembly); the
+ * tensor pass's time is returned in *tp.  Exits on failure (one line). */
+static void operator(const dt2_mesh *m, dt2_cov *c, const double *a, const dt2_tensor_opts *o, double *tp)
+{
+    dt2_tensor *T = NULL;
+    dt2_csr *R = NULL;
+    if (dt2_tensor_new(m, a, o, &T) < 0 || dt2_cov_operator(c, T, &R) < 0) {
+        dt2_error_print(stderr, "bench-cov");
+        exit(1);
+    }
+    *tp = T->seconds;
+    dt2_tensor_free(&T);
+    dt2_csr_free(&R);
+}
+
 static int bench(const char *name, dt2_mesh *m, const opts *o, int drivers)
 {
     dt2_cov *c = NULL;
     double *a = malloc(sizeof(double) * m->ne), *b = malloc(sizeof(double) * m->ne), *w = malloc(sizeof(double) * m->ne);
     double tp[16], ta[16], tf[16], ts[16], tt[16];
+    dt2_tensor_opts to = DT2_TENSOR_OPTS_INIT;
     int e, r, drv, runs = o->runs;
     if (!a || !b || !w) { fprintf(stderr, "bench: out of memory\n"); free(a); free(b); free(w); return 1; }
     for (e = 0; e < m->ne; e++) {      /* alpha = -2xy dx - x^2 dy, beta = dx (midpoint integrals) */
@@ -75,27 +83,25 @@ static int bench(const char *name, dt2_mesh *m, const opts *o, int drivers)
         a[e] = -2 * x * y * (q[0] - p[0]) - x * x * (q[1] - p[1]);
         b[e] = q[0] - p[0];
     }
-    /* each run is what a user run does: assemble and factorize M^Id (dt2_cov_new),
+        /* each run is what a user run does: assemble and factorize M^Id (dt2_cov_new),
      * build the operator, solve; so the peak RSS is that of one such run */
     for (r = 0; r < runs; r++) {
-        dt2_csr *R = NULL;
         dt2_timings T0;
         double t0;
         if (dt2_cov_new(m, &c) < 0) {
-            fprintf(stderr, "bench-cov: %s: %s\n", name, dt2_last_error());
+            dt2_error_context(dt2_last_status(), "%s", name);
+            dt2_error_print(stderr, "bench-cov");
             free(a); free(b); free(w);
             return 1;
         }
         tf[r] = dt2_cov_timings(c)->t_factor;
         T0 = *dt2_cov_timings(c);
-        t0 = now();
-        if (dt2_cov_operator(c, a, DT2_VARIANT_FULL, NULL, &R) < 0) { fprintf(stderr, "bench-cov: %s\n", dt2_last_error()); exit(1); }
-        tt[r] = now() - t0;
-        tp[r] = dt2_cov_timings(c)->t_patches - T0.t_patches;
+        t0 = dt2_now();
+        operator(m, c, a, &to, &tp[r]);
+        tt[r] = dt2_now() - t0;
         ta[r] = dt2_cov_timings(c)->t_assembly - T0.t_assembly;
-        dt2_csr_free(&R);
         T0 = *dt2_cov_timings(c);
-        if (dt2_cov_derivative(c, a, b, DT2_VARIANT_FULL, NULL, w) < 0) { fprintf(stderr, "bench-cov: %s\n", dt2_last_error()); exit(1); }
+        if (dt2_cov_derivative(c, a, b, &to, NULL, w) < 0) { dt2_error_print(stderr, "bench-cov"); exit(1); }
         ts[r] = dt2_cov_timings(c)->t_solve - T0.t_solve;
         if (r < runs - 1) dt2_cov_free(&c);
     }
@@ -114,17 +120,11 @@ static int bench(const char *name, dt2_mesh *m, const opts *o, int drivers)
     if (drivers)
         for (drv = 0; drv < 3; drv++) {
             static const char *dn[3] = {"householder", "dgels+dtrcon", "dgelss(svd)"};
-            dt2_fit_set_driver(drv);
-            for (r = 0; r < 3; r++) {
-                dt2_csr *R = NULL;
-                dt2_timings T0 = *dt2_cov_timings(c);
-                dt2_cov_operator(c, a, DT2_VARIANT_FULL, NULL, &R);
-                tp[r] = dt2_cov_timings(c)->t_patches - T0.t_patches;
-                dt2_csr_free(&R);
-            }
+            dt2_tensor_opts od = DT2_TENSOR_OPTS_INIT;
+            od.driver = drv;
+            for (r = 0; r < 3; r++) operator(m, c, a, &od, &tp[r]);
             fprintf(o->tsv ? stderr : stdout, "    fit driver %-13s patches+fits %8.4f s = %.3f us per patch\n", dn[drv],
                     median(tp, 3), 1e6 * median(tp, 3) / (m->ne + m->nf));
-            dt2_fit_set_driver(DT2_FIT_HOUSEHOLDER);
         }
     free(a); free(b); free(w); dt2_cov_free(&c);
     return 0;
@@ -158,14 +158,13 @@ int main(int argc, char **argv)
         } else if (argv[i][0] == '-') { fprintf(stderr, "bench-cov: unknown option '%s'\n", argv[i]); usage(stderr); return 2; }
         else nmesh++;
     }
-    dt2_error_set_quiet(1);                 /* failures are printed once, below */
     if (o.tsv)
         printf("mesh\tnv\tne\tnf\tngrown\tt_patches\tt_assembly\tt_operator\tt_factor\tt_solve\tus_per_edge\tpeak_rss_mb\truns\n");
     if (nmesh) {
         for (i = 1; i < argc && !rc; i++) {
             dt2_mesh *m = NULL;
             if (argv[i][0] == '-') { if (!strcmp(argv[i], "--runs")) i++; continue; }
-            if (dt2_mesh_read(argv[i], &m) < 0) { fprintf(stderr, "bench-cov: %s\n", dt2_last_error()); return 1; }
+            if (dt2_mesh_read(argv[i], &m) < 0) { dt2_error_print(stderr, "bench-cov"); return 1; }
             rc = bench(argv[i], m, &o, 0);
             dt2_mesh_free(&m);
         }
@@ -176,7 +175,7 @@ int main(int argc, char **argv)
         static const char *nm[3] = {"grid-10k", "grid-100k", "grid-600kE"};
         for (i = 0; i < (quick ? 2 : 3) && !rc; i++) {
             dt2_mesh *m = grid(n[i]);
-            if (!m) { fprintf(stderr, "bench-cov: grid failed: %s\n", dt2_last_error()); return 1; }
+            if (!m) { dt2_error_context(DT2_ERR_MESH, "grid failed"); dt2_error_print(stderr, "bench-cov"); return 1; }
             rc = bench(nm[i], m, &o, o.drivers && i == 1);
             dt2_mesh_free(&m);
         }

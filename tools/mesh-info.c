@@ -30,13 +30,9 @@ int main(int argc, char **argv)
         else path = argv[k];
     }
     if (!path) return usage(stderr, 2);
-    dt2_error_set_quiet(1);                 /* we print the one line ourselves */
     status = dt2_mesh_read(path, &m);
-    if (status < 0) {
-        fprintf(stderr, "mesh-info: %s\n", dt2_last_error());
-        return 1;
-    }
-    if (status > 0) fprintf(stderr, "mesh-info: warning: %s\n", dt2_last_error());
+    if (status != DT2_OK) dt2_error_print(stderr, "mesh-info");   /* one line, "warning: " if > 0 */
+    if (status < 0) return 1;
     dt2_mesh_get_stats(m, &s);
     snprintf(val[0], 32, "%d", s.nv);
     snprintf(val[1], 32, "%d", s.ne);

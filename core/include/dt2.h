@@ -50,17 +50,60 @@ enum {
     DT2_ERR_NOT_PSD = -7         /* tensor field is not positive semidefinite */
 };
 
-/* The error funnel: every failure goes through dt2_error.  It records the
- * message (retrievable by dt2_last_error) and, unless silenced, prints one line
- * "dt2: <where>: <message>" to stderr.  Returns status. */
+/* The error path (error.c), in the style of CHOLMOD's cholmod_common.  The
+ * library prints nothing.  Every status != 0 it raises is recorded, with a
+ * one-line message and the source place, in the calling thread's context and
+ * handed to that context's handler (if any).  A thread's context is its
+ * private default one until the caller attaches its own (dt2_common_attach):
+ * contexts are owned by the caller, never shared behind its back, so the
+ * library holds no process-wide mutable state.  An error raised inside the
+ * library's OpenMP regions is kept by the worker and re-raised on the caller's
+ * thread when the region ends (the failure of the lowest edge/face index wins,
+ * so the message does not depend on the thread count); handlers therefore
+ * always run on the caller's thread, never concurrently. */
+#define DT2_MSG_MAX 1024
+typedef void (*dt2_handler)(int status, const char *file, int line, const char *msg, void *data);
+typedef struct {
+    int status;             /* last status raised (DT2_OK after init/clear) */
+    char msg[DT2_MSG_MAX];  /* its one-line message, "" if none */
+    const char *file;       /* library source file (base name) that raised it, NULL if none */
+    int line;               /* and its line */
+    dt2_handler handler;    /* setting: called on every raise (< 0 error, > 0 warning); NULL: silent */
+    void *handler_data;     /* setting: passed to handler */
+} dt2_common;
+/* Default initializer: silent, nothing recorded (same as dt2_common_init). */
+#define DT2_COMMON_INIT {DT2_OK, "", NULL, 0, NULL, NULL}
+void dt2_common_init(dt2_common *cm);
+/* Route the calling thread's errors to cm (NULL: back to the thread's default
+ * context); returns the previously attached context.  cm must outlive its use. */
+dt2_common *dt2_common_attach(dt2_common *cm);
+/* A ready handler: prints "dt2: <file>:<line>: [warning: ]<message>" to stderr. */
+void dt2_handler_stderr(int status, const char *file, int line, const char *msg, void *data);
+
+/* Raise: record the message in the current context, run its handler, return
+ * status.  Used by the library (DT2_ERROR) and by programs for their own errors. */
 int dt2_error(int status, const char *file, int line, const char *fmt, ...)
 #if defined(__GNUC__)
     __attribute__((format(printf, 4, 5)))
 #endif
     ;
 #define DT2_ERROR(status, ...) dt2_error((status), __FILE__, __LINE__, __VA_ARGS__)
-const char *dt2_last_error(void);        /* last message, "" if none */
-void dt2_error_set_quiet(int quiet);     /* 1: record but do not print */
+const char *dt2_last_error(void);        /* message of the current context, "" if none */
+int dt2_last_status(void);               /* status of the current context */
+void dt2_error_clear(void);              /* forget the current context's record */
+/* The one funnel of the programs (harness, dt2-apps, tools): add context to
+ * the recorded message ("<context>: <message>", no handler call) and set its
+ * status; returns status.  dt2_error_print writes "<prog>: [warning: ]<message>"
+ * (one line) to fp.  A program calls dt2_error_context on the way up and
+ * dt2_error_print once, where it gives up. */
+int dt2_error_context(int status, const char *fmt, ...)
+#if defined(__GNUC__)
+    __attribute__((format(printf, 2, 3)))
+#endif
+    ;
+void dt2_error_print(FILE *fp, const char *prog);
+/* Monotonic seconds (util.c): the clock of every stage timing. */
+double dt2_now(void);
 
 /* ---------------------------------------------------------------------- */
 /* 2. sparse matrices (CSR) and CHOLMOD                                    */
@@ -245,47 +288,97 @@ typedef struct {
     int rings;        /* rings of the patch that was used */
 } dt2_fit;
 
-/* Least-squares drivers for the 6-coefficient fit (fit.c).  HOUSEHOLDER: an
- * in-register Householder QR (the unblocked algorithm of LAPACK's dgeqr2;
+/* Options of the discrete 2-tensor of a 1-form (fit.c, tensor.c): passed in,
+ * never global.  Least-squares drivers of the 6-coefficient fit: HOUSEHOLDER,
+ * an in-register Householder QR (the unblocked algorithm of LAPACK's dgeqr2;
  * default, fastest); DGELS: LAPACK dgels through LAPACKE_dgels_work plus
  * dtrcon (rcond from LAPACK's 1-norm estimate instead); DGELSS: LAPACK's SVD
  * driver (rcond = sigma_min/sigma_max exactly).  Rank-deficient fits always
- * use DGELSS (minimum-norm solution).  Not thread-safe: set before use. */
+ * use DGELSS (minimum-norm solution).  Patch growth rules (the boundary rule
+ * of docs/tensors.md): RINGS adds every face sharing a vertex with the
+ * previous patch (the dt2_patch_* rings). */
 enum { DT2_FIT_HOUSEHOLDER = 0, DT2_FIT_DGELS = 1, DT2_FIT_DGELSS = 2 };
-void dt2_fit_set_driver(int driver);
-int dt2_fit_get_driver(void);
-/* Growth threshold on rcond (default DT2_FIT_RCOND_MIN = 0.02, docs/tensors.md). */
-void dt2_fit_set_rcond_min(double t);
-double dt2_fit_get_rcond_min(void);
+enum { DT2_GROW_RINGS = 0 };
+enum { DT2_VARIANT_FULL = 0,  /* mean tensor + Dirac residuals (paper) */
+       DT2_VARIANT_MEAN = 1,  /* mean tensor only ("without residuals") */
+       DT2_VARIANT_ORACLE = 2 /* exact analytic nabla alpha, by quadrature */ };
+typedef struct {
+    int variant;       /* DT2_VARIANT_FULL (default) or DT2_VARIANT_MEAN; ORACLE only
+                          through dt2_cov_derivative (dt2_tensor_oracle) */
+    int driver;        /* DT2_FIT_* (default HOUSEHOLDER) */
+    double rcond_min;  /* grow while rcond < rcond_min (default 0.02, in [0, 1)) */
+    int max_rings;     /* grow up to this many rings (default 4, >= 1) */
+    int growth;        /* DT2_GROW_* (default RINGS) */
+    int test_fail_edge;/* testing only: >= 0 makes the fit of that edge patch fail
+                          with DT2_ERR_NUMERIC (default -1, off) */
+} dt2_tensor_opts;
+/* The documented defaults, as an initializer and as a function. */
+#define DT2_TENSOR_OPTS_INIT {DT2_VARIANT_FULL, DT2_FIT_HOUSEHOLDER, 0.02, 4, DT2_GROW_RINGS, -1}
+void dt2_tensor_opts_default(dt2_tensor_opts *o);
+/* DT2_OK, or DT2_ERR_ARG naming the bad field. */
+int dt2_tensor_opts_check(const dt2_tensor_opts *o);
 
-/* Fit the 6-coefficient linear 1-form to alpha (size ne, global) on patch p.
- * Output: fit (v, rcond; grown/rings copied from p), resid (size p->ne, may be
- * NULL): alpha minus the fitted form's edge integrals, in p's edge order.
- * Returns DT2_OK, DT2_WARN_ILL_PATCH when p has fewer than 6 edges or is rank
- * deficient (minimum-norm solution), or a negative status. */
-int dt2_fit_patch(const dt2_patch *p, const double *alpha, dt2_fit *fit, double *resid);
+/* Fit the 6-coefficient linear 1-form to alpha (size ne, global) on patch p
+ * with driver o->driver (o NULL: defaults).  Output: fit (v, rcond;
+ * grown/rings copied from p), resid (size p->ne, may be NULL): alpha minus the
+ * fitted form's edge integrals, in p's edge order.  Returns DT2_OK,
+ * DT2_WARN_ILL_PATCH when p has fewer than 6 edges or is rank deficient
+ * (minimum-norm solution), or a negative status. */
+int dt2_fit_patch(const dt2_patch *p, const double *alpha, const dt2_tensor_opts *o,
+                  dt2_fit *fit, double *resid);
 /* Edge/face fit with the boundary rule: start from the paper's ring-1
- * stencil and grow by one vertex ring while (ne < 6 or rcond < rcond_min)
- * and rings < DT2_FIT_MAXRINGS (4).  p is workspace and holds the patch used;
- * resid as above (size p->ne <= DT2_PATCH_MAXE).  Returns DT2_OK,
- * DT2_WARN_ILL_PATCH if the last patch still fails the rule, or < 0. */
-int dt2_fit_edge(const dt2_mesh *m, int e, const double *alpha, dt2_patch *p,
-                 dt2_fit *fit, double *resid);
-int dt2_fit_face(const dt2_mesh *m, int f, const double *alpha, dt2_patch *p,
-                 dt2_fit *fit, double *resid);
+ * stencil and grow (rule o->growth) while (ne < 6 or rcond < o->rcond_min)
+ * and rings < o->max_rings.  p is workspace and holds the patch used; resid as
+ * above (size p->ne <= DT2_PATCH_MAXE).  Returns DT2_OK, DT2_WARN_ILL_PATCH if
+ * the last patch still fails the rule, or < 0. */
+int dt2_fit_edge(const dt2_mesh *m, int e, const double *alpha, const dt2_tensor_opts *o,
+                 dt2_patch *p, dt2_fit *fit, double *resid);
+int dt2_fit_face(const dt2_mesh *m, int f, const double *alpha, const dt2_tensor_opts *o,
+                 dt2_patch *p, dt2_fit *fit, double *resid);
 
-/* Per-edge and per-face tensor data of a discrete 1-form alpha:
- * the mean tensor per patch (sigma_bar = v3 I + v4 B + v5 C in the patch frame). */
+/* Exact tensor for the oracle variant: at ambient point x (size 3) write
+ * G (size 9, row-major) with G[3a+b] = d_b alpha_a in ambient coordinates
+ * (tangential part is used: it is projected onto each triangle's plane). */
+typedef struct {
+    void (*grad)(const double x[3], double G[9], void *ctx); /* callback */
+    void *ctx;                                                /* user data */
+} dt2_oracle;
+
+/* The discrete 2-tensor nabla alpha of a 1-form alpha (tensor.c): the one
+ * representation that the covariant operator, the Lie bracket and the trace
+ * take.  Full/mean: per edge and face patch the fitted linear 1-form (its
+ * mean tensor sigma_bar = v3 I + v4 B + v5 C in the patch frame), (d1 alpha)
+ * per face for the antisymmetric part, and for full the Dirac residual
+ * profiles of each patch.  Oracle: the Galerkin blocks of an exact tensor. */
 typedef struct {
     int ne, nf;           /* sizes */
-    dt2_fit *efit;        /* edge-patch fits, size ne (frame: x along e) */
-    dt2_fit *ffit;        /* face-patch fits, size nf (frame: x along fe[3f+2]) */
+    int variant;          /* DT2_VARIANT_* it was built for */
+    dt2_fit *efit;        /* edge-patch fits, size ne (frame: x along e); NULL for oracle */
+    dt2_fit *ffit;        /* face-patch fits, size nf (frame: x along fe[3f+2]); NULL for oracle */
+    double *eprof;        /* full: residual normal-jump profiles of edge e's patch on the
+                             edges of its k-side (s = 0) and l-side (s = 1) faces, 12*ne:
+                             [12e + 6s + 2c], [.. + 1] = local edge c of that face at its
+                             corners c+1, c+2 (0 on boundary edges and missing faces);
+                             NULL otherwise */
+    double *fprof;        /* full: the same for face f's patch on f's edges, 6*nf; NULL otherwise */
+    double *curl;         /* (d1 alpha)_f, size nf; NULL for oracle */
+    double *blk;          /* oracle: blk[9f+3c+d] = int_f W_c^t G W_d (local counter-clockwise
+                             fields), 9*nf; NULL otherwise */
+    double *alpha;        /* copy of alpha (size ne); NULL for oracle */
     int ngrown;           /* how many patches the boundary rule grew */
     int nill;             /* how many still failed the rule at the largest ring */
+    double seconds;       /* time spent building it */
 } dt2_tensor;
-/* All fits of alpha (size ne).  Output: *out.  Returns DT2_OK,
- * DT2_WARN_ILL_PATCH (some patch failed the rule) or a negative status. */
-int dt2_tensor_new(const dt2_mesh *m, const double *alpha, dt2_tensor **out);
+/* The first pass (in parallel over patches): all fits of alpha (size ne) and,
+ * for the full variant, their Dirac residual profiles.  o NULL: defaults.
+ * Output: *out.  Returns DT2_OK, DT2_WARN_ILL_PATCH (some patch failed the
+ * rule) or a negative status (an error of any patch, its message on the
+ * caller's thread). */
+int dt2_tensor_new(const dt2_mesh *m, const double *alpha, const dt2_tensor_opts *o,
+                   dt2_tensor **out);
+/* The oracle variant's tensor (oracle.c): 7-point degree-5 quadrature of
+ * int_f W_c^t G W_d on every face with G from orc.  Output: *out. */
+int dt2_tensor_oracle(const dt2_mesh *m, const dt2_oracle *orc, dt2_tensor **out);
 void dt2_tensor_free(dt2_tensor **T);
 
 /* Residual edge-based Dirac tensors (dirac.c).  For face f and its local edge
@@ -378,20 +471,9 @@ int dt2_trace_mean(const dt2_mesh *m, const dt2_tensor *T, double *tr);
 /* 7. covariant derivative and Lie bracket                                 */
 /* ---------------------------------------------------------------------- */
 
-enum { DT2_VARIANT_FULL = 0,  /* mean tensor + Dirac residuals (paper) */
-       DT2_VARIANT_MEAN = 1,  /* mean tensor only ("without residuals") */
-       DT2_VARIANT_ORACLE = 2 /* exact analytic nabla alpha, by quadrature */ };
 /* Parse "full" / "mean" / "oracle"; -1 if unknown. */
 int dt2_variant_from_name(const char *name);
 const char *dt2_variant_name(int variant);
-
-/* Exact tensor for the oracle variant: at ambient point x (size 3) write
- * G (size 9, row-major) with G[3a+b] = d_b alpha_a in ambient coordinates
- * (tangential part is used: it is projected onto each triangle's plane). */
-typedef struct {
-    void (*grad)(const double x[3], double G[9], void *ctx); /* callback */
-    void *ctx;                                                /* user data */
-} dt2_oracle;
 
 typedef struct {
     double t_patches;  /* seconds: patches and least-squares fits */
@@ -404,24 +486,27 @@ typedef struct {
 /* Index convention (pinned by test_covariant: test_index_convention): omega =
  * nabla_(beta#) alpha = G beta# with G_ab = d_b alpha_a, i.e. beta contracts
  * the second (differentiation) slot.  Timings accumulate over calls (take
- * differences); ngrown is that of the last operator.  Full and mean fit every
- * edge and face patch of alpha on each call (nothing is cached but M^Id). */
+ * differences); ngrown is that of the last operator.  Nothing is cached but
+ * M^Id: a tensor is built (dt2_tensor_new) once per 1-form and can be reused. */
 typedef struct dt2_cov dt2_cov;
 /* Assemble M^Id and factorize it once; m must outlive the object. */
 int dt2_cov_new(const dt2_mesh *m, dt2_cov **out);
-/* R = M^K(alpha) - 1/2 M^(d1 alpha), |E| x |E|, so that M^Id omega = R beta
- * (Eq. 21).  orc is used (and required) only for DT2_VARIANT_ORACLE. */
-int dt2_cov_operator(dt2_cov *c, const double *alpha, int variant,
-                     const dt2_oracle *orc, dt2_csr **R);
-/* omega = nabla_(beta#) alpha (sizes ne). */
+/* The second pass: R = M^K(alpha) - 1/2 M^(d1 alpha), |E| x |E|, from the
+ * tensor T of alpha, so that M^Id omega = R beta (Eq. 21).  Returns T's
+ * warning (DT2_WARN_ILL_PATCH) or DT2_OK, or a negative status. */
+int dt2_cov_operator(dt2_cov *c, const dt2_tensor *T, dt2_csr **R);
+/* omega = (M^Id)^-1 R(T) beta (sizes ne). */
+int dt2_cov_apply(dt2_cov *c, const dt2_tensor *T, const double *beta, double *omega);
+/* Both passes: omega = nabla_(beta#) alpha (sizes ne) for o->variant (o NULL:
+ * defaults); orc is used (and required) only for DT2_VARIANT_ORACLE. */
 int dt2_cov_derivative(dt2_cov *c, const double *alpha, const double *beta,
-                       int variant, const dt2_oracle *orc, double *omega);
+                       const dt2_tensor_opts *o, const dt2_oracle *orc, double *omega);
 /* gamma = [alpha, beta] = nabla_(beta#) alpha - nabla_(alpha#) beta (Sec. 6.2's
  * definition; it is minus the usual vector-field bracket [X, Y] = nabla_X Y -
- * nabla_Y X with X = alpha#, Y = beta#).  Variant full or mean.  Inputs alpha,
- * beta (size ne); output gamma (size ne).  M^Id's factor is reused. */
-int dt2_lie_bracket(dt2_cov *c, const double *alpha, const double *beta,
-                    int variant, double *gamma);
+ * nabla_Y X with X = alpha#, Y = beta#) from the tensors Ta of alpha and Tb of
+ * beta (full or mean; they hold alpha and beta).  Output gamma (size ne).
+ * M^Id's factor is reused. */
+int dt2_lie_bracket(dt2_cov *c, const dt2_tensor *Ta, const dt2_tensor *Tb, double *gamma);
 const dt2_csr *dt2_cov_mass(const dt2_cov *c);      /* M^Id, |E| x |E| */
 const dt2_timings *dt2_cov_timings(const dt2_cov *c);
 void dt2_cov_free(dt2_cov **c);

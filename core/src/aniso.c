@@ -262,9 +262,12 @@ int dt2_aniso_ellipticity(const dt2_mesh *m, const double *H, const dt2_sym_fiel
     if (ni == 0) { r->chol_pd = 1; goto done; }
     if (!(L = dt2_aniso_laplacian(m, H))) { status = DT2_ERR_NOMEM; goto done; }
     if (!(Li = dt2_csr_submatrix(L, map, ni))) { status = DT2_ERR_NOMEM; goto done; }
-    dt2_error_set_quiet(1);                 /* a failure here is a finding, not an error */
-    r->chol_pd = dt2_chol_factor(Li, &C) == DT2_OK;
-    dt2_error_set_quiet(0);
+    {                                       /* a failure here is a finding, not an error: */
+        dt2_common probe = DT2_COMMON_INIT; /* keep it out of the caller's context */
+        dt2_common *prev = dt2_common_attach(&probe);
+        r->chol_pd = dt2_chol_factor(Li, &C) == DT2_OK;
+        dt2_common_attach(prev);
+    }
 done:
     dt2_chol_free(&C); dt2_csr_free(&L); dt2_csr_free(&Li);
     free(map); free(comp); free(seen); free(rowsum); free(rowabs);

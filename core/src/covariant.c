@@ -1,15 +1,9 @@
-/* covariant.c: M^Id omega = (M^K(alpha) - 1/2 M^(d1 alpha)) beta (Eq. 21), variants full/mean/oracle; Lie bracket (Sec. 6.2). */
+/* covariant.c: the second pass, M^Id omega = (M^K(alpha) - 1/2 M^(d1 alpha)) beta (Eq. 21), assembled from a
+ * dt2_tensor on the pattern of M^Id; Lie bracket (Sec. 6.2). */
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
-#include <time.h>
 #include "tensor_internal.h"
-
-#ifdef _OPENMP
-#define DT2_OMP_FOR(clauses) _Pragma(clauses)
-#else
-#define DT2_OMP_FOR(clauses)
-#endif
 
 struct dt2_cov {
     const dt2_mesh *m;   /* not owned */
@@ -19,13 +13,6 @@ struct dt2_cov {
     int *dpos;           /* ne: index of the diagonal entry */
     dt2_timings tm;      /* accumulated */
 };
-
-double dt2_ti_now(void)
-{
-    struct timespec t;
-    clock_gettime(CLOCK_MONOTONIC, &t);
-    return (double)t.tv_sec + 1e-9 * (double)t.tv_nsec;
-}
 
 int dt2_variant_from_name(const char *name)
 {
@@ -87,9 +74,9 @@ int dt2_cov_new(const dt2_mesh *m, dt2_cov **out)
         c->dpos[e] = dt2_csr_find(c->M, e, e);
         if (c->dpos[e] < 0) { status = DT2_ERROR(DT2_ERR_NUMERIC, "cov_new: M^Id lacks diagonal %d", e); goto done; }
     }
-    t0 = dt2_ti_now();
+    t0 = dt2_now();
     status = dt2_chol_factor(c->M, &c->L);
-    c->tm.t_factor += dt2_ti_now() - t0;
+    c->tm.t_factor += dt2_now() - t0;
 done:
     if (status < 0) dt2_cov_free(&c);
     *out = c;
@@ -98,31 +85,6 @@ done:
 
 const dt2_csr *dt2_cov_mass(const dt2_cov *c) { return c ? c->M : NULL; }
 const dt2_timings *dt2_cov_timings(const dt2_cov *c) { return c ? &c->tm : NULL; }
-
-/* Normal-jump profiles of the patch residual on the three edges of face F
- * (patch face index kF), at F's corners (c+1, c+2): t[2c], t[2c+1].  Every
- * face across an edge of F must be a ring-1 face of p (true for the butterfly
- * of an edge of F and for the face patch of F).  Boundary edges: t = 0. */
-static void dt2_cov_profiles(const dt2_mesh *m, const dt2_patch *p, const double *res, int kF, double t[6])
-{
-    int F = p->f[kF], c;
-    for (c = 0; c < 3; c++) {
-        int E = m->fe[3 * F + c], s, X, kX, cX, d;
-        double A[3], u[2];
-        t[2 * c] = t[2 * c + 1] = 0.0;
-        if (m->ef[2 * E] < 0 || m->ef[2 * E + 1] < 0) continue;   /* Neumann */
-        for (s = 0; s < 2; s++) {
-            X = m->ef[2 * E + s];
-            if (X == F) kX = kF;
-            else for (kX = 0; kX < p->nring1 && p->f[kX] != X; kX++) ;
-            cX = m->ec[2 * E + s];
-            for (d = 0; d < 3; d++) A[d] = m->fsgn[3 * X + d] * res[p->fle[3 * kX + d]];
-            dt2_dirac_trace(m, X, cX, A, u);
-            if (X == F) { t[2 * c] += u[0]; t[2 * c + 1] += u[1]; }
-            else { t[2 * c] += u[1]; t[2 * c + 1] += u[0]; }   /* X runs E the other way */
-        }
-    }
-}
 
 /* sum_c 1/2 int t_c (W_d . n)^2 over the edges of face F (diagonal of the Dirac block). */
 static double dt2_cov_dirac_diag(const dt2_mesh *m, int F, int d, const double t[6])
@@ -138,223 +100,172 @@ static double dt2_cov_dirac_diag(const dt2_mesh *m, int F, int d, const double t
     return s;
 }
 
-/* Oracle: per-face blocks B[9f + 3c + d] = int_f W_c^t G W_d (ambient, 7-point degree-5 rule). */
-static int dt2_cov_oracle_blocks(const dt2_mesh *m, const dt2_oracle *orc, double *blk)
+/* An empty R on the pattern of M^Id. */
+static int dt2_cov_pattern(const dt2_cov *c, dt2_csr **out)
 {
-    static const double qb[7][3] = {
-        {1.0 / 3, 1.0 / 3, 1.0 / 3},
-        {0.059715871789770, 0.470142064105115, 0.470142064105115},
-        {0.470142064105115, 0.059715871789770, 0.470142064105115},
-        {0.470142064105115, 0.470142064105115, 0.059715871789770},
-        {0.797426985353087, 0.101286507323456, 0.101286507323456},
-        {0.101286507323456, 0.797426985353087, 0.101286507323456},
-        {0.101286507323456, 0.101286507323456, 0.797426985353087}};
-    static const double qw[7] = {0.225, 0.132394152788506, 0.132394152788506, 0.132394152788506,
-                                 0.125939180544827, 0.125939180544827, 0.125939180544827};
-    int f;
-    for (f = 0; f < m->nf; f++) {
-        double g[9], x[3], G[9], W[9], GW[9], A;
-        const double *p0 = m->pos + 3 * m->fv[3 * f], *p1 = m->pos + 3 * m->fv[3 * f + 1],
-                     *p2 = m->pos + 3 * m->fv[3 * f + 2];
-        int q, c, d, k, r;
-        double u[3], w[3], N[3];
-        for (k = 0; k < 3; k++) { u[k] = p1[k] - p0[k]; w[k] = p2[k] - p0[k]; }
-        N[0] = u[1] * w[2] - u[2] * w[1]; N[1] = u[2] * w[0] - u[0] * w[2]; N[2] = u[0] * w[1] - u[1] * w[0];
-        A = 0.5 * sqrt(N[0] * N[0] + N[1] * N[1] + N[2] * N[2]);   /* ambient area: oracle is ambient */
-        dt2_face_gradients(m, f, g, NULL);
-        for (k = 0; k < 9; k++) blk[9 * f + k] = 0.0;
-        for (q = 0; q < 7; q++) {
-            for (k = 0; k < 3; k++) x[k] = qb[q][0] * p0[k] + qb[q][1] * p1[k] + qb[q][2] * p2[k];
-            orc->grad(x, G, orc->ctx);
-            for (c = 0; c < 3; c++) {                /* W_c = phi_p g_q - phi_q g_p */
-                int pp = (c + 1) % 3, qq = (c + 2) % 3;
-                for (k = 0; k < 3; k++) W[3 * c + k] = qb[q][pp] * g[3 * qq + k] - qb[q][qq] * g[3 * pp + k];
-            }
-            for (d = 0; d < 3; d++)
-                for (r = 0; r < 3; r++)
-                    GW[3 * d + r] = G[3 * r] * W[3 * d] + G[3 * r + 1] * W[3 * d + 1] + G[3 * r + 2] * W[3 * d + 2];
-            for (c = 0; c < 3; c++)
-                for (d = 0; d < 3; d++)
-                    blk[9 * f + 3 * c + d] += qw[q] * A * (W[3 * c] * GW[3 * d] + W[3 * c + 1] * GW[3 * d + 1]
-                                                          + W[3 * c + 2] * GW[3 * d + 2]);
-        }
-        for (k = 0; k < 9; k++) if (!isfinite(blk[9 * f + k]))
-            return DT2_ERROR(DT2_ERR_NUMERIC, "cov_operator: oracle tensor is not finite on face %d", f);
-    }
+    int ne = c->m->ne, nnz = c->M->p[ne];
+    dt2_csr *R = calloc(1, sizeof *R);
+    *out = R;
+    if (!R) return DT2_ERROR(DT2_ERR_NOMEM, "cov_operator: out of memory");
+    R->nrow = R->ncol = ne;
+    R->p = dt2_malloc((size_t)ne + 1, sizeof(int));
+    R->j = dt2_malloc((size_t)nnz, sizeof(int));
+    R->x = dt2_calloc((size_t)nnz, sizeof(double));
+    if (!R->p || !R->j || !R->x) return DT2_ERROR(DT2_ERR_NOMEM, "cov_operator: out of memory");
+    memcpy(R->p, c->M->p, (size_t)(ne + 1) * sizeof(int));
+    memcpy(R->j, c->M->j, (size_t)nnz * sizeof(int));
     return DT2_OK;
 }
 
-int dt2_cov_operator(dt2_cov *c, const double *alpha, int variant, const dt2_oracle *orc, dt2_csr **Rout)
+/* Oracle: scatter the per-face blocks (local fields) into R. */
+static void dt2_cov_oracle(const dt2_cov *c, const dt2_tensor *T, dt2_csr *R)
+{
+    const dt2_mesh *m = c->m;
+    int f, k;
+    for (f = 0; f < m->nf; f++)
+        for (k = 0; k < 9; k++)
+            R->x[c->fpos[9 * f + k]] += T->blk[9 * f + k] * m->fsgn[3 * f + k / 3] * m->fsgn[3 * f + k % 3];
+}
+
+/* Diagonal entry of edge e: mean tensor of its patch against M^Id, M^B, M^C,
+ * plus (full) the Dirac residuals on its two faces. */
+static double dt2_cov_diag(const dt2_mesh *m, const dt2_tensor *T, int e)
+{
+    const double *v = T->efit[e].v;
+    double mb, mc, x;
+    int s;
+    dt2_pair_bc_diag(m, e, &mb, &mc);
+    x = v[2] * dt2_pair_id_diag(m, e) + v[3] * mb + v[4] * mc;
+    if (T->eprof)
+        for (s = 0; s < 2; s++) {
+            int F = m->ef[2 * e + s];
+            if (F >= 0) x += dt2_cov_dirac_diag(m, F, m->ec[2 * e + s], T->eprof + 12 * (size_t)e + 6 * s);
+        }
+    return x;
+}
+
+/* Off-diagonal entries of face f: its patch's mean tensor and residuals, and
+ * M^mu of d1 alpha, mu = (d1 alpha)_f / 6a the M^mu(W_c, W_c+1) entry. */
+static void dt2_cov_face(const dt2_cov *c, const dt2_tensor *T, int f, dt2_csr *R)
+{
+    const dt2_mesh *m = c->m;
+    const double *v = T->ffit[f].v;
+    double K[9], mu = T->curl[f] / (6.0 * m->area[f]);
+    int k;
+    if (T->fprof) dt2_pair_dirac_face(m, f, T->fprof + 6 * (size_t)f, K);
+    else memset(K, 0, sizeof K);
+    for (k = 0; k < 3; k++) {
+        int k1 = (k + 1) % 3;
+        double c2, s2, mb, mc, x, sg = m->fsgn[3 * f + k] * m->fsgn[3 * f + k1];
+        dt2_face_eta2(m, f, k, &c2, &s2);
+        dt2_pair_bc_off(m, f, k, c2, s2, &mb, &mc);
+        x = v[2] * dt2_pair_id_off(m, f, k) + v[3] * mb + v[4] * mc + K[3 * k + k1];
+        R->x[c->fpos[9 * f + 3 * k + k1]] = sg * (x - 0.5 * mu);
+        R->x[c->fpos[9 * f + 3 * k1 + k]] = sg * (x + 0.5 * mu);
+    }
+}
+
+static int dt2_cov_check_tensor(const dt2_cov *c, const dt2_tensor *T)
+{
+    if (T->ne != c->m->ne || T->nf != c->m->nf)
+        return DT2_ERROR(DT2_ERR_ARG, "cov_operator: tensor of a %d-edge, %d-face mesh on a %d-edge, %d-face mesh",
+                         T->ne, T->nf, c->m->ne, c->m->nf);
+    if (T->variant == DT2_VARIANT_ORACLE ? !T->blk : (!T->efit || !T->ffit || !T->curl))
+        return DT2_ERROR(DT2_ERR_ARG, "cov_operator: incomplete tensor");
+    return DT2_OK;
+}
+
+int dt2_cov_operator(dt2_cov *c, const dt2_tensor *T, dt2_csr **Rout)
 {
     const dt2_mesh *m;
     dt2_csr *R = NULL;
-    double *ed = NULL, *fd = NULL, t0;
-    int status = DT2_OK, ngrown = 0, nill = 0, nnz, e, f;
-    int full = variant == DT2_VARIANT_FULL;
+    double t0;
+    int status, e, f;
     /* check inputs */
     if (!Rout) return DT2_ERROR(DT2_ERR_ARG, "cov_operator: NULL output");
     *Rout = NULL;
-    if (!c || !alpha) return DT2_ERROR(DT2_ERR_ARG, "cov_operator: NULL argument");
-    if (variant < DT2_VARIANT_FULL || variant > DT2_VARIANT_ORACLE)
-        return DT2_ERROR(DT2_ERR_ARG, "cov_operator: unknown variant %d", variant);
-    if (variant == DT2_VARIANT_ORACLE && (!orc || !orc->grad))
-        return DT2_ERROR(DT2_ERR_ARG, "cov_operator: the oracle variant needs a dt2_oracle callback");
+    if (!c || !T) return DT2_ERROR(DT2_ERR_ARG, "cov_operator: NULL argument");
+    if ((status = dt2_cov_check_tensor(c, T)) < 0) return status;
     m = c->m;
-    nnz = c->M->p[m->ne];
-    R = calloc(1, sizeof *R);
-    if (R) {
-        R->nrow = R->ncol = m->ne;
-        R->p = malloc((size_t)(m->ne + 1) * sizeof(int));
-        R->j = malloc((size_t)nnz * sizeof(int));
-        R->x = calloc((size_t)nnz, sizeof(double));
+    t0 = dt2_now();
+    if ((status = dt2_cov_pattern(c, &R)) < 0) goto done;
+    if (T->variant == DT2_VARIANT_ORACLE) dt2_cov_oracle(c, T, R);
+    else {
+        DT2_OMP("omp parallel for schedule(static)")
+        for (e = 0; e < m->ne; e++) R->x[c->dpos[e]] = dt2_cov_diag(m, T, e);
+        DT2_OMP("omp parallel for schedule(static)")
+        for (f = 0; f < m->nf; f++) dt2_cov_face(c, T, f, R);
     }
-    if (!R || !R->p || !R->j || !R->x) { status = DT2_ERROR(DT2_ERR_NOMEM, "cov_operator: out of memory"); goto done; }
-    memcpy(R->p, c->M->p, (size_t)(m->ne + 1) * sizeof(int));
-    memcpy(R->j, c->M->j, (size_t)nnz * sizeof(int));
-
-    if (variant == DT2_VARIANT_ORACLE) {
-        t0 = dt2_ti_now();
-        fd = malloc((size_t)9 * (m->nf > 0 ? m->nf : 1) * sizeof(double));
-        if (!fd) { status = DT2_ERROR(DT2_ERR_NOMEM, "cov_operator: out of memory"); goto done; }
-        status = dt2_cov_oracle_blocks(m, orc, fd);
-        if (status < 0) goto done;
-        for (f = 0; f < m->nf; f++) {
-            int k;
-            for (k = 0; k < 9; k++)
-                R->x[c->fpos[9 * f + k]] += fd[9 * f + k] * m->fsgn[3 * f + k / 3] * m->fsgn[3 * f + k % 3];
-        }
-        c->tm.t_assembly += dt2_ti_now() - t0;
-        c->tm.ngrown = 0;
-        goto done;
-    }
-
-    /* pass 1: patches and fits.  ed: per edge v3 v4 v5 + the residual profiles
-     * on the edges of its k-side and l-side faces (12); fd: per face v3 v4 v5 +
-     * the profiles on its edges (6). */
-    t0 = dt2_ti_now();
-    ed = malloc((size_t)15 * m->ne * sizeof(double));
-    fd = malloc((size_t)9 * (m->nf > 0 ? m->nf : 1) * sizeof(double));
-    if (!ed || !fd) { status = DT2_ERROR(DT2_ERR_NOMEM, "cov_operator: out of memory"); goto done; }
-    DT2_OMP_FOR("omp parallel for schedule(dynamic, 256) reduction(+:ngrown, nill) reduction(min:status)")
-    for (e = 0; e < m->ne; e++) {
-        dt2_patch p;
-        dt2_fit fit;
-        double res[DT2_PATCH_MAXE], *o = ed + 15 * (size_t)e;
-        int st = dt2_fit_edge(m, e, alpha, &p, &fit, res), s;
-        if (st < 0) { status = st < status ? st : status; continue; }
-        ngrown += fit.grown; nill += st > 0;
-        o[0] = fit.v[2]; o[1] = fit.v[3]; o[2] = fit.v[4];
-        for (s = 0; s < 2; s++) {
-            int F = m->ef[2 * e + s], kF;
-            if (F < 0 || !full) { memset(o + 3 + 6 * s, 0, 6 * sizeof(double)); continue; }
-            for (kF = 0; kF < p.nring1 && p.f[kF] != F; kF++) ;
-            dt2_cov_profiles(m, &p, res, kF, o + 3 + 6 * s);
-        }
-    }
-    DT2_OMP_FOR("omp parallel for schedule(dynamic, 256) reduction(+:ngrown, nill) reduction(min:status)")
-    for (f = 0; f < m->nf; f++) {
-        dt2_patch p;
-        dt2_fit fit;
-        double res[DT2_PATCH_MAXE], *o = fd + 9 * (size_t)f;
-        int st = dt2_fit_face(m, f, alpha, &p, &fit, res);
-        if (st < 0) { status = st < status ? st : status; continue; }
-        ngrown += fit.grown; nill += st > 0;
-        o[0] = fit.v[2]; o[1] = fit.v[3]; o[2] = fit.v[4];
-        if (full) dt2_cov_profiles(m, &p, res, 0, o + 3);
-        else memset(o + 3, 0, 6 * sizeof(double));
-    }
-    c->tm.t_patches += dt2_ti_now() - t0;
-    c->tm.ngrown = ngrown;
-    if (status < 0) goto done;
-
-    /* pass 2: assembly of M^K(alpha) - 1/2 M^(d1 alpha) on the pattern of M^Id */
-    t0 = dt2_ti_now();
-    DT2_OMP_FOR("omp parallel for schedule(static)")
-    for (e = 0; e < m->ne; e++) {
-        const double *o = ed + 15 * (size_t)e;
-        double mb, mc, v;
-        int s;
-        dt2_pair_bc_diag(m, e, &mb, &mc);
-        v = o[0] * dt2_pair_id_diag(m, e) + o[1] * mb + o[2] * mc;
-        if (full)
-            for (s = 0; s < 2; s++) {
-                int F = m->ef[2 * e + s];
-                if (F >= 0) v += dt2_cov_dirac_diag(m, F, m->ec[2 * e + s], o + 3 + 6 * s);
-            }
-        R->x[c->dpos[e]] = v;
-    }
-    DT2_OMP_FOR("omp parallel for schedule(static)")
-    for (f = 0; f < m->nf; f++) {
-        const double *o = fd + 9 * (size_t)f;
-        double K[9], A[3], mu;
-        int k;
-        if (full) dt2_pair_dirac_face(m, f, o + 3, K);
-        else memset(K, 0, sizeof K);
-        dt2_ti_local(m, alpha, f, A);
-        mu = (A[0] + A[1] + A[2]) / (6.0 * m->area[f]);    /* (d1 alpha)_f / 6a: M^mu(W_c, W_c+1) */
-        for (k = 0; k < 3; k++) {
-            int k1 = (k + 1) % 3;
-            double c2, s2, mb, mc, v, sg = m->fsgn[3 * f + k] * m->fsgn[3 * f + k1];
-            dt2_face_eta2(m, f, k, &c2, &s2);
-            dt2_pair_bc_off(m, f, k, c2, s2, &mb, &mc);
-            v = o[0] * dt2_pair_id_off(m, f, k) + o[1] * mb + o[2] * mc + K[3 * k + k1];
-            R->x[c->fpos[9 * f + 3 * k + k1]] = sg * (v - 0.5 * mu);
-            R->x[c->fpos[9 * f + 3 * k1 + k]] = sg * (v + 0.5 * mu);
-        }
-    }
-    c->tm.t_assembly += dt2_ti_now() - t0;
-    if (nill > 0) status = DT2_WARN_ILL_PATCH;
+    c->tm.t_assembly += dt2_now() - t0;
+    c->tm.ngrown = T->ngrown;
+    status = T->nill > 0 ? DT2_WARN_ILL_PATCH : DT2_OK;
 done:
-    free(ed); free(fd);
     if (status < 0) dt2_csr_free(&R);
     *Rout = R;
     return status;
 }
 
-int dt2_cov_derivative(dt2_cov *c, const double *alpha, const double *beta,
-                       int variant, const dt2_oracle *orc, double *omega)
+int dt2_cov_apply(dt2_cov *c, const dt2_tensor *T, const double *beta, double *omega)
 {
     dt2_csr *R = NULL;
     double *y = NULL, t0;
     int status, st;
-    if (!c || !alpha || !beta || !omega) return DT2_ERROR(DT2_ERR_ARG, "cov_derivative: NULL argument");
-    status = dt2_cov_operator(c, alpha, variant, orc, &R);
+    if (!c || !T || !beta || !omega) return DT2_ERROR(DT2_ERR_ARG, "cov_apply: NULL argument");
+    status = dt2_cov_operator(c, T, &R);
     if (status < 0) return status;
-    y = malloc((size_t)c->m->ne * sizeof(double));
-    if (!y) { status = DT2_ERROR(DT2_ERR_NOMEM, "cov_derivative: out of memory"); goto done; }
+    y = dt2_malloc((size_t)c->m->ne, sizeof(double));
+    if (!y) { status = DT2_ERROR(DT2_ERR_NOMEM, "cov_apply: out of memory"); goto done; }
     dt2_csr_spmv(R, beta, y);
-    t0 = dt2_ti_now();
+    t0 = dt2_now();
     st = dt2_chol_solve(c->L, 1, y, omega);
-    c->tm.t_solve += dt2_ti_now() - t0;
+    c->tm.t_solve += dt2_now() - t0;
     if (st < 0) status = st;
 done:
     free(y); dt2_csr_free(&R);
     return status;
 }
 
-int dt2_lie_bracket(dt2_cov *c, const double *alpha, const double *beta, int variant, double *gamma)
+int dt2_cov_derivative(dt2_cov *c, const double *alpha, const double *beta,
+                       const dt2_tensor_opts *o, const dt2_oracle *orc, double *omega)
+{
+    dt2_tensor_opts def = DT2_TENSOR_OPTS_INIT;
+    dt2_tensor *T = NULL;
+    int status, st, oracle;
+    if (!c || !alpha || !beta || !omega) return DT2_ERROR(DT2_ERR_ARG, "cov_derivative: NULL argument");
+    if (!o) o = &def;
+    oracle = o->variant == DT2_VARIANT_ORACLE;
+    status = oracle ? dt2_tensor_oracle(c->m, orc, &T) : dt2_tensor_new(c->m, alpha, o, &T);
+    if (status < 0) return status;
+    if (oracle) c->tm.t_assembly += T->seconds;   /* quadrature: part of the assembly */
+    else c->tm.t_patches += T->seconds;
+    st = dt2_cov_apply(c, T, beta, omega);
+    dt2_tensor_free(&T);
+    return st < 0 ? st : (status > 0 ? status : st);
+}
+
+int dt2_lie_bracket(dt2_cov *c, const dt2_tensor *Ta, const dt2_tensor *Tb, double *gamma)
 {
     dt2_csr *Ra = NULL, *Rb = NULL;
     double *y = NULL, *z = NULL, t0;
     int status = DT2_OK, st, e;
-    if (!c || !alpha || !beta || !gamma) return DT2_ERROR(DT2_ERR_ARG, "lie_bracket: NULL argument");
-    if (variant != DT2_VARIANT_FULL && variant != DT2_VARIANT_MEAN)
+    if (!c || !Ta || !Tb || !gamma) return DT2_ERROR(DT2_ERR_ARG, "lie_bracket: NULL argument");
+    if (!Ta->alpha || !Tb->alpha)
         return DT2_ERROR(DT2_ERR_ARG, "lie_bracket: variant must be full or mean");
-    st = dt2_cov_operator(c, alpha, variant, NULL, &Ra);
+    st = dt2_cov_operator(c, Ta, &Ra);
     if (st < 0) return st;
     status = st;
-    st = dt2_cov_operator(c, beta, variant, NULL, &Rb);
+    st = dt2_cov_operator(c, Tb, &Rb);
     if (st < 0) { status = st; goto done; }
     if (st > 0) status = st;
-    y = malloc((size_t)c->m->ne * sizeof(double));
-    z = malloc((size_t)c->m->ne * sizeof(double));
+    y = dt2_malloc((size_t)c->m->ne, sizeof(double));
+    z = dt2_malloc((size_t)c->m->ne, sizeof(double));
     if (!y || !z) { status = DT2_ERROR(DT2_ERR_NOMEM, "lie_bracket: out of memory"); goto done; }
-    dt2_csr_spmv(Ra, beta, y);                    /* R(alpha) beta - R(beta) alpha */
-    dt2_csr_spmv(Rb, alpha, z);
+    dt2_csr_spmv(Ra, Tb->alpha, y);               /* R(alpha) beta - R(beta) alpha */
+    dt2_csr_spmv(Rb, Ta->alpha, z);
     for (e = 0; e < c->m->ne; e++) y[e] -= z[e];
-    t0 = dt2_ti_now();
+    t0 = dt2_now();
     st = dt2_chol_solve(c->L, 1, y, gamma);
-    c->tm.t_solve += dt2_ti_now() - t0;
+    c->tm.t_solve += dt2_now() - t0;
     if (st < 0) status = st;
 done:
     free(y); free(z); dt2_csr_free(&Ra); dt2_csr_free(&Rb);

@@ -5,17 +5,6 @@
 #include <lapacke.h>
 #include "tensor_internal.h"
 
-static int dt2_fit_driver = DT2_FIT_HOUSEHOLDER;
-static double dt2_fit_rcond_min = DT2_FIT_RCOND_MIN;
-
-void dt2_fit_set_driver(int driver)
-{
-    if (driver >= DT2_FIT_HOUSEHOLDER && driver <= DT2_FIT_DGELSS) dt2_fit_driver = driver;
-}
-int dt2_fit_get_driver(void) { return dt2_fit_driver; }
-void dt2_fit_set_rcond_min(double t) { if (t >= 0 && t < 1) dt2_fit_rcond_min = t; }
-double dt2_fit_get_rcond_min(void) { return dt2_fit_rcond_min; }
-
 /* Design matrix (column-major, leading dimension n = p->ne) in the frame
  * scaled by 1/h: row k holds the integrals of the six basis 1-forms along
  * edge k, exact by the midpoint rule since each basis form is linear. */
@@ -87,13 +76,16 @@ static double dt2_fit_householder(int n, double *A, double *b, double w[6])
     return 1.0 / sqrt(nr * ni);
 }
 
-int dt2_fit_patch(const dt2_patch *p, const double *alpha, dt2_fit *fit, double *resid)
+int dt2_fit_patch(const dt2_patch *p, const double *alpha, const dt2_tensor_opts *o,
+                  dt2_fit *fit, double *resid)
 {
     double A0[6 * DT2_PATCH_MAXE], A[6 * DT2_PATCH_MAXE], b[DT2_PATCH_MAXE + 6], w[6] = {0};
     double h2;
-    int n, k, j, status = DT2_OK, drv = dt2_fit_driver;
+    int n, k, j, status = DT2_OK, drv = o ? o->driver : DT2_FIT_HOUSEHOLDER;
     if (!p || !alpha || !fit || p->ne < 1 || p->ne > DT2_PATCH_MAXE || !(p->h > 0))
         return DT2_ERROR(DT2_ERR_ARG, "fit_patch: bad argument");
+    if (drv < DT2_FIT_HOUSEHOLDER || drv > DT2_FIT_DGELSS)
+        return DT2_ERROR(DT2_ERR_ARG, "fit_patch: unknown driver %d", drv);
     n = p->ne;
     dt2_fit_design(p, A0);
     memcpy(A, A0, sizeof(double) * 6 * (size_t)n);
@@ -140,76 +132,51 @@ int dt2_fit_patch(const dt2_patch *p, const double *alpha, dt2_fit *fit, double 
     return status;
 }
 
-/* The boundary/ill-conditioning rule shared by edge and face fits. */
-static int dt2_fit_rule(const dt2_mesh *m, int id, int is_face, const double *alpha, dt2_patch *p,
-                        dt2_fit *fit, double *resid)
+/* One patch of the growth rule o->growth (DT2_GROW_*). */
+static int dt2_fit_grow(const dt2_mesh *m, int id, int is_face, int r, const dt2_tensor_opts *o,
+                        dt2_patch *p)
 {
+    switch (o->growth) {
+    case DT2_GROW_RINGS: return is_face ? dt2_patch_face(m, id, r, p) : dt2_patch_edge(m, id, r, p);
+    default: return DT2_ERROR(DT2_ERR_ARG, "fit: unknown patch growth rule %d", o->growth);
+    }
+}
+
+/* The boundary/ill-conditioning rule shared by edge and face fits. */
+static int dt2_fit_rule(const dt2_mesh *m, int id, int is_face, const double *alpha,
+                        const dt2_tensor_opts *o, dt2_patch *p, dt2_fit *fit, double *resid)
+{
+    dt2_tensor_opts def = DT2_TENSOR_OPTS_INIT;
     int r, st, ok = 0, status = DT2_OK;
-    for (r = 1; r <= DT2_FIT_MAXRINGS; r++) {
-        int sp = is_face ? dt2_patch_face(m, id, r, p) : dt2_patch_edge(m, id, r, p);
+    if (!o) o = &def;
+    if (!is_face && id == o->test_fail_edge)
+        return DT2_ERROR(DT2_ERR_NUMERIC, "fit_edge: edge %d: forced failure (test_fail_edge)", id);
+    for (r = 1; r <= o->max_rings; r++) {
+        int sp = dt2_fit_grow(m, id, is_face, r, o, p);
         if (sp < 0) return sp;
         if (r > 1 && p->rings < r) break;          /* could not grow: capacity or whole mesh */
-        st = dt2_fit_patch(p, alpha, fit, resid);
+        st = dt2_fit_patch(p, alpha, o, fit, resid);
         if (st < 0) return st;
-        ok = st == DT2_OK && p->ne >= 6 && fit->rcond >= dt2_fit_rcond_min;
+        ok = st == DT2_OK && p->ne >= 6 && fit->rcond >= o->rcond_min;
         if (ok) break;
     }
     if (!ok) status = DT2_WARN_ILL_PATCH;
     return status;
 }
 
-int dt2_fit_edge(const dt2_mesh *m, int e, const double *alpha, dt2_patch *p,
-                 dt2_fit *fit, double *resid)
+int dt2_fit_edge(const dt2_mesh *m, int e, const double *alpha, const dt2_tensor_opts *o,
+                 dt2_patch *p, dt2_fit *fit, double *resid)
 {
     if (!m || !alpha || !p || !fit || e < 0 || e >= m->ne)
         return DT2_ERROR(DT2_ERR_ARG, "fit_edge: bad argument");
-    return dt2_fit_rule(m, e, 0, alpha, p, fit, resid);
+    return dt2_fit_rule(m, e, 0, alpha, o, p, fit, resid);
 }
 
-int dt2_fit_face(const dt2_mesh *m, int f, const double *alpha, dt2_patch *p,
-                 dt2_fit *fit, double *resid)
+int dt2_fit_face(const dt2_mesh *m, int f, const double *alpha, const dt2_tensor_opts *o,
+                 dt2_patch *p, dt2_fit *fit, double *resid)
 {
     if (!m || !alpha || !p || !fit || f < 0 || f >= m->nf)
         return DT2_ERROR(DT2_ERR_ARG, "fit_face: bad argument");
-    return dt2_fit_rule(m, f, 1, alpha, p, fit, resid);
+    return dt2_fit_rule(m, f, 1, alpha, o, p, fit, resid);
 }
 
-void dt2_tensor_free(dt2_tensor **T)
-{
-    if (!T || !*T) return;
-    free((*T)->efit); free((*T)->ffit);
-    free(*T); *T = NULL;
-}
-
-int dt2_tensor_new(const dt2_mesh *m, const double *alpha, dt2_tensor **out)
-{
-    dt2_tensor *T = NULL;
-    dt2_patch *p = NULL;
-    int e, f, st, status = DT2_OK;
-    if (!out) return DT2_ERROR(DT2_ERR_ARG, "tensor_new: NULL output");
-    *out = NULL;
-    if (!m || !alpha) return DT2_ERROR(DT2_ERR_ARG, "tensor_new: NULL argument");
-    T = calloc(1, sizeof *T);
-    p = malloc(sizeof *p);
-    if (T) { T->efit = calloc((size_t)(m->ne > 0 ? m->ne : 1), sizeof(dt2_fit));
-             T->ffit = calloc((size_t)(m->nf > 0 ? m->nf : 1), sizeof(dt2_fit)); }
-    if (!T || !p || !T->efit || !T->ffit) { status = DT2_ERROR(DT2_ERR_NOMEM, "tensor_new: out of memory"); goto done; }
-    T->ne = m->ne; T->nf = m->nf;
-    for (e = 0; e < m->ne; e++) {
-        st = dt2_fit_edge(m, e, alpha, p, T->efit + e, NULL);
-        if (st < 0) { status = st; goto done; }
-        T->ngrown += T->efit[e].grown;
-        if (st > 0) { T->nill++; status = st; }
-    }
-    for (f = 0; f < m->nf; f++) {
-        st = dt2_fit_face(m, f, alpha, p, T->ffit + f, NULL);
-        if (st < 0) { status = st; goto done; }
-        T->ngrown += T->ffit[f].grown;
-        if (st > 0) { T->nill++; status = st; }
-    }
-done:
-    free(p);
-    if (status < 0) dt2_tensor_free(&T);
-    *out = T;
-    return status;
-}

@@ -2,7 +2,6 @@
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
-#include <time.h>
 #include "dt2.h"
 
 struct dt2_heat {
@@ -23,13 +22,6 @@ struct dt2_heat {
     double *wv;          /* workspace, size 4*nv */
     dt2_heat_stats st;   /* timings */
 };
-
-static double dt2_now(void)
-{
-    struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
-}
 
 void dt2_heat_opts_default(dt2_heat_opts *o)
 {

@@ -1,7 +1,7 @@
-/* tensor_internal.h: helpers shared by patch.c, fit.c, dirac.c, pairing.c, laplace.c, covariant.c. */
+/* tensor_internal.h: Whitney-field helpers shared by the tensor modules (dirac.c, pairing.c, laplace.c, tensor.c, covariant.c). */
 #ifndef DT2_TENSOR_INTERNAL_H
 #define DT2_TENSOR_INTERNAL_H
-#include "dt2.h"
+#include "util.h"
 
 /* Normal traces of the three local Whitney fields W_d (d = 0,1,2, oriented
  * counter-clockwise in f: W_d = phi_{d+1} grad phi_{d+2} - phi_{d+2} grad phi_{d+1})
@@ -32,10 +32,5 @@ static inline void dt2_ti_local(const dt2_mesh *m, const double *a, int f, doubl
     for (c = 0; c < 3; c++) A[c] = m->fsgn[3 * f + c] * a[m->fe[3 * f + c]];
 }
 
-/* Default growth threshold on dt2_fit.rcond (see docs/tensors.md). */
-#define DT2_FIT_RCOND_MIN 0.02
-#define DT2_FIT_MAXRINGS 4
-
-double dt2_ti_now(void);   /* monotonic seconds (covariant.c) */
 
 #endif

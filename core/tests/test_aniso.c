@@ -186,7 +186,6 @@ static void test_poisson_refuses_non_psd(void **state)
     dt2_sym_field s = {DT2_TENSOR_FACE3, S};
     int e;
     (void)state;
-    dt2_error_set_quiet(1);
     assert_int_equal(dt2_aniso_poisson_field(m, &s, f, g, u), DT2_ERR_NOT_PSD);
     assert_non_null(strstr(dt2_last_error(), "not positive semidefinite"));
     assert_non_null(strstr(dt2_last_error(), "refusing"));
@@ -194,7 +193,6 @@ static void test_poisson_refuses_non_psd(void **state)
     for (e = 0; e < m->ne; e++) H[e] = -H[e];
     assert_int_equal(dt2_aniso_poisson(m, H, f, g, u), DT2_ERR_NOT_PSD);
     assert_non_null(strstr(dt2_last_error(), "not positive definite"));
-    dt2_error_set_quiet(0);
     free(S); free(H); free(f); free(g); free(u); dt2_mesh_free(&m);
 }
 

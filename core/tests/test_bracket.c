@@ -77,9 +77,9 @@ static void test_antisymmetry_and_self(void **state)
     deram(m, 0, a); deram(m, 1, b);
     assert_int_equal(dt2_cov_new(m, &c), DT2_OK);
     for (var = DT2_VARIANT_FULL; var <= DT2_VARIANT_MEAN; var++) {
-        assert_int_equal(dt2_lie_bracket(c, a, b, var, g1), DT2_OK);
-        assert_int_equal(dt2_lie_bracket(c, b, a, var, g2), DT2_OK);
-        assert_int_equal(dt2_lie_bracket(c, a, a, var, g3), DT2_OK);
+        assert_int_equal(tu_lie_bracket(c, m, a, b, var, g1), DT2_OK);
+        assert_int_equal(tu_lie_bracket(c, m, b, a, var, g2), DT2_OK);
+        assert_int_equal(tu_lie_bracket(c, m, a, a, var, g3), DT2_OK);
         n1 = 0; d = 0; s = 0;
         for (e = 0; e < m->ne; e++) { n1 = fmax(n1, fabs(g1[e])); d = fmax(d, fabs(g1[e] + g2[e])); s = fmax(s, fabs(g3[e])); }
         assert_true(n1 > 0 && d <= 1e-12 * n1);
@@ -101,7 +101,7 @@ static double torus_err(int nu, int nv)
     int e;
     deram(m, 0, a); deram(m, 1, b); deram(m, 2, gx);
     assert_int_equal(dt2_cov_new(m, &c), DT2_OK);
-    assert_int_equal(dt2_lie_bracket(c, a, b, DT2_VARIANT_FULL, g), DT2_OK);
+    assert_int_equal(tu_lie_bracket(c, m, a, b, DT2_VARIANT_FULL, g), DT2_OK);
     for (e = 0; e < m->ne; e++) g[e] -= gx[e];
     err = sqrt(mdot(dt2_cov_mass(c), g, g, w) / mdot(dt2_cov_mass(c), gx, gx, w));
     dt2_cov_free(&c);

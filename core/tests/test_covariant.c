@@ -92,18 +92,18 @@ static void test_linear(void **state)
     edge_integrals(m, b_lin, b);
     edge_integrals(m, a_lin, ex);                   /* nabla_beta alpha = (x-y)dx + (x+y)dy */
     for (e = 0; e < m->ne; e++) {                   /* residual is zero on every patch */
-        dt2_fit_edge(m, e, a, &p, &fit, res);
+        dt2_fit_edge(m, e, a, NULL, &p, &fit, res);
         for (k = 0; k < p.ne; k++) mx = fmax(mx, fabs(res[k]));
     }
     for (f = 0; f < m->nf; f++) {
-        dt2_fit_face(m, f, a, &p, &fit, res);
+        dt2_fit_face(m, f, a, NULL, &p, &fit, res);
         for (k = 0; k < p.ne; k++) mx = fmax(mx, fabs(res[k]));
     }
     assert_true(mx < 1e-13);
     assert_true(dt2_cov_new(m, &c) >= 0);
     for (v = 0; v < 3; v++) {
         w[v] = malloc(sizeof(double) * m->ne);
-        assert_true(dt2_cov_derivative(c, a, b, v, &orc, w[v]) >= 0);
+        assert_true(dt2_cov_derivative(c, a, b, tu_opts(v), &orc, w[v]) >= 0);
     }
     for (e = 0; e < m->ne; e++) {
         d = fmax(d, fabs(w[0][e] - w[2][e]));
@@ -116,7 +116,7 @@ static void test_linear(void **state)
     for (f = 0; f < m->nf; f++) mu[f] = a[m->fe[3 * f]] * m->fsgn[3 * f] + a[m->fe[3 * f + 1]] * m->fsgn[3 * f + 1]
                                       + a[m->fe[3 * f + 2]] * m->fsgn[3 * f + 2];
     Mmu = dt2_pairing_mu(m, mu);
-    assert_true(dt2_cov_operator(c, a, DT2_VARIANT_FULL, NULL, &R) >= 0);
+    assert_true(tu_operator(c, m, a, DT2_VARIANT_FULL, &R) >= 0);
     y = malloc(sizeof(double) * m->ne);
     {
         double *z = malloc(sizeof(double) * m->ne), *wp = malloc(sizeof(double) * m->ne);
@@ -148,7 +148,7 @@ static void test_index_convention(void **state)
     edge_integrals(m, a_green, a); edge_integrals(m, b_dx, b);
     edge_integrals(m, o_green, ex); edge_integrals(m, o_green_t, ext);
     assert_true(dt2_cov_new(m, &c) >= 0);
-    assert_true(dt2_cov_derivative(c, a, b, DT2_VARIANT_FULL, NULL, w) >= 0);
+    assert_true(dt2_cov_derivative(c, a, b, tu_opts(DT2_VARIANT_FULL), NULL, w) >= 0);
     printf("index convention: rel. error %.3e against G beta, %.3e against G^t beta\n",
            rel_err(dt2_cov_mass(c), w, ex), rel_err(dt2_cov_mass(c), w, ext));
     assert_true(rel_err(dt2_cov_mass(c), w, ex) < 0.05);
@@ -179,7 +179,7 @@ static void test_convergence(void **state)
         for (cs = 0; cs < 2; cs++) {
             edge_integrals(m, al[cs], a); edge_integrals(m, om[cs], ex);
             for (v = 0; v < 3; v++) {
-                assert_true(dt2_cov_derivative(c, a, b, v, &orc[cs], w) >= 0);
+                assert_true(dt2_cov_derivative(c, a, b, tu_opts(v), &orc[cs], w) >= 0);
                 err[cs][v][L] = rel_err(dt2_cov_mass(c), w, ex);
             }
         }
@@ -213,17 +213,15 @@ static void test_lie(void **state)
     edge_integrals(m, b_dx, a); edge_integrals(m, b_xdy, b); edge_integrals(m, o_lie, ex);
     assert_true(dt2_cov_new(m, &c) >= 0);
     tf = dt2_cov_timings(c)->t_factor;
-    assert_true(dt2_lie_bracket(c, a, b, DT2_VARIANT_FULL, g1) >= 0);
-    assert_true(dt2_lie_bracket(c, b, a, DT2_VARIANT_FULL, g2) >= 0);
+    assert_true(tu_lie_bracket(c, m, a, b, DT2_VARIANT_FULL, g1) >= 0);
+    assert_true(tu_lie_bracket(c, m, b, a, DT2_VARIANT_FULL, g2) >= 0);
     for (e = 0; e < m->ne; e++) { d = fmax(d, fabs(g1[e] + g2[e])); sc = fmax(sc, fabs(g1[e])); }
     assert_true(d < 1e-12 * sc);
     assert_true(rel_err(dt2_cov_mass(c), g1, ex) < 0.05);
     assert_true(dt2_cov_timings(c)->t_factor == tf);           /* no refactorization */
     assert_true(dt2_cov_timings(c)->t_solve > 0);
-    assert_true(dt2_lie_bracket(c, a, b, DT2_VARIANT_ORACLE, g1) == DT2_ERR_ARG);
-    dt2_error_set_quiet(1);
-    assert_true(dt2_cov_derivative(c, a, b, DT2_VARIANT_ORACLE, NULL, g1) == DT2_ERR_ARG);
-    dt2_error_set_quiet(0);
+    assert_true(tu_lie_bracket(c, m, a, b, DT2_VARIANT_ORACLE, g1) == DT2_ERR_ARG);
+    assert_true(dt2_cov_derivative(c, a, b, tu_opts(DT2_VARIANT_ORACLE), NULL, g1) == DT2_ERR_ARG);
     free(a); free(b); free(g1); free(g2); free(ex);
     dt2_cov_free(&c); dt2_mesh_free(&m);
 }
@@ -239,7 +237,7 @@ static void test_curved_runs(void **state)
     (void)state;
     edge_integrals(m, a_lin, a);
     assert_true(dt2_cov_new(m, &c) >= 0);
-    st = dt2_cov_derivative(c, a, a, DT2_VARIANT_FULL, NULL, w);
+    st = dt2_cov_derivative(c, a, a, tu_opts(DT2_VARIANT_FULL), NULL, w);
     assert_true(st >= 0);
     for (e = 0; e < m->ne; e++) assert_true(isfinite(w[e]));
     assert_true(dt2_cov_timings(c)->ngrown >= 0);

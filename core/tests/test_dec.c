@@ -260,10 +260,8 @@ static void test_mass1_spd_solve(void **state)
         assert_int_equal(dt2_chol_solve(C, 2, b, y), DT2_OK);
         for (e = 0; e < 2 * m->ne; e++) assert_true(fabs(y[e] - x[e]) < 1e-10 * xmax);
         dt2_chol_free(&C);
-        dt2_error_set_quiet(1);
         assert_int_equal(dt2_chol_factor(Mn, &C), DT2_ERR_NUMERIC);  /* -M is not */
         assert_null(C);
-        dt2_error_set_quiet(0);
         dt2_csr_free(&M); dt2_csr_free(&Mn);
         free(x); free(b); free(y);
     }

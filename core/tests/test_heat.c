@@ -131,7 +131,6 @@ static void test_refusals(void **state)
     dt2_heat *h = (dt2_heat *)&o;
     int bsrc = 0, v;
     (void)state;
-    dt2_error_set_quiet(1);
     assert_int_equal(dt2_heat_new(m, &s, NULL, NULL, &h), DT2_ERR_NOT_PSD);
     assert_null(h);
     dt2_heat_opts_default(&o);
@@ -148,7 +147,6 @@ static void test_refusals(void **state)
     assert_int_equal(dt2_heat_new(m, NULL, NULL, &o, &h), DT2_OK);
     assert_int_equal(dt2_heat_distance(h, 1, &bsrc, d), DT2_OK);
     assert_true(d[bsrc] == 0.0);
-    dt2_error_set_quiet(0);
     dt2_heat_free(&h);
     free(S); free(d); dt2_mesh_free(&m);
 }

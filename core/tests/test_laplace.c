@@ -209,7 +209,7 @@ static void test_trace_mean(void **state)
             const double *p = m->pos + 3 * m->ev[2 * e], *q = m->pos + 3 * m->ev[2 * e + 1];
             a[e] = 0.5 * (q[0] * q[0] - p[0] * p[0] + q[1] * q[1] - p[1] * p[1]);
         }
-        assert_true(dt2_tensor_new(m, a, &T) >= 0);
+        assert_true(dt2_tensor_new(m, a, NULL, &T) >= 0);
         assert_int_equal(dt2_trace_mean(m, T, tr), DT2_OK);
         for (i = 0; i < m->nv; i++) err = fmax(err, fabs(tr[i] - 2.0 * s0[i]) / s0[i]);
         assert_true(err < 1e-10);
@@ -218,16 +218,14 @@ static void test_trace_mean(void **state)
             const double *p = m->pos + 3 * m->ev[2 * e], *q = m->pos + 3 * m->ev[2 * e + 1];
             a[e] = q[0] * q[1] - p[0] * p[1];
         }
-        assert_true(dt2_tensor_new(m, a, &T) >= 0);
+        assert_true(dt2_tensor_new(m, a, NULL, &T) >= 0);
         dt2_trace_mean(m, T, tr);
         for (i = 0; i < m->nv; i++) err2 = fmax(err2, fabs(tr[i]) / s0[i]);
         assert_true(err2 < 1e-10);
         dt2_tensor_free(&T);
         free(a); free(tr); free(s0); dt2_mesh_free(&m);
     }
-    dt2_error_set_quiet(1);
     assert_int_equal(dt2_trace_mean(NULL, NULL, NULL), DT2_ERR_ARG);
-    dt2_error_set_quiet(0);
 }
 
 int main(void)

@@ -155,7 +155,6 @@ static void test_build_validation(void **state)
     double Pnan[12] = {0, 0, 0, 1, 0, 0, 1, 1, 0, 0, 1, 0};
     int F[9];
     (void)state;
-    dt2_error_set_quiet(1);
     Pnan[4] = NAN;
     { int t[6] = {0, 1, 2, 0, 2, 3}; expect_build(4, Pnan, 2, t, DT2_ERR_MESH, "non-finite"); }
     { int t[6] = {0, 1, 2, 0, 2, 9}; expect_build(4, P, 2, t, DT2_ERR_MESH, "out of range"); }
@@ -167,7 +166,6 @@ static void test_build_validation(void **state)
     { int t[6] = {0, 2, 1, 0, 3, 2}; expect_build(4, P, 2, t, DT2_ERR_MESH, "clockwise"); }
     { int t[6] = {0, 1, 2, 0, 2, 3}; expect_build(5, P, 2, t, DT2_WARN_UNUSED_VERTEX, "unused vertex"); }
     expect_build(0, P, 0, F, DT2_ERR_MESH, "empty mesh");
-    dt2_error_set_quiet(0);
 }
 
 /* Every bad file through the API: status and a message naming the file and fault. */
@@ -215,7 +213,6 @@ static void test_bad_files(void **state)
     char path[512], rel[256];
     size_t k;
     (void)state;
-    dt2_error_set_quiet(1);
     for (k = 0; k < sizeof B / sizeof B[0]; k++) {
         dt2_mesh *m = (dt2_mesh *)&k;
         int st;
@@ -230,7 +227,6 @@ static void test_bad_files(void **state)
         if (st < 0) assert_null(m);
         else { check_connectivity(m); dt2_mesh_free(&m); }
     }
-    dt2_error_set_quiet(0);
 }
 
 static void test_read_good_and_roundtrip(void **state)
@@ -258,13 +254,11 @@ static void test_read_good_and_roundtrip(void **state)
         dt2_mesh_free(&m); dt2_mesh_free(&m2);
     }
     unlink(tmp);
-    dt2_error_set_quiet(1);
     {
         dt2_mesh *m = tu_mesh_square(2, 0, 0, 1);
         assert_int_equal(dt2_mesh_write_off("/nonexistent_dir/x.off", m), DT2_ERR_IO);
         dt2_mesh_free(&m);
     }
-    dt2_error_set_quiet(0);
 }
 
 static void test_stats_known(void **state)
@@ -299,12 +293,10 @@ static void test_set_lengths(void **state)
         assert_true(fabs(m->area[f] - 9.0 * a0[f]) < 1e-13 * m->area[f]);
         assert_true(fabs(m->cot[3 * f] - c0[3 * f]) < 1e-12);
     }
-    dt2_error_set_quiet(1);
     l[m->fe[0]] = 100.0;                               /* violates the triangle inequality */
     assert_int_equal(dt2_mesh_set_lengths(m, l), DT2_ERR_MESH);
     l[0] = -1.0;
     assert_int_equal(dt2_mesh_set_lengths(m, l), DT2_ERR_ARG);
-    dt2_error_set_quiet(0);
     dt2_mesh_free(&m);
     free(l); free(a0); free(c0);
 }

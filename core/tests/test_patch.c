@@ -90,13 +90,14 @@ static void test_fit_linear(void **state)
         al[e] = (b[0] + A[0] * x + A[1] * y) * (q[0] - p[0]) + (b[1] + A[2] * x + A[3] * y) * (q[1] - p[1]);
     }
     for (drv = 0; drv < 3; drv++) {
-        dt2_fit_set_driver(drv);
+        dt2_tensor_opts o = DT2_TENSOR_OPTS_INIT;
+        o.driver = drv;
         for (e = 0; e < m->ne; e++) {
             dt2_patch p;
             dt2_fit fit;
             const double *a = m->pos + 3 * m->ev[2 * e], *q = m->pos + 3 * m->ev[2 * e + 1];
             double ux = q[0] - a[0], uy = q[1] - a[1], L = hypot(ux, uy), S11, S12, S22, c2, s2;
-            assert_true(dt2_fit_edge(m, e, al, &p, &fit, res) >= 0);
+            assert_true(dt2_fit_edge(m, e, al, &o, &p, &fit, res) >= 0);
             for (k = 0; k < p.ne; k++) assert_true(fabs(res[k]) < 1e-13);
             ux /= L; uy /= L;
             /* sym(A) in the frame (u, Ju): R^t S R */
@@ -109,7 +110,6 @@ static void test_fit_linear(void **state)
             assert_true(fit.rcond > 0 && fit.rcond <= 1);
         }
     }
-    dt2_fit_set_driver(DT2_FIT_HOUSEHOLDER);
     free(al); dt2_mesh_free(&m);
 }
 
@@ -126,11 +126,12 @@ static void test_drivers_agree(void **state)
     for (e = 0; e < m->ne; e++) {
         dt2_patch p;
         dt2_fit f0, f1, f2;
+        dt2_tensor_opts o = DT2_TENSOR_OPTS_INIT;
         dt2_patch_edge(m, e, 1, &p);
         if (p.ne < 8) continue;
-        dt2_fit_set_driver(DT2_FIT_HOUSEHOLDER); dt2_fit_patch(&p, al, &f0, NULL);
-        dt2_fit_set_driver(DT2_FIT_DGELS); dt2_fit_patch(&p, al, &f1, NULL);
-        dt2_fit_set_driver(DT2_FIT_DGELSS); dt2_fit_patch(&p, al, &f2, NULL);
+        o.driver = DT2_FIT_HOUSEHOLDER; dt2_fit_patch(&p, al, &o, &f0, NULL);
+        o.driver = DT2_FIT_DGELS; dt2_fit_patch(&p, al, &o, &f1, NULL);
+        o.driver = DT2_FIT_DGELSS; dt2_fit_patch(&p, al, &o, &f2, NULL);
         for (k = 0; k < 6; k++) {
             double s = 1 + fabs(f2.v[k]);
             assert_true(fabs(f0.v[k] - f2.v[k]) < 1e-10 * s && fabs(f1.v[k] - f2.v[k]) < 1e-10 * s);
@@ -138,7 +139,6 @@ static void test_drivers_agree(void **state)
         /* Frobenius rcond within a factor 6 of sigma_min / sigma_max */
         assert_true(f0.rcond <= f2.rcond * (1 + 1e-12) && f0.rcond >= f2.rcond / 6.0);
     }
-    dt2_fit_set_driver(DT2_FIT_HOUSEHOLDER);
     free(al); dt2_mesh_free(&m);
 }
 
@@ -162,6 +162,7 @@ static void test_growth_rule(void **state)
     m = tu_mesh_from_arrays("ears", 16, G, 18, GF);
     double *al = malloc(sizeof(double) * m->ne), res[DT2_PATCH_MAXE], al2[5];
     dt2_tensor *T = NULL;
+    dt2_tensor_opts o9 = DT2_TENSOR_OPTS_INIT;
     dt2_patch p;
     dt2_fit fit;
     int e, f, k, ncorner = 0, ng;
@@ -176,28 +177,27 @@ static void test_growth_rule(void **state)
         ncorner++;
         dt2_patch_face(m, f, 1, &p);
         assert_true(p.ne < 6);
-        assert_int_equal(dt2_fit_face(m, f, al, &p, &fit, res), DT2_OK);
-        assert_true(fit.grown == 1 && fit.rings >= 2 && p.ne >= 6 && fit.rcond >= dt2_fit_get_rcond_min());
+        assert_int_equal(dt2_fit_face(m, f, al, NULL, &p, &fit, res), DT2_OK);
+        assert_true(fit.grown == 1 && fit.rings >= 2 && p.ne >= 6 && fit.rcond >= 0.02);   /* the default rcond_min */
         for (k = 0; k < p.ne; k++) assert_true(fabs(res[k]) < 1e-13);
         assert_true(fabs(fit.v[2] - 0.5) < 1e-12);          /* sym grad of x dx/1 + y dx + x dy: I/2 + B */
         assert_true(fabs(fabs(fit.v[3]) + fabs(fit.v[4]) - 1.0) < 1e-12 || fit.v[3] * fit.v[3] + fit.v[4] * fit.v[4] > 0.99);
     }
     assert_true(ncorner >= 1);
-    assert_true(dt2_tensor_new(m, al, &T) >= 0);
+    assert_true(dt2_tensor_new(m, al, NULL, &T) >= 0);
     assert_true(T->ngrown >= ncorner);
     ng = T->ngrown;
     dt2_tensor_free(&T);
-    dt2_fit_set_rcond_min(0.9);
-    assert_true(dt2_tensor_new(m, al, &T) >= 0);
+    o9.rcond_min = 0.9;
+    assert_true(dt2_tensor_new(m, al, &o9, &T) >= 0);
     assert_true(T->ngrown > ng && T->ngrown + T->nill >= m->ne + m->nf - 1);
     dt2_tensor_free(&T);
-    dt2_fit_set_rcond_min(0.02);
     for (e = 0; e < 5; e++) {                          /* a linear form: u = (0.3 + x, 2 - y + x) */
         const double *a = m2->pos + 3 * m2->ev[2 * e], *b = m2->pos + 3 * m2->ev[2 * e + 1];
         double x = 0.5 * (a[0] + b[0]), y = 0.5 * (a[1] + b[1]);
         al2[e] = (0.3 + x) * (b[0] - a[0]) + (2 - y + x) * (b[1] - a[1]);
     }
-    assert_int_equal(dt2_fit_edge(m2, 0, al2, &p, &fit, res), DT2_WARN_ILL_PATCH);
+    assert_int_equal(dt2_fit_edge(m2, 0, al2, NULL, &p, &fit, res), DT2_WARN_ILL_PATCH);
     assert_true(fit.rcond < 1e-8);
     for (k = 0; k < 6; k++) assert_true(isfinite(fit.v[k]));
     for (k = 0; k < p.ne; k++) assert_true(fabs(res[k]) < 1e-12);   /* rank 4 < 6, yet linear data are met */

@@ -58,7 +58,6 @@ static void test_triplet_to_csr(void **state)
     dt2_triplet *T = dt2_triplet_new(3, 4, 2);
     dt2_csr *A, *At;
     (void)state;
-    dt2_error_set_quiet(1);
     assert_int_equal(dt2_triplet_add(T, 2, 3, 1.5), DT2_OK);
     assert_int_equal(dt2_triplet_add(T, 0, 1, 2.0), DT2_OK);
     assert_int_equal(dt2_triplet_add(T, 2, 0, -1.0), DT2_OK);
@@ -83,7 +82,6 @@ static void test_triplet_to_csr(void **state)
     dt2_csr_free(&A); dt2_triplet_free(&T);
     assert_null(A); assert_null(T);
     dt2_csr_free(NULL); dt2_triplet_free(NULL); dt2_csr_free(&A);   /* NULL-safe */
-    dt2_error_set_quiet(0);
 }
 
 static void test_ops_vs_dense(void **state)
@@ -167,7 +165,6 @@ static void test_chol_not_spd(void **state)
     dt2_chol *C = (dt2_chol *)&d;   /* must be reset to NULL */
     dt2_triplet *T = dt2_triplet_new(2, 3, 1);
     (void)state;
-    dt2_error_set_quiet(1);
     assert_int_equal(dt2_chol_factor(A, &C), DT2_ERR_NUMERIC);
     assert_null(C);
     assert_non_null(strstr(dt2_last_error(), "not positive definite"));
@@ -175,19 +172,16 @@ static void test_chol_not_spd(void **state)
     R = dt2_csr_from_triplet(T);
     assert_int_equal(dt2_chol_factor(R, &C), DT2_ERR_ARG);           /* not square */
     assert_int_equal(dt2_chol_factor(NULL, &C), DT2_ERR_ARG);
-    dt2_error_set_quiet(0);
     dt2_csr_free(&A); dt2_csr_free(&R); dt2_triplet_free(&T);
 }
 
 static void test_error_funnel(void **state)
 {
     (void)state;
-    dt2_error_set_quiet(1);
     assert_int_equal(DT2_ERROR(DT2_ERR_PARSE, "thing %d went %s", 3, "wrong"), DT2_ERR_PARSE);
     assert_string_equal(dt2_last_error(), "thing 3 went wrong");
     assert_int_equal(DT2_ERROR(DT2_WARN_UNUSED_VERTEX, "just a warning"), DT2_WARN_UNUSED_VERTEX);
     assert_string_equal(dt2_last_error(), "just a warning");
-    dt2_error_set_quiet(0);
 }
 
 int main(void)

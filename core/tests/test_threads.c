@@ -1,8 +1,10 @@
-/* test_threads.c: the covariant operator R = M^K(alpha) - 1/2 M^(d1 alpha) is bitwise the same for 1 and 2 threads. */
+/* test_threads.c: the covariant operator R = M^K(alpha) - 1/2 M^(d1 alpha) is bitwise the same for 1 and 2 threads;
+ * an error raised inside the parallel pass reaches the caller's thread with its status and message. */
 #include <setjmp.h>
 #include <stdarg.h>
 #include <stddef.h>
 #include <stdint.h>
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 #include <cmocka.h>
@@ -21,7 +23,7 @@ static void operator_with_threads(const dt2_mesh *m, const double *alpha, int nt
     (void)nthreads;
 #endif
     assert_true(dt2_cov_new(m, &c) >= 0);
-    assert_true(dt2_cov_operator(c, alpha, DT2_VARIANT_FULL, NULL, R) >= 0);
+    assert_true(tu_operator(c, m, alpha, DT2_VARIANT_FULL, R) >= 0);
     *ngrown = dt2_cov_timings(c)->ngrown;
     dt2_cov_free(&c);
 }
@@ -53,10 +55,89 @@ static void test_thread_count_invariance(void **state)
     }
 }
 
+/* What the handler saw: calls, last status and message, and whether every call
+ * ran on the caller's thread outside any parallel region. */
+typedef struct { int calls, status, on_caller; char msg[DT2_MSG_MAX]; } seen_t;
+
+static void record(int status, const char *file, int line, const char *msg, void *data)
+{
+    seen_t *s = data;
+    (void)file; (void)line;
+    s->calls++;
+    s->status = status;
+    snprintf(s->msg, sizeof s->msg, "%s", msg);
+#ifdef _OPENMP
+    if (omp_in_parallel() || omp_get_thread_num() != 0) s->on_caller = 0;
+#endif
+}
+
+/* Force the fit of edge patch e to fail (test_fail_edge) inside the parallel
+ * first pass, on 1 and 2 threads, with a stale message already recorded: the
+ * caller gets DT2_ERR_NUMERIC, the message naming edge e, in its own context,
+ * and its handler runs once on its thread.  Same through dt2_cov_derivative. */
+static void test_error_in_parallel_pass(void **state)
+{
+    dt2_mesh *m = tu_mesh_disk(24, 0.25, 0, 74);
+    tu_rng r;
+    double *alpha, *w;
+    dt2_cov *c = NULL;
+    int nt, k;
+    (void)state;
+    tu_rng_seed(&r, 75);
+    alpha = tu_rng_vector(&r, m->ne);
+    w = malloc(sizeof(double) * (size_t)m->ne);
+    assert_true(dt2_cov_new(m, &c) >= 0);
+    for (nt = 1; nt <= 2; nt++)
+        for (k = 0; k < 4; k++) {
+            int e = k * (m->ne - 1) / 3;                  /* first, inner and last chunks */
+            dt2_common cm = DT2_COMMON_INIT, *prev;
+            dt2_tensor_opts o = DT2_TENSOR_OPTS_INIT;
+            dt2_tensor *T = (dt2_tensor *)&cm;            /* must come back NULL */
+            seen_t seen = {0, 0, 1, ""};
+            char want[64];
+#ifdef _OPENMP
+            omp_set_num_threads(nt);
+#endif
+            snprintf(want, sizeof want, "edge %d: forced failure", e);
+            o.test_fail_edge = e;
+            cm.handler = record;
+            cm.handler_data = &seen;
+            prev = dt2_common_attach(&cm);
+            DT2_ERROR(DT2_ERR_IO, "a stale message");
+            seen.calls = 0;
+            assert_int_equal(dt2_tensor_new(m, alpha, &o, &T), DT2_ERR_NUMERIC);
+            assert_null(T);
+            assert_int_equal(cm.status, DT2_ERR_NUMERIC);
+            assert_non_null(strstr(cm.msg, want));
+            assert_string_equal(dt2_last_error(), cm.msg);
+            assert_int_equal(seen.calls, 1);
+            assert_int_equal(seen.status, DT2_ERR_NUMERIC);
+            assert_string_equal(seen.msg, cm.msg);
+            assert_true(seen.on_caller);
+            assert_int_equal(dt2_cov_derivative(c, alpha, alpha, &o, NULL, w), DT2_ERR_NUMERIC);
+            assert_non_null(strstr(dt2_last_error(), want));
+            assert_int_equal(seen.calls, 2);
+            dt2_common_attach(prev);
+        }
+    /* silent by default: no context attached, the record is still kept */
+    {
+        dt2_tensor_opts o = DT2_TENSOR_OPTS_INIT;
+        dt2_tensor *T = NULL;
+        o.test_fail_edge = 0;
+        assert_int_equal(dt2_tensor_new(m, alpha, &o, &T), DT2_ERR_NUMERIC);
+        assert_non_null(strstr(dt2_last_error(), "edge 0: forced failure"));
+        assert_int_equal(dt2_last_status(), DT2_ERR_NUMERIC);
+    }
+    dt2_cov_free(&c);
+    free(alpha); free(w);
+    dt2_mesh_free(&m);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_thread_count_invariance),
+        cmocka_unit_test(test_error_in_parallel_pass),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

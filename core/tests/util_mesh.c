@@ -239,3 +239,38 @@ const char *tu_data_path(char *buf, size_t size, const char *rel)
     snprintf(buf, size, "%s/%s", d && *d ? d : "tests/data", rel);
     return buf;
 }
+
+const dt2_tensor_opts *tu_opts(int variant)
+{
+    static dt2_tensor_opts o;
+    dt2_tensor_opts_default(&o);
+    o.variant = variant;
+    return &o;
+}
+
+dt2_tensor *tu_tensor(const dt2_mesh *m, const double *alpha, int variant)
+{
+    dt2_tensor *T = NULL;
+    assert_true(dt2_tensor_new(m, alpha, tu_opts(variant), &T) >= 0);
+    return T;
+}
+
+int tu_operator(dt2_cov *c, const dt2_mesh *m, const double *alpha, int variant, dt2_csr **R)
+{
+    dt2_tensor *T = NULL;
+    int st = dt2_tensor_new(m, alpha, tu_opts(variant), &T);
+    if (st >= 0) st = dt2_cov_operator(c, T, R);
+    dt2_tensor_free(&T);
+    return st;
+}
+
+int tu_lie_bracket(dt2_cov *c, const dt2_mesh *m, const double *alpha, const double *beta,
+                   int variant, double *gamma)
+{
+    dt2_tensor *Ta = NULL, *Tb = NULL;
+    int st = dt2_tensor_new(m, alpha, tu_opts(variant), &Ta);
+    if (st >= 0) st = dt2_tensor_new(m, beta, tu_opts(variant), &Tb);
+    if (st >= 0) st = dt2_lie_bracket(c, Ta, Tb, gamma);
+    dt2_tensor_free(&Ta); dt2_tensor_free(&Tb);
+    return st;
+}

@@ -47,6 +47,18 @@ dt2_mesh *tu_mesh_paraboloid(int n, double jitter, int obtuse, double curv, uint
 dt2_mesh *tu_mesh_sphere_cap(int n, double jitter, int obtuse, double cap, uint64_t seed);
 dt2_mesh *tu_mesh_icosphere(int level, double jitter, uint64_t seed);
 
+/* Tensor options: the defaults with this variant (a static copy per call site's
+ * use; the tests are single-threaded). */
+const dt2_tensor_opts *tu_opts(int variant);
+/* dt2_tensor_new that asserts status >= 0 (cmocka) and returns the tensor. */
+dt2_tensor *tu_tensor(const dt2_mesh *m, const double *alpha, int variant);
+/* R = operator of alpha (both passes); returns the status of dt2_cov_operator. */
+int tu_operator(dt2_cov *c, const dt2_mesh *m, const double *alpha, int variant, dt2_csr **R);
+/* gamma = [alpha, beta] through the tensors of alpha and beta; returns the
+ * first negative status, else that of dt2_lie_bracket. */
+int tu_lie_bracket(dt2_cov *c, const dt2_mesh *m, const double *alpha, const double *beta,
+                   int variant, double *gamma);
+
 /* Path of a file under tests/data ($DT2_DATA overrides); returns buf. */
 const char *tu_data_path(char *buf, size_t size, const char *rel);
 

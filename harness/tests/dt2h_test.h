@@ -38,7 +38,7 @@ static inline dt2h_case *test_case_load(const char *path)
 {
     dt2h_case *c = NULL;
     int st = dt2h_case_load(path, &c);
-    if (st != DT2_OK) print_error("%s: %s\n", path, dt2h_last_error());
+    if (st != DT2_OK) print_error("%s: %s\n", path, dt2_last_error());
     assert_int_equal(st, DT2_OK);
     return c;
 }

@@ -59,7 +59,7 @@ static void test_fig7_set(void **state)
         dt2h_case *c = NULL;
         snprintf(path, sizeof path, "cases/%s.ini", T[i].file);
         int st = dt2h_case_load(path, &c);
-        if (st != DT2_OK) print_error("%s: %s\n", path, dt2h_last_error());
+        if (st != DT2_OK) print_error("%s: %s\n", path, dt2_last_error());
         assert_int_equal(st, DT2_OK);
         assert_non_null(c);
         assert_string_equal(c->name, T[i].file);
@@ -99,7 +99,6 @@ static void test_bad_files(void **state)
          "bad_sphere_coordinate_dphi.ini: omega disagrees with nabla_beta alpha at (theta,phi) = "},
         {"no_such_file.ini", "no_such_file.ini: cannot open"},
     };
-    dt2h_error_set_quiet(1);
     for (size_t i = 0; i < sizeof T / sizeof T[0]; i++) {
         char path[128];
         dt2h_case *c = (dt2h_case *)&path; /* must be reset to NULL */
@@ -108,19 +107,17 @@ static void test_bad_files(void **state)
         if (st >= 0) print_error("%s was accepted\n", path);
         assert_true(st < 0);
         assert_null(c);
-        assert_contains(dt2h_last_error(), T[i].msg);
-        assert_null(strchr(dt2h_last_error(), '\n')); /* one line */
+        assert_contains(dt2_last_error(), T[i].msg);
+        assert_null(strchr(dt2_last_error(), '\n')); /* one line */
     }
-    dt2h_error_set_quiet(0);
 }
 
 static void test_wrong_omega_message(void **state)
 {
     (void)state;
     dt2h_case *c = NULL;
-    dt2h_error_set_quiet(1);
     assert_true(dt2h_case_load(DATA "bad_omega_transposed.ini", &c) < 0);
-    const char *m = dt2h_last_error();
+    const char *m = dt2_last_error();
     assert_contains(m, "case " DATA "bad_omega_transposed.ini: omega disagrees");
     assert_contains(m, "|diff| = ");
     assert_contains(m, ", tolerance 1.000e-09");
@@ -128,7 +125,6 @@ static void test_wrong_omega_message(void **state)
     assert_int_equal(dt2h_case_parse(DATA "bad_omega_transposed.ini", &c), DT2_OK);
     assert_true(dt2h_case_check(c, 1e-9) < 0);
     dt2h_case_free(&c);
-    dt2h_error_set_quiet(0);
 }
 
 static void test_small_perturbation_refused(void **state)
@@ -145,12 +141,10 @@ static void test_small_perturbation_refused(void **state)
     assert_int_equal(dt2h_case_load(p, &c), DT2_OK);
     dt2h_case_free(&c);
     remove(p);
-    dt2h_error_set_quiet(1);
     p = tmpfile_with(bad);
     assert_true(dt2h_case_load(p, &c) < 0);
-    assert_contains(dt2h_last_error(), "|diff| = 1.000e-06");
+    assert_contains(dt2_last_error(), "|diff| = 1.000e-06");
     remove(p);
-    dt2h_error_set_quiet(0);
 }
 
 static void test_comments_and_user_case(void **state)
@@ -200,7 +194,6 @@ static void test_generated_errors(void **state)
          "[alpha]\nx = 1 +\ny = 1\n[beta]\nx=1\ny=1\n[omega]\nx=0\ny=0\n",
          ":8: [alpha] x: cannot parse expression '1 +'"},
     };
-    dt2h_error_set_quiet(1);
     for (size_t i = 0; i < sizeof T / sizeof T[0]; i++) {
         dt2h_case *c = NULL;
         const char *p = tmpfile_with(T[i].text);
@@ -208,11 +201,10 @@ static void test_generated_errors(void **state)
         if (st >= 0) print_error("case %zu accepted\n", i);
         assert_true(st < 0);
         assert_null(c);
-        assert_contains(dt2h_last_error(), p);
-        assert_contains(dt2h_last_error(), T[i].msg);
+        assert_contains(dt2_last_error(), p);
+        assert_contains(dt2_last_error(), T[i].msg);
         remove(p);
     }
-    dt2h_error_set_quiet(0);
 }
 
 static void test_long_line(void **state)
@@ -223,12 +215,10 @@ static void test_long_line(void **state)
     for (int k = 0; k < 120; k++) n += snprintf(text + n, sizeof text - (size_t)n, "+x");
     snprintf(text + n, sizeof text - (size_t)n, "\n");
     dt2h_case *c = NULL;
-    dt2h_error_set_quiet(1);
     const char *p = tmpfile_with(text);
     assert_true(dt2h_case_load(p, &c) < 0);
-    assert_contains(dt2h_last_error(), ":4: line too long");
+    assert_contains(dt2_last_error(), ":4: line too long");
     remove(p);
-    dt2h_error_set_quiet(0);
 }
 
 int main(void)

@@ -186,9 +186,7 @@ static void test_sphere_nearly_unit(void **state)
     for (int k = 0; k < 3; k++) pos[k] *= 1.0 + 1e-4;
     dt2_mesh *far = NULL;
     assert_true(dt2_mesh_build("far", m->nv, pos, m->nf, m->fv, &far) >= 0);
-    dt2h_error_set_quiet(1);
     assert_true(dt2h_mesh_check(c, far, "far.off") < 0);
-    dt2h_error_set_quiet(0);
     dt2h_case_free(&c);
     free(I);
     free(pos);
@@ -209,10 +207,8 @@ static void test_nonfinite_refused(void **state)
     (void)state;
     dt2_mesh *m = testmesh_grid(4, 0.0);
     double *I = malloc(sizeof(double) * (size_t)m->ne);
-    dt2h_error_set_quiet(1);
     assert_true(dt2h_edge_integrals(m, 0, nan_field, NULL, I) < 0);
-    assert_non_null(strstr(dt2h_last_error(), "not finite"));
-    dt2h_error_set_quiet(0);
+    assert_non_null(strstr(dt2_last_error(), "not finite"));
     free(I);
     dt2_mesh_free(&m);
 }
@@ -320,14 +316,12 @@ static void test_metrics_perturbed(void **state)
     assert_true(memcmp(&E2[1], &F2, sizeof F2) == 0);
     free(w2);
     /* NaN in omega_h, or a zero exact omega: an error, never a number */
-    dt2h_error_set_quiet(1);
     wh[5] = NAN;
     assert_true(dt2h_errors_compute(m, M, wh, we, 0, lin_field, NULL, &E) < 0);
-    assert_non_null(strstr(dt2h_last_error(), "omega_h is not finite on edge 5"));
+    assert_non_null(strstr(dt2_last_error(), "omega_h is not finite on edge 5"));
     for (int e = 0; e < ne; e++) we[e] = wh[e] = 0.0;
     assert_true(dt2h_errors_compute(m, M, wh, we, 0, lin_field, NULL, &E) < 0);
-    assert_non_null(strstr(dt2h_last_error(), "undefined"));
-    dt2h_error_set_quiet(0);
+    assert_non_null(strstr(dt2_last_error(), "undefined"));
     dt2_csr_free(&M);
     free(we);
     free(wh);
@@ -389,12 +383,10 @@ static void test_mesh_check(void **state)
     dt2_mesh *g = testmesh_grid(3, 0.0), *s = testmesh_icosphere(1);
     assert_int_equal(dt2h_mesh_check(cp, g, "g.off"), DT2_OK);
     assert_int_equal(dt2h_mesh_check(cs, s, "s.off"), DT2_OK);
-    dt2h_error_set_quiet(1);
     assert_true(dt2h_mesh_check(cp, s, "s.off") < 0);
-    assert_non_null(strstr(dt2h_last_error(), "mesh s.off: not planar"));
+    assert_non_null(strstr(dt2_last_error(), "mesh s.off: not planar"));
     assert_true(dt2h_mesh_check(cs, g, "g.off") < 0);
-    assert_non_null(strstr(dt2h_last_error(), "mesh g.off: vertex 0 is not on the unit sphere"));
-    dt2h_error_set_quiet(0);
+    assert_non_null(strstr(dt2_last_error(), "mesh g.off: vertex 0 is not on the unit sphere"));
     dt2_mesh_free(&g);
     dt2_mesh_free(&s);
     dt2h_case_free(&cp);

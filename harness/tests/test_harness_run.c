@@ -15,7 +15,7 @@
 static void run(const dt2h_case *c, const dt2_mesh *m, int mask, dt2h_row *rows, int *n)
 {
     int st = dt2h_run(c, m, "test mesh", NULL, 3, 0.5, mask, rows, n);
-    if (st != DT2_OK) print_error("%s\n", dt2h_last_error());
+    if (st != DT2_OK) print_error("%s\n", dt2_last_error());
     assert_int_equal(st, DT2_OK);
 }
 
@@ -99,12 +99,10 @@ static void test_mismatch_refused(void **state)
     dt2_mesh *g = testmesh_grid(4, 0.0);
     dt2h_row rows[3];
     int n = 5;
-    dt2h_error_set_quiet(1);
     assert_true(dt2h_run(c, g, "grid.off", "x", -1, 0.0, 7, rows, &n) < 0);
     assert_int_equal(n, 0);
-    assert_non_null(strstr(dt2h_last_error(), "mesh grid.off: vertex 0 is not on the unit sphere"));
+    assert_non_null(strstr(dt2_last_error(), "mesh grid.off: vertex 0 is not on the unit sphere"));
     assert_true(dt2h_run(c, g, "grid.off", "x", -1, 0.0, 0, rows, &n) < 0);
-    dt2h_error_set_quiet(0);
     dt2_mesh_free(&g);
     dt2h_case_free(&c);
 }
@@ -221,7 +219,6 @@ static void test_region_errors_add_up(void **state)
 
 int main(void)
 {
-    dt2_error_set_quiet(1);
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_linear_alpha_variants_agree),
         cmocka_unit_test(test_errors_fall_with_h),

@@ -1,0 +1,155 @@
+/* tensor.c: the discrete 2-tensor nabla alpha of a 1-form (Sec. 4): the first pass, in parallel over
+ * edge and face patches -- least-squares fit (mean tensor, Sec. 4.2) and Dirac residual profiles (Sec. 4.3). */
+#include <string.h>
+#include "tensor_internal.h"
+
+void dt2_tensor_opts_default(dt2_tensor_opts *o)
+{
+    dt2_tensor_opts d = DT2_TENSOR_OPTS_INIT;
+    if (o) *o = d;
+}
+
+int dt2_tensor_opts_check(const dt2_tensor_opts *o)
+{
+    if (!o) return DT2_ERROR(DT2_ERR_ARG, "tensor options: NULL");
+    if (o->variant != DT2_VARIANT_FULL && o->variant != DT2_VARIANT_MEAN && o->variant != DT2_VARIANT_ORACLE)
+        return DT2_ERROR(DT2_ERR_ARG, "tensor options: unknown variant %d", o->variant);
+    if (o->driver < DT2_FIT_HOUSEHOLDER || o->driver > DT2_FIT_DGELSS)
+        return DT2_ERROR(DT2_ERR_ARG, "tensor options: unknown fit driver %d", o->driver);
+    if (!(o->rcond_min >= 0 && o->rcond_min < 1))
+        return DT2_ERROR(DT2_ERR_ARG, "tensor options: rcond_min %g outside [0, 1)", o->rcond_min);
+    if (o->max_rings < 1) return DT2_ERROR(DT2_ERR_ARG, "tensor options: max_rings %d < 1", o->max_rings);
+    if (o->growth != DT2_GROW_RINGS)
+        return DT2_ERROR(DT2_ERR_ARG, "tensor options: unknown growth rule %d", o->growth);
+    return DT2_OK;
+}
+
+void dt2_tensor_free(dt2_tensor **T)
+{
+    if (!T || !*T) return;
+    free((*T)->efit); free((*T)->ffit); free((*T)->eprof); free((*T)->fprof);
+    free((*T)->curl); free((*T)->blk); free((*T)->alpha);
+    free(*T); *T = NULL;
+}
+
+/* Normal-jump profiles of the patch residual on the three edges of face F
+ * (patch face index kF), at F's corners (c+1, c+2): t[2c], t[2c+1].  Every
+ * face across an edge of F must be a ring-1 face of p (true for the butterfly
+ * of an edge of F and for the face patch of F).  Boundary edges: t = 0. */
+static void dt2_tensor_profiles(const dt2_mesh *m, const dt2_patch *p, const double *res, int kF, double t[6])
+{
+    int F = p->f[kF], c;
+    for (c = 0; c < 3; c++) {
+        int E = m->fe[3 * F + c], s, X, kX, cX, d;
+        double A[3], u[2];
+        t[2 * c] = t[2 * c + 1] = 0.0;
+        if (m->ef[2 * E] < 0 || m->ef[2 * E + 1] < 0) continue;   /* Neumann */
+        for (s = 0; s < 2; s++) {
+            X = m->ef[2 * E + s];
+            if (X == F) kX = kF;
+            else for (kX = 0; kX < p->nring1 && p->f[kX] != X; kX++) ;
+            cX = m->ec[2 * E + s];
+            for (d = 0; d < 3; d++) A[d] = m->fsgn[3 * X + d] * res[p->fle[3 * kX + d]];
+            dt2_dirac_trace(m, X, cX, A, u);
+            if (X == F) { t[2 * c] += u[0]; t[2 * c + 1] += u[1]; }
+            else { t[2 * c] += u[1]; t[2 * c + 1] += u[0]; }   /* X runs E the other way */
+        }
+    }
+}
+
+/* Edge patch of e: fit, and (full) the profiles on the edges of its two faces. */
+static int dt2_tensor_edge(const dt2_mesh *m, int e, const dt2_tensor_opts *o, dt2_tensor *T)
+{
+    dt2_patch p;
+    double res[DT2_PATCH_MAXE];
+    int st = dt2_fit_edge(m, e, T->alpha, o, &p, T->efit + e, res), s;
+    if (st < 0 || !T->eprof) return st;
+    for (s = 0; s < 2; s++) {
+        int F = m->ef[2 * e + s], kF;
+        double *t = T->eprof + 12 * (size_t)e + 6 * s;
+        if (F < 0) { memset(t, 0, 6 * sizeof(double)); continue; }
+        for (kF = 0; kF < p.nring1 && p.f[kF] != F; kF++) ;
+        dt2_tensor_profiles(m, &p, res, kF, t);
+    }
+    return st;
+}
+
+/* Face patch of f: fit, (d1 alpha)_f, and (full) the profiles on f's edges. */
+static int dt2_tensor_face(const dt2_mesh *m, int f, const dt2_tensor_opts *o, dt2_tensor *T)
+{
+    dt2_patch p;
+    double res[DT2_PATCH_MAXE], A[3];
+    int st = dt2_fit_face(m, f, T->alpha, o, &p, T->ffit + f, res);
+    dt2_ti_local(m, T->alpha, f, A);
+    T->curl[f] = A[0] + A[1] + A[2];
+    if (st < 0 || !T->fprof) return st;
+    dt2_tensor_profiles(m, &p, res, 0, T->fprof + 6 * (size_t)f);
+    return st;
+}
+
+static int dt2_tensor_alloc(const dt2_mesh *m, const double *alpha, int full, dt2_tensor **out)
+{
+    dt2_tensor *T = calloc(1, sizeof *T);
+    if (!T) return DT2_ERROR(DT2_ERR_NOMEM, "tensor_new: out of memory");
+    T->ne = m->ne; T->nf = m->nf;
+    T->variant = full ? DT2_VARIANT_FULL : DT2_VARIANT_MEAN;
+    T->efit = dt2_calloc((size_t)m->ne, sizeof(dt2_fit));
+    T->ffit = dt2_calloc((size_t)m->nf, sizeof(dt2_fit));
+    T->curl = dt2_malloc((size_t)m->nf, sizeof(double));
+    T->alpha = dt2_malloc((size_t)m->ne, sizeof(double));
+    if (full) {
+        T->eprof = dt2_malloc((size_t)12 * m->ne, sizeof(double));
+        T->fprof = dt2_malloc((size_t)6 * m->nf, sizeof(double));
+    }
+    *out = T;
+    if (!T->efit || !T->ffit || !T->curl || !T->alpha || (full && (!T->eprof || !T->fprof)))
+        return DT2_ERROR(DT2_ERR_NOMEM, "tensor_new: out of memory");
+    memcpy(T->alpha, alpha, (size_t)m->ne * sizeof(double));
+    return DT2_OK;
+}
+
+int dt2_tensor_new(const dt2_mesh *m, const double *alpha, const dt2_tensor_opts *o, dt2_tensor **out)
+{
+    dt2_tensor_opts def = DT2_TENSOR_OPTS_INIT;
+    dt2_tensor *T = NULL;
+    dt2_par_err pe;
+    double t0 = dt2_now();
+    int status, ngrown = 0, nill = 0, e, f;
+    /* check inputs */
+    if (!out) return DT2_ERROR(DT2_ERR_ARG, "tensor_new: NULL output");
+    *out = NULL;
+    if (!m || !alpha) return DT2_ERROR(DT2_ERR_ARG, "tensor_new: NULL argument");
+    if (!o) o = &def;
+    if ((status = dt2_tensor_opts_check(o)) < 0) return status;
+    if (o->variant == DT2_VARIANT_ORACLE)
+        return DT2_ERROR(DT2_ERR_ARG, "tensor_new: the oracle variant is built by dt2_tensor_oracle");
+    status = dt2_tensor_alloc(m, alpha, o->variant == DT2_VARIANT_FULL, &T);
+    if (status < 0) goto done;
+    dt2_par_init(&pe);
+    DT2_OMP("omp parallel for schedule(dynamic, 256) reduction(+:ngrown, nill)")
+    for (e = 0; e < m->ne; e++) {
+        int st;
+        dt2_par_begin();
+        st = dt2_tensor_edge(m, e, o, T);
+        dt2_par_end(&pe, e, st);
+        if (st < 0) continue;
+        ngrown += T->efit[e].grown; nill += st > 0;
+    }
+    DT2_OMP("omp parallel for schedule(dynamic, 256) reduction(+:ngrown, nill)")
+    for (f = 0; f < m->nf; f++) {
+        int st;
+        dt2_par_begin();
+        st = dt2_tensor_face(m, f, o, T);
+        dt2_par_end(&pe, (long)m->ne + f, st);
+        if (st < 0) continue;
+        ngrown += T->ffit[f].grown; nill += st > 0;
+    }
+    T->ngrown = ngrown; T->nill = nill;
+    T->seconds = dt2_now() - t0;
+    status = dt2_par_raise(&pe);
+    if (status == DT2_OK && nill > 0) status = DT2_WARN_ILL_PATCH;
+done:
+    if (status < 0) dt2_tensor_free(&T);
+    *out = T;
+    return status;
+}

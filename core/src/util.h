@@ -1,0 +1,70 @@
+/* util.h: internal utilities of the library (not installed): monotonic clock,
+ * allocation helpers, mesh navigation, errors of parallel regions. */
+#ifndef DT2_UTIL_H
+#define DT2_UTIL_H
+#include <stdlib.h>
+#include "dt2.h"
+
+#ifdef _OPENMP
+#define DT2_OMP(clauses) _Pragma(clauses)
+#else
+#define DT2_OMP(clauses)
+#endif
+
+
+/* malloc / calloc of n elements of `size` bytes, n = 0 allocating one (so an
+ * empty mesh never looks like a failure); NULL on overflow or exhaustion. */
+static inline void *dt2_malloc(size_t n, size_t size)
+{
+    if (n == 0) n = 1;
+    if (size && n > (size_t)-1 / size) return NULL;
+    return malloc(n * size);
+}
+static inline void *dt2_calloc(size_t n, size_t size) { return calloc(n ? n : 1, size); }
+
+/* ---- mesh navigation ---- */
+/* Corner (0..2) of global vertex v in face f, -1 if absent. */
+static inline int dt2_nav_corner(const dt2_mesh *m, int f, int v)
+{
+    int c;
+    for (c = 0; c < 3; c++) if (m->fv[3 * f + c] == v) return c;
+    return -1;
+}
+/* The face across edge e from face f (-1 if none). */
+static inline int dt2_nav_other_face(const dt2_mesh *m, int e, int f)
+{
+    return m->ef[2 * e] == f ? m->ef[2 * e + 1] : m->ef[2 * e];
+}
+/* The edge of face f joining vertices a and b, -1 if none. */
+static inline int dt2_nav_face_edge(const dt2_mesh *m, int f, int a, int b)
+{
+    int c;
+    for (c = 0; c < 3; c++) {
+        int E = m->fe[3 * f + c];
+        if ((m->ev[2 * E] == a && m->ev[2 * E + 1] == b) || (m->ev[2 * E] == b && m->ev[2 * E + 1] == a)) return E;
+    }
+    return -1;
+}
+
+/* ---- errors raised inside a parallel loop (error.c) ----
+ * Each item of a parallel loop runs between dt2_par_begin() and
+ * dt2_par_end(pe, item, st): a DT2_ERROR raised meanwhile is only recorded in
+ * the thread's scratch record; dt2_par_end keeps the failure of the lowest item
+ * (so the message does not depend on the thread count), and after the loop the
+ * caller's thread calls dt2_par_raise(pe), which records it in the caller's
+ * context and runs its handler once.  Same behaviour with 1 thread or without
+ * OpenMP. */
+typedef struct {
+    long item;        /* lowest failed item, -1 if none */
+    dt2_common rec;   /* its status, message and place */
+} dt2_par_err;
+void dt2_par_init(dt2_par_err *pe);
+void dt2_par_begin(void);
+void dt2_par_end(dt2_par_err *pe, long item, int status);
+int dt2_par_raise(const dt2_par_err *pe);   /* DT2_OK if nothing failed */
+/* error.c's side: leave an item, returning the thread's scratch record; raise a
+ * recorded error again in the current context. */
+const dt2_common *dt2_par_leave(void);
+int dt2_error_reraise(const dt2_common *rec);
+
+#endif
