@@ -52,7 +52,6 @@ int main(int argc, char **argv)
         fprintf(stderr, "usage: covariant MESH.off|MESH.obj\n");
         return 2;
     }
-    dt2_error_set_quiet(1);                  /* we print one line ourselves */
     if (dt2_mesh_read(argv[1], &m) < 0) goto fail;
     if (!m->planar) {
         dt2_error(DT2_ERR_ARG, __FILE__, __LINE__, "%s: the example expects a planar mesh", argv[1]);
@@ -74,7 +73,7 @@ int main(int argc, char **argv)
         exact[e] = -2 * q[0] * q[1] + 2 * p[0] * p[1];   /* d(-2xy) */
     }
     if (dt2_cov_new(m, &cov) < 0) goto fail;
-    if (dt2_cov_derivative(cov, alpha, beta, DT2_VARIANT_FULL, NULL, omega) < 0) goto fail;
+    if (dt2_cov_derivative(cov, alpha, beta, NULL, NULL, omega) < 0) goto fail;   /* default options: full */
     const dt2_csr *M = dt2_cov_mass(cov);
     double nrm = sqrt(mdot(M, omega, omega, tmp)), nex = sqrt(mdot(M, exact, exact, tmp));
     for (int e = 0; e < m->ne; e++) omega[e] -= exact[e];
@@ -85,7 +84,7 @@ int main(int argc, char **argv)
     if (rc) fprintf(stderr, "covariant: the error is not finite\n");
     goto done;
 fail:
-    fprintf(stderr, "covariant: %s\n", dt2_last_error());
+    dt2_error_print(stderr, "covariant");   /* the library is silent: one line, ours */
 done:
     dt2_cov_free(&cov);
     dt2_mesh_free(&m);

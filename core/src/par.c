@@ -13,7 +13,7 @@ void dt2_par_end(dt2_par_err *pe, long item, int status)
 {
     const dt2_common *w = dt2_par_leave();
     if (status >= 0) return;
-    DT2_OMP("omp critical(dt2_par_end)")
+    DT2_OMP("omp critical")
     {
         if (pe->item < 0 || item < pe->item) {   /* the lowest item: same message on any thread count */
             int ours = w->status == status;      /* else the item failed without a message */
