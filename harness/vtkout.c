@@ -36,7 +36,7 @@ int dt2h_vtk_path(const char *dir, const dt2h_case *c, const char *mesh_path, ch
     if (bl > 4 && !strcmp(base + bl - 4, ".off")) bl -= 4;
     else if (bl > 4 && !strcmp(base + bl - 4, ".obj")) bl -= 4;
     int k = snprintf(buf, n, "%s/%s_%.*s.vtk", dir, c->name, (int)bl, base);
-    if (k < 0 || (size_t)k >= n) return dt2h_error(DT2_ERR_ARG, "--vtk %s: path too long", dir);
+    if (k < 0 || (size_t)k >= n) return DT2_ERROR(DT2_ERR_ARG, "--vtk %s: path too long", dir);
     return DT2_OK;
 }
 
@@ -65,12 +65,12 @@ int dt2h_write_vtk(const dt2h_case *c, const dt2_mesh *m, const char *mesh_path,
     dt2_cov *cov = NULL;
     dt2_vtk_array a[12];
     if (mkdir(dir, 0777) != 0 && errno != EEXIST)
-        return dt2h_error(DT2_ERR_IO, "--vtk %s: cannot create the directory", dir);
+        return DT2_ERROR(DT2_ERR_IO, "--vtk %s: cannot create the directory", dir);
     status = dt2h_vtk_path(dir, c, mesh_path, path, sizeof path);
     if (status != DT2_OK) return status;
     /* alpha, beta, we (ne each); wh x3 (ne); analytic omega, Whitney of wh (3 nf); err x3 (nf) */
     buf = calloc(6 * ne + 6 * nf + 3 * nf + 1, sizeof(double));
-    if (!buf) return dt2h_error(DT2_ERR_NOMEM, "--vtk: out of memory");
+    if (!buf) return DT2_ERROR(DT2_ERR_NOMEM, "--vtk: out of memory");
     double *form[3] = {buf, buf + ne, buf + 2 * ne}, *wh = buf + 3 * ne;
     double *ev = buf + 6 * ne, *wv = ev + 3 * nf, *err = wv + 3 * nf;
     for (int k = 0; status == DT2_OK && k < 3; k++) {
@@ -78,7 +78,7 @@ int dt2h_write_vtk(const dt2h_case *c, const dt2_mesh *m, const char *mesh_path,
         status = dt2h_edge_integrals(m, sphere, dt2h_field_ambient, &F, form[k]);
     }
     if (status == DT2_OK && dt2_cov_new(m, &cov) < 0)
-        status = dt2h_error(DT2_ERR_NUMERIC, "--vtk: %s", dt2_last_error());
+        status = dt2_error_context(DT2_ERR_NUMERIC, "--vtk");
     static const char *const fname[3] = {"alpha", "beta", "omega_exact"};
     for (int k = 0; k < 3; k++) a[na++] = (dt2_vtk_array){fname[k], DT2_VTK_FORM, form[k]};
     analytic_face_vectors(m, sphere, DT2H_OMEGA, c, ev);
@@ -87,8 +87,10 @@ int dt2h_write_vtk(const dt2h_case *c, const dt2_mesh *m, const char *mesh_path,
     for (int v = 0, nv = 0; status == DT2_OK && v < 3; v++) {
         if (!(mask & (1 << v))) continue;
         double *w = wh + (size_t)nv * ne, *er = err + (size_t)nv * nf;
-        if (dt2_cov_derivative(cov, form[0], form[1], v, v == DT2_VARIANT_ORACLE ? &orc : NULL, w) < 0) {
-            status = dt2h_error(DT2_ERR_NUMERIC, "--vtk: %s", dt2_last_error());
+        dt2_tensor_opts o = DT2_TENSOR_OPTS_INIT;
+        o.variant = v;
+        if (dt2_cov_derivative(cov, form[0], form[1], &o, v == DT2_VARIANT_ORACLE ? &orc : NULL, w) < 0) {
+            status = dt2_error_context(DT2_ERR_NUMERIC, "--vtk");
             break;
         }
         dt2_form_face_vectors(m, w, wv);
@@ -103,7 +105,7 @@ int dt2h_write_vtk(const dt2h_case *c, const dt2_mesh *m, const char *mesh_path,
         char title[256];
         snprintf(title, sizeof title, "dt2 harness: case %s, mesh %s", c->name, mesh_path);
         if (dt2_vtk_write(path, m, title, na, a) != DT2_OK)
-            status = dt2h_error(DT2_ERR_IO, "--vtk: %s", dt2_last_error());
+            status = dt2_error_context(DT2_ERR_IO, "--vtk");
     }
     dt2_cov_free(&cov);
     free(buf);
