@@ -9,17 +9,9 @@
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
-#include <time.h>
 #include <cholmod.h>
 #include <arpack/arpack.h>
 #include "dt2.h"
-
-static double hodge_now(void)
-{
-    struct timespec t;
-    clock_gettime(CLOCK_MONOTONIC, &t);
-    return (double)t.tv_sec + 1e-9 * (double)t.tv_nsec;
-}
 
 void dt2_hodge_opts_default(dt2_hodge_opts *o)
 {
@@ -210,7 +202,7 @@ int dt2_hodge1_eigs(const dt2_mesh *m, int nev, const dt2_hodge_opts *opts, doub
     dt2_hodge_stats S0 = {0};
     hodge_solver S;
     dt2_csr *M1 = NULL, *A = NULL;
-    double *resid = NULL, *V = NULL, *workd = NULL, *workl = NULL, area = 0, t0 = hodge_now();
+    double *resid = NULL, *V = NULL, *workd = NULL, *workl = NULL, area = 0, t0 = dt2_now();
     a_int iparam[11] = {0}, ipntr[14] = {0}, info = 0, *select = NULL;
     int status = DT2_OK, n, ncv, lworkl, f;
     memset(&S, 0, sizeof S);
@@ -238,7 +230,7 @@ int dt2_hodge1_eigs(const dt2_mesh *m, int nev, const dt2_hodge_opts *opts, doub
     }
     for (int k = 0; k < n; k++) resid[k] = 1.0 + 0.5 * sin(0.7 * k + 0.3);  /* deterministic start */
     status = solver_factor(&S, A, n);
-    S0.t_factor = hodge_now() - t0;
+    S0.t_factor = dt2_now() - t0;
     if (status == DT2_OK)
         status = arpack_loop(&S, M1, nev, ncv, o.tol, o.maxit, resid, V, workd, workl, lworkl, iparam, ipntr, &S0.nops);
     if (status == DT2_OK) {
@@ -250,7 +242,7 @@ int dt2_hodge1_eigs(const dt2_mesh *m, int nev, const dt2_hodge_opts *opts, doub
     S0.nconv = (int)iparam[4];
     S0.niter = (int)iparam[2];
     S0.shift = o.shift;
-    S0.t_total = hodge_now() - t0;
+    S0.t_total = dt2_now() - t0;
 done:
     if (st) *st = S0;
     solver_free(&S);

@@ -181,7 +181,6 @@ static void test_bad_args(void **state)
     dt2_mesh *m = tu_mesh_icosphere(1, 0.0, 1);
     double lam[4], *X = malloc(4 * m->ne * sizeof(double));
     dt2_hodge_opts o;
-    dt2_error_set_quiet(1);
     assert_int_equal(dt2_hodge1_eigs(m, 0, NULL, lam, X, NULL), DT2_ERR_ARG);
     assert_int_equal(dt2_hodge1_eigs(m, m->ne, NULL, lam, X, NULL), DT2_ERR_ARG);
     assert_int_equal(dt2_hodge1_eigs(NULL, 2, NULL, lam, X, NULL), DT2_ERR_ARG);
@@ -195,7 +194,6 @@ static void test_bad_args(void **state)
     int st = dt2_hodge1_eigs(m, 4, &o, lam, X, NULL);
     assert_true(st == DT2_OK || st == DT2_ERR_NUMERIC);
     if (st != DT2_OK) assert_true(strstr(dt2_last_error(), "ARPACK") != NULL);
-    dt2_error_set_quiet(0);
     free(X);
     dt2_mesh_free(&m);
 }

@@ -307,13 +307,11 @@ static void test_build_large(void **state)
 {
     tu_soup s = tu_soup_square(447, 0.3, 0, 12);
     dt2_mesh *m;
-    struct timespec t0, t1;
     double dt;
     (void)state;
-    clock_gettime(CLOCK_MONOTONIC, &t0);
+    dt = dt2_now();
     m = tu_mesh_from_arrays("big", s.nv, s.pos, s.nf, s.fv);
-    clock_gettime(CLOCK_MONOTONIC, &t1);
-    dt = (double)(t1.tv_sec - t0.tv_sec) + 1e-9 * (double)(t1.tv_nsec - t0.tv_nsec);
+    dt = dt2_now() - dt;
     printf("mesh_build: %d vertices, %d edges, %d faces in %.3f s\n", m->nv, m->ne, m->nf, dt);
     assert_true(m->ne > 600000);
     assert_int_equal(m->nv - m->ne + m->nf, 1);

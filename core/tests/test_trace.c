@@ -142,13 +142,11 @@ static void test_limits(void **state)
     assert_int_equal(dt2_trace(m, z, f0, bc, &o, MAXP, pts, NULL, &n, &why), DT2_OK);
     assert_int_equal(why, DT2_TRACE_ZERO);
     assert_int_equal(n, 1);
-    dt2_error_set_quiet(1);
     double bad[3] = {0.5, 0.6, -0.1};
     assert_int_equal(dt2_trace(m, a, f0, bad, &o, MAXP, pts, NULL, &n, &why), DT2_ERR_ARG);
     assert_int_equal(dt2_trace(m, a, m->nf, bc, &o, MAXP, pts, NULL, &n, &why), DT2_ERR_ARG);
     o.step = 0;
     assert_int_equal(dt2_trace(m, a, f0, bc, &o, MAXP, pts, NULL, &n, &why), DT2_ERR_ARG);
-    dt2_error_set_quiet(0);
     free(a); free(z); free(pts);
     dt2_mesh_free(&m);
 }

@@ -81,7 +81,6 @@ static void test_refusals(void **state)
     double *s = calloc(m->nv, sizeof(double));
     const char *path = "/tmp/dt2_test_vtk_refused.vtk";
     remove(path);
-    dt2_error_set_quiet(1);
     dt2_vtk_array bad_name = {"two words", DT2_VTK_POINT_SCALAR, s};
     assert_int_equal(dt2_vtk_write(path, m, "t", 1, &bad_name), DT2_ERR_ARG);
     dt2_vtk_array bad_kind = {"k", 99, s};
@@ -95,7 +94,6 @@ static void test_refusals(void **state)
     snprintf(tmp, sizeof tmp, "%s.tmp", path);
     assert_true(access(tmp, F_OK) != 0);
     assert_int_equal(dt2_vtk_write("/nonexistent-dir/x.vtk", m, "t", 0, NULL), DT2_ERR_IO);
-    dt2_error_set_quiet(0);
     free(s);
     dt2_mesh_free(&m);
 }
