@@ -97,13 +97,13 @@ static int dump(const dt2_mesh *m, const double S[9], const char *dir)
     M = dt2_mass1(m);
     if (M && dt2_aniso_weights(m, &sf, H) == DT2_OK) L = dt2_aniso_laplacian(m, H);
     if (!M || !L) {
-        fprintf(stderr, "dump-ops: %s\n", dt2_last_error());
+        dt2_error_print(stderr, "dump-ops");
         goto done;
     }
     snprintf(path, sizeof path, "%s/mesh.off", dir);
     snprintf(tmp, sizeof tmp, "%s.tmp", path);
     if (dt2_mesh_write_off(tmp, m) != DT2_OK) {
-        fprintf(stderr, "dump-ops: %s\n", dt2_last_error());
+        dt2_error_print(stderr, "dump-ops");
         remove(tmp);
         goto done;
     }
@@ -149,10 +149,9 @@ int main(int argc, char **argv)
     }
     if (nargs != 2) return usage(stderr, 2);
     dt2_mesh *m = NULL;
-    dt2_error_set_quiet(1);                 /* we print the one line ourselves */
     int status = dt2_mesh_read(args[0], &m);
     if (status < 0) {
-        fprintf(stderr, "dump-ops: %s\n", dt2_last_error());
+        dt2_error_print(stderr, "dump-ops");
         return 1;
     }
     if (status > 0) fprintf(stderr, "dump-ops: warning: %s\n", dt2_last_error());

@@ -164,10 +164,8 @@ static void test_regions_classify(void **state)
         assert_int_equal(in[f], fmin(t, acos(-1.0) - t) >= 0.3);
     }
     assert_true(nin > 0 && nin < s->nf);
-    dt2h_error_set_quiet(1);
     assert_true(dt2h_face_regions(s, 1, -1.0, in, &nin, NULL) < 0);
     assert_true(dt2h_face_regions(s, 1, NAN, in, &nin, NULL) < 0);
-    dt2h_error_set_quiet(0);
     free(in);
     dt2_mesh_free(&s);
 }
