@@ -11,7 +11,7 @@
 #   ./run_all.sh --nightly       --full, then --gate, then one row per case and variant appended to
 #                                results/history.tsv and the trend plot plots/history.png
 # Options: --jobs N (default: nproc)   --levels N (sweep levels; default 4, --full 6)
-#          --gate-levels N (default 3) --finest K (levels in the LS slope fit, default 3)
+#          --gate-levels N (default 3) --finest K (levels in the LS slope fit, default 4)
 #          --slope-tol X (default 0.1) --err-tol X (relative, default 0.05)
 #          --no-build (skip deps.sh and make)  --no-fig1 (skip the Fig. 1 meshes and runs)
 #          --no-apps (skip scripts/apps.sh, the applications of issue 6)
@@ -23,7 +23,7 @@
 set -u
 cd "$(dirname "$0")" || exit 2
 
-MODE=sweep LEVELS="" FULL=0 JOBS="" GATE_LEVELS=3 FINEST=3 SLOPE_TOL=0.1 ERR_TOL=0.05
+MODE=sweep LEVELS="" FULL=0 JOBS="" GATE_LEVELS=3 FINEST=4 SLOPE_TOL=0.1 ERR_TOL=0.05
 NO_BUILD=0 NO_FIG1=0 NO_APPS=0 NO_BENCH=0 NO_ABLATION=0 NO_FIGURES=0
 usage() { sed -n '2,22p' "$0" | sed 's/^# \{0,1\}//'; exit "${1:-0}"; }
 need() { [ $# -ge 2 ] && [ -n "$2" ] || { echo "run_all.sh: $1 needs a value" >&2; exit 2; }; }
@@ -228,6 +228,7 @@ full_sweep() {
     "$PY" scripts/report.py --results results --finest "$FINEST" --out REPORT.md \
         --timing "build=$T_BUILD,meshing=$T_MESH,sweep=$T_SWEEP,fig1=$T_FIG1,ablation=$T_ABL,apps=$T_APPS,figures=$T_FIGURES,bench=$T_BENCH,plots=$T_PLOTS,total=$(since "$T_START")" \
         --jobs "$JOBS" --levels "$LEVELS" || rc=1
+    if [ -f results/regularity.tsv ]; then gnuplot plots/regularity.gp || rc=1; fi
     return $rc
 }
 

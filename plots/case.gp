@@ -4,11 +4,14 @@
 #
 # Variables (set with -e): case (required: the case name), resdir (default "results"),
 # family (default: the case's domain from resdir/cases.tsv; "fig1" for the Fig. 1 runs),
-# out (default "plots/case-<case>"), formats (default "png"). Needs awk.
+# out (default "plots/case-<case>"), formats (default "png"), floor (default 1e-12: errors below
+# it are round-off, drawn at the floor, dotted line "exact"). Needs awk.
 if (!exists("case"))    { print "case.gp: set case='NAME' with -e"; exit status 2 }
 if (!exists("resdir"))  resdir  = "results"
 if (!exists("formats")) formats = "png"
 if (!exists("out"))     out     = "plots/case-".case
+if (!exists("floor"))   floor   = 1e-12
+atfloor(x) = x < floor ? floor : x
 casetab = resdir."/cases.tsv"
 field_of(c, k) = system(sprintf("awk -F'\t' 'NR>1 && $1==\"%s\" {print $%d; exit}' %s", c, k, casetab))
 if (!exists("family"))  family  = field_of(case, 2)
@@ -41,14 +44,18 @@ do for [fmt in formats] {
     set xlabel "mean edge length h"
     set ylabel "relative error"
     stats rows("full") using "h_mean" nooutput name "X"
-    stats rows("oracle") using "err_mass" nooutput name "Y"
+    stats rows("oracle") using (atfloor(column("err_mass"))) nooutput name "Y"
     xa = exp(log(X_min) + 0.55*(log(X_max) - log(X_min))); xb = 2*xa
     ya = Y_min*0.5; yb = 2*ya
     set xrange [X_min/1.25:X_max*1.25]
     set yrange [ya*0.7:*]
     set object 1 polygon from first xa,ya to first xb,ya to first xb,yb to first xa,ya fc rgb "#f0f0f0" fs solid border lc rgb "black"
     set label 1 "slope 1" at first xb*1.05, sqrt(ya*yb) left font ",9"
-    plot for [j=1:3] for [i=1:3] rows(word(variants, j)) using "h_mean":word(metrics, i) \
+    if (Y_min < 1e3*floor) {
+        set arrow 2 from graph 0, first floor to graph 1, first floor nohead dt 3 lc rgb "#808080"
+        set label 2 "floor: exact" at graph 0.02, first floor*1.6 left font ",8" tc rgb "#808080"
+    }
+    plot for [j=1:3] for [i=1:3] rows(word(variants, j)) using "h_mean":(atfloor(column(word(metrics, i)))) \
          with linespoints dt int(word(vdt, j)) lw word(vlw, j) pt 7 ps 0.6 lc rgb word(mcolors, i) \
          title sprintf("%s %s", word(variants, j), word(metrics, i))
     unset output

@@ -7,49 +7,34 @@ Rates are least-squares slopes of log(error) against log(h) over all levels
 ("LS") and between the two finest levels ("last").  Plot data go to
 RESDIR/plotdata/ for plots/apps_*.gp.  Standard library only.
 """
-import csv
 import math
 import os
 import re
 import sys
 
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import rates as _rates  # noqa: E402  (the scripts' shared TSV, slope and table module)
+
+TEXT_COLUMNS = ("mesh", "sigma", "variant", "bc", "case")
+
 
 def read(path):
-    if not os.path.exists(path):
-        return []
-    with open(path) as fp:
-        rows = list(csv.DictReader(fp, delimiter="\t"))
-    for r in rows:
-        for k, v in list(r.items()):
-            try:
-                r[k] = float(v) if any(c in v for c in ".en") and k not in ("mesh", "sigma", "variant", "bc", "case") else int(v)
-            except (TypeError, ValueError):
-                pass
-    return rows
+    """Rows of results/apps/<name>.tsv, numbers parsed; [] if absent."""
+    return _rates.read_table(path, TEXT_COLUMNS)
 
 
 def f(x, fmt="%.3e"):
-    if isinstance(x, (int, float)) and not (isinstance(x, float) and math.isnan(x)):
-        return fmt % x
-    return "n/a"
-
-
-def slope(hs, es):
-    pts = [(math.log(h), math.log(e)) for h, e in zip(hs, es) if h > 0 and e > 0 and not math.isnan(e)]
-    if len(pts) < 2:
-        return float("nan")
-    n = len(pts)
-    mx = sum(p[0] for p in pts) / n
-    my = sum(p[1] for p in pts) / n
-    sxx = sum((p[0] - mx) ** 2 for p in pts)
-    return sum((p[0] - mx) * (p[1] - my) for p in pts) / sxx if sxx > 0 else float("nan")
+    return _rates.fmt(x, fmt, nan="n/a")
 
 
 def rates(rows, key):
+    """(LS slope over all levels, slope between the two finest levels) of log(key) vs log(h).
+    These are absolute errors: no error floor."""
     rows = sorted(rows, key=lambda r: -r["h"])
     hs = [r["h"] for r in rows]
     es = [r[key] for r in rows]
-    return slope(hs, es), slope(hs[-2:], es[-2:]) if len(rows) >= 2 else float("nan")
+    return (_rates.ls_slope(hs, es, 0, floor=0.0),
+            _rates.ls_slope(hs, es, 2, floor=0.0) if len(rows) >= 2 else float("nan"))
 
 
 def ratio_of(sig):
@@ -58,9 +43,7 @@ def ratio_of(sig):
 
 
 def table(head, rows):
-    out = ["| " + " | ".join(head) + " |", "|" + "---|" * len(head)]
-    out += ["| " + " | ".join(str(c) for c in r) + " |" for r in rows]
-    return "\n".join(out)
+    return "\n".join(_rates.md_table(head, rows, ["-"] * len(head)))
 
 
 def write_series(pd, name, pts):

@@ -1,15 +1,28 @@
 #!/usr/bin/env python3
-"""rates.py: convergence rates for the harness TSVs (python3 stdlib only).
+"""rates.py: the scripts' one module for TSV reading, slopes and tables (python3 stdlib only).
 
-Shared helpers (imported by sweep.py, gate.py and report.py):
-  pairwise_rates(h, e)      log(e_l/e_{l+1}) / log(h_l/h_{l+1}) between consecutive levels
-  ls_slope(h, e, k=3)       least-squares slope of log e against log h over the finest k levels
+Shared helpers (imported by sweep.py, gate.py, report.py, verdicts.py and apps_report.py):
+  read_table(path, text)    any TSV with a header: list of dicts, numbers parsed (except `text` columns)
+  read_tsv(path)            the same with every value kept as a string; [] if the file is absent
   read_rows(paths)          rows of harness TSVs (dicts; numeric columns as float)
-  summarize(rows, k)        per case, variant and metric: slope, rates, finest error, ...
+  pairwise_rates(h, e)      log(e_l/e_{l+1}) / log(h_l/h_{l+1}) between consecutive levels
+  ls_fit(h, e, k=3)         least-squares slope of log e against log h over the finest k levels, with
+                            its standard error and 95 % interval (Student t), errors below the floor
+                            counted as exact
+  ls_slope(h, e, k=3)       the slope alone
+  t_quantile(p, df)         quantile of Student's t distribution
+  summarize(rows, k)        per case, variant and metric: slope (+ interval), rates, finest error, ...
+  md_table(head, rows)      a markdown table (list of lines), cells with | escaped
+  fmt(x, spec), fmt_vs(x, thr)   numbers for tables; fmt_vs never rounds x onto or across thr
+
+Error floor: a relative error below ERR_FLOOR (1e-12, about 4500 machine epsilons) is round-off,
+i.e. the case is reproduced exactly at that level.  Such errors give no rate and are left out of
+every fit; a window whose errors are all below the floor is "exact" (slope and interval NaN).
 
 Command line:
   rates.py summary [--finest K] [--tsv OUT.tsv] [--json OUT.json] FILE.tsv...
-      writes the summary table (one row per case, variant and error metric)
+      writes the summary table (one row per case, variant and error metric; slope with its
+      standard error and 95 % interval, "exact" when the window is below the error floor)
   rates.py show [--finest K] [--metric M] FILE.tsv...
       prints the pairwise rates and fitted slope of each case and variant
   rates.py history --summary results/summary.json --out results/history.tsv [--metric M]
@@ -17,8 +30,8 @@ Command line:
       appends one row per case and variant (date commit case family variant metric
       levels finest_k slope err_finest h_finest nv_finest) to the history file
 
-h is the mean edge length (column h_mean). Errors that are zero, negative or not finite
-give no rate (NaN), and are left out of the fit.
+h is the mean edge length (column h_mean). Errors that are below the floor (including zero),
+negative or not finite give no rate (NaN), and are left out of the fit.
 """
 import argparse
 import csv
@@ -42,39 +55,120 @@ METRICS = ["err_mass", "err_l2", "err_edge_l2", "err_edge_max"]
 TIMINGS = ["t_load", "t_patches", "t_assembly", "t_factor", "t_solve"]
 VARIANTS = ["full", "mean", "oracle"]
 DEFAULT_METRIC = "err_mass"
-DEFAULT_FINEST = 3
+DEFAULT_FINEST = 4
+ERR_FLOOR = 1e-12
+CONFIDENCE = 0.95
 NAN = float("nan")
 
 
-def _ok(x):
-    return x is not None and math.isfinite(x) and x > 0.0
+def _ok(x, floor=0.0):
+    return x is not None and math.isfinite(x) and x > floor
 
 
-def pairwise_rates(h, e):
+def is_exact(e, floor=ERR_FLOOR):
+    """A finite error below the floor (round-off: reproduced exactly)."""
+    return e is not None and math.isfinite(e) and e < floor
+
+
+def pairwise_rates(h, e, floor=ERR_FLOOR):
     """Rates between consecutive entries (sorted by level, coarse to fine): len(h)-1 values."""
     out = []
     for i in range(len(h) - 1):
-        if _ok(h[i]) and _ok(h[i + 1]) and _ok(e[i]) and _ok(e[i + 1]) and h[i] != h[i + 1]:
+        if _ok(h[i]) and _ok(h[i + 1]) and _ok(e[i], floor) and _ok(e[i + 1], floor) and h[i] != h[i + 1]:
             out.append(math.log(e[i] / e[i + 1]) / math.log(h[i] / h[i + 1]))
         else:
             out.append(NAN)
     return out
 
 
-def ls_slope(h, e, k=DEFAULT_FINEST):
+def _betacf(a, b, x):
+    """Continued fraction of the incomplete beta function (modified Lentz)."""
+    tiny, c, d = 1e-300, 1.0, 1.0 - (a + b) * x / (a + 1.0)
+    d = 1.0 / (d if abs(d) > tiny else tiny)
+    h = d
+    for m in range(1, 400):
+        for aa in (m * (b - m) * x / ((a - 1.0 + 2 * m) * (a + 2 * m)),
+                   -(a + m) * (a + b + m) * x / ((a + 2 * m) * (a + 1.0 + 2 * m))):
+            d = 1.0 + aa * d
+            d = 1.0 / (d if abs(d) > tiny else tiny)
+            c = 1.0 + aa / c
+            c = c if abs(c) > tiny else tiny
+            h *= d * c
+        if abs(d * c - 1.0) < 1e-15:
+            break
+    return h
+
+
+def _ibeta(a, b, x):
+    """Regularized incomplete beta function I_x(a, b)."""
+    if x <= 0.0:
+        return 0.0
+    if x >= 1.0:
+        return 1.0
+    lb = math.lgamma(a + b) - math.lgamma(a) - math.lgamma(b) + a * math.log(x) + b * math.log(1.0 - x)
+    if x < (a + 1.0) / (a + b + 2.0):
+        return math.exp(lb) * _betacf(a, b, x) / a
+    return 1.0 - math.exp(lb) * _betacf(b, a, 1.0 - x) / b
+
+
+def t_cdf(t, df):
+    """P(T <= t) for Student's t with df degrees of freedom."""
+    tail = 0.5 * _ibeta(0.5 * df, 0.5, df / (df + t * t))
+    return 1.0 - tail if t > 0 else tail
+
+
+def t_quantile(p, df):
+    """t with P(T <= t) = p (0.5 <= p < 1), by bisection (relative accuracy ~1e-12)."""
+    if df < 1 or not 0.5 <= p < 1.0:
+        return NAN
+    lo, hi = 0.0, 1.0
+    while t_cdf(hi, df) < p:
+        hi *= 2.0
+    for _ in range(100):
+        mid = 0.5 * (lo + hi)
+        if t_cdf(mid, df) < p:
+            lo = mid
+        else:
+            hi = mid
+    return 0.5 * (lo + hi)
+
+
+def ls_fit(h, e, k=DEFAULT_FINEST, floor=ERR_FLOOR, conf=CONFIDENCE):
+    """Least-squares fit of log(e) = c + s log(h) over the last k (finest) entries (all if k <= 0).
+
+    Returns {"slope", "se", "lo", "hi", "n", "window", "nexact", "exact"}: n points used (errors
+    below `floor`, non-finite or non-positive ones are left out), window = entries in the window,
+    nexact = how many of them are below the floor, exact = every entry of the window is.  se is
+    the standard error of s (residual variance / Sxx, n - 2 degrees of freedom) and [lo, hi] the
+    two-sided `conf` interval s -/+ t_(n-2) se; with n = 2 there is no standard error (NaN)."""
+    hw, ew = (h[-k:], e[-k:]) if k > 0 else (h, e)
+    pts = [(math.log(a), math.log(b)) for a, b in zip(hw, ew) if _ok(a) and _ok(b, floor)]
+    nexact = sum(1 for b in ew if is_exact(b, floor))
+    out = {"slope": NAN, "se": NAN, "lo": NAN, "hi": NAN, "n": len(pts), "window": len(ew),
+           "nexact": nexact, "exact": bool(ew) and nexact == len(ew)}
+    if len(pts) < 2:
+        return out
+    n = len(pts)
+    mx = sum(p[0] for p in pts) / n
+    my = sum(p[1] for p in pts) / n
+    sxx = sum((p[0] - mx) ** 2 for p in pts)
+    if sxx == 0.0:
+        return out
+    s = sum((p[0] - mx) * (p[1] - my) for p in pts) / sxx
+    out["slope"] = s
+    if n > 2:
+        rss = sum((p[1] - my - s * (p[0] - mx)) ** 2 for p in pts)
+        se = math.sqrt(rss / (n - 2) / sxx)
+        w = t_quantile(0.5 + 0.5 * conf, n - 2) * se
+        out.update(se=se, lo=s - w, hi=s + w)
+    return out
+
+
+def ls_slope(h, e, k=DEFAULT_FINEST, floor=ERR_FLOOR):
     """Least-squares slope of log(e) vs log(h) over the last k (finest) entries.
 
     NaN if fewer than two usable points remain."""
-    pts = [(math.log(a), math.log(b)) for a, b in zip(h[-k:] if k > 0 else h, e[-k:] if k > 0 else e)
-           if _ok(a) and _ok(b)]
-    if len(pts) < 2:
-        return NAN
-    mx = sum(p[0] for p in pts) / len(pts)
-    my = sum(p[1] for p in pts) / len(pts)
-    sxx = sum((p[0] - mx) ** 2 for p in pts)
-    if sxx == 0.0:
-        return NAN
-    return sum((p[0] - mx) * (p[1] - my) for p in pts) / sxx
+    return ls_fit(h, e, k, floor)["slope"]
 
 
 def to_float(s):
@@ -82,6 +176,36 @@ def to_float(s):
         return float(s)
     except (TypeError, ValueError):
         return NAN
+
+
+def _number(v):
+    """int if v reads as one, else float if it reads as one, else v unchanged."""
+    try:
+        return int(v)
+    except (TypeError, ValueError):
+        pass
+    try:
+        return float(v)
+    except (TypeError, ValueError):
+        return v
+
+
+def read_tsv(path):
+    """Rows of a TSV with a header line, values as strings; [] if the file does not exist."""
+    if not os.path.exists(path):
+        return []
+    with open(path, newline="") as f:
+        return list(csv.DictReader(f, delimiter="\t"))
+
+
+def read_table(path, text=()):
+    """read_tsv with numbers parsed (int, else float, else kept), except the columns in `text`."""
+    rows = read_tsv(path)
+    for r in rows:
+        for k, v in list(r.items()):
+            if k not in text:
+                r[k] = _number(v)
+    return rows
 
 
 def read_rows(paths):
@@ -124,10 +248,33 @@ def group(rows):
     return g
 
 
-def fmt(x, spec="%.3f"):
-    if x is None or (isinstance(x, float) and not math.isfinite(x)):
-        return "nan"
+def fmt(x, spec="%.3f", nan="nan"):
+    if x is None or isinstance(x, str) or (isinstance(x, float) and not math.isfinite(x)):
+        return nan
     return spec % x
+
+
+def fmt_vs(x, thr, digits=2, nan="nan"):
+    """x with at least `digits` decimals and as many more as needed (up to 12) so that the printed
+    number compares with thr as x does: 0.8953 against 0.9 prints "0.895", never "0.90"."""
+    if x is None or not math.isfinite(x):
+        return nan
+    for d in range(digits, 13):
+        s = "%.*f" % (d, x)
+        v = float(s)
+        if (v < thr) == (x < thr) and (v == thr) == (x == thr):
+            return s
+    return repr(x)
+
+
+def md_table(head, rows, align=None):
+    """Markdown table lines (header, alignment row, rows); | in cells escaped.
+    align: one of "l", "r", "c", "-" (no alignment) per column (default all "r")."""
+    esc = lambda x: str(x).replace("\\|", "|").replace("|", "\\|")
+    al = align or ["r"] * len(head)
+    out = ["| " + " | ".join(esc(h) for h in head) + " |",
+           "|" + "|".join({"l": ":---", "r": "---:", "c": ":---:"}.get(x, "---") for x in al) + "|"]
+    return out + ["| " + " | ".join(esc(x) for x in r) + " |" for r in rows]
 
 
 def summarize(rows, k=DEFAULT_FINEST, metrics=METRICS):
@@ -141,12 +288,18 @@ def summarize(rows, k=DEFAULT_FINEST, metrics=METRICS):
             e = [r[m] for r in rs]
             rates = pairwise_rates(h, e)
             fin = [x for x in e if math.isfinite(x)]
+            fit = ls_fit(h, e, k)
             out.append({
                 "case": case, "family": fam, "variant": var, "metric": m,
                 "levels": [r["level"] for r in rs],
                 "nlevels": len(rs),
                 "finest_k": min(k, len(rs)),
-                "slope": ls_slope(h, e, k),
+                "slope": fit["slope"],
+                "slope_se": fit["se"],
+                "slope_lo": fit["lo"],
+                "slope_hi": fit["hi"],
+                "exact": fit["exact"],
+                "fit": fit,
                 "rates": rates,
                 "err_coarsest": e[0],
                 "err_finest": e[-1],
@@ -160,7 +313,7 @@ def summarize(rows, k=DEFAULT_FINEST, metrics=METRICS):
 
 
 SUMMARY_COLUMNS = ["case", "family", "variant", "metric", "nlevels", "finest_k", "slope",
-                   "rates", "err_coarsest", "err_finest", "h_finest", "nv_finest",
+                   "slope_se", "slope_lo", "slope_hi", "exact", "rates", "err_coarsest", "err_finest", "h_finest", "nv_finest",
                    "decreasing", "monotone"]
 
 
@@ -173,11 +326,11 @@ def write_summary_tsv(summary, path):
                 v = s[c]
                 if c == "rates":
                     v = ",".join(fmt(x, "%.4f") for x in v) if v else "-"
-                elif c == "slope":
+                elif c in ("slope", "slope_se", "slope_lo", "slope_hi"):
                     v = fmt(v, "%.4f")
                 elif c in ("err_coarsest", "err_finest", "h_finest"):
                     v = fmt(v, "%.6e")
-                elif c in ("decreasing", "monotone"):
+                elif c in ("decreasing", "monotone", "exact"):
                     v = "yes" if v else "no"
                 vals.append(str(v))
             f.write("\t".join(vals) + "\n")
@@ -198,7 +351,7 @@ def write_summary_json(summary, path, meta=None):
     cases = {}
     for s in summary:
         c = cases.setdefault(s["case"], {"family": s["family"], "variants": {}})
-        d = {k: v for k, v in s.items() if k not in ("case", "family", "variant", "metric")}
+        d = {k: v for k, v in s.items() if k not in ("case", "family", "variant", "metric", "fit")}
         c["variants"].setdefault(s["variant"], {})[s["metric"]] = d
     doc = {"meta": meta or {}, "cases": cases}
     with open(path, "w") as f:
@@ -236,7 +389,7 @@ def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     sub = ap.add_subparsers(dest="cmd", required=True)
     a = sub.add_parser("summary", help="write summary TSV/JSON")
-    a.add_argument("--finest", type=int, default=DEFAULT_FINEST, help="levels in the LS fit (default 3)")
+    a.add_argument("--finest", type=int, default=DEFAULT_FINEST, help="levels in the LS fit (default %d)" % DEFAULT_FINEST)
     a.add_argument("--tsv")
     a.add_argument("--json")
     a.add_argument("files", nargs="+")

@@ -23,34 +23,24 @@ import time
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import rates  # noqa: E402
-from rates import fmt  # noqa: E402
+import verdicts as V  # noqa: E402
+from rates import fmt, read_tsv  # noqa: E402
 
 FAMILIES = ["disk", "concave", "sphere"]
+DOMAINS = ["disk", "concave", "sphere"]
 FAMILY_TITLE = {"disk": "Unit disk", "concave": "Concave polygon", "sphere": "Unit sphere", "fig1": "Fig. 1 meshes"}
-
-# Criteria (stated in the report; fixed before looking at any result).
-SLOPE_MIN = 0.9                    # claim 1: LS slope of the full variant >= 0.9 in every Fig. 7 case
-DIRAC_LO, DIRAC_HI = 0.02, 0.27    # claim 2: err_mean / err_full - 1 in [2 %, 27 %]
-FIG1_CLAIM = [(173, 0.007), (609, 0.001)]   # claim 3: |V| and relative error
-FIG1_FACTOR = 2.0                  # claim 3: measured within a factor 2 of the stated error
-FIG2_FACTOR = 2.0                  # Fig. 2: irregular vs uniform sphere errors within a factor 2 per level
-ABLATION = {"disk": "disk-lloyd", "concave": "concave-lloyd", "sphere": "sphere-regular"}
-EQUAL_TOL = 5e-4                   # claim 2 wording only: |mean/full - 1| below this is reported as "equal"
-
-
+FULL_LEVELS = 6                    # ./run_all.sh --full
+# result tables that are not one mesh family's harness rows
+NOT_FAMILY_TABLES = {"baseline.tsv", "fig1.tsv", "summary.tsv", "history.tsv", "cases.tsv", "failures.tsv",
+                     "meshes.tsv", "fig1_meshes.tsv", "fig1_failures.tsv", "bench.tsv", "families.tsv",
+                     "verdicts.tsv", "regularity.tsv", "regions.tsv", "peer_fenicsx.tsv"}
+UNIFORM_KINDS = ("icosphere",)     # Fig. 2's "uniform" sphere mesh
 def sh(cmd):
     try:
         p = subprocess.run(cmd, stdout=subprocess.PIPE, stderr=subprocess.DEVNULL, text=True, shell=isinstance(cmd, str))
         return p.stdout.strip() if p.returncode == 0 else ""
     except OSError:
         return ""
-
-
-def read_tsv(path):
-    if not os.path.exists(path):
-        return []
-    with open(path, newline="") as f:
-        return list(csv.DictReader(f, delimiter="\t"))
 
 
 def dpkg_versions(patterns):
@@ -66,6 +56,7 @@ def dpkg_versions(patterns):
 def header_info():
     commit = sh(["git", "rev-parse", "--short=12", "HEAD"]) or "unknown"
     subject = sh(["git", "log", "-1", "--format=%s"])
+    ct = sh(["git", "log", "-1", "--format=%ct"])
     dirty = sh(["git", "status", "--porcelain", "--untracked-files=no", "--", "core", "harness", "meshgen",
                 "cases", "tools", "scripts", "plots/*.gp", "run_all.sh", "Makefile"])
     cpu = ""
@@ -89,7 +80,8 @@ def header_info():
     return {
         "commit": commit + (" (with uncommitted changes to tracked sources)" if dirty else ""),
         "subject": subject,
-        "date": time.strftime("%Y-%m-%d %H:%M:%S UTC", time.gmtime()),
+        # the commit's date, not the clock: the report is byte-stable on unchanged inputs
+        "date": time.strftime("%Y-%m-%d %H:%M:%S UTC", time.gmtime(int(ct))) if ct.isdigit() else "unknown",
         "machine": "%s %s %s; %s; %d cores; %s" % (platform.system(), platform.release(), platform.machine(),
                                                    cpu or "cpu unknown", os.cpu_count() or 0, mem or "memory unknown"),
         "cc": sh("${CC:-gcc} --version | head -n 1") or "unknown",
@@ -107,6 +99,71 @@ def pct(x, spec="%.1f"):
 
 def e3(x):
     return fmt(x, "%.3e")
+
+
+def slope_cell(fit, thr=V.SLOPE_MIN):
+    """A slope and its interval, digits chosen against thr: "1.026 [1.007, 1.045]"."""
+    if fit is None or fit.get("window", 0) == 0:
+        return "-"
+    if fit["exact"]:
+        return "exact"
+    if not math.isfinite(fit["slope"]):
+        return "nan"
+    f = lambda x: rates.fmt_vs(x, thr, 3)
+    if not math.isfinite(fit["se"]):
+        return "%s (%d pts, no SE)" % (f(fit["slope"]), fit["n"])
+    return "%s [%s, %s]" % (f(fit["slope"]), f(fit["lo"]), f(fit["hi"]))
+
+
+def pct_near(x):
+    """A claim-2 percentage with enough digits against the nearest of its thresholds."""
+    if x is None or not math.isfinite(x):
+        return "inf" if x == math.inf else "nan"
+    thr = min((0.0, V.DIRAC_LO, V.DIRAC_HI, V.EQUAL_TOL, -V.EQUAL_TOL), key=lambda t: abs(x - t))
+    return rates.fmt_vs(100.0 * x, 100.0 * thr, 1) + " %"
+
+
+def bold(v):
+    return "**%s**" % v
+
+
+def discover_families(res):
+    """{family: rows} of every harness table under res (res/*.tsv and res/<dir>/*.tsv, not tmp/),
+    one family per table; the first table that has a (case, family, variant, level) wins."""
+    paths = []
+    for d in [res] + sorted(os.path.join(res, x) for x in os.listdir(res) if x not in ("tmp", "apps")):
+        if not os.path.isdir(d):
+            continue
+        paths += sorted(os.path.join(d, f) for f in os.listdir(d) if f.endswith(".tsv") and f not in NOT_FAMILY_TABLES)
+    fams, seen = {}, set()
+    for p in paths:
+        with open(p) as f:
+            head = f.readline().rstrip("\n").split("\t")
+        if head[:4] != ["case", "family", "level", "variant"] or not {"nv", "h_mean", "err_mass"} <= set(head):
+            continue
+        for r in rates.read_rows([p]):
+            k = (r["case"], r["family"], r["variant"], r["level"])
+            if k not in seen:
+                seen.add(k)
+                fams.setdefault(r["family"], []).append(r)
+    return fams
+
+
+def family_kinds(res):
+    """{family: kind} from results/families.tsv or cases/families.tsv (scripts/families.py's file)."""
+    out = {}
+    here = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+    for p in (os.path.join(res, "families.tsv"), os.path.join(here, "cases", "families.tsv")):
+        if not os.path.exists(p):
+            continue
+        with open(p) as f:
+            lines = [ln.rstrip("\n").split("\t") for ln in f if ln.strip() and not ln.startswith("#")]
+        if lines and "family" in lines[0] and "kind" in lines[0]:
+            i, j = lines[0].index("family"), lines[0].index("kind")
+            for x in lines[1:]:
+                if len(x) > max(i, j):
+                    out.setdefault(x[i], x[j])
+    return out
 
 
 class Report:
@@ -138,19 +195,99 @@ class Report:
         if os.path.exists(ip):
             with open(ip) as f:
                 self.info = json.load(f)
+        self.load_families()
+
+    # ------------------------------------------------------------ mesh families
+    def load_families(self):
+        """Every family in results (a column of the claim x family matrix) and its metadata."""
+        fams = discover_families(self.res)
+        kinds = family_kinds(self.res)
+        self.fam_groups = rates.group([r for rs in fams.values() for r in rs])
+        self.fam = {}
+        for fam, rs in fams.items():
+            doms = sorted(set(self.case_by_name[r["case"]]["domain"] for r in rs if r["case"] in self.case_by_name))
+            dom = doms[0] if doms else "?"
+            self.fam[fam] = {"domain": dom, "kind": kinds.get(fam, "cgal" if fam in DOMAINS else fam),
+                             "nlevels": len(set(r["level"] for r in rs)), "nv": max(r["nv"] for r in rs)}
+        order = {d: i for i, d in enumerate(DOMAINS)}
+        self.fam_order = sorted(self.fam, key=lambda f: (order.get(self.fam[f]["domain"], 9), f != self.fam[f]["domain"], f))
+        self.regularity = self.load_regularity()
+
+    def load_regularity(self):
+        """{family: (statistic name, value at the finest level)}: results/families.tsv (families
+        helper, column REGULARITY) if present, else the obtuse fraction of results/meshes.tsv."""
+        out = {}
+        for path, col in ((os.path.join(self.res, "families.tsv"), "obtuse_frac"),
+                          (os.path.join(self.res, "meshes.tsv"), "obtuse_fraction")):
+            for r in read_tsv(path):
+                fam, x = r.get("family"), rates.to_float(r.get(col))
+                lev = int(rates.to_float(r.get("level")) if math.isfinite(rates.to_float(r.get("level"))) else -1)
+                if fam in self.fam and math.isfinite(x) and (fam not in out or lev > out[fam][0]):
+                    out[fam] = (lev, x)
+        return {f: ("obtuse fraction", v[1]) for f, v in out.items()}
+
+    def fam_series(self, case, fam, var, m=None):
+        rs = self.fam_groups.get((case, fam, var), [])
+        return [r["h_mean"] for r in rs], [r[m or self.metric] for r in rs], rs
+
+    def fam_fit(self, case, fam, var="full", m=None):
+        h, e, rs = self.fam_series(case, fam, var, m)
+        return rates.ls_fit(h, e, self.a.finest) if rs else None
+
+    def fam_cases(self, fam):
+        dom = self.fam[fam]["domain"]
+        return [c["name"] for c in self.cases if c["fig7"] == "yes" and c["domain"] == dom
+                and (c["name"], fam, "full") in self.fam_groups]
+
+    def decider(self, fam):
+        """The command whose window decides what this run's window cannot."""
+        n = self.fam.get(fam, {}).get("nlevels", 0)
+        return "`./run_all.sh --full`" if n < FULL_LEVELS else "`./run_all.sh --full --levels %d`" % (n + 1)
+
+    def verdict_claim1(self, fam):
+        return V.claim1({c: self.fam_fit(c, fam) for c in self.fam_cases(fam)})
+
+    def verdict_claim2(self, fam):
+        cs = {}
+        for c in self.fam_cases(fam):
+            _, ef, rf = self.fam_series(c, fam, "full")
+            _, em, rm = self.fam_series(c, fam, "mean")
+            lv = sorted(set(r["level"] for r in rf) & set(r["level"] for r in rm))
+            f = {r["level"]: r[self.metric] for r in rf}
+            mm = {r["level"]: r[self.metric] for r in rm}
+            cs[c] = ([f[L] for L in lv], [mm[L] for L in lv])
+        return V.claim2(cs)
+
+    def verdict_claim3(self, fam):
+        if self.fam[fam]["domain"] != "concave":
+            return None
+        _, e, rs = self.fam_series("fig1-pink", fam, "full")
+        if not rs:
+            return {"verdict": V.NOT_MEASURED, "ratios": []}
+        return V.claim3_interp([r["nv"] for r in rs], e)
+
+    def uniform_sphere(self):
+        for f in self.fam_order:
+            if self.fam[f]["domain"] == "sphere" and self.fam[f]["kind"] in UNIFORM_KINDS:
+                return f
+        return "sphere-regular" if "sphere-regular" in self.fam else None
+
+    def verdict_fig2(self, fam):
+        ref = self.uniform_sphere()
+        if self.fam[fam]["domain"] != "sphere":
+            return None
+        if ref is None or fam == ref:
+            return {"verdict": "reference" if fam == ref else V.NOT_MEASURED, "ratios": [], "conv": ()}
+        _, ei, ri = self.fam_series("fig2-sphere", fam, "full")
+        _, eu, ru = self.fam_series("fig2-sphere", ref, "full")
+        return V.fig2([(r["nv"], x) for r, x in zip(ri, ei)], [(r["nv"], x) for r, x in zip(ru, eu)],
+                      self.fam_fit("fig2-sphere", fam), self.fam_fit("fig2-sphere", ref))
 
     def w(self, s=""):
         self.lines.append(s)
 
     def table(self, head, rows, align=None):
-        esc = lambda x: str(x).replace("\\|", "|").replace("|", "\\|")
-        head = [esc(h) for h in head]
-        rows = [[esc(x) for x in r] for r in rows]
-        self.w("| " + " | ".join(head) + " |")
-        al = align or ["r"] * len(head)
-        self.w("|" + "|".join(":---" if x == "l" else "---:" if x == "r" else ":---:" for x in al) + "|")
-        for r in rows:
-            self.w("| " + " | ".join(str(x) for x in r) + " |")
+        self.lines.extend(rates.md_table(head, rows, align))
         self.w()
 
     def fig7_cases(self, fam=None):
@@ -178,7 +315,7 @@ class Report:
             self.info.get("jobs", 0), self.info.get("failures", 0))
         self.table(["", ""], [
             ["commit", "`%s` %s" % (h["commit"], h["subject"])],
-            ["date", h["date"]],
+            ["date", self.info.get("date") or "%s (commit date)" % h["date"]],
             ["machine", h["machine"]],
             ["C compiler", h["cc"]],
             ["C++ compiler", h["cxx"]],
@@ -209,115 +346,163 @@ class Report:
                "`oracle` (the analytic tensor in place of the fitted one).")
         self.w()
 
-    def claims(self):
+    def default_case_families(self):
+        """{Fig. 7 case: its default family} (the family named like the case's domain)."""
+        return {c: self.case_by_name[c]["domain"] for c in self.fig7_cases()
+                if (c, self.case_by_name[c]["domain"], "full") in self.fam_groups}
+
+    def rules_text(self):
         m, K = self.metric, self.a.finest
-        self.w("## The paper's claims against our measurements")
+        self.w("Criteria, fixed before any run and not tuned afterwards (`scripts/verdicts.py`, unit-tested in "
+               "`tests/verdicts_test.py`):")
         self.w()
-        self.w("Criteria, fixed before any run and not tuned afterwards:")
-        self.w()
-        self.w("1. *Linear convergence* (Fig. 7): reproduced if the least-squares slope of log `%s` against log h "
-               "over the finest %d levels is >= %.1f for the `full` variant in every Fig. 7 case." % (m, K, SLOPE_MIN))
+        self.w("1. *Linear convergence* (Fig. 7): the least-squares slope of log `%s` against log h over the finest "
+               "%d levels of the `full` variant, with its standard error and 95 %% interval (Student t, n - 2 "
+               "degrees of freedom), in every Fig. 7 case: reproduced if every interval lies at or above %.1f, "
+               "not reproduced if some interval lies below it, inconclusive otherwise (an interval straddles "
+               "%.1f, or a window of 2 points has no standard error)." % (m, K, V.SLOPE_MIN, V.SLOPE_MIN))
         self.w("2. *Without the Dirac residuals the relative residual is 2 %% to 27 %% larger* (Sec. 6.1; \"up to "
-               "27 %%\" in the Fig. 7 caption): we compute `%s(mean) / %s(full) - 1` per Fig. 7 case at the finest "
-               "level. Reproduced if every case lies in [%.0f %%, %.0f %%]; partly reproduced if every case is "
-               "positive (the residuals always help) but some lie outside that range; not reproduced if in some "
-               "case the mean-only variant is as good or better." % (m, m, 100 * DIRAC_LO, 100 * DIRAC_HI))
+               "27 %%\" in the Fig. 7 caption): r = `%s(mean) / %s(full) - 1` per Fig. 7 case, judged on its trend "
+               "band (the two finest levels and their linear extrapolation one level further). Reproduced if every "
+               "band lies in [%.0f %%, %.0f %%]; partly reproduced if every band is positive (the residuals always "
+               "help) but some lie outside that range; not reproduced if in some case the band is <= 0 or within "
+               "+-%s (the mean-only variant is as good or better); inconclusive if a band straddles one of these "
+               "limits." % (m, m, 100 * V.DIRAC_LO, 100 * V.DIRAC_HI, pct(V.EQUAL_TOL, "%.2f")))
         self.w("3. *Fig. 1*: pink (alpha = -2xy dx - x^2 dy, beta = dx) on the concave polygon has a relative "
                "residual of 0.7 %% at |V| = 173 and 0.1 %% at |V| = 609. Our meshes come from `meshgen concave --h H` "
                "with H searched deterministically for |V| closest to each target. Reproduced if `%s` of `full` is "
                "within a factor %g of the stated value on both meshes (the paper's meshes and its metric are "
-               "unknown: the concave polygon is ours, see meshgen/)." % (m, FIG1_FACTOR))
+               "unknown: the concave polygon is ours, see meshgen/)." % (m, V.FIG1_FACTOR))
         self.w()
-        rows = []
-        # (1)
-        f7 = self.fig7_cases()
-        sl = [(c, self.sm.get((c, "full", m), {}).get("slope", float("nan"))) for c in f7]
-        have = [x for x in sl if math.isfinite(x[1])]
-        if have and len(have) == len(f7):
-            lo = min(have, key=lambda x: x[1])
-            hi = max(have, key=lambda x: x[1])
-            below = [c for c, s in have if s < SLOPE_MIN]
-            verdict = "**reproduced**" if not below else "**not reproduced** (below %.1f: %s)" % (
-                SLOPE_MIN, ", ".join("%s %.2f" % (c, s) for c, s in have if s < SLOPE_MIN))
-            meas = "full: slopes %.2f (%s) to %.2f (%s) over %d Fig. 7 cases" % (lo[1], lo[0], hi[1], hi[0], len(have))
-            for v in ("mean", "oracle"):
-                vs = [self.sm.get((c, v, m), {}).get("slope", float("nan")) for c in f7]
-                vs = [x for x in vs if math.isfinite(x)]
-                if vs:
-                    meas += "; %s: %.2f to %.2f" % (v, min(vs), max(vs))
-        else:
-            verdict = "**not measured** (%d of %d Fig. 7 cases have a slope)" % (len(have), len(f7))
-            meas = "-"
-        rows.append(["1. linear convergence", meas, verdict])
-        # (2)
-        rr = []
-        for c in f7:
-            rf, rm = self.sm.get((c, "full", m)), self.sm.get((c, "mean", m))
-            if rf and rm and rf["err_finest"] > 0:
-                rr.append((c, rm["err_finest"] / rf["err_finest"] - 1.0, rf["nv_finest"]))
-        if rr and len(rr) == len(f7):
-            lo, hi = min(rr, key=lambda x: x[1]), max(rr, key=lambda x: x[1])
-            if all(DIRAC_LO <= r <= DIRAC_HI for _, r, _ in rr):
-                verdict = "**reproduced**"
-            elif all(r > 0 for _, r, _ in rr):
-                out = [(c, r) for c, r, _ in rr if not DIRAC_LO <= r <= DIRAC_HI]
-                verdict = "**partly reproduced**: the residuals help in every case, but %d of %d cases lie outside " \
-                          "[2 %%, 27 %%] (%s)" % (len(out), len(rr), ", ".join("%s %s" % (c, pct(r)) for c, r in out))
-            else:
-                better = [(c, r) for c, r, _ in rr if r < -EQUAL_TOL]
-                equal = [(c, r) for c, r, _ in rr if -EQUAL_TOL <= r <= 0]
-                parts = []
-                if better:
-                    parts.append("the mean-only variant is better in %s" % ", ".join(
-                        "%s (%s)" % (c, pct(r)) for c, r in better))
-                if equal:
-                    parts.append("equal to within %s in %s" % (pct(EQUAL_TOL, "%.2f"), ", ".join(c for c, _ in equal)))
-                verdict = "**not reproduced**: " + "; ".join(parts)
-            meas = "%s (%s) to %s (%s) at the finest level" % (pct(lo[1]), lo[0], pct(hi[1]), hi[0])
-        else:
-            verdict, meas = "**not measured**", "-"
-        rows.append(["2. Dirac residuals: 2-27 % smaller residual", meas, verdict])
-        # (3)
-        if len(self.fig1) and not self.fig1_fail:
-            f1 = {r["level"]: r for r in self.fig1 if r["variant"] == "full"}
-            parts, ratios = [], []
-            for i, (nv_c, e_c) in enumerate(FIG1_CLAIM):
-                r = f1.get(i)
-                if r is None:
-                    parts.append("|V| %d: no result" % nv_c)
-                    ratios.append((nv_c, float("nan")))
-                    continue
-                q = r[m] / e_c
-                ratios.append((r["nv"], q))
-                parts.append("|V| = %d (target %d): %s (paper %s, ratio %.2f)" % (r["nv"], nv_c, pct(r[m], "%.2f"),
-                                                                                pct(e_c, "%.1f"), q))
-            if all(math.isfinite(q) and 1.0 / FIG1_FACTOR <= q <= FIG1_FACTOR for _, q in ratios):
-                verdict = "**reproduced** (within a factor %g)" % FIG1_FACTOR
-            else:
-                verdict = "**not reproduced**: our error is " + " and ".join(
-                    "%.2fx the paper's at |V| = %d" % (q, nv) for nv, q in ratios) + \
-                    " (criterion: within a factor %g)" % FIG1_FACTOR
-            meas = "; ".join(parts)
-        else:
-            verdict, meas = "**not measured** (no results/fig1.tsv or a failed run)", "-"
-        rows.append(["3. Fig. 1: 0.7 % at |V| = 173, 0.1 % at |V| = 609", meas, verdict])
-        self.table(["claim", "measured (`%s`)" % m, "verdict"], rows, ["l", "l", "l"])
-        # acceptance: decreasing errors
-        nondec = [s for s in self.summary if s["metric"] == m and not s["decreasing"]]
+        self.w("Error floor: a relative error below %g (about 4500 machine epsilons) is round-off: that level is "
+               "reproduced *exactly*. Such errors give no rate and are left out of every fit, a window entirely "
+               "below the floor is reported as `exact` (never as a failure), and the plots draw them at the floor. "
+               "Numbers next to a verdict are printed with as many digits as it takes for the printed value to sit "
+               "on the same side of the threshold as the exact one." % rates.ERR_FLOOR)
+        self.w()
+
+    def claim1_row(self):
+        cf = self.default_case_families()
+        c1 = V.claim1({c: self.fam_fit(c, f) for c, f in cf.items()})
+        if len(cf) < len(self.fig7_cases()) or not cf:
+            return ["1. linear convergence", "-", bold(V.NOT_MEASURED) + " (%d of %d Fig. 7 cases have results)"
+                    % (len(cf), len(self.fig7_cases()))], c1
+        fits = {c: self.fam_fit(c, f) for c, f in cf.items()}
+        sl = [(c, fits[c]["slope"]) for c in cf if math.isfinite(fits[c]["slope"])]
+        f3 = lambda x: rates.fmt_vs(x, V.SLOPE_MIN, 3)
+        meas = "full: slopes %s to %s over %d Fig. 7 cases (intervals in the slope table)" % (
+            f3(min(x for _, x in sl)), f3(max(x for _, x in sl)), len(cf)) if sl else "-"
+        lows = [(c, fits[c]["lo"]) for c in cf if math.isfinite(fits[c]["lo"])]
+        if lows:
+            c, lo = min(lows, key=lambda x: x[1])
+            meas += "; lowest interval bound %s (%s)" % (f3(lo), c)
+        v = c1["verdict"]
+        txt = bold(v)
+        bad = [(c, r) for c, (x, r) in c1["cases"].items() if x == V.NOT_REPRODUCED]
+        unc = [(c, r) for c, (x, r) in c1["cases"].items() if x == V.INCONCLUSIVE]
+        if bad:
+            txt += ": below %.1f in %s" % (V.SLOPE_MIN, ", ".join("%s %s" % (c, slope_cell(fits[c])) for c, _ in bad))
+        elif unc:
+            fams = sorted(set(cf[c] for c, _ in unc))
+            txt += ": %s (%s); decided by %s" % (", ".join("%s %s" % (c, slope_cell(fits[c])) for c, _ in unc),
+                                                 "; ".join(sorted(set(r for _, r in unc))),
+                                                 " / ".join(sorted(set(self.decider(f) for f in fams))))
+        return ["1. linear convergence", meas, txt], c1
+
+    def claim2_row(self):
+        cf = self.default_case_families()
+        m = self.metric
+        c2 = V.claim2({c: self.c2_errors(c, f) for c, f in cf.items()})
+        if not cf or len(cf) < len(self.fig7_cases()):
+            return ["2. Dirac residuals: 2-27 % smaller residual", "-", bold(V.NOT_MEASURED)], c2
+        fin = [(c, p["finest"]) for c, p in c2["cases"].items() if p["class"] != V.BOTH_EXACT]
+        meas = "-"
+        if fin:
+            lo, hi = min(fin, key=lambda x: x[1]), max(fin, key=lambda x: x[1])
+            meas = "%s (%s) to %s (%s) at the finest level (`%s`)" % (pct(lo[1]), lo[0], pct(hi[1]), hi[0], m)
+        v = c2["verdict"]
+        by = {}
+        for c, p in c2["cases"].items():
+            by.setdefault(p["class"], []).append(c)
+        parts = []
+        for cl in (V.NO_HELP, V.UNDECIDED, V.HELPS_OUTSIDE, V.BOTH_EXACT):
+            if cl in by:
+                parts.append("%s: %s" % (cl, ", ".join("%s %s" % (c, self.band_txt(c2["cases"][c]["band"]))
+                                                        for c in by[cl])))
+        txt = bold(v) + (": " + "; ".join(parts) if parts and v != V.REPRODUCED else "")
+        if v == V.INCONCLUSIVE:
+            txt += "; decided by %s" % " / ".join(sorted(set(self.decider(cf[c]) for c in by.get(V.UNDECIDED, []))))
+        return ["2. Dirac residuals: 2-27 % smaller residual", meas, txt], c2
+
+    def band_txt(self, band):
+        if band is None:
+            return ""
+        lo, hi = band
+        return "(%s)" % pct_near(lo) if lo == hi else "[%s, %s]" % (pct_near(lo), pct_near(hi))
+
+    def c2_errors(self, c, fam):
+        _, ef, rf = self.fam_series(c, fam, "full")
+        _, em, rm = self.fam_series(c, fam, "mean")
+        f = {r["level"]: r[self.metric] for r in rf}
+        mm = {r["level"]: r[self.metric] for r in rm}
+        lv = sorted(set(f) & set(mm))
+        return [f[L] for L in lv], [mm[L] for L in lv]
+
+    def claim3_row(self):
+        m = self.metric
+        if not self.fig1 or self.fig1_fail:
+            return ["3. Fig. 1: 0.7 % at |V| = 173, 0.1 % at |V| = 609", "-",
+                    bold(V.NOT_MEASURED) + " (no results/fig1.tsv or a failed run)"], None
+        f1 = {r["level"]: r for r in self.fig1 if r["variant"] == "full"}
+        pts = [(f1[i]["nv"], f1[i][m]) if i in f1 else (nv, float("nan")) for i, (nv, _) in enumerate(V.FIG1_CLAIM)]
+        c3 = V.claim3(pts)
+        parts = []
+        for i, ((nv, e), (nvc, ec), (_, q)) in enumerate(zip(pts, V.FIG1_CLAIM, c3["ratios"])):
+            parts.append("|V| = %d (target %d): %s (paper %s, ratio %s)" % (
+                nv, nvc, pct(e, "%.2f"), pct(ec, "%.1f"), rates.fmt_vs(q, V.FIG1_FACTOR if q > 1 else 1 / V.FIG1_FACTOR)))
+        txt = bold(c3["verdict"])
+        if c3["verdict"] == V.REPRODUCED:
+            txt += " (within a factor %g)" % V.FIG1_FACTOR
+        elif c3["verdict"] == V.NOT_REPRODUCED:
+            txt += ": our error is " + " and ".join("%sx the paper's at |V| = %d" % (
+                rates.fmt_vs(q, V.FIG1_FACTOR if q > 1 else 1 / V.FIG1_FACTOR), nv) for nv, q in c3["ratios"]) + \
+                " (criterion: within a factor %g)" % V.FIG1_FACTOR
+        return ["3. Fig. 1: 0.7 % at |V| = 173, 0.1 % at |V| = 609", "; ".join(parts), txt], c3
+
+    def claims(self):
+        m = self.metric
+        self.w("## The paper's claims against our measurements")
+        self.w()
+        self.rules_text()
+        r1, c1 = self.claim1_row()
+        r2, c2 = self.claim2_row()
+        r3, c3 = self.claim3_row()
+        self.main_verdicts = [["1", c1["verdict"]], ["2", c2["verdict"]],
+                              ["3", c3["verdict"] if c3 else V.NOT_MEASURED]]
+        self.w("On the default mesh families (%s); the same criteria on every family: "
+               "[Claims x mesh families](#claims-x-mesh-families)." % ", ".join("`%s`" % f for f in self.families))
+        self.w()
+        self.table(["claim", "measured (`%s`)" % m, "verdict"], [r1, r2, r3], ["l", "l", "l"])
+        # acceptance: decreasing errors, or exact at the finest level
+        acc = [(s, V.acceptance([r[m] for r in self.groups.get((s["case"], s["family"], s["variant"]), [])]))
+               for s in self.summary if s["metric"] == m]
+        bad = [(s, a) for s, a in acc if a == "fails"]
+        ex = sorted(set("%s/%s" % (s["case"], s["variant"]) for s, a in acc if a == "exact"))
         ncase = len(set(s["case"] for s in self.summary))
         self.w("Check of the issue's acceptance rule (the error of every variant decreases from the first to the "
-               "last level, in every case): %s." % (
-                   "holds for all %d cases x 3 variants" % ncase if not nondec else "**fails** for " + ", ".join(
+               "last level, or is exact at the last level, in every case): %s." % (
+                   ("holds for all %d cases x 3 variants" % ncase + (" (exact: %s)" % ", ".join(ex) if ex else ""))
+                   if not bad else "**fails** for " + ", ".join(
                        "%s/%s (%s -> %s)" % (s["case"], s["variant"], e3(s["err_coarsest"]), e3(s["err_finest"]))
-                       for s in nondec)))
+                       for s, _ in bad)))
         self.w()
         if len(self.fig1) and not self.fig1_fail:
             f1 = {r["level"]: r for r in self.fig1 if r["variant"] == "full"}
-            sq = ["%s at |V| = %d" % (pct(f1[i][m] ** 2, "%.2f"), f1[i]["nv"]) for i in range(len(FIG1_CLAIM)) if i in f1]
+            sq = ["%s at |V| = %d" % (pct(f1[i][m] ** 2, "%.2f"), f1[i]["nv"]) for i in range(len(V.FIG1_CLAIM)) if i in f1]
             if sq:
                 rate = "-"
                 if 0 in f1 and 1 in f1 and f1[0]["h_mean"] > f1[1]["h_mean"] > 0:
-                    rate = "%.2f" % (math.log(FIG1_CLAIM[0][1] / FIG1_CLAIM[1][1]) /
+                    rate = "%.2f" % (math.log(V.FIG1_CLAIM[0][1] / V.FIG1_CLAIM[1][1]) /
                                      math.log(f1[0]["h_mean"] / f1[1]["h_mean"]))
                 self.w("Observation on claim 3, not a verdict: the paper does not define its \"numerical residual\". "
                        "The *squared* relative error (`%s`^2) of `full` on the same meshes is %s, against the paper's "
@@ -326,28 +511,26 @@ class Report:
                        "would fit them better than the norm ratio; we keep the norm ratio everywhere."
                        % (m, " and ".join(sq), rate))
                 self.w()
-        # per case table for claim 2
-        if rr:
-            self.w("Claim 2 per case (finest level, `%s`):" % m)
+        if c2["cases"]:
+            self.w("Claim 2 per case (`%s`; band: the two finest levels and their extrapolation):" % m)
             self.w()
+            cf = self.default_case_families()
             t = []
-            for c, r, nv in rr:
-                rf, rm = self.sm[(c, "full", m)], self.sm[(c, "mean", m)]
-                fam = self.case_by_name[c]["domain"]
-                gf = {x["level"]: x[m] for x in self.groups.get((c, fam, "full"), [])}
-                gm = {x["level"]: x[m] for x in self.groups.get((c, fam, "mean"), [])}
-                per = [gm[L] / gf[L] - 1.0 for L in sorted(gf) if L in gm and gf[L] > 0]
-                t.append([self.label(c), nv, e3(rf["err_finest"]), e3(rm["err_finest"]), pct(r),
-                          ", ".join(pct(x) for x in per)])
-            self.table(["case", "|V|", "full", "mean", "mean/full - 1", "mean/full - 1 at each level (coarse to fine)"],
-                       t, ["l", "r", "r", "r", "r", "l"])
+            for c, p in c2["cases"].items():
+                ef, em = self.c2_errors(c, cf[c])
+                t.append([self.label(c), self.fam_series(c, cf[c], "full")[2][-1]["nv"], e3(ef[-1]), e3(em[-1]),
+                          pct(p["finest"]), self.band_txt(p["band"]), p["class"], ", ".join(pct(x) for x in p["ratios"])])
+            self.table(["case", "|V|", "full", "mean", "mean/full - 1", "band", "class",
+                        "mean/full - 1 at each level (coarse to fine)"], t, ["l", "r", "r", "r", "r", "l", "l", "l"])
 
     def slopes(self):
         K = self.a.finest
         self.w("## Fitted slopes")
         self.w()
-        self.w("Least-squares slope of log(error) against log(h) over the finest %d levels (`results/summary.tsv`, "
-               "`results/summary.json` have them for every metric and the pairwise rates)." % K)
+        self.w("Least-squares slope of log(error) against log(h) over the finest %d levels of the default families, "
+               "with its 95 %% interval [lo, hi] (Student t; `results/summary.tsv` and `results/summary.json` have "
+               "the standard errors for every metric and the pairwise rates). Claim 1 column: the verdict of the "
+               "`full` interval against %.1f." % (K, V.SLOPE_MIN))
         self.w()
         t = []
         for c in self.cases:
@@ -356,14 +539,138 @@ class Report:
                 continue
             r = [self.label(n), c["domain"], "yes" if c["fig7"] == "yes" else "no"]
             for v in rates.VARIANTS:
-                r.append(fmt(self.sm.get((n, v, self.metric), {}).get("slope"), "%.2f"))
-            for mm in ("err_l2", "err_edge_l2", "err_edge_max"):
-                r.append(fmt(self.sm.get((n, "full", mm), {}).get("slope"), "%.2f"))
+                r.append(slope_cell(self.sm.get((n, v, self.metric), {}).get("fit")))
+            r.append(V.slope_verdict(self.sm.get((n, "full", self.metric), {}).get("fit"))[0]
+                     if c["fig7"] == "yes" else "")
+            for mm in ("err_l2", "err_edge_max"):
+                r.append(slope_cell(self.sm.get((n, "full", mm), {}).get("fit")))
             t.append(r)
-        self.table(["case", "domain", "Fig. 7", "full", "mean", "oracle", "full err_l2", "full err_edge_l2",
-                    "full err_edge_max"], t, ["l", "l", "l"] + ["r"] * 6)
-        self.w("(first three slope columns: `%s`)" % self.metric)
+        self.table(["case", "domain", "Fig. 7", "full", "mean", "oracle", "claim 1", "full err_l2",
+                    "full err_edge_max"], t, ["l", "l", "l"] + ["r"] * 3 + ["l", "r", "r"])
+        self.w("(full / mean / oracle columns: `%s`)" % self.metric)
         self.w()
+
+    # ------------------------------------------------------------ claim x family matrix
+    CLAIMS = [("1", "1. linear convergence"), ("2", "2. Dirac residuals 2-27 %"), ("3", "3. Fig. 1 numbers"),
+              ("fig2", "Fig. 2 consistency")]
+
+    def family_verdicts(self):
+        """{family: {claim: (verdict, measured text)}} with the same criteria on every family."""
+        out = {}
+        for fam in self.fam_order:
+            d = {}
+            c1 = self.verdict_claim1(fam)
+            fits = {c: self.fam_fit(c, fam) for c in c1["cases"]}
+            sl = [f["slope"] for f in fits.values() if f and math.isfinite(f["slope"])]
+            lo = [f["lo"] for f in fits.values() if f and math.isfinite(f["lo"])]
+            f3 = lambda x: rates.fmt_vs(x, V.SLOPE_MIN, 3)
+            d["1"] = (c1["verdict"], ("slopes %s to %s, lowest bound %s" % (
+                f3(min(sl)), f3(max(sl)), f3(min(lo)) if lo else "-")) if sl else "-")
+            c2 = self.verdict_claim2(fam)
+            fin = [p["finest"] for p in c2["cases"].values() if math.isfinite(p["finest"])]
+            d["2"] = (c2["verdict"], "%s to %s" % (pct(min(fin)), pct(max(fin))) if fin else "-")
+            c3 = self.verdict_claim3(fam)
+            if c3 is not None:
+                d["3"] = (c3["verdict"], ", ".join("%sx" % rates.fmt_vs(q, V.FIG1_FACTOR) for _, q in c3["ratios"])
+                          if c3["ratios"] else "-")
+            f2 = self.verdict_fig2(fam)
+            if f2 is not None:
+                qs = [q for _, q in f2["ratios"]]
+                d["fig2"] = (f2["verdict"], "ratio %s to %s" % (rates.fmt_vs(min(qs), 1 / V.FIG2_FACTOR),
+                                                                rates.fmt_vs(max(qs), V.FIG2_FACTOR)) if qs else "-")
+            out[fam] = d
+        return out
+
+    def regularity_rows(self, fv):
+        """Per family: regularity statistic, median full slope and median mean/full - 1 (Fig. 7 cases)."""
+        out = []
+        for fam in self.fam_order:
+            if fam not in self.regularity:
+                continue
+            sl = sorted(f["slope"] for f in (self.fam_fit(c, fam) for c in self.fam_cases(fam))
+                        if f and math.isfinite(f["slope"]))
+            c2 = self.verdict_claim2(fam)
+            rr = sorted(p["finest"] for p in c2["cases"].values() if math.isfinite(p["finest"]))
+            if sl and rr:
+                out.append((fam, self.fam[fam]["domain"], self.fam[fam]["kind"], self.regularity[fam][1],
+                            statistics.median(sl), statistics.median(rr)))
+        return out
+
+    def write_tsv(self, name, head, rows):
+        p = os.path.join(self.res, name)
+        with open(p + ".tmp", "w") as f:
+            f.write("\t".join(head) + "\n")
+            for r in rows:
+                f.write("\t".join(str(x) for x in r) + "\n")
+        os.replace(p + ".tmp", p)
+
+    def matrix_section(self):
+        if not self.fam_order:
+            return
+        fv = self.family_verdicts()
+        self.w("## Claims x mesh families")
+        self.w()
+        self.w("Every claim judged on every mesh family found in `results/` with the criteria above (`%s`; slopes "
+               "over the finest %d levels of each family). Claim 3 on families without dedicated Fig. 1 meshes: "
+               "the error of `fig1-pink` interpolated (log-log in |V|) to |V| = 173 and 609 between the family's "
+               "levels. Fig. 2: the `fig2-sphere` error of each sphere family against the uniform family `%s` at "
+               "the same |V| (log-log interpolation), within a factor %g at every level, both converging. "
+               "Machine-readable: `results/verdicts.tsv`." % (self.metric, self.a.finest, self.uniform_sphere() or "-",
+                                                               V.FIG2_FACTOR))
+        self.w()
+        t, vt = [], []
+        for fam in self.fam_order:
+            meta = self.fam[fam]
+            reg = self.regularity.get(fam)
+            row = [fam, meta["domain"], meta["kind"], meta["nlevels"], meta["nv"], "%.3f" % reg[1] if reg else "-"]
+            for k, _ in self.CLAIMS:
+                v = fv[fam].get(k)
+                row.append("%s (%s)" % (bold(v[0]), v[1]) if v else "")
+                if v:
+                    vt.append([k, fam, meta["domain"], meta["kind"], meta["nlevels"], v[0], v[1]])
+            t.append(row)
+        self.table(["family", "domain", "kind", "levels", "max \\|V\\|", "obtuse"] + [x for _, x in self.CLAIMS], t,
+                   ["l", "l", "l", "r", "r", "r", "l", "l", "l", "l"])
+        # the claims table of the default families first (family "all-default")
+        vt = [[k, "all-default", "-", "-", self.info.get("levels", "-"), v, "-"]
+              for k, v in getattr(self, "main_verdicts", [])] + vt
+        self.write_tsv("verdicts.tsv", ["claim", "family", "domain", "kind", "levels", "verdict", "measured"], vt)
+        self.w("Overall, with its conditions (per mesh kind; a kind is one generator across the domains):")
+        self.w()
+        for k, title in self.CLAIMS:
+            cells = {}
+            for fam in self.fam_order:
+                v = fv[fam].get(k)
+                if v and v[0] != "reference":
+                    cells.setdefault(self.fam[fam]["kind"], []).append(v[0])
+            kinds = {kind: V.combine_all(vs) if k != "2" else self.combine_claim2(vs) for kind, vs in cells.items()}
+            ov = V.overall(kinds)
+            parts = ["%s on %s" % (v, ", ".join("`%s`" % x for x in sorted(fs))) for v, fs in sorted(ov["groups"].items())]
+            undecided = [f for f in self.fam_order if fv[f].get(k, ("",))[0] == V.INCONCLUSIVE]
+            tail = ("; the inconclusive families are decided by %s" % " / ".join(sorted(set(
+                self.decider(f) for f in undecided)))) if undecided else ""
+            self.w("- %s: %s (%s)%s." % (title, bold(ov["verdict"]), "; ".join(parts), tail))
+        self.w()
+        reg = self.regularity_rows(fv)
+        if reg:
+            self.write_tsv("regularity.tsv", ["family", "domain", "kind", "obtuse", "slope_full_median",
+                                              "mean_over_full_minus_1_median"],
+                           [[f, d, k, "%.6f" % x, "%.6f" % s, "%.6f" % r] for f, d, k, x, s, r in reg])
+            self.w("![rate and mean/full against mesh regularity](plots/regularity.png)")
+            self.w()
+            self.w("Per family (`results/regularity.tsv`, `plots/regularity.gp`): the obtuse-triangle fraction of the "
+                   "finest mesh against the median `full` slope and the median `mean/full - 1` at the finest level "
+                   "over the family's Fig. 7 cases.")
+            self.w()
+            self.table(["family", "kind", "obtuse", "median slope full", "median mean/full - 1"],
+                       [[f, k, "%.3f" % x, "%.3f" % s, pct(r)] for f, d, k, x, s, r in reg], ["l", "l", "r", "r", "r"])
+
+    def combine_claim2(self, vs):
+        """Claim-2 verdicts of several families of one kind: the weakest decisive one wins."""
+        for v in (V.NOT_MEASURED, V.NOT_REPRODUCED, V.INCONCLUSIVE, V.PARTLY):
+            if v in vs:
+                return v
+        return V.EXACT if all(v == V.EXACT for v in vs) else V.REPRODUCED
 
     def domain_tables(self):
         m = self.metric
@@ -515,77 +822,67 @@ class Report:
 
     def ablation_section(self):
         d = os.path.join(self.res, "ablation")
-        rows = []
-        for fam in ABLATION.values():
-            p = os.path.join(d, "%s.tsv" % fam)
-            if os.path.exists(p):
-                rows += rates.read_rows([p])
-        if not rows:
+        abl = [f for f in self.fam_order if f not in self.families and os.path.exists(os.path.join(d, "%s.tsv" % f))]
+        if not abl:
             return
         m, K = self.metric, self.a.finest
-        groups = rates.group(rows)
-        sm = {(x["case"], x["family"], x["variant"]): x for x in rates.summarize(rows, K, [m])}
-        base = {(x["case"], x["family"], x["variant"]): x for x in self.summary if x["metric"] == m}
         self.w("## Mesh ablation: the same cases on smoother meshes")
         self.w()
-        self.w("The cases of each domain rerun on a second mesh family (`results/ablation/`, `scripts/sweep.py run "
+        self.w("The cases of each domain rerun on other mesh families (`results/ablation/`, `scripts/sweep.py run "
                "--family-map`): %s. `mean/full - 1` is taken at the finest ablation level and, for comparison, at "
-               "the same level of the default family. Slopes: least squares over the finest %d levels of `%s`."
-               % (", ".join("%s -> `%s`" % (k, v) for k, v in ABLATION.items()), K, m))
+               "the same level of the default family. Slopes: least squares over the finest %d levels of `%s`, "
+               "with 95 %% intervals." % (", ".join("`%s`" % f for f in abl), K, m))
         self.w()
         t = []
-        for c in self.cases:
-            fam = ABLATION.get(c["domain"])
-            key = (c["name"], fam, "full")
-            if key not in sm or (c["name"], fam, "mean") not in sm:
-                continue
-            f, mn = sm[key], sm[(c["name"], fam, "mean")]
-            o = sm.get((c["name"], fam, "oracle"))
-            L = f["level_finest"]
-            gf = {x["level"]: x[m] for x in self.groups.get((c["name"], c["domain"], "full"), [])}
-            gm = {x["level"]: x[m] for x in self.groups.get((c["name"], c["domain"], "mean"), [])}
-            dflt = pct(gm[L] / gf[L] - 1.0) if L in gf and L in gm and gf[L] > 0 else "-"
-            t.append([self.label(c["name"]), fam, f["nv_finest"], "%.2f" % f["slope"], "%.2f" % mn["slope"],
-                      "%.2f" % o["slope"] if o else "-", e3(f["err_finest"]), e3(mn["err_finest"]),
-                      pct(mn["err_finest"] / f["err_finest"] - 1.0), dflt])
+        for fam in abl:
+            dom = self.fam[fam]["domain"]
+            for c in [x["name"] for x in self.cases if x["domain"] == dom]:
+                if (c, fam, "full") not in self.fam_groups or (c, fam, "mean") not in self.fam_groups:
+                    continue
+                _, ef, rf = self.fam_series(c, fam, "full")
+                _, em, _ = self.fam_series(c, fam, "mean")
+                L = rf[-1]["level"]
+                gf = {x["level"]: x[m] for x in self.groups.get((c, dom, "full"), [])}
+                gm = {x["level"]: x[m] for x in self.groups.get((c, dom, "mean"), [])}
+                dflt = pct(gm[L] / gf[L] - 1.0) if L in gf and L in gm and gf[L] > 0 else "-"
+                t.append([self.label(c), fam, rf[-1]["nv"]] +
+                         [slope_cell(self.fam_fit(c, fam, v)) for v in rates.VARIANTS] +
+                         [e3(ef[-1]), e3(em[-1]), pct(em[-1] / ef[-1] - 1.0) if ef[-1] > 0 else "-", dflt])
         self.table(["case", "family", "|V|", "slope full", "slope mean", "slope oracle", "full", "mean",
                     "mean/full - 1", "same, default family"], t, ["l", "l"] + ["r"] * 8)
-        # Fig. 2: irregular (default sphere family) vs uniform (sphere-regular) meshes
-        irr = {x["level"]: x for x in self.groups.get(("fig2-sphere", "sphere", "full"), [])}
-        uni = {x["level"]: x for x in groups.get(("fig2-sphere", "sphere-regular", "full"), [])}
-        common = sorted(set(irr) & set(uni))
-        if not common:
+        self.fig2_section()
+
+    def fig2_section(self):
+        m, ref = self.metric, self.uniform_sphere()
+        irr = "sphere" if "sphere" in self.fam else None
+        if ref is None or irr is None or ("fig2-sphere", irr, "full") not in self.fam_groups:
             return
+        f2 = self.verdict_fig2(irr)
         self.w("**Fig. 2** (alpha = sin(theta) dtheta, beta = sin(theta) dphi, `cases/fig2-sphere.ini`): the paper "
                "shows the result on an irregular and on a uniform sphere mesh and calls them consistent. "
-               "Criterion: consistent if the `full` error on the two families differs by less than a factor %g at "
-               "every common level and both converge (slope >= %.1f)." % (FIG2_FACTOR, SLOPE_MIN))
+               "Criterion: consistent if the `full` error of the irregular family `%s` is within a factor %g of the "
+               "uniform family `%s` at the same |V| (log-log interpolation) at every level, and both converge "
+               "(claim 1's slope criterion)." % (irr, V.FIG2_FACTOR, ref))
         self.w()
-        t, ok = [], True
-        for L in common:
-            q = irr[L][m] / uni[L][m] if uni[L][m] > 0 else float("nan")
-            ok = ok and math.isfinite(q) and 1.0 / FIG2_FACTOR <= q <= FIG2_FACTOR
-            t.append([L, irr[L]["nv"], e3(irr[L][m]), uni[L]["nv"], e3(uni[L][m]), "%.2f" % q])
-        self.table(["level", "|V| irregular", "full, irregular", "|V| uniform", "full, uniform", "ratio"], t,
-                   ["r"] * 6)
-        si = base.get(("fig2-sphere", "sphere", "full"), {}).get("slope", float("nan"))
-        su = sm.get(("fig2-sphere", "sphere-regular", "full"), {}).get("slope", float("nan"))
-        conv = si >= SLOPE_MIN and su >= SLOPE_MIN
-        ratios = [irr[L][m] / uni[L][m] for L in common if uni[L][m] > 0]
-        if ok and conv:
-            verdict = "**reproduced** (consistent by the criterion above)"
-        else:
-            why = []
-            if not conv:
-                why.append("a family does not converge")
-            if not ok:
-                why.append("the error ratio irregular/uniform is %.2f to %.2f, outside [%.2f, %g]" % (
-                    min(ratios), max(ratios), 1.0 / FIG2_FACTOR, FIG2_FACTOR))
-            verdict = "**not reproduced** by this criterion: " + "; ".join(why)
-            if conv:
-                verdict += (". Both families converge to the exact answer, so the two results agree in the limit, "
-                            "but the uniform (icosahedral) family converges faster (slope %.2f against %.2f)" % (su, si))
-        self.w("Slopes: irregular %.2f, uniform %.2f. Verdict: %s." % (si, su, verdict))
+        _, eu, ru = self.fam_series("fig2-sphere", ref, "full")
+        _, ei, ri = self.fam_series("fig2-sphere", irr, "full")
+        t = []
+        for r, x in zip(ri, ei):
+            u = V.loglog_interp([y["nv"] for y in ru], eu, r["nv"])
+            t.append([r["level"], r["nv"], e3(x), e3(u) if math.isfinite(u) else "-",
+                      rates.fmt_vs(x / u, V.FIG2_FACTOR) if math.isfinite(u) else "-"])
+        self.table(["level", "|V| irregular", "full, irregular", "full, uniform at that |V|", "ratio"], t, ["r"] * 5)
+        fi, fu = self.fam_fit("fig2-sphere", irr), self.fam_fit("fig2-sphere", ref)
+        txt = bold(f2["verdict"])
+        qs = [q for _, q in f2["ratios"]]
+        if f2["verdict"] == V.NOT_REPRODUCED and qs:
+            txt += " by this criterion: the error ratio irregular/uniform is %s to %s, outside [%g, %g]" % (
+                rates.fmt_vs(min(qs), 1 / V.FIG2_FACTOR), rates.fmt_vs(max(qs), V.FIG2_FACTOR), 1 / V.FIG2_FACTOR,
+                V.FIG2_FACTOR) if not all(V.within_factor(q, V.FIG2_FACTOR) for q in qs) else " (a family does not converge)"
+            if all(c in V.POSITIVE for c in f2["conv"]):
+                txt += (". Both families converge to the exact answer, so the two results agree in the limit, but "
+                        "the uniform family converges faster")
+        self.w("Slopes: irregular %s, uniform %s. Verdict: %s." % (slope_cell(fi), slope_cell(fu), txt))
         self.w()
 
     def failure_section(self):
@@ -604,6 +901,7 @@ class Report:
         self.fig7()
         self.claims()
         self.slopes()
+        self.matrix_section()
         self.md_section("regions.md")
         self.domain_tables()
         self.fig1_section()

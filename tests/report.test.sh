@@ -96,7 +96,7 @@ grep -qF '\|V\|' "$M" || fail "pipes in table cells must be escaped"
 awk -F'\t' -v OFS='\t' 'NR > 1 && $1 == "disk-pink" && $4 == "mean" { $9 = sprintf("%.6e", $9 * 0.5) } { print }' \
     "$R/disk.tsv" > "$T/d" && mv "$T/d" "$R/disk.tsv"
 "$PY" scripts/report.py --results "$R" --out "$M" || fail "report.py (2)"
-grep -q '^| 2\. .*\*\*not reproduced\*\*: the mean-only variant is better in disk-pink' "$M" || fail "claim 2 negative verdict"
+grep -q '^| 2\. .*\*\*not reproduced\*\*: no help: disk-pink (-45\.0 %)' "$M" || fail "claim 2 negative verdict"
 
 # 5. the gnuplot scripts run on these TSVs
 if command -v gnuplot > /dev/null 2>&1; then

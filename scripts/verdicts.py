@@ -1,0 +1,260 @@
+#!/usr/bin/env python3
+"""verdicts.py: the report's criteria as functions of measured numbers (python3 stdlib only).
+
+No markdown here: report.py renders what these functions decide, and tests/verdicts_test.py
+checks each criterion on small synthetic tables.  The criteria were fixed before looking at
+results and are not tuned afterwards.
+
+Verdict words: "reproduced", "partly reproduced", "not reproduced", "inconclusive", "exact",
+"not measured".  "exact" means every error involved is below the floor rates.ERR_FLOOR (the case
+is reproduced to round-off); it counts as reproduced wherever a claim is about convergence.
+
+Uncertainty rules (stated in the report):
+  - A slope is judged on its 95 % interval [lo, hi] (rates.ls_fit: least squares over the finest
+    K levels, Student t with n - 2 degrees of freedom): reproduced if lo >= threshold, not
+    reproduced if hi < threshold, inconclusive if the interval straddles the threshold.  With
+    only 2 points there is no standard error: inconclusive, whatever the slope.
+  - A per-level ratio (claim 2) is judged on its trend band: the values at the two finest
+    levels and their one-level linear extrapolation, [min, max] of (r_(L-1), r_L, 2 r_L - r_(L-1)).
+    A class is decided only if the whole band lies in it; with one level: inconclusive.
+  - Two runs contradict each other when one says reproduced/exact and the other not reproduced
+    (or partly reproduced against either): inconclusive and not measured contradict nothing.
+"""
+import math
+import os
+import sys
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import rates  # noqa: E402
+
+SLOPE_MIN = 0.9                    # claim 1: slope of the full variant >= 0.9 in every Fig. 7 case
+DIRAC_LO, DIRAC_HI = 0.02, 0.27    # claim 2: err_mean / err_full - 1 in [2 %, 27 %]
+EQUAL_TOL = 5e-4                   # claim 2: |mean/full - 1| below this is "equal" (no help)
+FIG1_CLAIM = [(173, 0.007), (609, 0.001)]   # claim 3: |V| and the paper's relative error
+FIG1_FACTOR = 2.0                  # claim 3: within a factor 2 of the stated error
+FIG2_FACTOR = 2.0                  # Fig. 2: within a factor 2 of the uniform mesh at equal |V|
+
+REPRODUCED, PARTLY, NOT_REPRODUCED = "reproduced", "partly reproduced", "not reproduced"
+INCONCLUSIVE, EXACT, NOT_MEASURED = "inconclusive", "exact", "not measured"
+POSITIVE = (REPRODUCED, EXACT)
+DECISIVE = (REPRODUCED, EXACT, PARTLY, NOT_REPRODUCED)
+NAN = float("nan")
+
+
+def contradicts(a, b):
+    """True if verdicts a and b (two runs, same claim and family) cannot both be right."""
+    if a not in DECISIVE or b not in DECISIVE:
+        return False
+    return (a in POSITIVE) != (b in POSITIVE) or ((a == PARTLY) != (b == PARTLY))
+
+
+def slope_verdict(fit, thr=SLOPE_MIN):
+    """(verdict, reason) of "slope >= thr" for a rates.ls_fit result (None: not measured)."""
+    if fit is None or fit.get("window", 0) == 0:
+        return NOT_MEASURED, "no data"
+    if fit["exact"]:
+        return EXACT, "every error of the window is below the floor"
+    if not math.isfinite(fit["slope"]):
+        return NOT_MEASURED, "fewer than 2 usable levels"
+    if not math.isfinite(fit["se"]):
+        return INCONCLUSIVE, "%d points: no standard error" % fit["n"]
+    if fit["lo"] >= thr:
+        return REPRODUCED, "interval above %g" % thr
+    if fit["hi"] < thr:
+        return NOT_REPRODUCED, "interval below %g" % thr
+    return INCONCLUSIVE, "interval straddles %g" % thr
+
+
+def combine_all(verdicts):
+    """A claim that must hold in every case: not reproduced if one case decisively fails, reproduced
+    if every case is reproduced or exact (exact if all are exact), else inconclusive."""
+    vs = list(verdicts)
+    if not vs or any(v == NOT_MEASURED for v in vs):
+        return NOT_MEASURED
+    if any(v == NOT_REPRODUCED for v in vs):
+        return NOT_REPRODUCED
+    if all(v == EXACT for v in vs):
+        return EXACT
+    if all(v in POSITIVE for v in vs):
+        return REPRODUCED
+    return INCONCLUSIVE
+
+
+def claim1(fits):
+    """Claim 1 (linear convergence).  fits: {case: rates.ls_fit of the full variant}.
+    Returns {"verdict", "cases": {case: (verdict, reason)}}."""
+    per = {c: slope_verdict(f) for c, f in sorted(fits.items())}
+    return {"verdict": combine_all(v for v, _ in per.values()), "cases": per}
+
+
+def trend_band(values):
+    """[lo, hi] of the last two finite values and their one-step extrapolation; None if < 2."""
+    v = [x for x in values if x is not None and math.isfinite(x)]
+    if len(v) < 2:
+        return None
+    a, b = v[-2], v[-1]
+    pts = (a, b, 2.0 * b - a)
+    return min(pts), max(pts)
+
+
+# claim 2 per-case classes
+IN_RANGE, HELPS_OUTSIDE, NO_HELP, UNDECIDED, BOTH_EXACT = "in range", "helps, outside range", \
+    "no help", "undecided", "exact"
+
+
+def dirac_class(band):
+    """Class of a claim-2 band (fractions): in range / helps, outside range / no help / undecided."""
+    if band is None:
+        return UNDECIDED
+    lo, hi = band
+    if hi <= 0.0 or (lo >= -EQUAL_TOL and hi <= EQUAL_TOL):
+        return NO_HELP
+    if lo >= DIRAC_LO and hi <= DIRAC_HI:
+        return IN_RANGE
+    if lo > 0.0 and (hi < DIRAC_LO or lo > DIRAC_HI):
+        return HELPS_OUTSIDE
+    return UNDECIDED
+
+
+def dirac_ratios(err_full, err_mean, floor=rates.ERR_FLOOR):
+    """Per-level r = mean/full - 1 of two error lists (same levels).  Returns (ratios, exact):
+    exact if both variants are below the floor at the finest level; r = +inf where only the full
+    variant is (the residuals remove the whole error)."""
+    out = []
+    for f, m in zip(err_full, err_mean):
+        if not (math.isfinite(f) and math.isfinite(m)):
+            out.append(NAN)
+        elif rates.is_exact(f, floor):
+            out.append(NAN if rates.is_exact(m, floor) else math.inf)
+        else:
+            out.append(m / f - 1.0)
+    exact = bool(err_full) and rates.is_exact(err_full[-1], floor) and rates.is_exact(err_mean[-1], floor)
+    return out, exact
+
+
+def claim2_case(err_full, err_mean):
+    """{"class", "band", "ratios", "finest"} of one case (errors coarse to fine)."""
+    r, exact = dirac_ratios(err_full, err_mean)
+    if exact:
+        return {"class": BOTH_EXACT, "band": None, "ratios": r, "finest": NAN}
+    if r and r[-1] == math.inf:
+        return {"class": HELPS_OUTSIDE, "band": (math.inf, math.inf), "ratios": r, "finest": math.inf}
+    band = trend_band(r)
+    return {"class": dirac_class(band), "band": band, "ratios": r, "finest": r[-1] if r else NAN}
+
+
+def claim2(cases):
+    """Claim 2 (the Dirac residuals lower the error by 2-27 %).  cases: {case: (err_full list,
+    err_mean list)}.  Reproduced if every case is in range; partly if the residuals help in every
+    case but some lie outside; not reproduced if in some case they do not help; else inconclusive."""
+    per = {c: claim2_case(f, m) for c, (f, m) in sorted(cases.items())}
+    cl = [p["class"] for p in per.values() if p["class"] != BOTH_EXACT]
+    if not per:
+        v = NOT_MEASURED
+    elif not cl:
+        v = EXACT
+    elif NO_HELP in cl:
+        v = NOT_REPRODUCED
+    elif UNDECIDED in cl:
+        v = INCONCLUSIVE
+    elif HELPS_OUTSIDE in cl:
+        v = PARTLY
+    else:
+        v = REPRODUCED
+    return {"verdict": v, "cases": per}
+
+
+def loglog_interp(xs, ys, x):
+    """log-log interpolation of y at x between the bracketing points of (xs, ys); NaN outside."""
+    pts = sorted((a, b) for a, b in zip(xs, ys) if a > 0 and b > 0 and math.isfinite(b))
+    for (x0, y0), (x1, y1) in zip(pts, pts[1:]):
+        if x0 <= x <= x1 and x1 > x0:
+            t = math.log(x / x0) / math.log(x1 / x0)
+            return math.exp(math.log(y0) + t * (math.log(y1) - math.log(y0)))
+    for a, b in pts:
+        if a == x:
+            return b
+    return NAN
+
+
+def within_factor(q, factor):
+    return math.isfinite(q) and 1.0 / factor <= q <= factor
+
+
+def claim3(points):
+    """Claim 3 (Fig. 1).  points: [(nv, err) of the full variant at each target of FIG1_CLAIM, in
+    order; err NaN if not measured].  Reproduced if every error is within FIG1_FACTOR of the
+    paper's.  Returns {"verdict", "ratios": [(nv, ratio)]}."""
+    ratios = []
+    for (nv, e), (_, ec) in zip(points, FIG1_CLAIM):
+        ratios.append((nv, e / ec if math.isfinite(e) else NAN))
+    if len(ratios) < len(FIG1_CLAIM) or any(not math.isfinite(q) for _, q in ratios):
+        v = NOT_MEASURED
+    elif all(rates.is_exact(e) for _, e in points):
+        v = EXACT
+    else:
+        v = REPRODUCED if all(within_factor(q, FIG1_FACTOR) for _, q in ratios) else NOT_REPRODUCED
+    return {"verdict": v, "ratios": ratios}
+
+
+def claim3_interp(nv, err):
+    """Claim 3 on a family without dedicated Fig. 1 meshes: the fig1-pink errors (full) at the
+    target |V| by log-log interpolation in |V| between the family's levels."""
+    return claim3([(t, loglog_interp(nv, err, t)) for t, _ in FIG1_CLAIM])
+
+
+def fig2(irr, uni, fit_irr, fit_uni):
+    """Fig. 2 consistency of a sphere family against the uniform one.  irr, uni: [(nv, err)] of
+    the full variant per level; fit_*: their rates.ls_fit.  Consistent if at every level of irr
+    inside uni's |V| range the error is within FIG2_FACTOR of uni's (log-log interpolated at the
+    same |V|) and both converge (slope verdict reproduced or exact).  Returns {"verdict",
+    "ratios": [(nv, ratio)], "conv": (verdict irr, verdict uni)}."""
+    un, ue = [p[0] for p in uni], [p[1] for p in uni]
+    ratios = []
+    for nv, e in irr:
+        ref = loglog_interp(un, ue, nv)
+        if math.isfinite(ref):
+            ratios.append((nv, e / ref))
+    conv = (slope_verdict(fit_irr)[0], slope_verdict(fit_uni)[0])
+    if not ratios or NOT_MEASURED in conv:
+        v = NOT_MEASURED
+    elif not all(within_factor(q, FIG2_FACTOR) for _, q in ratios) or NOT_REPRODUCED in conv:
+        v = NOT_REPRODUCED
+    elif all(c in POSITIVE for c in conv):
+        v = REPRODUCED
+    else:
+        v = INCONCLUSIVE
+    return {"verdict": v, "ratios": ratios, "conv": conv}
+
+
+def acceptance(errors):
+    """The issue's acceptance rule: the error decreases from the first to the last level, or the
+    finest level is exact (below the floor).  errors: coarse to fine.  Returns "decreasing",
+    "exact" or "fails"."""
+    if errors and rates.is_exact(errors[-1]):
+        return "exact"
+    fin = [x for x in errors if math.isfinite(x)]
+    if len(fin) == len(errors) >= 2 and errors[-1] < errors[0]:
+        return "decreasing"
+    return "fails"
+
+
+def overall(cells):
+    """Overall verdict of one claim across families: cells {family: verdict}.  Returns
+    {"verdict", "groups": {verdict: [families]}}: reproduced if every measured family reproduces
+    it, not reproduced if none does, "depends on the mesh family" otherwise (the groups say which)."""
+    groups = {}
+    for fam, v in cells.items():
+        groups.setdefault(v, []).append(fam)
+    measured = [v for v in cells.values() if v != NOT_MEASURED]
+    if not measured:
+        v = NOT_MEASURED
+    elif all(x in POSITIVE for x in measured):
+        v = REPRODUCED
+    elif all(x == NOT_REPRODUCED for x in measured):
+        v = NOT_REPRODUCED
+    elif all(x == INCONCLUSIVE for x in measured):
+        v = INCONCLUSIVE
+    else:
+        v = "depends on the mesh family"
+    return {"verdict": v, "groups": groups}

@@ -1,0 +1,261 @@
+#!/usr/bin/env python3
+"""verdicts_test.py: unit tests of scripts/rates.py (fits, intervals, floor, formatting, tables)
+and scripts/verdicts.py (each criterion on small synthetic tables: borderline slopes, exact
+cases, missing levels, NaN).  Run by tests/verdicts.test.sh (python3 -m unittest)."""
+import math
+import os
+import random
+import sys
+import tempfile
+import unittest
+
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "scripts"))
+import rates  # noqa: E402
+import verdicts as V  # noqa: E402
+
+NAN = float("nan")
+H = [0.4, 0.2, 0.1, 0.05, 0.025, 0.0125]
+
+
+def power(s, c=1.0, h=H, wobble=()):
+    """c h^s, each level multiplied by exp(wobble[i]) (log-space noise)."""
+    w = list(wobble) + [0.0] * (len(h) - len(wobble))
+    return [c * x ** s * math.exp(w[i]) for i, x in enumerate(h)]
+
+
+def fit_with(slope, lo, hi, n=4, exact=False):
+    return {"slope": slope, "se": (hi - lo) / 8 if n > 2 else NAN, "lo": lo, "hi": hi, "n": n,
+            "window": n, "nexact": n if exact else 0, "exact": exact}
+
+
+class TQuantile(unittest.TestCase):
+    def test_table_values(self):
+        # two-sided 95 % quantiles of Student's t (any statistics table)
+        for df, t in ((1, 12.7062), (2, 4.3027), (3, 3.1824), (4, 2.7764), (5, 2.5706), (10, 2.2281), (30, 2.0423)):
+            self.assertAlmostEqual(rates.t_quantile(0.975, df), t, places=4)
+
+    def test_cdf_symmetric_and_bad_input(self):
+        self.assertAlmostEqual(rates.t_cdf(0.0, 3), 0.5, places=12)
+        self.assertAlmostEqual(rates.t_cdf(-1.5, 4) + rates.t_cdf(1.5, 4), 1.0, places=12)
+        self.assertTrue(math.isnan(rates.t_quantile(0.975, 0)))
+
+
+class LsFit(unittest.TestCase):
+    def test_exact_power_law_has_zero_se(self):
+        f = rates.ls_fit(H, power(1.5, 3.0), 4)
+        self.assertAlmostEqual(f["slope"], 1.5, places=12)
+        self.assertLess(f["se"], 1e-12)
+        self.assertAlmostEqual(f["lo"], 1.5, places=10)
+        self.assertEqual((f["n"], f["window"], f["exact"]), (4, 4, False))
+
+    def test_se_by_hand(self):
+        # three points, log h = 0, 1, 2 (h = e^x), log e = 0, 1, 3: slope 1.5, residuals -1/6, 1/3, -1/6
+        h = [1.0, math.e, math.e ** 2]
+        e = [1.0, math.e, math.e ** 3]
+        f = rates.ls_fit(h, e, 3)
+        self.assertAlmostEqual(f["slope"], 1.5, places=12)
+        se = math.sqrt((1 / 36 + 1 / 9 + 1 / 36) / 1 / 2.0)      # rss / (n - 2) / Sxx
+        self.assertAlmostEqual(f["se"], se, places=12)
+        self.assertAlmostEqual(f["hi"] - f["slope"], 12.706204736 * se, places=6)
+
+    def test_window_is_the_finest_k_levels(self):
+        e = power(1.0)
+        e[0] *= 10                               # a pre-asymptotic coarsest level
+        self.assertAlmostEqual(rates.ls_fit(H, e, 4)["slope"], 1.0, places=12)
+        self.assertGreater(abs(rates.ls_fit(H, e, 6)["slope"] - 1.0), 0.1)
+
+    def test_two_points_have_no_standard_error(self):
+        f = rates.ls_fit(H[:2], power(1.0, h=H[:2]), 4)
+        self.assertAlmostEqual(f["slope"], 1.0, places=12)
+        self.assertTrue(math.isnan(f["se"]) and math.isnan(f["lo"]))
+
+    def test_floor_exact_window_and_missing_levels(self):
+        f = rates.ls_fit(H, [1e-15, 2e-15, 3e-15, 4e-15, 5e-15, 6e-15], 4)
+        self.assertTrue(f["exact"])
+        self.assertTrue(math.isnan(f["slope"]))
+        # a round-off level inside the window is left out, the window is not "exact"
+        e = power(1.0)
+        e[-1] = 1e-14
+        f = rates.ls_fit(H, e, 4)
+        self.assertFalse(f["exact"])
+        self.assertEqual((f["n"], f["nexact"]), (3, 1))
+        self.assertAlmostEqual(f["slope"], 1.0, places=12)
+        # NaN and missing (zero) errors are dropped; fewer than two points: NaN slope
+        f = rates.ls_fit(H[:3], [NAN, 0.0, 0.1], 4)
+        self.assertTrue(math.isnan(f["slope"]))
+        self.assertEqual(f["n"], 1)
+        self.assertTrue(math.isnan(rates.pairwise_rates([1, 0.5], [1e-13, 1e-14])[0]))
+
+    def test_summary_carries_the_interval(self):
+        rows = [{"case": "c", "family": "f", "variant": "full", "level": i, "h_mean": h, "nv": 10 * 4 ** i,
+                 "err_mass": e} for i, (h, e) in enumerate(zip(H, power(1.0, wobble=(0, .02, -.02, .01, 0, -.01))))]
+        s = rates.summarize(rows, 4, ["err_mass"])[0]
+        self.assertLess(s["slope_lo"], s["slope"])
+        self.assertGreater(s["slope_hi"], s["slope"])
+        self.assertFalse(s["exact"])
+
+
+class Formatting(unittest.TestCase):
+    def test_issue_case(self):
+        self.assertEqual(rates.fmt_vs(0.8953, 0.9), "0.895")
+        self.assertEqual(rates.fmt_vs(0.9, 0.9), "0.90")
+        self.assertEqual(rates.fmt_vs(1.0234, 0.9), "1.02")
+        self.assertEqual(rates.fmt_vs(NAN, 0.9), "nan")
+
+    def test_printed_value_never_contradicts(self):
+        rnd = random.Random(7)
+        for _ in range(20000):
+            thr = rnd.choice((0.9, 0.5, 2.0, 27.0))
+            x = thr + rnd.choice((1, -1)) * 10 ** rnd.uniform(-11, 0)
+            p = float(rates.fmt_vs(x, thr))
+            self.assertEqual(p < thr, x < thr, (x, thr))
+            self.assertEqual(p == thr, x == thr, (x, thr))
+
+    def test_md_table_escapes(self):
+        t = rates.md_table(["a", "|V|"], [[1, "x|y"]], ["l", "r"])
+        self.assertEqual(t, ["| a | \\|V\\| |", "|:---|---:|", "| 1 | x\\|y |"])
+
+    def test_read_table_parses_numbers(self):
+        with tempfile.NamedTemporaryFile("w", suffix=".tsv", delete=False) as f:
+            f.write("mesh\tnv\th\terr\tflag\nlevel1.off\t12\t0.5\tnan\tyes\n")
+        try:
+            r = rates.read_table(f.name, ("mesh",))[0]
+        finally:
+            os.unlink(f.name)
+        self.assertEqual((r["mesh"], r["nv"], r["h"], r["flag"]), ("level1.off", 12, 0.5, "yes"))
+        self.assertTrue(math.isnan(r["err"]))
+        self.assertEqual(rates.read_table("/nonexistent.tsv"), [])
+
+
+class SlopeVerdict(unittest.TestCase):
+    def test_borderline(self):
+        self.assertEqual(V.slope_verdict(fit_with(0.95, 0.9, 1.0))[0], V.REPRODUCED)       # lo == threshold
+        self.assertEqual(V.slope_verdict(fit_with(0.95, 0.8999999, 1.0))[0], V.INCONCLUSIVE)
+        self.assertEqual(V.slope_verdict(fit_with(0.85, 0.8, 0.8999999))[0], V.NOT_REPRODUCED)
+        self.assertEqual(V.slope_verdict(fit_with(0.85, 0.8, 0.9))[0], V.INCONCLUSIVE)    # hi == threshold
+
+    def test_issue_sphere_pink(self):
+        # slope 0.8953 whose levels wobble: the interval straddles 0.9, so no "not reproduced"
+        e = power(0.8953, wobble=(0, 0.04, -0.05, 0.05))
+        f = rates.ls_fit(H[:4], e[:4], 4)
+        self.assertLess(f["slope"], 0.9)
+        self.assertEqual(V.slope_verdict(f)[0], V.INCONCLUSIVE)
+        # the same slope without the wobble is decided
+        self.assertEqual(V.slope_verdict(rates.ls_fit(H[:4], power(0.8953)[:4], 4))[0], V.NOT_REPRODUCED)
+
+    def test_two_points_exact_nan(self):
+        self.assertEqual(V.slope_verdict(rates.ls_fit(H[:2], power(1.0)[:2]))[0], V.INCONCLUSIVE)
+        self.assertIn("no standard error", V.slope_verdict(rates.ls_fit(H[:2], power(1.0)[:2]))[1])
+        self.assertEqual(V.slope_verdict(rates.ls_fit(H, [3e-15] * 6))[0], V.EXACT)
+        self.assertEqual(V.slope_verdict(rates.ls_fit(H[:1], [0.1]))[0], V.NOT_MEASURED)
+        self.assertEqual(V.slope_verdict(None)[0], V.NOT_MEASURED)
+
+    def test_claim1_combination(self):
+        good, ex, bad = fit_with(1.0, 0.95, 1.05), fit_with(NAN, NAN, NAN, exact=True), fit_with(0.7, 0.6, 0.8)
+        unc = fit_with(0.9, 0.8, 1.0)
+        self.assertEqual(V.claim1({"a": good, "b": ex})["verdict"], V.REPRODUCED)
+        self.assertEqual(V.claim1({"a": ex, "b": ex})["verdict"], V.EXACT)
+        self.assertEqual(V.claim1({"a": good, "b": unc})["verdict"], V.INCONCLUSIVE)
+        self.assertEqual(V.claim1({"a": unc, "b": bad})["verdict"], V.NOT_REPRODUCED)
+        self.assertEqual(V.claim1({"a": good, "b": None})["verdict"], V.NOT_MEASURED)
+        self.assertEqual(V.claim1({})["verdict"], V.NOT_MEASURED)
+
+
+class Claim2(unittest.TestCase):
+    def case(self, ratios, base=1e-2):
+        full = [base / 2 ** i for i in range(len(ratios))]
+        return full, [f * (1 + r) for f, r in zip(full, ratios)]
+
+    def test_band(self):
+        lo, hi = V.trend_band([0.3, 0.10, 0.12])
+        self.assertAlmostEqual(lo, 0.10)
+        self.assertAlmostEqual(hi, 0.14)
+        self.assertIsNone(V.trend_band([0.1]))
+        self.assertIsNone(V.trend_band([NAN, 0.1]))
+
+    def test_classes_and_borderlines(self):
+        self.assertEqual(V.dirac_class((0.02, 0.27)), V.IN_RANGE)               # both limits included
+        self.assertEqual(V.dirac_class((0.019, 0.05)), V.UNDECIDED)
+        self.assertEqual(V.dirac_class((0.28, 0.41)), V.HELPS_OUTSIDE)
+        self.assertEqual(V.dirac_class((0.001, 0.015)), V.HELPS_OUTSIDE)
+        self.assertEqual(V.dirac_class((-0.1, -0.05)), V.NO_HELP)
+        self.assertEqual(V.dirac_class((-0.0004, 0.0004)), V.NO_HELP)           # equal within EQUAL_TOL
+        self.assertEqual(V.dirac_class((-0.01, 0.03)), V.UNDECIDED)
+        self.assertEqual(V.dirac_class(None), V.UNDECIDED)
+
+    def test_verdicts(self):
+        inr, out, neg = self.case([0.1, 0.1, 0.1]), self.case([0.3, 0.35, 0.4]), self.case([0.05, -0.02, -0.05])
+        drift = self.case([0.12, 0.05, 0.01])          # trend crosses 0 one level further
+        self.assertEqual(V.claim2({"a": inr, "b": inr})["verdict"], V.REPRODUCED)
+        self.assertEqual(V.claim2({"a": inr, "b": out})["verdict"], V.PARTLY)
+        self.assertEqual(V.claim2({"a": inr, "b": neg, "c": drift})["verdict"], V.NOT_REPRODUCED)
+        self.assertEqual(V.claim2({"a": inr, "c": drift})["verdict"], V.INCONCLUSIVE)
+        self.assertEqual(V.claim2({"a": self.case([0.1])})["verdict"], V.INCONCLUSIVE)   # one level only
+        self.assertEqual(V.claim2({})["verdict"], V.NOT_MEASURED)
+
+    def test_exact_and_nan(self):
+        ex = ([1e-15, 2e-15, 3e-15], [2e-15, 1e-15, 4e-15])
+        self.assertEqual(V.claim2({"e": ex})["verdict"], V.EXACT)
+        self.assertEqual(V.claim2({"e": ex, "a": self.case([0.1, 0.1])})["verdict"], V.REPRODUCED)
+        only_full = ([1e-2, 1e-14], [1e-2, 1e-3])       # residuals remove the whole error
+        self.assertEqual(V.claim2_case(*only_full)["class"], V.HELPS_OUTSIDE)
+        withnan = ([1e-2, 5e-3, NAN], [1.1e-2, 5.5e-3, 3e-3])
+        self.assertAlmostEqual(V.claim2_case(*withnan)["band"][0], 0.1)
+
+
+class Claim3Fig2(unittest.TestCase):
+    def test_loglog_interp(self):
+        self.assertAlmostEqual(V.loglog_interp([100, 400], [0.1, 0.05], 200), 0.1 / math.sqrt(2), places=12)
+        self.assertAlmostEqual(V.loglog_interp([400, 100], [0.05, 0.1], 400), 0.05, places=12)
+        self.assertTrue(math.isnan(V.loglog_interp([100, 400], [0.1, 0.05], 1000)))
+        self.assertTrue(math.isnan(V.loglog_interp([100, 400], [0.1, NAN], 200)))
+
+    def test_claim3(self):
+        self.assertEqual(V.claim3([(173, 0.0139), (609, 0.0005)])["verdict"], V.REPRODUCED)   # 1.99x, 0.5x
+        self.assertEqual(V.claim3([(173, 0.0141), (609, 0.001)])["verdict"], V.NOT_REPRODUCED)
+        self.assertEqual(V.claim3([(173, 0.007), (609, NAN)])["verdict"], V.NOT_MEASURED)
+        self.assertEqual(V.claim3([(173, 0.007)])["verdict"], V.NOT_MEASURED)
+        # interpolation between levels; a family that does not reach 609 vertices: not measured
+        self.assertEqual(V.claim3_interp([100, 400, 1600], [0.01, 0.0014, 0.0005])["verdict"], V.REPRODUCED)
+        self.assertEqual(V.claim3_interp([100, 400], [0.01, 0.005])["verdict"], V.NOT_MEASURED)
+
+    def test_fig2(self):
+        nv = [160, 640, 2560, 10240]
+        uni = list(zip(nv, power(1.0, 0.1, h=H[:4])))
+        conv = rates.ls_fit(H[:4], power(1.0, h=H[:4]), 4)
+        close = [(n * 1.02, e * 1.5) for n, e in uni]
+        far = [(n, e * 3) for n, e in uni]
+        self.assertEqual(V.fig2(close[:3], uni, conv, conv)["verdict"], V.REPRODUCED)
+        self.assertEqual(V.fig2(far, uni, conv, conv)["verdict"], V.NOT_REPRODUCED)
+        self.assertEqual(V.fig2(close[:3], uni, fit_with(0.9, 0.7, 1.1), conv)["verdict"], V.INCONCLUSIVE)
+        self.assertEqual(V.fig2([(10 ** 6, 1e-4)], uni, conv, conv)["verdict"], V.NOT_MEASURED)
+
+
+class AcceptanceAndRuns(unittest.TestCase):
+    def test_acceptance(self):
+        self.assertEqual(V.acceptance([0.1, 0.05]), "decreasing")
+        self.assertEqual(V.acceptance([1e-15, 2e-15, 4e-15]), "exact")       # round-off grows: still exact
+        self.assertEqual(V.acceptance([0.1, 0.2]), "fails")
+        self.assertEqual(V.acceptance([0.1, NAN, 0.05]), "fails")
+        self.assertEqual(V.acceptance([0.1]), "fails")
+
+    def test_contradicts(self):
+        self.assertTrue(V.contradicts(V.REPRODUCED, V.NOT_REPRODUCED))
+        self.assertTrue(V.contradicts(V.EXACT, V.NOT_REPRODUCED))
+        self.assertTrue(V.contradicts(V.PARTLY, V.REPRODUCED))
+        self.assertTrue(V.contradicts(V.PARTLY, V.NOT_REPRODUCED))
+        self.assertFalse(V.contradicts(V.EXACT, V.REPRODUCED))
+        self.assertFalse(V.contradicts(V.INCONCLUSIVE, V.NOT_REPRODUCED))
+        self.assertFalse(V.contradicts(V.NOT_MEASURED, V.REPRODUCED))
+
+    def test_overall(self):
+        o = V.overall({"cgal": V.NOT_REPRODUCED, "lattice": V.REPRODUCED, "x": V.NOT_MEASURED})
+        self.assertEqual(o["verdict"], "depends on the mesh family")
+        self.assertEqual(o["groups"][V.REPRODUCED], ["lattice"])
+        self.assertEqual(V.overall({"a": V.EXACT, "b": V.REPRODUCED})["verdict"], V.REPRODUCED)
+        self.assertEqual(V.overall({"a": V.INCONCLUSIVE})["verdict"], V.INCONCLUSIVE)
+        self.assertEqual(V.overall({"a": V.NOT_MEASURED})["verdict"], V.NOT_MEASURED)
+
+
+if __name__ == "__main__":
+    unittest.main()
