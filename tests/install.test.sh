@@ -45,6 +45,13 @@ gcc -std=c11 -Wall -Wextra -Werror examples/covariant.c $CFL $SLIBS -lm -o "$T/c
 LD_LIBRARY_PATH=$L ldd "$T/cov" | grep -q "libdt2.so.$MAJ => $L/" || fail "the example does not load $L/libdt2.so.$MAJ"
 ldd "$T/cov-static" | grep -q libdt2 && fail "the static example still needs libdt2.so"
 
+# Libs.private is complete: a program that references every exported symbol links statically
+awk '{ printf "extern void %s(void);\n", $1 } END { print "void (*volatile all[])(void) = {" }' "$T/asym" > "$T/all.c"
+awk '{ printf "    %s,\n", $1 } END { print "};\nint main(void) { return all[0] == 0; }" }' "$T/asym" >> "$T/all.c"
+# shellcheck disable=SC2086
+gcc "$T/all.c" $CFL $SLIBS -o "$T/all" 2> "$T/all.log" ||
+    { head -5 "$T/all.log"; fail "linking every symbol of libdt2.a with pkg-config --static --libs dt2 fails"; }
+
 # the example's number is the harness's err_mass of disk-pink on the same mesh
 "$BUILD/bin/meshgen" disk --h 0.25 -o "$T/disk.off" > /dev/null 2>&1 || fail "meshgen disk"
 LD_LIBRARY_PATH=$L "$T/cov" "$T/disk.off" > "$T/out" || fail "the example failed"
