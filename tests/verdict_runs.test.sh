@@ -100,7 +100,11 @@ INI
 R=$T/full
 for l in 0 1 2 3; do
     "$BUILD/bin/harness" run --case "$T/cases/disk-exact.ini" --mesh "$T/meshes/level$l.off" --variant all \
-        --family disk --level "$l" > "$T/rows$l" || fail "harness on the exact case, level $l"
+        --family disk --level "$l" --header > "$T/h$l" || fail "harness on the exact case, level $l"
+    # the columns of the committed table, by name (the harness may print more)
+    awk -F'\t' -v OFS='\t' -v want="$(head -n 1 "$R/disk.tsv")" '
+        NR == 1 { n = split(want, w, "\t"); for (i = 1; i <= NF; i++) c[$i] = i; next }
+        { s = ""; for (i = 1; i <= n; i++) s = s (i > 1 ? OFS : "") $c[w[i]]; print s }' "$T/h$l" > "$T/rows$l"
 done
 cat "$T"/rows? >> "$R/disk.tsv"
 awk -F'\t' '$4 == "full" && $9 >= 1e-12 { exit 1 }' "$T"/rows? || fail "the exact case is not exact to 1e-12 (errors: $(cut -f9 "$T"/rows? | tr '\n' ' '))"
