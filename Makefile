@@ -119,10 +119,15 @@ $(BUILD)/bin/meshgen: $(MG_SRC:meshgen/%.cpp=$(BUILD)/obj/meshgen/%.o)
 
 # The CGAL Heat_method_3 peer of the applications (scripts/apps.sh; CGAL's heat method
 # needs Eigen, the library does not): `make peer`, built by run_all.sh, not by `all`.
+# Compiled and linked in two steps: ccache caches compilations only, not a compile+link
+# command, and this is the heaviest translation unit of the build.
 peer: $(BUILD)/bin/cgal-heat
-$(BUILD)/bin/cgal-heat: peer/cgal-heat.cpp
+$(BUILD)/obj/peer/cgal-heat.o: peer/cgal-heat.cpp
 	@mkdir -p $(@D)
-	$(CXX) $(CXXFLAGS) -DCGAL_EIGEN3_ENABLED -I/usr/include/eigen3 $< -o $@ $(MGLIBS)
+	$(CXX) $(CXXFLAGS) -DCGAL_EIGEN3_ENABLED -I/usr/include/eigen3 -c $< -o $@
+$(BUILD)/bin/cgal-heat: $(BUILD)/obj/peer/cgal-heat.o
+	@mkdir -p $(@D)
+	$(CXX) $(CXXFLAGS) $^ -o $@ $(MGLIBS)
 
 $(BUILD)/obj/tests/%.o: core/tests/%.c $(wildcard core/tests/*.h) core/include/dt2.h
 	@mkdir -p $(@D)
