@@ -81,23 +81,71 @@ static void dt2_mass1_local(const dt2_mesh *m, int f, double Ml[9])
         }
 }
 
+/* The columns of row e of M^Id: e and the other edges of its faces, sorted, no
+ * repeats (at most 5 on a manifold mesh).  Returns how many. */
+static int dt2_mass1_row(const dt2_mesh *m, int e, int col[5])
+{
+    int n = 0;
+    col[n++] = e;
+    for (int s = 0; s < 2; s++) {
+        int f = m->ef[2 * e + s];
+        if (f < 0) continue;
+        for (int c = 0; c < 3; c++) {
+            int g = m->fe[3 * f + c], k = n;
+            for (int t = 0; t < n; t++) if (col[t] == g) k = -1;
+            if (k < 0) continue;
+            while (k > 0 && col[k - 1] > g) { col[k] = col[k - 1]; k--; } /* insertion sort */
+            col[k] = g, n++;
+        }
+    }
+    return n;
+}
+
+/* The pattern is known from the mesh, so the CSR arrays are filled directly
+ * (no triplets).  Values are summed face by face in increasing face order, the
+ * first contribution assigned: bitwise what the triplet assembly gave. */
 dt2_csr *dt2_mass1(const dt2_mesh *m)
 {
-    dt2_triplet *T;
-    dt2_csr *M;
+    dt2_csr *M = NULL;
+    unsigned char *set = NULL;
     double Ml[9];
-    int f, c, d;
+    int col[5];
     if (!m) { DT2_ERROR(DT2_ERR_ARG, "mass1: NULL mesh"); return NULL; }
-    T = dt2_triplet_new(m->ne, m->ne, 9 * m->nf);
-    if (!T) return NULL;
-    for (f = 0; f < m->nf; f++) {
-        dt2_mass1_local(m, f, Ml);
-        for (c = 0; c < 3; c++)
-            for (d = 0; d < 3; d++) dt2_triplet_add(T, m->fe[3 * f + c], m->fe[3 * f + d], Ml[3 * c + d]);
+    size_t ne = (size_t)(m->ne > 0 ? m->ne : 1);
+    M = calloc(1, sizeof *M);
+    if (M) M->p = malloc((ne + 1) * sizeof(int));
+    if (M && M->p) M->j = malloc(5 * ne * sizeof(int));
+    if (!M || !M->p || !M->j) goto nomem;
+    M->nrow = M->ncol = m->ne;
+    M->p[0] = 0;
+    for (int e = 0; e < m->ne; e++) {
+        int n = dt2_mass1_row(m, e, col);
+        memcpy(M->j + M->p[e], col, (size_t)n * sizeof(int));
+        M->p[e + 1] = M->p[e] + n;
     }
-    M = dt2_csr_from_triplet(T);
-    dt2_triplet_free(&T);
+    size_t nz = (size_t)M->p[m->ne];
+    M->x = malloc((nz > 0 ? nz : 1) * sizeof(double));
+    set = calloc(nz > 0 ? nz : 1, 1);
+    if (!M->x || !set) goto nomem;
+    for (int f = 0; f < m->nf; f++) {
+        dt2_mass1_local(m, f, Ml);
+        for (int c = 0; c < 3; c++) {
+            int r = m->fe[3 * f + c], q0 = M->p[r], q1 = M->p[r + 1];
+            for (int d = 0; d < 3; d++) {
+                int g = m->fe[3 * f + d], q = q0;
+                while (q < q1 && M->j[q] != g) q++;  /* <= 5 columns */
+                if (set[q]) M->x[q] += Ml[3 * c + d];
+                else M->x[q] = Ml[3 * c + d], set[q] = 1;
+            }
+        }
+    }
+    free(set);
     return M;
+nomem:
+    free(set);
+    dt2_csr_free(&M);
+    DT2_ERROR(DT2_ERR_NOMEM, "mass1: out of memory (|E| = %d)", m->ne);
+    return NULL;
 }
 
 dt2_csr *dt2_cotan_laplacian(const dt2_mesh *m)
