@@ -113,7 +113,21 @@ job "fig6.ell.iso" "$APPS" heat --mesh "$M/fig6_ellipsoid.off" --iso --source-xy
 JS=$R/tmp/jobs_serial.txt; : > "$JS"
 iso_job() {   # name mesh exact xyz
     local name=$1 mesh=$2 ex=$3 xyz=$4 src peer=""
-    src=$("$APPS" heat --mesh "$mesh" --iso --source-xyz "$xyz" --variant paper --no-header | cut -f9) || die "$mesh"
+    # the vertex nearest to xyz, as dt2-apps --source-xyz picks it (first minimum of the
+    # squared distance, vertices in file order), without a heat solve just to learn it
+    src=$("$PY" -c '
+import sys
+x = [float(t) for t in sys.argv[2].split(",")]
+w = [ln.split("#")[0].split() for ln in open(sys.argv[1])]
+w = [t for t in w if t]
+if w[0][0] == "OFF": w[0] = w[0][1:]
+if not w[0]: w = w[1:]
+nv, best, bd = int(w[0][0]), 0, float("inf")
+for v in range(nv):
+    p = [float(t) for t in w[1 + v][:3]]
+    d = (p[0] - x[0]) * (p[0] - x[0]) + (p[1] - x[1]) * (p[1] - x[1]) + (p[2] - x[2]) * (p[2] - x[2])
+    if d < bd: bd, best = d, v
+print(best)' "$mesh" "$xyz") || die "$mesh: cannot find the source vertex"
     if [ "$HAVE_CGAL" = 1 ]; then
         "$CGAL" "$mesh" "$src" > "$R/tmp/$name.cgal" || die "cgal-heat $mesh"
         peer="--peer $R/tmp/$name.cgal"
