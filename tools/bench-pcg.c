@@ -124,12 +124,11 @@ int main(int argc, char **argv)
                 "  %g relative (max norm), or does not converge.\n", tol, maxrel);
         return argc < 2 ? 2 : 0;
     }
-    dt2_error_set_quiet(1);
     printf("mesh\tne\tnnz\tk\tt_factor\tt_solve\tt_direct\tpcg_iters\tt_pcg\tratio_pcg_direct\trel_diff\n");
     for (int a = 1; a < argc; a++) {
         dt2_mesh *m = NULL;
         if (dt2_mesh_read(argv[a], &m) < 0 || !m) {
-            fprintf(stderr, "bench-pcg: %s: %s\n", argv[a], dt2_last_error());
+            dt2_error_print(stderr, "bench-pcg");
             return 1;
         }
         dt2_csr *M = dt2_mass1(m);
@@ -142,7 +141,11 @@ int main(int argc, char **argv)
             int k = ks[t];
             dt2_chol *C = NULL;
             double t0 = cpu_now();
-            if (dt2_chol_factor(M, &C) < 0) { fprintf(stderr, "bench-pcg: %s: %s\n", argv[a], dt2_last_error()); return 1; }
+            if (dt2_chol_factor(M, &C) < 0) {
+                dt2_error_context(dt2_last_status(), "%s", argv[a]);
+                dt2_error_print(stderr, "bench-pcg");
+                return 1;
+            }
             double t1 = cpu_now();
             dt2_chol_solve(C, k, b, xd);
             double t2 = cpu_now();

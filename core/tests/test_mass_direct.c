@@ -87,9 +87,7 @@ static void test_mass1_small_and_null(void **state)
     assert_int_equal(A->p[3], 9);
     dt2_csr_free(&A);
     check_bitwise(m);
-    dt2_error_set_quiet(1);
     assert_null(dt2_mass1(NULL));
-    dt2_error_set_quiet(0);
 }
 
 int main(void)
