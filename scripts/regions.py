@@ -8,8 +8,8 @@ Reads every harness TSV under RESULTS and RESULTS/ablation that carries the regi
 at the finest level: the fraction of the area outside the region (boundary layer / polar caps),
 the fraction of the squared `err_mass` error that sits there (`share_out`), the least-squares
 slopes of `full`'s err_mass globally, inside and outside (finest K levels), and claim 2's
-`mean/full - 1` globally and on the interior (err_mass_in), with the interior verdict by
-report.py's criterion (reproduced if every Fig. 7 case of a family lies in [2 %, 27 %], ...).
+`mean/full - 1` globally and on the interior (err_mass_in), with the verdict of claim 2 by
+scripts/verdicts.py (verdicts.claim2: the trend band of every Fig. 7 case of a family in [2 %, 27 %], ...).
 Default outputs: RESULTS/regions.md (included by report.py) and RESULTS/regions.tsv, through
 temp files. A result set without region columns gives no section (exit 0).
 """
@@ -22,11 +22,7 @@ import sys
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import rates  # noqa: E402
 
-try:  # the claim-2 criterion is report.py's (one definition)
-    import report as _report  # noqa: E402
-    DIRAC_LO, DIRAC_HI, EQUAL_TOL = _report.DIRAC_LO, _report.DIRAC_HI, _report.EQUAL_TOL
-except Exception:  # pragma: no cover - report.py missing or broken: the paper's numbers
-    DIRAC_LO, DIRAC_HI, EQUAL_TOL = 0.02, 0.27, 5e-4
+import verdicts as V  # noqa: E402  (the claim-2 criterion: one definition, scripts/verdicts.py)
 
 TSV_COLS = ["case", "family", "domain", "fig7", "level", "nv", "region_r", "area_out", "share_out",
             "slope_full", "slope_full_in", "slope_full_out", "mean_full_global", "mean_full_in"]
@@ -87,24 +83,19 @@ def rows_of(res, k):
                     "slope_full_in": rates.ls_slope(h, [r["err_mass_in"] for r in rs], k),
                     "slope_full_out": rates.ls_slope(h, [r["err_mass_out"] for r in rs], k),
                     "mean_full_global": ratio(last["err_mass"], m["err_mass"] if m else float("nan")),
-                    "mean_full_in": ratio(last["err_mass_in"], m["err_mass_in"] if m else float("nan"))})
+                    "mean_full_in": ratio(last["err_mass_in"], m["err_mass_in"] if m else float("nan")),
+                    "series": {c: ([r[c] for r in rs if r["level"] in mn], [mn[r["level"]][c] for r in rs if r["level"] in mn])
+                               for c in ("err_mass", "err_mass_in")}})
     return out
 
 
-def verdict(vals):
-    """report.py's claim-2 rule on a list of (case, mean/full - 1)."""
-    if not vals or any(not math.isfinite(v) for _, v in vals):
-        return "not measured"
-    if all(DIRAC_LO <= v <= DIRAC_HI for _, v in vals):
-        return "**reproduced**"
-    if all(v > 0 for _, v in vals):
-        return "**partly reproduced** (the residuals help everywhere, %d of %d outside [%.0f %%, %.0f %%])" % (
-            sum(1 for _, v in vals if not DIRAC_LO <= v <= DIRAC_HI), len(vals), 100 * DIRAC_LO, 100 * DIRAC_HI)
-    better = ["%s %s" % (c, pct(v)) for c, v in vals if v < -EQUAL_TOL]
-    equal = [c for c, v in vals if -EQUAL_TOL <= v <= 0]
-    parts = (["mean-only better in " + ", ".join(better)] if better else []) + \
-        (["equal in " + ", ".join(equal)] if equal else [])
-    return "**not reproduced** (%s)" % "; ".join(parts)
+def verdict(rows, col):
+    """verdicts.claim2 on the full/mean series of column col of the rows' cases, as text."""
+    c2 = V.claim2({r["case"]: r["series"][col] for r in rows})
+    parts = ["%s: %s" % (cl, ", ".join("%s %s" % (c, pct(p["finest"])) for c, p in sorted(c2["cases"].items())
+                                       if p["class"] == cl))
+             for cl in (V.NO_HELP, V.UNDECIDED, V.HELPS_OUTSIDE) if any(p["class"] == cl for p in c2["cases"].values())]
+    return "**%s**" % c2["verdict"] + (" (%s)" % "; ".join(parts) if parts and c2["verdict"] != V.REPRODUCED else "")
 
 
 def markdown(rows, k):
@@ -140,8 +131,7 @@ def markdown(rows, k):
         for fam in fams:
             fr = [r for r in pla if r["family"] == fam and r["fig7"] == "yes"]
             L.append("- claim 2 on `%s`: global %s; interior %s." % (
-                fam, verdict([(r["case"], r["mean_full_global"]) for r in fr]),
-                verdict([(r["case"], r["mean_full_in"]) for r in fr])))
+                fam, verdict(fr, "err_mass"), verdict(fr, "err_mass_in")))
         L.append("")
     return "\n".join(L) + "\n"
 

@@ -247,16 +247,11 @@ class Report:
     def verdict_claim1(self, fam):
         return V.claim1({c: self.fam_fit(c, fam) for c in self.fam_cases(fam)})
 
-    def verdict_claim2(self, fam):
-        cs = {}
-        for c in self.fam_cases(fam):
-            _, ef, rf = self.fam_series(c, fam, "full")
-            _, em, rm = self.fam_series(c, fam, "mean")
-            lv = sorted(set(r["level"] for r in rf) & set(r["level"] for r in rm))
-            f = {r["level"]: r[self.metric] for r in rf}
-            mm = {r["level"]: r[self.metric] for r in rm}
-            cs[c] = ([f[L] for L in lv], [mm[L] for L in lv])
-        return V.claim2(cs)
+    def verdict_claim2(self, fam, metric=None):
+        return V.claim2({c: self.c2_errors(c, fam, metric) for c in self.fam_cases(fam)})
+
+    def has_column(self, fam, col):
+        return any(col in rs[0] for (c, f, v), rs in self.fam_groups.items() if f == fam and rs)
 
     def verdict_claim3(self, fam):
         if self.fam[fam]["domain"] != "concave":
@@ -440,11 +435,13 @@ class Report:
         lo, hi = band
         return "(%s)" % pct_near(lo) if lo == hi else "[%s, %s]" % (pct_near(lo), pct_near(hi))
 
-    def c2_errors(self, c, fam):
+    def c2_errors(self, c, fam, metric=None):
+        """(full, mean) errors of case c on family fam at their common levels, coarse to fine."""
+        m = metric or self.metric
         _, ef, rf = self.fam_series(c, fam, "full")
         _, em, rm = self.fam_series(c, fam, "mean")
-        f = {r["level"]: r[self.metric] for r in rf}
-        mm = {r["level"]: r[self.metric] for r in rm}
+        f = {r["level"]: r.get(m, float("nan")) for r in rf}
+        mm = {r["level"]: r.get(m, float("nan")) for r in rm}
         lv = sorted(set(f) & set(mm))
         return [f[L] for L in lv], [mm[L] for L in lv]
 
@@ -551,7 +548,8 @@ class Report:
         self.w()
 
     # ------------------------------------------------------------ claim x family matrix
-    CLAIMS = [("1", "1. linear convergence"), ("2", "2. Dirac residuals 2-27 %"), ("3", "3. Fig. 1 numbers"),
+    CLAIMS = [("1", "1. linear convergence"), ("2", "2. Dirac residuals 2-27 %"),
+              ("2in", "2. on the interior / away from the poles"), ("3", "3. Fig. 1 numbers"),
               ("fig2", "Fig. 2 consistency")]
 
     def family_verdicts(self):
@@ -569,6 +567,11 @@ class Report:
             c2 = self.verdict_claim2(fam)
             fin = [p["finest"] for p in c2["cases"].values() if math.isfinite(p["finest"])]
             d["2"] = (c2["verdict"], "%s to %s" % (pct(min(fin)), pct(max(fin))) if fin else "-")
+            if self.metric == "err_mass" and self.has_column(fam, "err_mass_in"):
+                # the same rule on err_mass_in (harness/regions.c: interior faces, or away from the poles)
+                ci = self.verdict_claim2(fam, "err_mass_in")
+                fi = [p["finest"] for p in ci["cases"].values() if math.isfinite(p["finest"])]
+                d["2in"] = (ci["verdict"], "%s to %s" % (pct(min(fi)), pct(max(fi))) if fi else "-")
             c3 = self.verdict_claim3(fam)
             if c3 is not None:
                 d["3"] = (c3["verdict"], ", ".join("%sx" % rates.fmt_vs(q, V.FIG1_FACTOR) for _, q in c3["ratios"])
@@ -615,6 +618,8 @@ class Report:
                "the error of `fig1-pink` interpolated (log-log in |V|) to |V| = 173 and 609 between the family's "
                "levels. Fig. 2: the `fig2-sphere` error of each sphere family against the uniform family `%s` at "
                "the same |V| (log-log interpolation), within a factor %g at every level, both converging. "
+               "Claim 2 on the interior / away from the poles: the same rule on `err_mass_in` (the harness's region "
+               "columns, docs/metrics.md; families run before they existed have none). "
                "Machine-readable: `results/verdicts.tsv`." % (self.metric, self.a.finest, self.uniform_sphere() or "-",
                                                                V.FIG2_FACTOR))
         self.w()
@@ -630,7 +635,7 @@ class Report:
                     vt.append([k, fam, meta["domain"], meta["kind"], meta["nlevels"], v[0], v[1]])
             t.append(row)
         self.table(["family", "domain", "kind", "levels", "max \\|V\\|", "obtuse"] + [x for _, x in self.CLAIMS], t,
-                   ["l", "l", "l", "r", "r", "r", "l", "l", "l", "l"])
+                   ["l", "l", "l", "r", "r", "r"] + ["l"] * len(self.CLAIMS))
         # the claims table of the default families first (family "all-default")
         vt = [[k, "all-default", "-", "-", self.info.get("levels", "-"), v, "-"]
               for k, v in getattr(self, "main_verdicts", [])] + vt
@@ -643,13 +648,15 @@ class Report:
                 v = fv[fam].get(k)
                 if v and v[0] != "reference":
                     cells.setdefault(self.fam[fam]["kind"], []).append(v[0])
-            kinds = {kind: V.combine_all(vs) if k != "2" else self.combine_claim2(vs) for kind, vs in cells.items()}
+            kinds = {kind: self.combine_claim2(vs) if k.startswith("2") else V.combine_all(vs)
+                     for kind, vs in cells.items()}
             ov = V.overall(kinds)
             parts = ["%s on %s" % (v, ", ".join("`%s`" % x for x in sorted(fs))) for v, fs in sorted(ov["groups"].items())]
             undecided = [f for f in self.fam_order if fv[f].get(k, ("",))[0] == V.INCONCLUSIVE]
             tail = ("; the inconclusive families are decided by %s" % " / ".join(sorted(set(
                 self.decider(f) for f in undecided)))) if undecided else ""
-            self.w("- %s: %s (%s)%s." % (title, bold(ov["verdict"]), "; ".join(parts), tail))
+            self.w("- %s: %s%s%s." % (title, bold(ov["verdict"]), " (%s)" % "; ".join(parts) if parts else
+                                       " (no family has the data)", tail))
         self.w()
         reg = self.regularity_rows(fv)
         if reg:

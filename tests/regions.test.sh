@@ -37,7 +37,7 @@ md=$T/res/regions.md
 [ -f "$md" ] && [ -f "$T/res/regions.tsv" ] || bad "no regions.md / regions.tsv"
 grep -q "^| disk-pink | disk | 1600 | 0.1 | 0.190 | 0.250 | 1.00 | 2.00 | 0.50 | -5.0 % | +10.0 % |$" "$md" ||
     bad "planar row: $(grep '^| disk-pink' "$md")"
-grep -q "claim 2 on \`disk\`: global \*\*not reproduced\*\* (mean-only better in disk-pink -5.0 %); interior \*\*reproduced\*\*" "$md" ||
+grep -q "claim 2 on \`disk\`: global \*\*not reproduced\*\* (no help: disk-pink -5.0 %); interior \*\*reproduced\*\*" "$md" ||
     bad "claim 2 line: $(grep 'claim 2 on' "$md")"
 [ "$(awk -F'\t' 'NR == 2 {print $11}' "$T/res/regions.tsv")" = 2 ] || bad "regions.tsv slope_full_in: $(sed -n 2p "$T/res/regions.tsv")"
 # results without the region columns: no section, and a stale one is removed
@@ -47,4 +47,7 @@ cp "$md" "$T/old/regions.md"
 # the report includes the section
 "$PY" scripts/report.py --results "$T/res" --out "$T/R.md" >/dev/null 2>&1 || bad "report.py failed"
 grep -q "^## Where the error lives" "$T/R.md" || bad "REPORT lacks the regions section"
+# and the claim x family matrix judges claim 2 on the interior with the same rule (scripts/verdicts.py)
+grep -q '^| disk | disk | cgal | 3 | 1600 | - | .* | \*\*not reproduced\*\* (-5.0 % to -5.0 %) | \*\*reproduced\*\* (10.0 % to 10.0 %) |' "$T/R.md" ||
+    bad "matrix row: $(grep '^| disk | disk' "$T/R.md")"
 exit $fail
