@@ -14,6 +14,7 @@ import sys
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import rates as _rates  # noqa: E402  (the scripts' shared TSV, slope and table module)
+import verdicts as V  # noqa: E402  (the criteria, unit-tested in tests/verdicts_test.py)
 
 TEXT_COLUMNS = ("mesh", "sigma", "variant", "bc", "case")
 
@@ -87,19 +88,9 @@ def vtk_to_tri(src, dst, field):
     return True
 
 
-def main():
-    if len(sys.argv) != 3:
-        sys.stderr.write("usage: apps_report.py RESDIR PLOTDIR\n")
-        return 2
-    R, P = sys.argv[1], sys.argv[2]
-    pd = os.path.join(R, "plotdata")
-    os.makedirs(pd, exist_ok=True)
-    md = ["## Applications: generalized Laplacian, anisotropic heat geodesics, Lie bracket", "",
-          "Produced by `scripts/apps.sh` (driver `dt2-apps`; conventions in `docs/applications.md`). "
-          "Rates are least-squares slopes of log(error) vs log(h) over all levels (LS) and between "
-          "the two finest levels (last); h is the mean edge length.", ""]
-
-    # ---------------- Poisson ----------------
+def poisson_section(R, pd):
+    """Generalized Laplacian: tables, rates and verdict."""
+    md = []
     po = read(os.path.join(R, "poisson.tsv"))
     md += ["### Generalized Laplacian: -div(sigma grad u) = f on the unit disk, Dirichlet (Sec. 5.1)", "",
            "u = exp(x) sin 2y + x y^2.  `const`: sigma = [[1, 0.3], [0.3, 0.4]].  `kbar`: sigma = I + "
@@ -121,7 +112,7 @@ def main():
                      ""])
         write_series(pd, "poisson_%s.dat" % c, [(r["h"], r["l2"], r["max"]) for r in rs])
         verdict.append("`%s`: L2 rate %.2f, max rate %.2f (%s); linear precision residual %s at the finest level."
-                       % (c, s2, sm, "second order" if s2 > 1.8 else "below second order",
+                       % (c, s2, sm, "second order" if V.second_order(s2) else "below second order",
                           f(rs[-1]["linprec"], "%.1e")))
     md += [table(["case", "nv", "h", "L2 error", "max error", "linprec"], prow), ""]
     lp = {c: [r["linprec"] for r in sorted([r for r in po if r.get("case") == c], key=lambda r: -r["h"])]
@@ -129,15 +120,19 @@ def main():
     lp_txt = []
     if lp.get("kbar"):
         lp_txt.append("with the tensor core's divergence-free H^Kbar the residual is at most %.1e (%s)"
-                      % (max(lp["kbar"]), "round-off" if max(lp["kbar"]) < 1e-12 else "not round-off"))
+                      % (max(lp["kbar"]), "round-off" if _rates.is_exact(max(lp["kbar"])) else "not round-off"))
     if lp.get("face"):
         lp_txt.append("the per-face sampled tensor is not divergence-free discretely: %.1e on the coarsest "
                       "level, %.1e on the finest" % (lp["face"][0], lp["face"][-1]))
     md += ["Verdict: " + " ".join(verdict), "",
            "Linear precision (Sec. 2.4): " + "; ".join(lp_txt) + ".  Pinned by `test_aniso` "
            "(`test_linear_precision_kbar`, `test_tensor_core_agrees`).", ""]
+    return md
 
-    # ---------------- ellipticity ----------------
+
+def ellipticity_section(R, pd):
+    """Ellipticity table and the solver's refusal."""
+    md = []
     el = read(os.path.join(R, "ellipticity.tsv"))
     if el:
         md += ["### Ellipticity check (Sec. 5.1), level-1 disk", "",
@@ -156,8 +151,12 @@ def main():
     ref = os.path.join(R, "refusal.txt")
     if os.path.exists(ref):
         md += ["```", open(ref).read().rstrip(), "```", ""]
+    return md
 
-    # ---------------- anisotropic heat ----------------
+
+def heat_section(R, pd):
+    """Anisotropic heat method against the exact distance, and the time-step factor."""
+    md = []
     ha = read(os.path.join(R, "heat_aniso.tsv"))
     if ha:
         md += ["### Anisotropic heat method vs the exact distance (Sec. 6.3, Fig. 4)", "",
@@ -215,16 +214,16 @@ def main():
             good = [r for r in met if r >= 0.2]
             gworst = max(met[r][0][-1]["rel_l2"] for r in good) if good else float("nan")
             grates = [met[r][1] for r in good]
-            # verdicts from stated criteria: "converges" = LS rate >= CONV_RATE; "plateau" = rate < PLATEAU_RATE
-            CONV_RATE, PLATEAU_RATE = 0.7, 0.3
+            CONV_RATE, PLATEAU_RATE = V.APPS_CONV_RATE, V.APPS_PLATEAU_RATE
+            gclass = V.rate_class(grates)
             aspect = 100 * max(abs(met[r][0][-1]["aspect_fit"] / met[r][0][-1]["aspect_exact"] - 1) for r in good)
             line = ("Verdict, `metric` (criteria: converges if the LS rate is >= %.1f, plateaus if < %.1f): for "
                     "ratios %g to %g the finest level is at most %.2f%% relative L2 with level-set aspect within "
                     "%.1f%% of sqrt(ratio); with the paper's eps = h_sigma^2 the LS rates are %.2f to %.2f, so it %s. "
                     % (CONV_RATE, PLATEAU_RATE, max(good), min(good), 100 * gworst, aspect, min(grates), max(grates),
-                       "converges" if min(grates) >= CONV_RATE else
-                       "plateaus (as the isotropic heat method does at fixed t/h^2: ratio 1 row; CGAL below)"
-                       if max(grates) < PLATEAU_RATE else "converges slowly"))
+                       {V.CONVERGES: "converges", V.PARTIAL: "converges slowly",
+                        V.PLATEAUS: "plateaus (as the isotropic heat method does at fixed t/h^2: ratio 1 row; CGAL below)"
+                        }[gclass]))
             if 0.1 in met:
                 rs = met[0.1][0]
                 mono = all(rs[i + 1]["rel_l2"] < rs[i]["rel_l2"] for i in range(len(rs) - 1))
@@ -235,8 +234,7 @@ def main():
             for ratio, lst in sorted(tbest.items(), reverse=True):
                 t, s2, e = max(lst, key=lambda x: x[1])
                 line += "Ratio %g with T = %g: LS rate %.2f, %.2f%% on the finest level. " % (ratio, t, s2, 100 * e)
-                ok = sorted(tt for tt, ss, _ in lst if ss >= CONV_RATE)
-                tconv[ratio] = ok[0] if ok else None
+                tconv[ratio] = V.smallest_converging([(tt, ss) for tt, ss, _ in lst])
             if tconv:
                 if all(v is not None for v in tconv.values()):
                     line += ("The metric variant converges once eps/h_sigma^2 grows: the smallest T measured with an "
@@ -253,11 +251,15 @@ def main():
                    "(aspect column)."
                    % (100 * min(v[0][-1]["rel_l2"] for v in pap.values()), 100 * max(v[0][-1]["rel_l2"] for v in pap.values()),
                       min(prates), max(prates),
-                      "does not converge" if max(prates) < PLATEAU_RATE else
-                      "converges" if min(prates) >= CONV_RATE else "converges only partly"), ""]
+                      {V.PLATEAUS: "does not converge", V.CONVERGES: "converges",
+                       V.PARTIAL: "converges only partly"}[V.rate_class(prates)]), ""]
         md += ["![Fig. 4](../../plots/apps/fig4.png)", "", "![heat convergence](../../plots/apps/heat_conv.png)", ""]
+    return md
 
-    # ---------------- isotropic + CGAL ----------------
+
+def iso_section(R, pd):
+    """Isotropic sanity and the CGAL Heat_method_3 peer."""
+    md = []
     hi = read(os.path.join(R, "heat_iso.tsv"))
     if hi:
         md += ["### Isotropic sanity and the CGAL Heat_method_3 peer", "",
@@ -301,8 +303,12 @@ def main():
                    "%s).  Times on the finest meshes (ours, Neumann row; one "
                    "source, factorization reused; the machine is shared, so timings are indicative): %s."
                    % (dmax, peer, slow, times), ""]
+    return md
 
-    # ---------------- bracket ----------------
+
+def bracket_section(R, pd):
+    """Lie bracket on the torus."""
+    md = []
     br = read(os.path.join(R, "bracket.tsv"))
     if br:
         md += ["### Lie bracket on the torus (Sec. 6.2, Fig. 5)", "",
@@ -337,8 +343,12 @@ def main():
                "the expected orientation holds on %.1f%% of the measured faces (worst mesh); antisymmetry and "
                "[a, a] = 0 hold to %.1e (also pinned by `test_bracket`)." % (fin_ang, 100 * sign, anti), "",
                "![bracket](../../plots/apps/bracket_conv.png)", ""]
+    return md
 
-    # ---------------- Fig. 6 ----------------
+
+def fig6_section(R, pd):
+    """Curvature-driven distance pictures (VTK -> gnuplot data)."""
+    md = []
     ok = []
     for name in ("torus", "ellipsoid"):
         a = vtk_to_tri(os.path.join(R, "fig6_%s_iso.vtk" % name), os.path.join(pd, "fig6_%s_iso.tri" % name), "distance_paper")
@@ -353,8 +363,27 @@ def main():
                "(paper's step 2); right: curvature-driven (metric step 2).  Distances grow faster (level sets "
                "bunch up) where the curvature is large.  VTK files with per-vertex distances: "
                "`results/apps/fig6_*.vtk`.", "", "![Fig. 6](../../plots/apps/fig6.png)", ""]
-    with open(os.path.join(R, "section.md"), "w") as fp:
+    return md
+
+
+def main():
+    if len(sys.argv) != 3:
+        sys.stderr.write("usage: apps_report.py RESDIR PLOTDIR\n")
+        return 2
+    R, P = sys.argv[1], sys.argv[2]
+    pd = os.path.join(R, "plotdata")
+    os.makedirs(pd, exist_ok=True)
+    md = ["## Applications: generalized Laplacian, anisotropic heat geodesics, Lie bracket", "",
+          "Produced by `scripts/apps.sh` (driver `dt2-apps`; conventions in `docs/applications.md`). "
+          "Rates are least-squares slopes of log(error) vs log(h) over all levels (LS) and between "
+          "the two finest levels (last); h is the mean edge length.", ""]
+
+    for section in (poisson_section, ellipticity_section, heat_section, iso_section, bracket_section, fig6_section):
+        md += section(R, pd)
+    out = os.path.join(R, "section.md")
+    with open(out + ".tmp", "w") as fp:
         fp.write("\n".join(md) + "\n")
+    os.replace(out + ".tmp", out)
     return 0
 
 

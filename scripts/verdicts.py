@@ -258,3 +258,31 @@ def overall(cells):
     else:
         v = "depends on the mesh family"
     return {"verdict": v, "groups": groups}
+
+
+# ---------------------------------------------------------------- applications (apps_report.py)
+APPS_SECOND_ORDER = 1.8            # Poisson: "second order" if the LS rate of the L2 error is > 1.8
+APPS_CONV_RATE = 0.7               # heat method: "converges" if every LS rate is >= 0.7
+APPS_PLATEAU_RATE = 0.3            # heat method: "plateaus" if every LS rate is < 0.3
+CONVERGES, PLATEAUS, PARTIAL = "converges", "plateaus", "partial"
+
+
+def second_order(rate):
+    return math.isfinite(rate) and rate > APPS_SECOND_ORDER
+
+
+def rate_class(slopes):
+    """Class of a set of LS rates: converges (all >= APPS_CONV_RATE), plateaus (all <
+    APPS_PLATEAU_RATE), partial otherwise (also when a rate is NaN)."""
+    s = list(slopes)
+    if s and all(math.isfinite(x) and x >= APPS_CONV_RATE for x in s):
+        return CONVERGES
+    if s and all(math.isfinite(x) and x < APPS_PLATEAU_RATE for x in s):
+        return PLATEAUS
+    return PARTIAL
+
+
+def smallest_converging(pairs):
+    """The smallest parameter T of [(T, LS rate)] whose rate is >= APPS_CONV_RATE, None if none."""
+    ok = sorted(t for t, s in pairs if math.isfinite(s) and s >= APPS_CONV_RATE)
+    return ok[0] if ok else None

@@ -257,5 +257,24 @@ class AcceptanceAndRuns(unittest.TestCase):
         self.assertEqual(V.overall({"a": V.NOT_MEASURED})["verdict"], V.NOT_MEASURED)
 
 
+class AppsCriteria(unittest.TestCase):
+    def test_second_order(self):
+        self.assertTrue(V.second_order(1.81))
+        self.assertFalse(V.second_order(1.8))        # strictly above
+        self.assertFalse(V.second_order(NAN))
+
+    def test_rate_class(self):
+        self.assertEqual(V.rate_class([0.7, 0.95]), V.CONVERGES)       # 0.7 included
+        self.assertEqual(V.rate_class([0.1, 0.2999]), V.PLATEAUS)
+        self.assertEqual(V.rate_class([0.1, 0.3]), V.PARTIAL)          # 0.3 is not a plateau
+        self.assertEqual(V.rate_class([0.69, 0.9]), V.PARTIAL)
+        self.assertEqual(V.rate_class([0.9, NAN]), V.PARTIAL)
+        self.assertEqual(V.rate_class([]), V.PARTIAL)
+
+    def test_smallest_converging(self):
+        self.assertEqual(V.smallest_converging([(4, 0.9), (2, 0.75), (1, 0.5)]), 2)
+        self.assertIsNone(V.smallest_converging([(4, 0.69), (8, NAN)]))
+
+
 if __name__ == "__main__":
     unittest.main()
