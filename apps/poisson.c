@@ -114,7 +114,7 @@ int da_cmd_poisson(const opts *o)
         l2 += s0[v] * d * d; nrm += s0[v] * g[v] * g[v]; mx = fmax(mx, fabs(d));
     }
     /* linear precision residual: max |Delta^sigma z| / max |H| at interior vertices */
-    L = dt2_aniso_laplacian(m, H);
+    L = dt2_delta_sigma(m, H, 0);
     if (!L) da_fail(o, "Laplacian");
     dt2_csr_spmv(L, z, Lz);
     for (e = 0; e < m->ne; e++) hmax = fmax(hmax, fabs(H[e]));

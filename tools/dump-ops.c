@@ -95,7 +95,7 @@ static int dump(const dt2_mesh *m, const double S[9], const char *dir)
     for (int f = 0; f < m->nf; f++) memcpy(S9 + 9 * f, S, 9 * sizeof(double));
     dt2_sym_field sf = {DT2_TENSOR_FACE3, S9};
     M = dt2_mass1(m);
-    if (M && dt2_aniso_weights(m, &sf, H) == DT2_OK) L = dt2_aniso_laplacian(m, H);
+    if (M && dt2_aniso_weights(m, &sf, H) == DT2_OK) L = dt2_delta_sigma(m, H, 0);
     if (!M || !L) {
         dt2_error_print(stderr, "dump-ops");
         goto done;

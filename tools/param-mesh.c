@@ -28,16 +28,12 @@ static void usage(void)
     exit(2);
 }
 
+/* The library's OFF writer; one line on failure. */
 static int write_off(const char *path, int nv, const double *p, int nf, const int *f)
 {
-    FILE *fp = fopen(path, "w");
-    int i;
-    if (!fp) { fprintf(stderr, "param-mesh: %s: cannot open for writing\n", path); return 1; }
-    fprintf(fp, "OFF\n%d %d 0\n", nv, nf);
-    for (i = 0; i < nv; i++) fprintf(fp, "%.17g %.17g %.17g\n", p[3 * i], p[3 * i + 1], p[3 * i + 2]);
-    for (i = 0; i < nf; i++) fprintf(fp, "3 %d %d %d\n", f[3 * i], f[3 * i + 1], f[3 * i + 2]);
-    if (fclose(fp) != 0) { fprintf(stderr, "param-mesh: %s: write failed\n", path); return 1; }
-    return 0;
+    if (dt2_write_off(path, nv, p, nf, f) == DT2_OK) return 0;
+    dt2_error_print(stderr, "param-mesh");
+    return 1;
 }
 
 static double lcg(unsigned long long *s)          /* uniform in [-1, 1) */

@@ -190,7 +190,10 @@ int dt2_mesh_build(const char *name, int nv, const double *pos, int nf,
 /* Read an OFF or OBJ file (chosen by extension, else content) and build it;
  * parse errors name "path:line". */
 int dt2_mesh_read(const char *path, dt2_mesh **out);
-int dt2_mesh_write_off(const char *path, const dt2_mesh *m);
+/* The one OFF writer: positions (3 per vertex) and triangles, "%.17g"
+ * coordinates (round trip exact), written to "<path>.tmp" and renamed. */
+int dt2_write_off(const char *path, int nv, const double *pos, int nf, const int *fv);
+int dt2_mesh_write_off(const char *path, const dt2_mesh *m);   /* dt2_write_off of m */
 void dt2_mesh_free(dt2_mesh **m);
 /* Recompute len/area/cot/angle from the given edge lengths (size ne). */
 int dt2_mesh_set_lengths(dt2_mesh *m, const double *len);
@@ -226,7 +229,7 @@ void dt2_star0(const dt2_mesh *m, double *s0);
 void dt2_hodge1_diag(const dt2_mesh *m, double *h);
 /* Galerkin Whitney mass matrix M^Id (Eq. 25), |E| x |E|, SPD. */
 dt2_csr *dt2_mass1(const dt2_mesh *m);
-/* Cotan Laplacian d0^T H^Id d0, |V| x |V| (positive semidefinite). */
+/* Cotan Laplacian d0^T H^Id d0, |V| x |V| (positive semidefinite; dt2_delta_sigma of H^Id). */
 dt2_csr *dt2_cotan_laplacian(const dt2_mesh *m);
 /* Ambient gradients of the barycentric functions of face f: g[3*c+0..2] for
  * corner c (size 9), and the unit normal nrm (size 3, may be NULL). */
@@ -453,7 +456,8 @@ int dt2_hsigma_mu(const dt2_mesh *m, const double *mu, double *H);
 int dt2_hsigma_const(const dt2_mesh *m, const double *ecoef, double *H);
 int dt2_hsigma_K(const dt2_mesh *m, const double *omega, double *H);
 int dt2_hsigma_Kbar(const dt2_mesh *m, const double *omega, double *H);
-/* Delta^sigma (|V| x |V|) from H (size ne).  antisym = 0: d0^t diag(H) d0;
+/* The one Laplacian assembler: Delta^sigma (|V| x |V|, diagonal always
+ * stored) from H (size ne).  antisym = 0: d0^t diag(H) d0;
  * antisym = 1 (for mu): entry (v0,v1) = -H_e, (v1,v0) = +H_e, zero diagonal. */
 dt2_csr *dt2_delta_sigma(const dt2_mesh *m, const double *H, int antisym);
 /* Discrete trace (Sec. 5.3) of the Dirac tensor K(omega): tr_i = sum_E int_E
@@ -548,8 +552,6 @@ int dt2_aniso_weights(const dt2_mesh *m, const dt2_sym_field *s, double *H);
  * w = |x|^2/2 it gives the cotan weights on interior edges; linear precision
  * holds at every interior vertex for any w.  Inputs: w size nv.  Output: H size ne. */
 int dt2_aniso_weights_cofhess_pl(const dt2_mesh *m, const double *w, double *H);
-/* Delta^sigma = d0^t diag(H) d0, |V| x |V| (diagonal always stored). */
-dt2_csr *dt2_aniso_laplacian(const dt2_mesh *m, const double *H);
 /* Tangential PSD check of a field: returns the number of faces (edges for
  * EDGE3) whose tangential tensor has lambda_min < -1e-12 |lambda|_max, or a
  * negative status.  bad (may be NULL): worst index or -1; lmin_rel (may be

@@ -2,38 +2,32 @@
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
-#include "dt2.h"
+#include "util.h"
 
 dt2_csr *dt2_d0(const dt2_mesh *m)
 {
     dt2_triplet *T;
-    dt2_csr *D;
-    int e;
+    int e, st = DT2_OK;
     if (!m) { DT2_ERROR(DT2_ERR_ARG, "d0: NULL mesh"); return NULL; }
     T = dt2_triplet_new(m->ne, m->nv, 2 * m->ne);
     if (!T) return NULL;
     for (e = 0; e < m->ne; e++) {               /* (d0 f)_e = f(v1) - f(v0) */
-        dt2_triplet_add(T, e, m->ev[2 * e], -1.0);
-        dt2_triplet_add(T, e, m->ev[2 * e + 1], 1.0);
+        DT2_TADD(st, T, e, m->ev[2 * e], -1.0);
+        DT2_TADD(st, T, e, m->ev[2 * e + 1], 1.0);
     }
-    D = dt2_csr_from_triplet(T);
-    dt2_triplet_free(&T);
-    return D;
+    return dt2_triplet_finish(&T, st);
 }
 
 dt2_csr *dt2_d1(const dt2_mesh *m)
 {
     dt2_triplet *T;
-    dt2_csr *D;
-    int f, c;
+    int f, c, st = DT2_OK;
     if (!m) { DT2_ERROR(DT2_ERR_ARG, "d1: NULL mesh"); return NULL; }
     T = dt2_triplet_new(m->nf, m->ne, 3 * m->nf);
     if (!T) return NULL;
     for (f = 0; f < m->nf; f++)                 /* counter-clockwise circulation */
-        for (c = 0; c < 3; c++) dt2_triplet_add(T, f, m->fe[3 * f + c], (double)m->fsgn[3 * f + c]);
-    D = dt2_csr_from_triplet(T);
-    dt2_triplet_free(&T);
-    return D;
+        for (c = 0; c < 3; c++) DT2_TADD(st, T, f, m->fe[3 * f + c], (double)m->fsgn[3 * f + c]);
+    return dt2_triplet_finish(&T, st);
 }
 
 void dt2_star0(const dt2_mesh *m, double *s0)
@@ -150,23 +144,14 @@ nomem:
 
 dt2_csr *dt2_cotan_laplacian(const dt2_mesh *m)
 {
-    dt2_triplet *T;
     dt2_csr *L = NULL;
     double *h;
-    int e;
     if (!m) { DT2_ERROR(DT2_ERR_ARG, "cotan_laplacian: NULL mesh"); return NULL; }
-    h = malloc((size_t)(m->ne > 0 ? m->ne : 1) * sizeof(double));
-    T = dt2_triplet_new(m->nv, m->nv, 4 * m->ne);
-    if (!h || !T) { DT2_ERROR(DT2_ERR_NOMEM, "cotan_laplacian: out of memory"); goto done; }
+    h = dt2_malloc((size_t)m->ne, sizeof(double));
+    if (!h) { DT2_ERROR(DT2_ERR_NOMEM, "cotan_laplacian: out of memory"); return NULL; }
     dt2_hodge1_diag(m, h);
-    for (e = 0; e < m->ne; e++) {                /* d0^t H d0, edge by edge */
-        int a = m->ev[2 * e], b = m->ev[2 * e + 1];
-        dt2_triplet_add(T, a, a, h[e]); dt2_triplet_add(T, b, b, h[e]);
-        dt2_triplet_add(T, a, b, -h[e]); dt2_triplet_add(T, b, a, -h[e]);
-    }
-    L = dt2_csr_from_triplet(T);
-done:
-    free(h); dt2_triplet_free(&T);
+    L = dt2_delta_sigma(m, h, 0);               /* the one assembler of d0^t diag(H) d0 */
+    free(h);
     return L;
 }
 

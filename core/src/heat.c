@@ -71,13 +71,89 @@ static int dt2_factor_sub(const dt2_csr *A, const int *map, int n, const char *w
     return DT2_OK;
 }
 
+/* Per-face tensors (face frame) and frame gradients of the barycentric functions. */
+static void dt2_heat_faces(dt2_heat *h, const dt2_sym_field *s)
+{
+    const dt2_mesh *m = h->m;
+    int f, c;
+    for (f = 0; f < m->nf; f++) {
+        double g[9], ex[3], ey[3];
+        dt2_aniso_face_tensor(m, s, f, -1, h->S2 + 4 * f);
+        dt2_face_gradients(m, f, g, NULL);
+        dt2_face_frame(m, f, ex, ey);
+        for (c = 0; c < 3; c++) {
+            h->F[6 * f + 2 * c] = g[3 * c] * ex[0] + g[3 * c + 1] * ex[1] + g[3 * c + 2] * ex[2];
+            h->F[6 * f + 2 * c + 1] = g[3 * c] * ey[0] + g[3 * c + 1] * ey[1] + g[3 * c + 2] * ey[2];
+        }
+    }
+}
+
+/* Step 1: eps = tscale (mean edge length in sigma^-1)^2 and the factors of
+ * star0 + eps Delta^sigma (Neumann and/or Dirichlet). */
+static int dt2_heat_step1(dt2_heat *h, const dt2_sym_field *s, const double *H)
+{
+    const dt2_mesh *m = h->m;
+    dt2_csr *L = NULL, *A = NULL, *D = NULL;
+    double *lsig = malloc((size_t)m->ne * sizeof(double));
+    int v, e, status;
+    if (!lsig) return DT2_ERROR(DT2_ERR_NOMEM, "heat_new: out of memory");
+    if ((status = dt2_aniso_edge_lengths(m, s, lsig)) < 0) goto done;
+    h->hsig = 0.0;
+    for (e = 0; e < m->ne; e++) h->hsig += lsig[e] / m->ne;
+    h->eps = h->o.tscale * h->hsig * h->hsig;
+    if (!(L = dt2_delta_sigma(m, H, 0))) { status = DT2_ERR_NOMEM; goto done; }
+    if (!(D = dt2_csr_diag(m->nv, h->s0))) { status = DT2_ERR_NOMEM; goto done; }
+    if (!(A = dt2_csr_add(1.0, D, h->eps, L))) { status = DT2_ERR_NOMEM; goto done; }
+    h->nd = 0;
+    for (v = 0; v < m->nv; v++) h->dmap[v] = m->vbnd[v] ? -1 : h->nd++;
+    if (m->nbloops == 0 || h->o.bc != DT2_BC_DIRICHLET) {
+        for (v = 0; v < m->nv; v++) h->pmap[v] = v;           /* identity map */
+        if ((status = dt2_factor_sub(A, h->pmap, m->nv, "step 1 (star0 + eps Delta^sigma, Neumann)", &h->AN)) < 0)
+            goto done;
+    }
+    if (m->nbloops > 0 && h->o.bc != DT2_BC_NEUMANN && h->nd > 0)
+        status = dt2_factor_sub(A, h->dmap, h->nd, "step 1 (star0 + eps Delta^sigma, Dirichlet)", &h->AD);
+done:
+    dt2_csr_free(&L); dt2_csr_free(&A); dt2_csr_free(&D);
+    free(lsig);
+    return status < 0 ? status : DT2_OK;
+}
+
+/* Step 2: the factor of L (cotan or Delta^sigma), one vertex per connected
+ * component pinned (natural Neumann). */
+static int dt2_heat_step2(dt2_heat *h, const double *H)
+{
+    const dt2_mesh *m = h->m;
+    dt2_csr *L2 = NULL;
+    int *comp = malloc((size_t)m->nv * sizeof(int)), nc, v, status = DT2_OK;
+    char *pinned = NULL;
+    if (!comp) return DT2_ERROR(DT2_ERR_NOMEM, "heat_new: out of memory");
+    if ((nc = dt2_mesh_components(m, comp)) < 0) { status = nc; goto done; }
+    pinned = calloc((size_t)(nc > 0 ? nc : 1), 1);
+    if (!pinned) { status = DT2_ERROR(DT2_ERR_NOMEM, "heat_new: out of memory"); goto done; }
+    h->np = 0;
+    for (v = 0; v < m->nv; v++) {
+        if (!pinned[comp[v]]) { pinned[comp[v]] = 1; h->pmap[v] = -1; }
+        else h->pmap[v] = h->np++;
+    }
+    if (h->o.step2 == DT2_HEAT_PAPER) L2 = dt2_cotan_laplacian(m);
+    else L2 = dt2_delta_sigma(m, H, 0);
+    if (!L2) { status = DT2_ERR_NOMEM; goto done; }
+    if (h->np > 0)
+        status = dt2_factor_sub(L2, h->pmap, h->np, h->o.step2 == DT2_HEAT_PAPER ?
+                                "step 2 (cotan Laplacian, pinned)" : "step 2 (Delta^sigma, pinned)", &h->P);
+done:
+    dt2_csr_free(&L2);
+    free(comp); free(pinned);
+    return status < 0 ? status : DT2_OK;
+}
+
 int dt2_heat_new(const dt2_mesh *m, const dt2_sym_field *s, const double *Hin,
                  const dt2_heat_opts *o, dt2_heat **out)
 {
     dt2_heat *h = NULL;
-    dt2_csr *L = NULL, *A = NULL, *D = NULL, *L2 = NULL;
-    double *H = NULL, *lsig = NULL, t0 = dt2_now();
-    int *comp = NULL, v, f, c, e, status = DT2_OK;
+    double *H = NULL, t0 = dt2_now();
+    int status = DT2_OK;
     /* check inputs */
     if (!out) return DT2_ERROR(DT2_ERR_ARG, "heat_new: NULL output");
     *out = NULL;
@@ -97,70 +173,19 @@ int dt2_heat_new(const dt2_mesh *m, const dt2_sym_field *s, const double *Hin,
     h->pmap = malloc((size_t)m->nv * sizeof(int));
     h->wv = malloc((size_t)4 * m->nv * sizeof(double));
     H = malloc((size_t)m->ne * sizeof(double));
-    lsig = malloc((size_t)m->ne * sizeof(double));
-    comp = malloc((size_t)m->nv * sizeof(int));
-    if (!h->s0 || !h->S2 || !h->F || !h->dmap || !h->pmap || !h->wv || !H || !lsig || !comp) {
+    if (!h->s0 || !h->S2 || !h->F || !h->dmap || !h->pmap || !h->wv || !H) {
         status = DT2_ERROR(DT2_ERR_NOMEM, "heat_new: out of memory"); goto done;
     }
     dt2_star0(m, h->s0);
-    /* H^sigma, per-face tensors (face frame) and frame gradients */
     if (Hin) memcpy(H, Hin, (size_t)m->ne * sizeof(double));
     else if ((status = dt2_aniso_weights(m, s, H)) < 0) goto done;
-    for (f = 0; f < m->nf; f++) {
-        double g[9], ex[3], ey[3];
-        dt2_aniso_face_tensor(m, s, f, -1, h->S2 + 4 * f);
-        dt2_face_gradients(m, f, g, NULL);
-        dt2_face_frame(m, f, ex, ey);
-        for (c = 0; c < 3; c++) {
-            h->F[6 * f + 2 * c] = g[3 * c] * ex[0] + g[3 * c + 1] * ex[1] + g[3 * c + 2] * ex[2];
-            h->F[6 * f + 2 * c + 1] = g[3 * c] * ey[0] + g[3 * c + 1] * ey[1] + g[3 * c + 2] * ey[2];
-        }
-    }
-    /* eps = (mean edge length in the metric sigma^{-1})^2 */
-    if ((status = dt2_aniso_edge_lengths(m, s, lsig)) < 0) goto done;
-    h->hsig = 0.0;
-    for (e = 0; e < m->ne; e++) h->hsig += lsig[e] / m->ne;
-    h->eps = h->o.tscale * h->hsig * h->hsig;
-    /* step 1 matrices */
-    if (!(L = dt2_aniso_laplacian(m, H))) { status = DT2_ERR_NOMEM; goto done; }
-    if (!(D = dt2_csr_diag(m->nv, h->s0))) { status = DT2_ERR_NOMEM; goto done; }
-    if (!(A = dt2_csr_add(1.0, D, h->eps, L))) { status = DT2_ERR_NOMEM; goto done; }
-    h->nd = 0;
-    for (v = 0; v < m->nv; v++) h->dmap[v] = m->vbnd[v] ? -1 : h->nd++;
-    if (m->nbloops == 0 || h->o.bc != DT2_BC_DIRICHLET) {
-        for (v = 0; v < m->nv; v++) h->pmap[v] = v;           /* identity map */
-        if ((status = dt2_factor_sub(A, h->pmap, m->nv, "step 1 (star0 + eps Delta^sigma, Neumann)", &h->AN)) < 0)
-            goto done;
-    }
-    if (m->nbloops > 0 && h->o.bc != DT2_BC_NEUMANN && h->nd > 0)
-        if ((status = dt2_factor_sub(A, h->dmap, h->nd, "step 1 (star0 + eps Delta^sigma, Dirichlet)", &h->AD)) < 0)
-            goto done;
-    /* step 2: one vertex per connected component pinned (natural Neumann) */
-    {
-        int nc = dt2_mesh_components(m, comp);
-        char *pinned;
-        if (nc < 0) { status = nc; goto done; }
-        pinned = calloc((size_t)(nc > 0 ? nc : 1), 1);
-        if (!pinned) { status = DT2_ERROR(DT2_ERR_NOMEM, "heat_new: out of memory"); goto done; }
-        h->np = 0;
-        for (v = 0; v < m->nv; v++) {
-            if (!pinned[comp[v]]) { pinned[comp[v]] = 1; h->pmap[v] = -1; }
-            else h->pmap[v] = h->np++;
-        }
-        free(pinned);
-    }
-    if (h->o.step2 == DT2_HEAT_PAPER) L2 = dt2_cotan_laplacian(m);
-    else L2 = dt2_aniso_laplacian(m, H);
-    if (!L2) { status = DT2_ERR_NOMEM; goto done; }
-    if (h->np > 0 && (status = dt2_factor_sub(L2, h->pmap, h->np, h->o.step2 == DT2_HEAT_PAPER ?
-                      "step 2 (cotan Laplacian, pinned)" : "step 2 (Delta^sigma, pinned)", &h->P)) < 0)
-        goto done;
+    dt2_heat_faces(h, s);
+    if ((status = dt2_heat_step1(h, s, H)) < 0 || (status = dt2_heat_step2(h, H)) < 0) goto done;
     h->st.eps = h->eps;
     h->st.hsig = h->hsig;
     h->st.t_setup = dt2_now() - t0;
 done:
-    dt2_csr_free(&L); dt2_csr_free(&A); dt2_csr_free(&D); dt2_csr_free(&L2);
-    free(H); free(lsig); free(comp);
+    free(H);
     if (status < 0) { dt2_heat_free(&h); return status; }
     *out = h;
     return DT2_OK;

@@ -11,7 +11,7 @@
 #include <string.h>
 #include <cholmod.h>
 #include <arpack/arpack.h>
-#include "dt2.h"
+#include "util.h"
 
 void dt2_hodge_opts_default(dt2_hodge_opts *o)
 {
@@ -56,7 +56,7 @@ done:
  * triplets: size ne + nv. */
 static dt2_csr *hodge_augmented(const dt2_mesh *m, const dt2_csr *M1, double s)
 {
-    int ne = m->ne, nv = m->nv, f, a, b, r, k;
+    int ne = m->ne, nv = m->nv, f, a, b, r, k, st = DT2_OK;
     dt2_triplet *T = dt2_triplet_new(ne + nv, ne + nv, 9 * m->nf + 2 * M1->p[ne] + nv);
     dt2_csr *M1d0 = NULL, *d0 = dt2_d0(m), *A = NULL;
     double *s0 = malloc(((size_t)nv + 1) * sizeof(double));
@@ -67,17 +67,17 @@ static dt2_csr *hodge_augmented(const dt2_mesh *m, const dt2_csr *M1, double s)
     for (f = 0; f < m->nf; f++)                 /* d1^t M2 d1, M2 = diag(1 / area) */
         for (a = 0; a < 3; a++)
             for (b = 0; b < 3; b++)
-                dt2_triplet_add(T, m->fe[3 * f + a], m->fe[3 * f + b],
-                                m->fsgn[3 * f + a] * m->fsgn[3 * f + b] / m->area[f]);
+                DT2_TADD(st, T, m->fe[3 * f + a], m->fe[3 * f + b],
+                         m->fsgn[3 * f + a] * m->fsgn[3 * f + b] / m->area[f]);
     for (r = 0; r < ne; r++)                    /* - s M1 */
-        for (k = M1->p[r]; k < M1->p[r + 1]; k++) dt2_triplet_add(T, r, M1->j[k], -s * M1->x[k]);
+        for (k = M1->p[r]; k < M1->p[r + 1]; k++) DT2_TADD(st, T, r, M1->j[k], -s * M1->x[k]);
     for (r = 0; r < ne; r++)                    /* M1 d0 and its transpose */
         for (k = M1d0->p[r]; k < M1d0->p[r + 1]; k++) {
-            dt2_triplet_add(T, r, ne + M1d0->j[k], M1d0->x[k]);
-            dt2_triplet_add(T, ne + M1d0->j[k], r, M1d0->x[k]);
+            DT2_TADD(st, T, r, ne + M1d0->j[k], M1d0->x[k]);
+            DT2_TADD(st, T, ne + M1d0->j[k], r, M1d0->x[k]);
         }
-    for (r = 0; r < nv; r++) dt2_triplet_add(T, ne + r, ne + r, -s0[r]);
-    A = dt2_csr_from_triplet(T);
+    for (r = 0; r < nv; r++) DT2_TADD(st, T, ne + r, ne + r, -s0[r]);
+    A = dt2_triplet_finish(&T, st);
 done:
     dt2_triplet_free(&T);
     dt2_csr_free(&M1d0); dt2_csr_free(&d0);

@@ -2,16 +2,12 @@
 #include <math.h>
 #include <stdlib.h>
 #include "tensor_internal.h"
+#include "field.h"
 
 int dt2_hsigma_id(const dt2_mesh *m, double *H)
 {
-    int e, s;
     if (!m || !H) return DT2_ERROR(DT2_ERR_ARG, "hsigma_id: NULL argument");
-    for (e = 0; e < m->ne; e++) {
-        H[e] = 0.0;
-        for (s = 0; s < 2; s++)
-            if (m->ef[2 * e + s] >= 0) H[e] += 0.5 * m->cot[3 * m->ef[2 * e + s] + m->ec[2 * e + s]];
-    }
+    dt2_hodge1_diag(m, H);                     /* Eq. 23 is the cotan weight of dec.c */
     return DT2_OK;
 }
 
@@ -83,24 +79,74 @@ int dt2_hsigma_Kbar(const dt2_mesh *m, const double *omega, double *H)
     return st;
 }
 
+int dt2_aniso_weights(const dt2_mesh *m, const dt2_sym_field *s, double *H)
+{
+    int e, k, status;
+    if ((status = dt2_field_check(m, s, "aniso_weights")) < 0) return status;
+    if (!H) return DT2_ERROR(DT2_ERR_ARG, "aniso_weights: NULL output");
+    for (e = 0; e < m->ne; e++) {
+        H[e] = 0.0;
+        for (k = 0; k < 2; k++) {
+            int f = m->ef[2 * e + k], c, ci, cj;
+            double g[9], S[9];
+            if (f < 0) continue;
+            c = m->ec[2 * e + k];                   /* corner opposite e; e joins c+1, c+2 */
+            ci = (c + 1) % 3; cj = (c + 2) % 3;
+            dt2_face_gradients(m, f, g, NULL);
+            dt2_field_S3(m, s, f, e, S);
+            H[e] -= m->area[f] * dt2_qf3(S, g + 3 * ci, g + 3 * cj);
+        }
+        if (!isfinite(H[e])) return DT2_ERROR(DT2_ERR_NUMERIC, "aniso_weights: edge %d: non-finite weight", e);
+    }
+    return DT2_OK;
+}
+
+int dt2_aniso_weights_cofhess_pl(const dt2_mesh *m, const double *w, double *H)
+{
+    int e;
+    if (!m || !w || !H) return DT2_ERROR(DT2_ERR_ARG, "aniso_weights_kbar_pl: NULL argument");
+    for (e = 0; e < m->ne; e++) {
+        /* jump of grad w . n across e, n pointing from the k side to the l side */
+        int fk = m->ef[2 * e], fl = m->ef[2 * e + 1], k;
+        const double *p0 = m->pos + 3 * m->ev[2 * e], *p1 = m->pos + 3 * m->ev[2 * e + 1];
+        double gw[2][3] = {{0, 0, 0}, {0, 0, 0}}, nn[2][3] = {{0, 0, 0}, {0, 0, 0}}, t[3], jump = 0.0;
+        H[e] = 0.0;
+        if (fk < 0 || fl < 0) continue;                 /* boundary edge: T = 0 (Neumann, Sec. 5) */
+        for (k = 0; k < 3; k++) t[k] = (p1[k] - p0[k]) / m->len[e];
+        for (k = 0; k < 2; k++) {
+            int f = k ? fl : fk, c, a;
+            double g[9], n[3];
+            dt2_face_gradients(m, f, g, n);
+            for (c = 0; c < 3; c++)
+                for (a = 0; a < 3; a++) gw[k][a] += w[m->fv[3 * f + c]] * g[3 * c + a];
+            /* in-plane normal of e in face f, pointing out of the k face / into the l face */
+            nn[k][0] = t[1] * n[2] - t[2] * n[1];
+            nn[k][1] = t[2] * n[0] - t[0] * n[2];
+            nn[k][2] = t[0] * n[1] - t[1] * n[0];
+        }
+        /* k side: k lies to the left of v0->v1, so t x n points away from k. */
+        for (k = 0; k < 3; k++) jump += gw[1][k] * nn[1][k] - gw[0][k] * nn[0][k];
+        H[e] = jump / m->len[e];
+    }
+    return DT2_OK;
+}
+
+
 dt2_csr *dt2_delta_sigma(const dt2_mesh *m, const double *H, int antisym)
 {
     dt2_triplet *Tr;
-    dt2_csr *L;
-    int e, v;
+    int e, v, st = DT2_OK;
     if (!m || !H) { DT2_ERROR(DT2_ERR_ARG, "delta_sigma: NULL argument"); return NULL; }
     Tr = dt2_triplet_new(m->nv, m->nv, 4 * m->ne + m->nv);
     if (!Tr) return NULL;
-    for (v = 0; v < m->nv; v++) dt2_triplet_add(Tr, v, v, 0.0);
-    for (e = 0; e < m->ne; e++) {
+    for (v = 0; v < m->nv; v++) DT2_TADD(st, Tr, v, v, 0.0);     /* keep the diagonal */
+    for (e = 0; e < m->ne; e++) {                                 /* d0^t diag(H) d0, edge by edge */
         int a = m->ev[2 * e], b = m->ev[2 * e + 1];
-        if (antisym) { dt2_triplet_add(Tr, a, b, -H[e]); dt2_triplet_add(Tr, b, a, H[e]); continue; }
-        dt2_triplet_add(Tr, a, a, H[e]); dt2_triplet_add(Tr, b, b, H[e]);
-        dt2_triplet_add(Tr, a, b, -H[e]); dt2_triplet_add(Tr, b, a, -H[e]);
+        if (antisym) { DT2_TADD(st, Tr, a, b, -H[e]); DT2_TADD(st, Tr, b, a, H[e]); continue; }
+        DT2_TADD(st, Tr, a, a, H[e]); DT2_TADD(st, Tr, b, b, H[e]);
+        DT2_TADD(st, Tr, a, b, -H[e]); DT2_TADD(st, Tr, b, a, -H[e]);
     }
-    L = dt2_csr_from_triplet(Tr);
-    dt2_triplet_free(&Tr);
-    return L;
+    return dt2_triplet_finish(&Tr, st);
 }
 
 int dt2_trace_K(const dt2_mesh *m, const double *omega, double *tr)

@@ -5,7 +5,7 @@
 #include <stdint.h>
 #include <stdlib.h>
 #include <string.h>
-#include "dt2.h"
+#include "util.h"
 
 /* A face is degenerate unless area > DT2_AREA_RTOL * h^2, h its longest edge.
  * Below that, an area computed from rounded lengths has no reliable digits
@@ -78,17 +78,6 @@ static int dt2_cmp_i64(const void *a, const void *b)
 {
     int64_t x = *(const int64_t *)a, y = *(const int64_t *)b;
     return (x > y) - (x < y);
-}
-
-/* Face across edge e from face f (-1 on the boundary). */
-static int dt2_other_face(const dt2_mesh *m, int e, int f)
-{
-    return m->ef[2 * e] == f ? m->ef[2 * e + 1] : m->ef[2 * e];
-}
-
-static int dt2_corner_of(const dt2_mesh *m, int f, int v)
-{
-    return m->fv[3 * f] == v ? 0 : (m->fv[3 * f + 1] == v ? 1 : 2);
 }
 
 /* Edges: half-edges bucketed by their low vertex, each bucket sorted by the
@@ -179,16 +168,16 @@ static int dt2_mesh_vertices(dt2_mesh *m, const char *name)
         if (!deg[v]) { if (!nunused++) funused = v; continue; }
         f0 = first[v] / 3; c0 = first[v] % 3;
         for (f = f0, c = c0; n <= deg[v]; n++) {          /* forward: across edge c -> c+1 */
-            g = dt2_other_face(m, m->fe[3 * f + (c + 2) % 3], f);
+            g = dt2_nav_other_face(m, m->fe[3 * f + (c + 2) % 3], f);
             if (g < 0) break;
             if (g == f0) { closed = 1; break; }
-            f = g; c = dt2_corner_of(m, g, v);
+            f = g; c = dt2_nav_corner(m, g, v);
         }
         if (!closed)
             for (f = f0, c = c0; n <= deg[v]; ) {         /* backward: across edge c+2 -> c */
-                g = dt2_other_face(m, m->fe[3 * f + (c + 1) % 3], f);
+                g = dt2_nav_other_face(m, m->fe[3 * f + (c + 1) % 3], f);
                 if (g < 0) break;
-                f = g; c = dt2_corner_of(m, g, v); n++;
+                f = g; c = dt2_nav_corner(m, g, v); n++;
             }
         if (n != deg[v]) {
             status = DT2_ERROR(DT2_ERR_MESH, "%s: non-manifold vertex %d (bow-tie): its %d faces "
@@ -220,15 +209,11 @@ done:
     return status;
 }
 
-int dt2_mesh_build(const char *name, int nv, const double *pos, int nf,
-                   const int *fv, dt2_mesh **out)
+/* Input checks of dt2_mesh_build: counts, finite coordinates, index range,
+ * repeated indices. */
+static int dt2_mesh_check_soup(const char *name, int nv, const double *pos, int nf, const int *fv)
 {
-    dt2_mesh *m = NULL;
-    int v, f, c, e, bad, status = DT2_OK, wstatus = DT2_OK;
-    /* check inputs */
-    if (!name) name = "mesh";
-    if (!out) return DT2_ERROR(DT2_ERR_ARG, "%s: NULL output", name);
-    *out = NULL;
+    int v, f, c;
     if (nv < 1 || nf < 1 || !pos || !fv)
         return DT2_ERROR(DT2_ERR_MESH, "%s: empty mesh (%d vertices, %d faces)", name, nv, nf);
     if (nf > INT_MAX / 6) return DT2_ERROR(DT2_ERR_MESH, "%s: too many faces (%d)", name, nf);
@@ -244,6 +229,64 @@ int dt2_mesh_build(const char *name, int nv, const double *pos, int nf,
         if (t[0] == t[1] || t[1] == t[2] || t[2] == t[0])
             return DT2_ERROR(DT2_ERR_MESH, "%s: face %d: repeated vertex index (%d %d %d)", name, f, t[0], t[1], t[2]);
     }
+    return DT2_OK;
+}
+
+/* Geometry from edge lengths (len, area, cot, angle), with the degeneracy and
+ * (planar) orientation checks. */
+static int dt2_mesh_lengths(dt2_mesh *m, const char *name)
+{
+    int f, e, bad, status = DT2_OK;
+    m->len = malloc((size_t)m->ne * sizeof(double));
+    m->area = malloc((size_t)m->nf * sizeof(double));
+    m->cot = malloc((size_t)3 * m->nf * sizeof(double));
+    m->angle = malloc((size_t)3 * m->nf * sizeof(double));
+    if (!m->len || !m->area || !m->cot || !m->angle) { status = DT2_ERROR(DT2_ERR_NOMEM, "%s: out of memory", name); return status; }
+    for (e = 0; e < m->ne; e++) {
+        const double *p = m->pos + 3 * m->ev[2 * e], *q = m->pos + 3 * m->ev[2 * e + 1];
+        m->len[e] = sqrt((q[0] - p[0]) * (q[0] - p[0]) + (q[1] - p[1]) * (q[1] - p[1]) + (q[2] - p[2]) * (q[2] - p[2]));
+        if (!isfinite(m->len[e]) || m->len[e] > 1e150) {   /* squares of lengths must stay finite */
+            status = DT2_ERROR(DT2_ERR_MESH, "%s: edge (%d,%d): coordinates too large (length %g overflows)",
+                               name, m->ev[2 * e], m->ev[2 * e + 1], m->len[e]);
+            return status;
+        }
+    }
+    bad = dt2_mesh_geometry(m);
+    if (bad >= 0) {
+        const int *t = m->fv + 3 * bad;
+        double lmax = fmax(m->len[m->fe[3 * bad]], fmax(m->len[m->fe[3 * bad + 1]], m->len[m->fe[3 * bad + 2]]));
+        if (m->area[bad] == 0.0)
+            status = DT2_ERROR(DT2_ERR_MESH, "%s: face %d (%d %d %d): zero area (degenerate triangle)",
+                               name, bad, t[0], t[1], t[2]);
+        else
+            status = DT2_ERROR(DT2_ERR_MESH, "%s: face %d (%d %d %d): near-zero area %.3g <= %g h^2 "
+                               "(h = longest edge = %.3g)", name, bad, t[0], t[1], t[2], m->area[bad],
+                               DT2_AREA_RTOL, lmax);
+        return status;
+    }
+    if (m->planar)                    /* the header promises counter-clockwise faces */
+        for (f = 0; f < m->nf; f++) {
+            const double *a = m->pos + 3 * m->fv[3 * f], *b = m->pos + 3 * m->fv[3 * f + 1], *d = m->pos + 3 * m->fv[3 * f + 2];
+            if ((b[0] - a[0]) * (d[1] - a[1]) - (b[1] - a[1]) * (d[0] - a[0]) < 0) {
+                status = DT2_ERROR(DT2_ERR_MESH, "%s: face %d (%d %d %d): clockwise in the plane "
+                                   "(inverted or folded; planar faces must be counter-clockwise)",
+                                   name, f, m->fv[3 * f], m->fv[3 * f + 1], m->fv[3 * f + 2]);
+                return status;
+            }
+        }
+    return status;
+}
+
+int dt2_mesh_build(const char *name, int nv, const double *pos, int nf,
+                   const int *fv, dt2_mesh **out)
+{
+    dt2_mesh *m = NULL;
+    int v, status = DT2_OK, wstatus = DT2_OK;
+    /* check inputs */
+    if (!name) name = "mesh";
+    if (!out) return DT2_ERROR(DT2_ERR_ARG, "%s: NULL output", name);
+    *out = NULL;
+    if ((status = dt2_mesh_check_soup(name, nv, pos, nf, fv)) < 0) return status;
     m = calloc(1, sizeof *m);
     if (!m) return DT2_ERROR(DT2_ERR_NOMEM, "%s: out of memory", name);
     m->nv = nv; m->nf = nf;
@@ -261,44 +304,7 @@ int dt2_mesh_build(const char *name, int nv, const double *pos, int nf,
     status = dt2_mesh_vertices(m, name);
     if (status < 0) goto done;
     wstatus = status; status = DT2_OK;
-    /* geometry, from lengths */
-    m->len = malloc((size_t)m->ne * sizeof(double));
-    m->area = malloc((size_t)nf * sizeof(double));
-    m->cot = malloc((size_t)3 * nf * sizeof(double));
-    m->angle = malloc((size_t)3 * nf * sizeof(double));
-    if (!m->len || !m->area || !m->cot || !m->angle) { status = DT2_ERROR(DT2_ERR_NOMEM, "%s: out of memory", name); goto done; }
-    for (e = 0; e < m->ne; e++) {
-        const double *p = pos + 3 * m->ev[2 * e], *q = pos + 3 * m->ev[2 * e + 1];
-        m->len[e] = sqrt((q[0] - p[0]) * (q[0] - p[0]) + (q[1] - p[1]) * (q[1] - p[1]) + (q[2] - p[2]) * (q[2] - p[2]));
-        if (!isfinite(m->len[e]) || m->len[e] > 1e150) {   /* squares of lengths must stay finite */
-            status = DT2_ERROR(DT2_ERR_MESH, "%s: edge (%d,%d): coordinates too large (length %g overflows)",
-                               name, m->ev[2 * e], m->ev[2 * e + 1], m->len[e]);
-            goto done;
-        }
-    }
-    bad = dt2_mesh_geometry(m);
-    if (bad >= 0) {
-        const int *t = fv + 3 * bad;
-        double lmax = fmax(m->len[m->fe[3 * bad]], fmax(m->len[m->fe[3 * bad + 1]], m->len[m->fe[3 * bad + 2]]));
-        if (m->area[bad] == 0.0)
-            status = DT2_ERROR(DT2_ERR_MESH, "%s: face %d (%d %d %d): zero area (degenerate triangle)",
-                               name, bad, t[0], t[1], t[2]);
-        else
-            status = DT2_ERROR(DT2_ERR_MESH, "%s: face %d (%d %d %d): near-zero area %.3g <= %g h^2 "
-                               "(h = longest edge = %.3g)", name, bad, t[0], t[1], t[2], m->area[bad],
-                               DT2_AREA_RTOL, lmax);
-        goto done;
-    }
-    if (m->planar)                    /* the header promises counter-clockwise faces */
-        for (f = 0; f < nf; f++) {
-            const double *a = pos + 3 * fv[3 * f], *b = pos + 3 * fv[3 * f + 1], *d = pos + 3 * fv[3 * f + 2];
-            if ((b[0] - a[0]) * (d[1] - a[1]) - (b[1] - a[1]) * (d[0] - a[0]) < 0) {
-                status = DT2_ERROR(DT2_ERR_MESH, "%s: face %d (%d %d %d): clockwise in the plane "
-                                   "(inverted or folded; planar faces must be counter-clockwise)",
-                                   name, f, fv[3 * f], fv[3 * f + 1], fv[3 * f + 2]);
-                goto done;
-            }
-        }
+    status = dt2_mesh_lengths(m, name);
 done:
     if (status < 0) { dt2_mesh_free(&m); return status; }
     *out = m;

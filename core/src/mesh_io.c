@@ -302,21 +302,44 @@ int dt2_mesh_read(const char *path, dt2_mesh **out)
     return status;
 }
 
+/* The body of an OFF file: header (edge count 0: readers recount), "%.17g"
+ * coordinates (a write/read round trip is exact), triangles. */
+static int dt2_off_print(FILE *fp, int nv, const double *pos, int nf, const int *fv)
+{
+    int v, f;
+    fprintf(fp, "OFF\n%d %d 0\n", nv, nf);
+    for (v = 0; v < nv; v++) fprintf(fp, "%.17g %.17g %.17g\n", pos[3 * v], pos[3 * v + 1], pos[3 * v + 2]);
+    for (f = 0; f < nf; f++) fprintf(fp, "3 %d %d %d\n", fv[3 * f], fv[3 * f + 1], fv[3 * f + 2]);
+    return ferror(fp);
+}
+
+int dt2_write_off(const char *path, int nv, const double *pos, int nf, const int *fv)
+{
+    char tmp[4096];
+    FILE *fp;
+    int bad;
+    /* check inputs */
+    if (!path || nv < 0 || nf < 0 || (nv && !pos) || (nf && !fv))
+        return DT2_ERROR(DT2_ERR_ARG, "write_off: bad argument");
+    if (snprintf(tmp, sizeof tmp, "%s.tmp", path) >= (int)sizeof tmp)
+        return DT2_ERROR(DT2_ERR_ARG, "%s: path too long", path);
+    fp = fopen(tmp, "w");
+    if (!fp) return DT2_ERROR(DT2_ERR_IO, "%s: cannot open for writing: %s", tmp, strerror(errno));
+    bad = dt2_off_print(fp, nv, pos, nf, fv);
+    if (fclose(fp) != 0 || bad) {
+        remove(tmp);
+        return DT2_ERROR(DT2_ERR_IO, "%s: write failed: %s", path, strerror(errno));
+    }
+    if (rename(tmp, path) != 0) {
+        int err = errno;
+        remove(tmp);
+        return DT2_ERROR(DT2_ERR_IO, "%s: cannot rename %s: %s", path, tmp, strerror(err));
+    }
+    return DT2_OK;
+}
+
 int dt2_mesh_write_off(const char *path, const dt2_mesh *m)
 {
-    FILE *fp;
-    int v, f, bad;
-    /* check inputs */
     if (!path || !m) return DT2_ERROR(DT2_ERR_ARG, "mesh_write_off: NULL argument");
-    fp = fopen(path, "w");
-    if (!fp) return DT2_ERROR(DT2_ERR_IO, "%s: cannot open for writing: %s", path, strerror(errno));
-    fprintf(fp, "OFF\n%d %d %d\n", m->nv, m->nf, m->ne);
-    for (v = 0; v < m->nv; v++)
-        fprintf(fp, "%.17g %.17g %.17g\n", m->pos[3 * v], m->pos[3 * v + 1], m->pos[3 * v + 2]);
-    for (f = 0; f < m->nf; f++)
-        fprintf(fp, "3 %d %d %d\n", m->fv[3 * f], m->fv[3 * f + 1], m->fv[3 * f + 2]);
-    bad = ferror(fp);
-    if (fclose(fp) != 0 || bad)
-        return DT2_ERROR(DT2_ERR_IO, "%s: write failed: %s", path, strerror(errno));
-    return DT2_OK;
+    return dt2_write_off(path, m->nv, m->pos, m->nf, m->fv);
 }

@@ -3,27 +3,8 @@
 #include <stdlib.h>
 #include "tensor_internal.h"
 
-/* corner of global vertex v in face f (-1 if absent) */
-static int dt2_corner(const dt2_mesh *m, int f, int v)
-{
-    int c;
-    for (c = 0; c < 3; c++) if (m->fv[3 * f + c] == v) return c;
-    return -1;
-}
 /* cot of the angle at vertex v in face f */
-static double dt2_cotv(const dt2_mesh *m, int f, int v) { return m->cot[3 * f + dt2_corner(m, f, v)]; }
-/* the face across edge E from f (-1 if none) */
-static int dt2_other(const dt2_mesh *m, int E, int f) { return m->ef[2 * E] == f ? m->ef[2 * E + 1] : m->ef[2 * E]; }
-/* edge joining vertices a, b in face f */
-static int dt2_fedge(const dt2_mesh *m, int f, int a, int b)
-{
-    int c;
-    for (c = 0; c < 3; c++) {
-        int E = m->fe[3 * f + c];
-        if ((m->ev[2 * E] == a && m->ev[2 * E + 1] == b) || (m->ev[2 * E] == b && m->ev[2 * E + 1] == a)) return E;
-    }
-    return -1;
-}
+static double dt2_cotv(const dt2_mesh *m, int f, int v) { return m->cot[3 * f + dt2_nav_corner(m, f, v)]; }
 
 double dt2_pair_id_diag(const dt2_mesh *m, int e)
 {
@@ -107,10 +88,10 @@ double dt2_pair_K_appd_diag(const dt2_mesh *m, int e, const double *T, const dou
     double l2, a0, a1, c_kij, c_ijk, c_jki, c_jil, c_lji, c_ilj, r;
     if (F0 < 0 || F1 < 0) return NAN;
     k = m->fv[3 * F0 + m->ec[2 * e]]; l = m->fv[3 * F1 + m->ec[2 * e + 1]];
-    Ejk = dt2_fedge(m, F0, j, k); Eki = dt2_fedge(m, F0, k, i);
-    Eil = dt2_fedge(m, F1, i, l); Elj = dt2_fedge(m, F1, l, j);
-    Fm = dt2_other(m, Ejk, F0); Fn = dt2_other(m, Eki, F0);
-    Fu = dt2_other(m, Eil, F1); Fv = dt2_other(m, Elj, F1);
+    Ejk = dt2_nav_face_edge(m, F0, j, k); Eki = dt2_nav_face_edge(m, F0, k, i);
+    Eil = dt2_nav_face_edge(m, F1, i, l); Elj = dt2_nav_face_edge(m, F1, l, j);
+    Fm = dt2_nav_other_face(m, Ejk, F0); Fn = dt2_nav_other_face(m, Eki, F0);
+    Fu = dt2_nav_other_face(m, Eil, F1); Fv = dt2_nav_other_face(m, Elj, F1);
     if (Fm < 0 || Fn < 0 || Fu < 0 || Fv < 0) return NAN;
     l2 = m->len[e] * m->len[e]; a0 = m->area[F0]; a1 = m->area[F1];
     c_kij = dt2_cotv(m, F0, i); c_ijk = dt2_cotv(m, F0, j); c_jki = dt2_cotv(m, F0, k);
@@ -134,10 +115,10 @@ double dt2_pair_K_appd_off(const dt2_mesh *m, int f, int c, const double *T, con
 {
     int Eij = m->fe[3 * f + c], Ejk = m->fe[3 * f + (c + 1) % 3], Eki = m->fe[3 * f + (c + 2) % 3];
     int i = m->fv[3 * f + (c + 1) % 3], j = m->fv[3 * f + (c + 2) % 3], k = m->fv[3 * f + c];
-    int Fl = dt2_other(m, Eij, f), Fm = dt2_other(m, Ejk, f);
+    int Fl = dt2_nav_other_face(m, Eij, f), Fm = dt2_nav_other_face(m, Ejk, f);
     double c_ijk = m->cot[3 * f + (c + 2) % 3], c_kij = m->cot[3 * f + (c + 1) % 3], c_jki = m->cot[3 * f + c];
     double r;
-    if (Fl < 0 || Fm < 0 || dt2_other(m, Eki, f) < 0) return NAN;
+    if (Fl < 0 || Fm < 0 || dt2_nav_other_face(m, Eki, f) < 0) return NAN;
     r = T[Eij] * (2.0 * c_ijk - c_kij) + T[Ejk] * (2.0 * c_ijk - c_jki) - T[Eki] * (c_jki + c_kij)
       + 0.5 * c_ijk * (c_kij - c_jki) * d1w[f]
       - 0.5 * c_ijk * (dt2_cotv(m, Fl, i) + dt2_cotv(m, Fl, j)) * d1w[Fl]
@@ -149,19 +130,16 @@ double dt2_pair_K_appd_off(const dt2_mesh *m, int f, int c, const double *T, con
 static dt2_csr *dt2_pair_assemble(const dt2_mesh *m, const double *blk, const double *diag)
 {
     dt2_triplet *Tr = dt2_triplet_new(m->ne, m->ne, 6 * m->nf + m->ne);
-    dt2_csr *M = NULL;
-    int f, c, d, e;
+    int f, c, d, e, st = DT2_OK;
     if (!Tr) return NULL;
-    for (e = 0; e < m->ne; e++) dt2_triplet_add(Tr, e, e, diag ? diag[e] : 0.0);
+    for (e = 0; e < m->ne; e++) DT2_TADD(st, Tr, e, e, diag ? diag[e] : 0.0);
     for (f = 0; f < m->nf; f++)
         for (c = 0; c < 3; c++)
             for (d = 0; d < 3; d++)
                 if (c != d)
-                    dt2_triplet_add(Tr, m->fe[3 * f + c], m->fe[3 * f + d],
-                                    blk[9 * f + 3 * c + d] * m->fsgn[3 * f + c] * m->fsgn[3 * f + d]);
-    M = dt2_csr_from_triplet(Tr);
-    dt2_triplet_free(&Tr);
-    return M;
+                    DT2_TADD(st, Tr, m->fe[3 * f + c], m->fe[3 * f + d],
+                             blk[9 * f + 3 * c + d] * m->fsgn[3 * f + c] * m->fsgn[3 * f + d]);
+    return dt2_triplet_finish(&Tr, st);
 }
 
 dt2_csr *dt2_pairing_mu(const dt2_mesh *m, const double *mu)

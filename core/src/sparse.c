@@ -2,7 +2,7 @@
 #include <limits.h>
 #include <stdlib.h>
 #include <string.h>
-#include "dt2.h"
+#include "util.h"
 
 dt2_triplet *dt2_triplet_new(int nrow, int ncol, int nmax)
 {
@@ -52,6 +52,13 @@ void dt2_triplet_free(dt2_triplet **T)
     if (!T || !*T) return;
     free((*T)->i); free((*T)->j); free((*T)->x);
     free(*T); *T = NULL;
+}
+
+dt2_csr *dt2_triplet_finish(dt2_triplet **T, int st)
+{
+    dt2_csr *A = st >= 0 && T && *T ? dt2_csr_from_triplet(*T) : NULL;
+    dt2_triplet_free(T);
+    return A;
 }
 
 /* Allocate an nrow x ncol CSR matrix with room for nz entries. */

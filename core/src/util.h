@@ -22,6 +22,12 @@ static inline void *dt2_malloc(size_t n, size_t size)
 }
 static inline void *dt2_calloc(size_t n, size_t size) { return calloc(n ? n : 1, size); }
 
+/* dt2_triplet_add unless an earlier add failed: st keeps the first failure, so
+ * an assembly loop checks every status and tests st once at its end. */
+#define DT2_TADD(st, T, i, j, x) ((st) = (st) < 0 ? (st) : dt2_triplet_add((T), (i), (j), (x)))
+/* The CSR of T if every add succeeded (st >= 0), else NULL; frees T. */
+dt2_csr *dt2_triplet_finish(dt2_triplet **T, int st);
+
 /* ---- mesh navigation ---- */
 /* Corner (0..2) of global vertex v in face f, -1 if absent. */
 static inline int dt2_nav_corner(const dt2_mesh *m, int f, int v)

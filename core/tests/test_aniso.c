@@ -140,7 +140,7 @@ static void test_linear_precision_kbar(void **state)
     assert_int_equal(dt2_aniso_weights_cofhess_pl(m, w, H), DT2_OK);
     dt2_hodge1_diag(m, H1);                           /* I + Kbar(d0 w): precise too */
     for (e = 0; e < m->ne; e++) { H[e] += H1[e]; scale = fmax(scale, fabs(H[e])); }
-    L = dt2_aniso_laplacian(m, H);
+    L = dt2_delta_sigma(m, H, 0);
     assert_non_null(L);
     dt2_csr_spmv(L, z, Lz);
     for (v = 0; v < m->nv; v++) if (!m->vbnd[v]) worst = fmax(worst, fabs(Lz[v]));

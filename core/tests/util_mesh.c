@@ -89,6 +89,11 @@ static tu_soup tu_grid(int nx, int ny, double x0, double x1, double y0, double y
     return s;
 }
 
+tu_soup tu_soup_square2(int n, double jitter, uint64_t seed)
+{
+    return tu_grid(n, n, -1, 1, -1, 1, 0, jitter, seed);
+}
+
 tu_soup tu_soup_square(int n, double jitter, int obtuse, uint64_t seed)
 {
     return tu_grid(n, obtuse ? 2 * n : n, 0, 1, 0, 1, obtuse, jitter, seed);
@@ -213,6 +218,12 @@ dt2_mesh *tu_mesh_disk(int n, double jitter, int obtuse, uint64_t seed)
 {
     tu_soup s = tu_soup_disk(n, jitter, obtuse, seed);
     return tu_mesh_from_soup("disk", &s);
+}
+
+dt2_mesh *tu_mesh_square2(int n, double jitter, uint64_t seed)
+{
+    tu_soup s = tu_soup_square2(n, jitter, seed);
+    return tu_mesh_from_soup("grid", &s);
 }
 
 dt2_mesh *tu_mesh_paraboloid(int n, double jitter, int obtuse, double curv, uint64_t seed)

@@ -1,4 +1,4 @@
-/* util_mesh.h: deterministic test meshes and a small RNG, linked into every test (prefix tu_). */
+/* util_mesh.h: deterministic test meshes and a small RNG, linked into every core and harness test (prefix tu_). */
 #ifndef DT2_UTIL_MESH_H
 #define DT2_UTIL_MESH_H
 
@@ -27,6 +27,7 @@ void tu_soup_free(tu_soup *s);
  * ~127 degree angle; else each cell is cut by one diagonal. */
 tu_soup tu_soup_square(int n, double jitter, int obtuse, uint64_t seed); /* [0,1]^2 */
 tu_soup tu_soup_disk(int n, double jitter, int obtuse, uint64_t seed);   /* unit disk */
+tu_soup tu_soup_square2(int n, double jitter, uint64_t seed);            /* [-1,1]^2, no obtuse mode */
 /* grid over [-1,1]^2 lifted to z = curv (x^2 + y^2) */
 tu_soup tu_soup_paraboloid(int n, double jitter, int obtuse, double curv, uint64_t seed);
 /* unit disk mapped onto the unit sphere cap of polar angle cap (radians) */
@@ -43,6 +44,7 @@ dt2_mesh *tu_mesh_scaled(const dt2_mesh *m, double scale);  /* positions times s
 /* Convenience: the same generators, built into meshes. */
 dt2_mesh *tu_mesh_square(int n, double jitter, int obtuse, uint64_t seed);
 dt2_mesh *tu_mesh_disk(int n, double jitter, int obtuse, uint64_t seed);
+dt2_mesh *tu_mesh_square2(int n, double jitter, uint64_t seed);
 dt2_mesh *tu_mesh_paraboloid(int n, double jitter, int obtuse, double curv, uint64_t seed);
 dt2_mesh *tu_mesh_sphere_cap(int n, double jitter, int obtuse, double cap, uint64_t seed);
 dt2_mesh *tu_mesh_icosphere(int level, double jitter, uint64_t seed);

@@ -10,7 +10,7 @@
 #include <cmocka.h>
 #include "dt2h.h"
 #include "dt2h_test.h"
-#include "dt2h_testmesh.h"
+#include "util_mesh.h"
 
 static void test_gauss_legendre(void **state)
 {
@@ -71,7 +71,7 @@ static void check_exact(const dt2_mesh *m, const double *I, double (*f)(const do
 static void test_planar_exact_form(void **state)
 {
     (void)state;
-    dt2_mesh *m = testmesh_grid(7, 0.2);
+    dt2_mesh *m = tu_mesh_square2(7, 0.2, 1);
     assert_non_null(m);
     double *I = malloc(sizeof(double) * (size_t)m->ne);
     assert_int_equal(dt2h_edge_integrals(m, 0, dfpoly, NULL, I), DT2_OK);
@@ -121,7 +121,7 @@ static void test_sphere_exact_form(void **state)
 {
     (void)state;
     for (int lev = 1; lev <= 2; lev++) {
-        dt2_mesh *m = testmesh_icosphere(lev);
+        dt2_mesh *m = tu_mesh_icosphere(lev, 0.0, 1);
         assert_non_null(m);
         double *I = malloc(sizeof(double) * (size_t)m->ne);
         assert_int_equal(dt2h_edge_integrals(m, 1, dfz, NULL, I), DT2_OK);
@@ -167,7 +167,7 @@ static void test_sphere_exact_form(void **state)
 static void test_sphere_nearly_unit(void **state)
 {
     (void)state;
-    dt2_mesh *m = testmesh_icosphere(1), *s = NULL;
+    dt2_mesh *m = tu_mesh_icosphere(1, 0.0, 1), *s = NULL;
     double *pos = malloc(sizeof(double) * 3 * (size_t)m->nv);
     for (int v = 0; v < m->nv; v++)
         for (int k = 0; k < 3; k++) pos[3 * v + k] = m->pos[3 * v + k] * (1.0 + 3e-6 * sin(v));
@@ -205,7 +205,7 @@ static void nan_field(const double x[3], double v[3], void *ctx)
 static void test_nonfinite_refused(void **state)
 {
     (void)state;
-    dt2_mesh *m = testmesh_grid(4, 0.0);
+    dt2_mesh *m = tu_mesh_square2(4, 0.0, 1);
     double *I = malloc(sizeof(double) * (size_t)m->ne);
     assert_true(dt2h_edge_integrals(m, 0, nan_field, NULL, I) < 0);
     assert_non_null(strstr(dt2_last_error(), "not finite"));
@@ -248,7 +248,7 @@ static void test_metrics_exact(void **state)
 {
     (void)state;
     dt2h_errors E;
-    dt2_mesh *m = testmesh_grid(8, 0.25);
+    dt2_mesh *m = tu_mesh_square2(8, 0.25, 1);
     /* exact interpolant of a constant form: every error vanishes (Whitney
      * forms reproduce constant 1-forms) */
     errors_of_interpolant(m, 0, const_field, &E);
@@ -259,7 +259,7 @@ static void test_metrics_exact(void **state)
     double e8 = E.err_l2;
     assert_true(E.err_mass == 0.0 && e8 > 1e-3);
     dt2_mesh_free(&m);
-    m = testmesh_grid(16, 0.25);
+    m = tu_mesh_square2(16, 0.25, 1);
     errors_of_interpolant(m, 0, lin_field, &E);
     double ratio = e8 / E.err_l2;
     if (ratio < 1.7 || ratio > 2.3) print_error("L2 ratio %g\n", ratio);
@@ -268,7 +268,7 @@ static void test_metrics_exact(void **state)
     /* sphere: the interpolant of a smooth tangent field converges at first order */
     double prev = 0.0;
     for (int lev = 1; lev <= 3; lev++) {
-        m = testmesh_icosphere(lev);
+        m = tu_mesh_icosphere(lev, 0.0, 1);
         errors_of_interpolant(m, 1, sph_field, &E);
         assert_true(E.err_mass == 0.0);
         if (lev > 1) {
@@ -284,7 +284,7 @@ static void test_metrics_exact(void **state)
 static void test_metrics_perturbed(void **state)
 {
     (void)state;
-    dt2_mesh *m = testmesh_grid(6, 0.2);
+    dt2_mesh *m = tu_mesh_square2(6, 0.2, 1);
     int ne = m->ne;
     double *we = malloc(sizeof(double) * (size_t)ne), *wh = malloc(sizeof(double) * (size_t)ne);
     dt2_csr *M = dt2_mass1(m);
@@ -380,7 +380,7 @@ static void test_mesh_check(void **state)
     dt2h_case *cp = NULL, *cs = NULL;
     assert_int_equal(dt2h_case_load("cases/disk-pink.ini", &cp), DT2_OK);
     assert_int_equal(dt2h_case_load("cases/sphere-pink.ini", &cs), DT2_OK);
-    dt2_mesh *g = testmesh_grid(3, 0.0), *s = testmesh_icosphere(1);
+    dt2_mesh *g = tu_mesh_square2(3, 0.0, 1), *s = tu_mesh_icosphere(1, 0.0, 1);
     assert_int_equal(dt2h_mesh_check(cp, g, "g.off"), DT2_OK);
     assert_int_equal(dt2h_mesh_check(cs, s, "s.off"), DT2_OK);
     assert_true(dt2h_mesh_check(cp, s, "s.off") < 0);

@@ -10,7 +10,7 @@
 #include <cmocka.h>
 #include "dt2h.h"
 #include "dt2h_test.h"
-#include "dt2h_testmesh.h"
+#include "util_mesh.h"
 
 static void run(const dt2h_case *c, const dt2_mesh *m, int mask, dt2h_row *rows, int *n)
 {
@@ -81,12 +81,12 @@ static void converges(const char *casefile, dt2_mesh *coarse, dt2_mesh *fine)
 static void test_errors_fall_with_h(void **state)
 {
     (void)state;
-    dt2_mesh *g0 = testmesh_grid(10, 0.2), *g1 = testmesh_grid(20, 0.2);
+    dt2_mesh *g0 = tu_mesh_square2(10, 0.2, 1), *g1 = tu_mesh_square2(20, 0.2, 1);
     converges("cases/disk-pink.ini", g0, g1);
     converges("cases/disk-green.ini", g0, g1);
     dt2_mesh_free(&g0);
     dt2_mesh_free(&g1);
-    dt2_mesh *s0 = testmesh_icosphere(2), *s1 = testmesh_icosphere(3);
+    dt2_mesh *s0 = tu_mesh_icosphere(2, 0.0, 1), *s1 = tu_mesh_icosphere(3, 0.0, 1);
     converges("cases/sphere-blue.ini", s0, s1);
     dt2_mesh_free(&s0);
     dt2_mesh_free(&s1);
@@ -96,7 +96,7 @@ static void test_mismatch_refused(void **state)
 {
     (void)state;
     dt2h_case *c = test_case_load("cases/sphere-pink.ini");
-    dt2_mesh *g = testmesh_grid(4, 0.0);
+    dt2_mesh *g = tu_mesh_square2(4, 0.0, 1);
     dt2h_row rows[3];
     int n = 5;
     assert_true(dt2h_run(c, g, "grid.off", "x", -1, 0.0, 7, rows, &n) < 0);
@@ -152,7 +152,7 @@ static void test_regions_classify(void **state)
         free(in);
         dt2_mesh_free(&m);
     }
-    dt2_mesh *s = testmesh_icosphere(3);
+    dt2_mesh *s = tu_mesh_icosphere(3, 0.0, 1);
     unsigned char *in = malloc((size_t)s->nf);
     int nin = 0;
     assert_int_equal(dt2h_face_regions(s, 1, 0.3, in, &nin, NULL), DT2_OK);
