@@ -83,7 +83,7 @@ static int write_edges(const char *path, const dt2_mesh *m)
 /* The four outputs of mesh m into dir; S is the ambient sigma (size 9). */
 static int dump(const dt2_mesh *m, const double S[9], const char *dir)
 {
-    char path[4096], tmp[4200];
+    char path[4096];
     double *S9 = malloc(sizeof(double) * 9 * (size_t)(m->nf > 0 ? m->nf : 1));
     double *H = malloc(sizeof(double) * (size_t)(m->ne > 0 ? m->ne : 1));
     dt2_csr *M = NULL, *L = NULL;
@@ -101,15 +101,8 @@ static int dump(const dt2_mesh *m, const double S[9], const char *dir)
         goto done;
     }
     snprintf(path, sizeof path, "%s/mesh.off", dir);
-    snprintf(tmp, sizeof tmp, "%s.tmp", path);
-    if (dt2_mesh_write_off(tmp, m) != DT2_OK) {
+    if (dt2_mesh_write_off(path, m) != DT2_OK) {   /* temp file + rename inside */
         dt2_error_print(stderr, "dump-ops");
-        remove(tmp);
-        goto done;
-    }
-    if (rename(tmp, path) != 0) {
-        fprintf(stderr, "dump-ops: %s: cannot rename: %s\n", tmp, strerror(errno));
-        remove(tmp);
         goto done;
     }
     snprintf(path, sizeof path, "%s/edges.tsv", dir);

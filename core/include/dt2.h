@@ -1,9 +1,18 @@
 /* dt2.h: discrete 2-tensor fields on triangulations (de Goes et al., SGP 2014).
  *
- * Sections: 1 status and errors, 2 sparse matrices and CHOLMOD, 3 mesh model,
- * 4 DEC basics, 5 discrete 2-tensors (patches, fits, Dirac residuals),
- * 6 pairing and Laplacian weights, 7 covariant derivative and Lie bracket,
- * 8 heat method, 9 VTK output, 10 Hodge Laplacian on 1-forms, 11 integral curves.
+ * Sections (each names its source files; docs/architecture.md is the map):
+ * 1 status and errors, 2 sparse matrices and CHOLMOD, 3 mesh model, 4 DEC
+ * basics, 5 discrete 2-tensors (patches, fits, Dirac residuals, the tensor
+ * object), 6 pairing and Laplacian weights, 7 covariant derivative and Lie
+ * bracket, 8 tensor fields sigma, 9 curvature metric, 10 anisotropic Poisson
+ * and ellipticity, 11 heat method, 12 VTK output, 13 Hodge Laplacian on
+ * 1-forms, 14 integral curves.
+ *
+ * Constructor convention: an object type dt2_X is made by
+ * int dt2_X_new(..., dt2_X **out) (status returned, *out NULL on failure) and
+ * freed by dt2_X_free(dt2_X **) (NULL-safe, sets the pointer to NULL); sparse
+ * matrices (dt2_csr, dt2_triplet) are values of the CSR algebra and are
+ * returned directly (NULL on failure, the status in the context). 
  *
  * Conventions (pinned by tests):
  *  - Indices are 0-based int.  Edge e = (v0,v1) with v0 < v1 is oriented v0 -> v1.
@@ -33,7 +42,7 @@ extern "C" {
 #endif
 
 /* ---------------------------------------------------------------------- */
-/* 1. status and errors                                                    */
+/* 1. status and errors (error.c, par.c, util.c)                         */
 /* ---------------------------------------------------------------------- */
 
 /* Negative status is fatal, positive is a warning, 0 is success. */
@@ -106,7 +115,7 @@ void dt2_error_print(FILE *fp, const char *prog);
 double dt2_now(void);
 
 /* ---------------------------------------------------------------------- */
-/* 2. sparse matrices (CSR) and CHOLMOD                                    */
+/* 2. sparse matrices (CSR) and CHOLMOD (sparse.c, chol.c)               */
 /* ---------------------------------------------------------------------- */
 
 typedef struct {
@@ -154,7 +163,7 @@ int dt2_chol_solve(dt2_chol *C, int nrhs, const double *b, double *x);
 void dt2_chol_free(dt2_chol **C);
 
 /* ---------------------------------------------------------------------- */
-/* 3. mesh model                                                           */
+/* 3. mesh model (mesh.c, mesh_io.c)                                     */
 /* ---------------------------------------------------------------------- */
 
 typedef struct {
@@ -218,7 +227,7 @@ int dt2_mesh_components(const dt2_mesh *m, int *comp);
 void dt2_icosahedron(double pos[36], int fv[60]);
 
 /* ---------------------------------------------------------------------- */
-/* 4. DEC basics                                                           */
+/* 4. DEC basics (dec.c)                                                 */
 /* ---------------------------------------------------------------------- */
 
 dt2_csr *dt2_d0(const dt2_mesh *m);          /* |E| x |V| */
@@ -240,7 +249,7 @@ void dt2_whitney_eval(const dt2_mesh *m, const double *alpha, int f,
                       const double b[3], double out[3]);
 
 /* ---------------------------------------------------------------------- */
-/* 5. discrete 2-tensors                                                   */
+/* 5. discrete 2-tensors (patch.c, fit.c, tensor.c, oracle.c, dirac.c)   */
 /* ---------------------------------------------------------------------- */
 
 /* A patch unfolded isometrically into the plane (patch.c).
@@ -401,7 +410,7 @@ double dt2_dirac_Tk(const dt2_mesh *m, int f, int c, const double A[3]);
 int dt2_dirac_T(const dt2_mesh *m, const double *w, double *T, double *D);
 
 /* ---------------------------------------------------------------------- */
-/* 6. pairing matrices M^sigma and Laplacian weights H^sigma               */
+/* 6. pairing M^sigma (pairing.c), weights H^sigma (laplace.c)           */
 /* ---------------------------------------------------------------------- */
 
 /* Closed forms of App. D (pairing.c), errata corrected (docs/errata.md).
@@ -472,7 +481,7 @@ int dt2_trace_K(const dt2_mesh *m, const double *omega, double *tr);
 int dt2_trace_mean(const dt2_mesh *m, const dt2_tensor *T, double *tr);
 
 /* ---------------------------------------------------------------------- */
-/* 7. covariant derivative and Lie bracket                                 */
+/* 7. covariant derivative and Lie bracket (covariant.c)                 */
 /* ---------------------------------------------------------------------- */
 
 /* Parse "full" / "mean" / "oracle"; -1 if unknown. */
@@ -516,9 +525,10 @@ const dt2_timings *dt2_cov_timings(const dt2_cov *c);
 void dt2_cov_free(dt2_cov **c);
 
 /* ---------------------------------------------------------------------- */
-/* 8. heat method                                                          */
+/* 8. tensor fields sigma (field.c) and their H^sigma (laplace.c)        */
 /* ---------------------------------------------------------------------- */
-/* Applications (core/src/aniso.c, core/src/heat.c; see docs/applications.md). */
+/* Applications, docs/applications.md: a piecewise-constant sigma given per face
+ * or per edge, as the input of Poisson (section 10) and heat (section 11). */
 
 /* A piecewise-constant symmetric tensor field sigma.  S == NULL means sigma = I. */
 enum { DT2_TENSOR_FACE3 = 0,  /* ambient 3x3 row-major per face, S size 9*nf (the
@@ -537,6 +547,16 @@ void dt2_face_frame(const dt2_mesh *m, int f, double ex[3], double ey[3]);
 /* The field's tensor on face f as a 2x2 (size 4, row-major) in f's face frame.
  * For EDGE3, e >= 0 selects edge e's tensor, e < 0 the mean of f's three edges. */
 void dt2_aniso_face_tensor(const dt2_mesh *m, const dt2_sym_field *s, int f, int e, double S2[4]);
+/* Tangential PSD check of a field: returns the number of faces (edges for
+ * EDGE3) whose tangential tensor has lambda_min < -1e-12 |lambda|_max, or a
+ * negative status.  bad (may be NULL): worst index or -1; lmin_rel (may be
+ * NULL): the smallest lambda_min/|lambda|_max seen. */
+int dt2_aniso_psd_check(const dt2_mesh *m, const dt2_sym_field *s, int *bad, double *lmin_rel);
+/* Edge lengths measured in the distance metric sigma^{-1}: sqrt(t^t sigma^{-1} t),
+ * averaged (in the square) over the incident faces.  Output lsig size ne.
+ * DT2_ERR_NOT_PSD if sigma is not positive definite on some face. */
+int dt2_aniso_edge_lengths(const dt2_mesh *m, const dt2_sym_field *s, double *lsig);
+
 /* H^sigma (Eq. 19-20) of a piecewise-constant field, the exact Galerkin weights:
  *   H_e = - sum_(faces f of e) a_f g_i^t S g_j,   e = (i,j), g = grad phi (f),
  * with S = S_f (FACE kinds) or S_e (EDGE3).  For S = I it is the cotan formula
@@ -552,15 +572,9 @@ int dt2_aniso_weights(const dt2_mesh *m, const dt2_sym_field *s, double *H);
  * w = |x|^2/2 it gives the cotan weights on interior edges; linear precision
  * holds at every interior vertex for any w.  Inputs: w size nv.  Output: H size ne. */
 int dt2_aniso_weights_cofhess_pl(const dt2_mesh *m, const double *w, double *H);
-/* Tangential PSD check of a field: returns the number of faces (edges for
- * EDGE3) whose tangential tensor has lambda_min < -1e-12 |lambda|_max, or a
- * negative status.  bad (may be NULL): worst index or -1; lmin_rel (may be
- * NULL): the smallest lambda_min/|lambda|_max seen. */
-int dt2_aniso_psd_check(const dt2_mesh *m, const dt2_sym_field *s, int *bad, double *lmin_rel);
-/* Edge lengths measured in the distance metric sigma^{-1}: sqrt(t^t sigma^{-1} t),
- * averaged (in the square) over the incident faces.  Output lsig size ne.
- * DT2_ERR_NOT_PSD if sigma is not positive definite on some face. */
-int dt2_aniso_edge_lengths(const dt2_mesh *m, const dt2_sym_field *s, double *lsig);
+/* ---------------------------------------------------------------------- */
+/* 9. curvature metric (curvature.c)                                     */
+/* ---------------------------------------------------------------------- */
 
 /* Per-edge shape operator (Cohen-Steiner & Morvan 2003) as an ambient 3x3 per
  * edge (Lam size 9*ne): Lambda_e = 1/|B| sum_(e' in B) w beta_e' l_e' p p^t over
@@ -571,6 +585,10 @@ int dt2_aniso_shape_operator(const dt2_mesh *m, double *Lam);
 /* Fig. 6 tensor: S_e = (I + K Lambda_e^2)^{-1} in the tangent plane of e (the
  * paper uses K = 0.1).  Output S size 9*ne (use as DT2_TENSOR_EDGE3). */
 int dt2_aniso_curvature_metric(const dt2_mesh *m, double K, double *S);
+
+/* ---------------------------------------------------------------------- */
+/* 10. anisotropic Poisson and ellipticity (poisson.c)                   */
+/* ---------------------------------------------------------------------- */
 
 /* Ellipticity report for Delta^sigma (Sec. 5.1). */
 typedef struct {
@@ -601,6 +619,10 @@ int dt2_aniso_poisson(const dt2_mesh *m, const double *H, const double *f, const
  * tensor that is not PSD before assembling anything. */
 int dt2_aniso_poisson_field(const dt2_mesh *m, const dt2_sym_field *s, const double *f,
                             const double *g, double *u);
+
+/* ---------------------------------------------------------------------- */
+/* 11. heat method (heat.c)                                              */
+/* ---------------------------------------------------------------------- */
 
 /* Anisotropic heat method (Sec. 6.3).  Step 1: (star0 + eps Delta^sigma) z =
  * star0 z0, eps = tscale * (mean edge length in the metric sigma^{-1})^2.
@@ -643,7 +665,7 @@ const dt2_heat_stats *dt2_heat_get_stats(const dt2_heat *h);
 void dt2_heat_free(dt2_heat **h);
 
 /* ---------------------------------------------------------------------- */
-/* 9. field output (VTK) and sampling of 1-forms                           */
+/* 12. field output (VTK) and sampling of 1-forms (vtk.c)                */
 /* ---------------------------------------------------------------------- */
 /* core/src/vtk.c.  Legacy ASCII VTK (UNSTRUCTURED_GRID of triangles; one SCALARS
  * or VECTORS block per array), readable by ParaView, VTK and meshio; written to
@@ -671,7 +693,7 @@ int dt2_vtk_write(const char *path, const dt2_mesh *m, const char *title, int n,
                   const dt2_vtk_array *a);
 
 /* ---------------------------------------------------------------------- */
-/* 10. Hodge Laplacian on 1-forms                                          */
+/* 13. Hodge Laplacian on 1-forms (hodge.c)                              */
 /* ---------------------------------------------------------------------- */
 /* core/src/hodge.c; docs/hodge.md.  Delta_1 = d0 M0^-1 d0^t M1 + M1^-1 d1^t M2 d1
  * with M0 = dt2_star0 (barycentric vertex areas), M1 = M^Id (dt2_mass1, Whitney
@@ -709,7 +731,7 @@ int dt2_hodge1_eigs(const dt2_mesh *m, int nev, const dt2_hodge_opts *o, double 
 int dt2_hodge1_parts(const dt2_mesh *m, const double *x, double *dx, double *deltax);
 
 /* ---------------------------------------------------------------------- */
-/* 11. integral curves                                                     */
+/* 14. integral curves (trace.c)                                         */
 /* ---------------------------------------------------------------------- */
 /* core/src/trace.c.  Unit-speed integral curves of the Whitney interpolant of a
  * 1-form (its sharp): midpoint steps inside a face, cut where the step leaves the

@@ -21,7 +21,6 @@ void dt2_face_frame(const dt2_mesh *m, int f, double ex[3], double ey[3])
     ey[2] = n[0] * ex[1] - n[1] * ex[0];
 }
 
-
 /* The ambient 3x3 tensor (row-major) that the field gives on face f, seen
  * from edge e (only EDGE3 depends on e; e < 0 means "average of f's edges"). */
 void dt2_field_S3(const dt2_mesh *m, const dt2_sym_field *s, int f, int e, double S[9])
@@ -85,7 +84,6 @@ int dt2_field_check(const dt2_mesh *m, const dt2_sym_field *s, const char *who)
     return DT2_OK;
 }
 
-
 int dt2_aniso_psd_check(const dt2_mesh *m, const dt2_sym_field *s, int *bad, double *lmin_rel)
 {
     int f, e, k, nbad = 0, status, nent;
@@ -119,7 +117,6 @@ int dt2_aniso_psd_check(const dt2_mesh *m, const dt2_sym_field *s, int *bad, dou
     if (lmin_rel) *lmin_rel = worst;
     return nbad;
 }
-
 
 int dt2_aniso_edge_lengths(const dt2_mesh *m, const dt2_sym_field *s, double *lsig)
 {
