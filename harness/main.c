@@ -13,6 +13,7 @@ static const char usage_text[] =
     "usage: harness run --case FILE|DIR [--case ...] --mesh FILE.off --variant full|mean|oracle|all\n"
     "                   [--family NAME] [--level N] [--format tsv|json] [--header] [--summary]\n"
     "                   [--vtk DIR] [--layer D] [--cap R]\n"
+    "                   [--solver direct|pcg|auto]\n"
     "       harness check --case FILE\n"
     "       harness --help\n"
     "\n"
@@ -28,7 +29,10 @@ static const char usage_text[] =
     "       Several --case (or a directory: its *.ini in name order) run on the one\n"
     "       mesh with M^Id factorized once: rows in case order; a case that fails is\n"
     "       one line on stderr (exit 1) and the others still run.  --summary: a last\n"
-    "       stderr line 'harness: summary: ... M^Id factorized K time(s) (T s)'.\n"
+    "       stderr line 'harness: summary: ... M^Id factorized K time(s) (T s); solver S'.\n"
+    "       --solver: direct (default: CHOLMOD, factorized once), pcg (Jacobi-PCG per\n"
+    "       solve, |r| <= 1e-12 |b|, nothing factorized; within ~1e-11 relative of\n"
+    "       direct) or auto (by size and solve count, docs/performance.md).\n"
     "       --vtk DIR also writes DIR/<case>_<mesh>.vtk (legacy VTK, ParaView) per case:\n"
     "       alpha, beta, the exact omega and omega_h of each variant as per-face vectors\n"
     "       (Whitney at barycenters) and per-vertex magnitudes, per-face errors.\n"
@@ -128,6 +132,7 @@ typedef struct {
     int ncase, nown;
     const char *meshp, *family, *vtk;
     int header, level, mask, format, summary;
+    int solver;                        /* DT2_SOLVER_*: how M^Id is solved */
     dt2h_opts opts;                    /* --layer, --cap */
 } run_args;
 
@@ -175,6 +180,11 @@ static int parse_run(int argc, char **argv, run_args *A)
         else if (is_opt(a, "--format")) fmt = value_of(argc, argv, &i, "--format");
         else if (!strcmp(a, "--header")) A->header = 1;
         else if (!strcmp(a, "--summary")) A->summary = 1;
+        else if (is_opt(a, "--solver")) {
+            cp = value_of(argc, argv, &i, "--solver");
+            if ((A->solver = dt2_solver_from_name(cp)) < 0)
+                rc = usage("unknown solver (expected direct, pcg, auto)", cp);
+        }
         else if (is_opt(a, "--vtk")) A->vtk = value_of(argc, argv, &i, "--vtk");
         else if (is_opt(a, "--layer")) rc = parse_region("--layer", value_of(argc, argv, &i, "--layer"), &A->opts.layer);
         else if (is_opt(a, "--cap")) rc = parse_region("--cap", value_of(argc, argv, &i, "--cap"), &A->opts.cap);
@@ -249,6 +259,14 @@ static int cmd_run(int argc, char **argv)
     }
     rc = nload < A.ncase;
     if (nload > 0 && !(m = load_mesh(A.meshp, &t_load))) rc = 1;
+    if (m && A.solver == DT2_SOLVER_AUTO)   /* one solve per variant and case */
+        A.solver = dt2_solver_choose(m->ne, nload * ((A.mask & 1) + (A.mask >> 1 & 1) + (A.mask >> 2 & 1)));
+    if (m && A.solver == DT2_SOLVER_PCG && dt2_cov_new_solver(m, DT2_SOLVER_PCG, 0, &cov) < 0) {
+        dt2_error_context(dt2_last_status(), "mesh %s", A.meshp);
+        dt2_error_print(stderr, "harness");
+        rc = 1;
+        dt2_mesh_free(&m);
+    }
     for (int k = 0; m && k < A.ncase; k++) {
         int n = 0, built = cov == NULL;
         if (!c[k]) continue;
@@ -265,9 +283,9 @@ static int cmd_run(int argc, char **argv)
         rc = 1, dt2_error_print(stderr, "harness");
     if (A.summary)
         fprintf(stderr, "harness: summary: mesh %s: %d case(s), %d ok, %d failed, %d row(s); "
-                        "M^Id factorized %d time(s) (%.3f s)\n",
+                        "M^Id factorized %d time(s) (%.3f s); solver %s\n",
                 A.meshp, A.ncase, nok, A.ncase - nok, nrows, nfactor,
-                cov ? dt2_cov_timings(cov)->t_factor : 0.0);
+                cov ? dt2_cov_timings(cov)->t_factor : 0.0, A.solver == DT2_SOLVER_PCG ? "pcg" : "direct");
 done:
     dt2_cov_free(&cov);
     dt2_mesh_free(&m);

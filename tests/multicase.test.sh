@@ -44,4 +44,11 @@ mkdir -p "$T/empty"
 "$H" run --case "$T/empty" --mesh "$M" --variant all > /dev/null 2> "$T/e.err" && fail "empty case directory accepted"
 grep -q "no \*.ini files" "$T/e.err" || { cat "$T/e.err"; fail "empty directory message"; }
 "$H" run --case "" --mesh "$M" --variant all > /dev/null 2>&1; [ $? -eq 2 ] || fail "--case '' should be a usage error"
+# 5. --solver pcg: nothing factorized, error columns within 1e-8 relative of the direct ones
+"$H" run --case cases/disk-blue.ini --case cases/disk-pink.ini --mesh "$M" --variant all --solver pcg --summary > "$T/pcg.tsv" 2> "$T/pcg.err" ||
+    { cat "$T/pcg.err"; fail "--solver pcg run"; }
+grep -q "M^Id factorized 0 time(s) (0.000 s); solver pcg" "$T/pcg.err" || { cat "$T/pcg.err"; fail "pcg summary"; }
+head -6 "$T/many.tsv" | paste - "$T/pcg.tsv" | awk -F'\t' '{ n = NF / 2; for (i = 9; i <= 12; i++) { d = $i - $(i + n); d = d < 0 ? -d : d;
+    if (d > 1e-8 * $i) { print "row " NR " column " i ": " $i " vs " $(i + n); bad = 1 } } } END { exit bad }' || fail "pcg vs direct errors"
+"$H" run --case cases/disk-blue.ini --mesh "$M" --variant all --solver cg > /dev/null 2>&1; [ $? -eq 2 ] || fail "--solver cg should be a usage error"
 echo "multicase.test.sh: ok"

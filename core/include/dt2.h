@@ -759,6 +759,32 @@ void dt2_trace_opts_default(dt2_trace_opts *o);  /* step, max_length 0: must be 
 int dt2_trace(const dt2_mesh *m, const double *alpha, int f0, const double b0[3],
               const dt2_trace_opts *o, int maxpts, double *pts, int *pface, int *npts, int *why);
 
+/* ---------------------------------------------------------------------- */
+/* 12. iterative solves (core/src/pcg.c)                                   */
+/* ---------------------------------------------------------------------- */
+/* M^Id is a mass matrix (condition number bounded under refinement): Jacobi-PCG
+ * needs ~24 iterations for |r| <= 1e-12 |b| from 4k to 2M edges, and beats the
+ * CHOLMOD factorization + solves for k right-hand sides per factorization when
+ * k <= 8 (any size) or k <= 16 (|E| >= 50k); docs/performance.md has the
+ * measurements (tools/bench-pcg) and the rule, dt2_solver_choose. */
+/* x = A^-1 b by CG with the Jacobi preconditioner, x0 = 0, until |r| <= rtol |b|
+ * (A: n x n SPD CSR with a positive diagonal; b, x: size n).  *iters (may be
+ * NULL) gets the count.  DT2_ERR_NUMERIC if not converged within maxit. */
+int dt2_pcg(const dt2_csr *A, const double *b, double rtol, int maxit, double *x, int *iters);
+#define DT2_PCG_RTOL 1e-12   /* solution within ~1e-11 relative of the direct one */
+#define DT2_PCG_MAXIT 1000
+enum { DT2_SOLVER_DIRECT = 0, /* CHOLMOD factorization once, then solves */
+       DT2_SOLVER_PCG = 1,    /* dt2_pcg per solve, nothing factorized */
+       DT2_SOLVER_AUTO = 2    /* dt2_solver_choose */ };
+/* The measured rule: DT2_SOLVER_PCG for k solves per matrix of order n when
+ * k <= 8, or k <= 16 and n >= 50000; else DT2_SOLVER_DIRECT. */
+int dt2_solver_choose(int n, int k);
+int dt2_solver_from_name(const char *name); /* direct | pcg | auto; -1 if unknown */
+/* dt2_cov_new with a solver for M^Id: DT2_SOLVER_PCG does not factorize (the
+ * solves of dt2_cov_apply / dt2_lie_bracket run dt2_pcg, t_factor stays 0);
+ * DT2_SOLVER_AUTO needs nsolves, the expected solves (dt2_solver_choose). */
+int dt2_cov_new_solver(const dt2_mesh *m, int solver, int nsolves, dt2_cov **out);
+
 #ifdef __cplusplus
 }
 #endif

@@ -51,12 +51,30 @@ static int dt2_csr_find(const dt2_csr *A, int i, int j)
 
 int dt2_cov_new(const dt2_mesh *m, dt2_cov **out)
 {
+    return dt2_cov_new_solver(m, DT2_SOLVER_DIRECT, 0, out);
+}
+
+/* M^Id omega = y by the solver chosen at dt2_cov_new_solver (timed as t_solve). */
+static int dt2_cov_solve(dt2_cov *c, const double *y, double *omega)
+{
+    double t0 = dt2_now();
+    int st = c->L ? dt2_chol_solve(c->L, 1, y, omega)
+                  : dt2_pcg(c->M, y, DT2_PCG_RTOL, DT2_PCG_MAXIT, omega, NULL);
+    c->tm.t_solve += dt2_now() - t0;
+    return st;
+}
+
+int dt2_cov_new_solver(const dt2_mesh *m, int solver, int nsolves, dt2_cov **out)
+{
     dt2_cov *c = NULL;
     int status = DT2_OK, f, k, e;
     double t0;
     if (!out) return DT2_ERROR(DT2_ERR_ARG, "cov_new: NULL output");
     *out = NULL;
     if (!m || m->ne < 1) return DT2_ERROR(DT2_ERR_ARG, "cov_new: empty or NULL mesh");
+    if (solver == DT2_SOLVER_AUTO) solver = dt2_solver_choose(m->ne, nsolves);
+    if (solver != DT2_SOLVER_DIRECT && solver != DT2_SOLVER_PCG)
+        return DT2_ERROR(DT2_ERR_ARG, "cov_new: unknown solver %d", solver);
     c = calloc(1, sizeof *c);
     if (!c) return DT2_ERROR(DT2_ERR_NOMEM, "cov_new: out of memory");
     c->m = m;
@@ -74,9 +92,11 @@ int dt2_cov_new(const dt2_mesh *m, dt2_cov **out)
         c->dpos[e] = dt2_csr_find(c->M, e, e);
         if (c->dpos[e] < 0) { status = DT2_ERROR(DT2_ERR_NUMERIC, "cov_new: M^Id lacks diagonal %d", e); goto done; }
     }
-    t0 = dt2_now();
-    status = dt2_chol_factor(c->M, &c->L);
-    c->tm.t_factor += dt2_now() - t0;
+    if (solver == DT2_SOLVER_DIRECT) {
+        t0 = dt2_now();
+        status = dt2_chol_factor(c->M, &c->L);
+        c->tm.t_factor += dt2_now() - t0;
+    }
 done:
     if (status < 0) dt2_cov_free(&c);
     *out = c;
@@ -208,7 +228,7 @@ done:
 int dt2_cov_apply(dt2_cov *c, const dt2_tensor *T, const double *beta, double *omega)
 {
     dt2_csr *R = NULL;
-    double *y = NULL, t0;
+    double *y = NULL;
     int status, st;
     if (!c || !T || !beta || !omega) return DT2_ERROR(DT2_ERR_ARG, "cov_apply: NULL argument");
     status = dt2_cov_operator(c, T, &R);
@@ -216,9 +236,7 @@ int dt2_cov_apply(dt2_cov *c, const dt2_tensor *T, const double *beta, double *o
     y = dt2_malloc((size_t)c->m->ne, sizeof(double));
     if (!y) { status = DT2_ERROR(DT2_ERR_NOMEM, "cov_apply: out of memory"); goto done; }
     dt2_csr_spmv(R, beta, y);
-    t0 = dt2_now();
-    st = dt2_chol_solve(c->L, 1, y, omega);
-    c->tm.t_solve += dt2_now() - t0;
+    st = dt2_cov_solve(c, y, omega);
     if (st < 0) status = st;
 done:
     free(y); dt2_csr_free(&R);
@@ -246,7 +264,7 @@ int dt2_cov_derivative(dt2_cov *c, const double *alpha, const double *beta,
 int dt2_lie_bracket(dt2_cov *c, const dt2_tensor *Ta, const dt2_tensor *Tb, double *gamma)
 {
     dt2_csr *Ra = NULL, *Rb = NULL;
-    double *y = NULL, *z = NULL, t0;
+    double *y = NULL, *z = NULL;
     int status = DT2_OK, st, e;
     if (!c || !Ta || !Tb || !gamma) return DT2_ERROR(DT2_ERR_ARG, "lie_bracket: NULL argument");
     if (!Ta->alpha || !Tb->alpha)
@@ -263,9 +281,7 @@ int dt2_lie_bracket(dt2_cov *c, const dt2_tensor *Ta, const dt2_tensor *Tb, doub
     dt2_csr_spmv(Ra, Tb->alpha, y);               /* R(alpha) beta - R(beta) alpha */
     dt2_csr_spmv(Rb, Ta->alpha, z);
     for (e = 0; e < c->m->ne; e++) y[e] -= z[e];
-    t0 = dt2_now();
-    st = dt2_chol_solve(c->L, 1, y, gamma);
-    c->tm.t_solve += dt2_now() - t0;
+    st = dt2_cov_solve(c, y, gamma);
     if (st < 0) status = st;
 done:
     free(y); free(z); dt2_csr_free(&Ra); dt2_csr_free(&Rb);

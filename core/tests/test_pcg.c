@@ -1,0 +1,95 @@
+/* test_pcg.c: Jacobi-PCG on M^Id agrees with CHOLMOD to 1e-10 relative; dt2_cov with the PCG solver gives the direct omega. */
+#include <math.h>
+#include <setjmp.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdint.h>
+#include <stdlib.h>
+#include <string.h>
+#include <cmocka.h>
+#include "dt2.h"
+#include "util_mesh.h"
+
+static double rel_inf(int n, const double *x, const double *y)
+{
+    double d = 0.0, s = 0.0;
+    for (int i = 0; i < n; i++) d = fmax(d, fabs(x[i] - y[i])), s = fmax(s, fabs(y[i]));
+    return s > 0 ? d / s : d;
+}
+
+static void test_pcg_matches_cholmod(void **state)
+{
+    (void)state;
+    for (int k = 0; k < 3; k++) {
+        dt2_mesh *m = k == 0 ? tu_mesh_disk(24, 0.25, 0, 71)
+                    : k == 1 ? tu_mesh_sphere_cap(16, 0.2, 1, 0.8, 6) : tu_mesh_icosphere(3, 0.1, 7);
+        assert_non_null(m);
+        dt2_csr *M = dt2_mass1(m);
+        tu_rng r;
+        tu_rng_seed(&r, 5 + k);
+        double *b = tu_rng_vector(&r, m->ne), *x = malloc(sizeof(double) * m->ne), *y = malloc(sizeof(double) * m->ne);
+        dt2_chol *C = NULL;
+        int it = 0;
+        assert_true(dt2_chol_factor(M, &C) >= 0);
+        assert_true(dt2_chol_solve(C, 1, b, y) >= 0);
+        assert_int_equal(dt2_pcg(M, b, DT2_PCG_RTOL, DT2_PCG_MAXIT, x, &it), DT2_OK);
+        assert_true(it > 0 && it < 60);                    /* a mass matrix: few iterations */
+        assert_true(rel_inf(m->ne, x, y) < 1e-10);
+        /* too few iterations: a clear failure, not a silent approximation */
+        assert_int_equal(dt2_pcg(M, b, DT2_PCG_RTOL, 2, x, &it), DT2_ERR_NUMERIC);
+        assert_non_null(strstr(dt2_last_error(), "no convergence"));
+        dt2_chol_free(&C);
+        free(b), free(x), free(y);
+        dt2_csr_free(&M);
+        dt2_mesh_free(&m);
+    }
+}
+
+/* omega of dt2_cov_derivative: PCG solver vs direct, every variant-free path (full, mean) and the bracket */
+static void test_cov_pcg_solver(void **state)
+{
+    (void)state;
+    dt2_mesh *m = tu_mesh_paraboloid(14, 0.2, 0, 0.7, 5);
+    dt2_cov *cd = NULL, *cp = NULL;
+    tu_rng r;
+    tu_rng_seed(&r, 11);
+    double *a = tu_rng_vector(&r, m->ne), *b = tu_rng_vector(&r, m->ne);
+    double *wd = malloc(sizeof(double) * m->ne), *wp = malloc(sizeof(double) * m->ne);
+    assert_true(dt2_cov_new(m, &cd) >= 0);
+    assert_true(dt2_cov_new_solver(m, DT2_SOLVER_PCG, 0, &cp) >= 0);
+    assert_true(dt2_cov_timings(cp)->t_factor == 0.0);
+    for (int v = DT2_VARIANT_FULL; v <= DT2_VARIANT_MEAN; v++) {
+        dt2_tensor_opts o = DT2_TENSOR_OPTS_INIT;
+        o.variant = v;
+        assert_true(dt2_cov_derivative(cd, a, b, &o, NULL, wd) >= 0);
+        assert_true(dt2_cov_derivative(cp, a, b, &o, NULL, wp) >= 0);
+        assert_true(rel_inf(m->ne, wp, wd) < 1e-10);
+    }
+    assert_int_equal(dt2_cov_new_solver(m, 7, 0, &cp), DT2_ERR_ARG);
+    assert_null(cp);
+    dt2_cov_free(&cd);
+    free(a), free(b), free(wd), free(wp);
+    dt2_mesh_free(&m);
+}
+
+static void test_solver_rule(void **state)
+{
+    (void)state;
+    assert_int_equal(dt2_solver_choose(4000, 3), DT2_SOLVER_PCG);
+    assert_int_equal(dt2_solver_choose(4000, 13), DT2_SOLVER_DIRECT);
+    assert_int_equal(dt2_solver_choose(300000, 13), DT2_SOLVER_PCG);
+    assert_int_equal(dt2_solver_choose(300000, 40), DT2_SOLVER_DIRECT);
+    assert_int_equal(dt2_solver_from_name("pcg"), DT2_SOLVER_PCG);
+    assert_int_equal(dt2_solver_from_name("auto"), DT2_SOLVER_AUTO);
+    assert_int_equal(dt2_solver_from_name("cg"), -1);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_pcg_matches_cholmod),
+        cmocka_unit_test(test_cov_pcg_solver),
+        cmocka_unit_test(test_solver_rule),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}
