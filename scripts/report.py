@@ -362,7 +362,9 @@ class Report:
                "band lies in [%.0f %%, %.0f %%]; partly reproduced if every band is positive (the residuals always "
                "help) but some lie outside that range; not reproduced if in some case the band is <= 0 or within "
                "+-%s (the mean-only variant is as good or better); inconclusive if a band straddles one of these "
-               "limits." % (m, m, 100 * V.DIRAC_LO, 100 * V.DIRAC_HI, pct(V.EQUAL_TOL, "%.2f")))
+               "limits. A case whose residuals vanish (|r| < %g at every level: alpha lies in the fit space, e.g. "
+               "the linear blue alpha, so full and mean are the same computation) does not test the claim and is "
+               "left out." % (m, m, 100 * V.DIRAC_LO, 100 * V.DIRAC_HI, pct(V.EQUAL_TOL, "%.2f"), V.VANISH_TOL))
         self.w("3. *Fig. 1*: pink (alpha = -2xy dx - x^2 dy, beta = dx) on the concave polygon has a relative "
                "residual of 0.7 %% at |V| = 173 and 0.1 %% at |V| = 609. Our meshes come from `meshgen concave --h H` "
                "with H searched deterministically for |V| closest to each target. Reproduced if `%s` of `full` is "
@@ -410,7 +412,7 @@ class Report:
         c2 = V.claim2({c: self.c2_errors(c, f) for c, f in cf.items()})
         if not cf or len(cf) < len(self.fig7_cases()):
             return ["2. Dirac residuals: 2-27 % smaller residual", "-", bold(V.NOT_MEASURED)], c2
-        fin = [(c, p["finest"]) for c, p in c2["cases"].items() if p["class"] != V.BOTH_EXACT]
+        fin = [(c, p["finest"]) for c, p in c2["cases"].items() if p["class"] not in (V.BOTH_EXACT, V.NO_RESIDUAL)]
         meas = "-"
         if fin:
             lo, hi = min(fin, key=lambda x: x[1]), max(fin, key=lambda x: x[1])
@@ -420,7 +422,7 @@ class Report:
         for c, p in c2["cases"].items():
             by.setdefault(p["class"], []).append(c)
         parts = []
-        for cl in (V.NO_HELP, V.UNDECIDED, V.HELPS_OUTSIDE, V.BOTH_EXACT):
+        for cl in (V.NO_HELP, V.UNDECIDED, V.HELPS_OUTSIDE, V.BOTH_EXACT, V.NO_RESIDUAL):
             if cl in by:
                 parts.append("%s: %s" % (cl, ", ".join("%s %s" % (c, self.band_txt(c2["cases"][c]["band"]))
                                                         for c in by[cl])))
@@ -565,12 +567,12 @@ class Report:
             d["1"] = (c1["verdict"], ("slopes %s to %s, lowest bound %s" % (
                 f3(min(sl)), f3(max(sl)), f3(min(lo)) if lo else "-")) if sl else "-")
             c2 = self.verdict_claim2(fam)
-            fin = [p["finest"] for p in c2["cases"].values() if math.isfinite(p["finest"])]
+            fin = [p["finest"] for p in c2["cases"].values() if math.isfinite(p["finest"]) and p["class"] != V.NO_RESIDUAL]
             d["2"] = (c2["verdict"], "%s to %s" % (pct(min(fin)), pct(max(fin))) if fin else "-")
             if self.metric == "err_mass" and self.has_column(fam, "err_mass_in"):
                 # the same rule on err_mass_in (harness/regions.c: interior faces, or away from the poles)
                 ci = self.verdict_claim2(fam, "err_mass_in")
-                fi = [p["finest"] for p in ci["cases"].values() if math.isfinite(p["finest"])]
+                fi = [p["finest"] for p in ci["cases"].values() if math.isfinite(p["finest"]) and p["class"] != V.NO_RESIDUAL]
                 d["2in"] = (ci["verdict"], "%s to %s" % (pct(min(fi)), pct(max(fi))) if fi else "-")
             c3 = self.verdict_claim3(fam)
             if c3 is not None:
@@ -593,7 +595,7 @@ class Report:
             sl = sorted(f["slope"] for f in (self.fam_fit(c, fam) for c in self.fam_cases(fam))
                         if f and math.isfinite(f["slope"]))
             c2 = self.verdict_claim2(fam)
-            rr = sorted(p["finest"] for p in c2["cases"].values() if math.isfinite(p["finest"]))
+            rr = sorted(p["finest"] for p in c2["cases"].values() if math.isfinite(p["finest"]) and p["class"] != V.NO_RESIDUAL)
             if sl and rr:
                 out.append((fam, self.fam[fam]["domain"], self.fam[fam]["kind"], self.regularity[fam][1],
                             statistics.median(sl), statistics.median(rr)))

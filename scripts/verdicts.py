@@ -30,6 +30,8 @@ import rates  # noqa: E402
 SLOPE_MIN = 0.9                    # claim 1: slope of the full variant >= 0.9 in every Fig. 7 case
 DIRAC_LO, DIRAC_HI = 0.02, 0.27    # claim 2: err_mean / err_full - 1 in [2 %, 27 %]
 EQUAL_TOL = 5e-4                   # claim 2: |mean/full - 1| below this is "equal" (no help)
+VANISH_TOL = 1e-6                  # claim 2: |mean/full - 1| below this at every level: the residuals
+                                   # vanish (alpha in the fit space, e.g. linear); the TSVs keep 7 digits
 FIG1_CLAIM = [(173, 0.007), (609, 0.001)]   # claim 3: |V| and the paper's relative error
 FIG1_FACTOR = 2.0                  # claim 3: within a factor 2 of the stated error
 FIG2_FACTOR = 2.0                  # Fig. 2: within a factor 2 of the uniform mesh at equal |V|
@@ -100,6 +102,7 @@ def trend_band(values):
 # claim 2 per-case classes
 IN_RANGE, HELPS_OUTSIDE, NO_HELP, UNDECIDED, BOTH_EXACT = "in range", "helps, outside range", \
     "no help", "undecided", "exact"
+NO_RESIDUAL = "residuals vanish"   # not a test of the claim: excluded from its verdict
 
 
 def dirac_class(band):
@@ -140,19 +143,24 @@ def claim2_case(err_full, err_mean):
     if r and r[-1] == math.inf:
         return {"class": HELPS_OUTSIDE, "band": (math.inf, math.inf), "ratios": r, "finest": math.inf}
     band = trend_band(r)
+    fin = [x for x in r if math.isfinite(x)]
+    if fin and all(abs(x) < VANISH_TOL for x in fin):
+        return {"class": NO_RESIDUAL, "band": band, "ratios": r, "finest": r[-1]}
     return {"class": dirac_class(band), "band": band, "ratios": r, "finest": r[-1] if r else NAN}
 
 
 def claim2(cases):
     """Claim 2 (the Dirac residuals lower the error by 2-27 %).  cases: {case: (err_full list,
     err_mean list)}.  Reproduced if every case is in range; partly if the residuals help in every
-    case but some lie outside; not reproduced if in some case they do not help; else inconclusive."""
+    case but some lie outside; not reproduced if in some case they do not help; else inconclusive.
+    Cases whose residuals vanish (|r| < VANISH_TOL at every level) or that are exact in both
+    variants do not test the claim and are left out."""
     per = {c: claim2_case(f, m) for c, (f, m) in sorted(cases.items())}
-    cl = [p["class"] for p in per.values() if p["class"] != BOTH_EXACT]
+    cl = [p["class"] for p in per.values() if p["class"] not in (BOTH_EXACT, NO_RESIDUAL)]
     if not per:
         v = NOT_MEASURED
     elif not cl:
-        v = EXACT
+        v = EXACT if all(p["class"] == BOTH_EXACT for p in per.values()) else NOT_MEASURED
     elif NO_HELP in cl:
         v = NOT_REPRODUCED
     elif UNDECIDED in cl:

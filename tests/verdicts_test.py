@@ -193,6 +193,13 @@ class Claim2(unittest.TestCase):
         self.assertEqual(V.claim2({"a": self.case([0.1])})["verdict"], V.INCONCLUSIVE)   # one level only
         self.assertEqual(V.claim2({})["verdict"], V.NOT_MEASURED)
 
+    def test_vanishing_residuals_do_not_test_the_claim(self):
+        blue = self.case([0.0, 3e-7, -2e-7])               # full == mean to the TSVs' 7 digits
+        self.assertEqual(V.claim2_case(*blue)["class"], V.NO_RESIDUAL)
+        self.assertEqual(V.claim2({"blue": blue, "a": self.case([0.1, 0.1])})["verdict"], V.REPRODUCED)
+        self.assertEqual(V.claim2({"blue": blue})["verdict"], V.NOT_MEASURED)
+        self.assertEqual(V.claim2_case(*self.case([0.0, 2e-6]))["class"], V.NO_HELP)   # small, not vanishing
+
     def test_exact_and_nan(self):
         ex = ([1e-15, 2e-15, 3e-15], [2e-15, 1e-15, 4e-15])
         self.assertEqual(V.claim2({"e": ex})["verdict"], V.EXACT)
