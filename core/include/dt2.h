@@ -760,7 +760,7 @@ int dt2_trace(const dt2_mesh *m, const double *alpha, int f0, const double b0[3]
               const dt2_trace_opts *o, int maxpts, double *pts, int *pface, int *npts, int *why);
 
 /* ---------------------------------------------------------------------- */
-/* 12. iterative solves (core/src/pcg.c)                                   */
+/* 15. iterative solves (pcg.c)                                           */
 /* ---------------------------------------------------------------------- */
 /* M^Id is a mass matrix (condition number bounded under refinement): Jacobi-PCG
  * needs ~24 iterations for |r| <= 1e-12 |b| from 4k to 2M edges, and beats the

@@ -1,4 +1,4 @@
-/* chol.c: A = L L^t by CHOLMOD (AMD ordering); factor once, solve many b. */
+/* chol.c: A = L L^t by CHOLMOD (AMD ordering, 32-bit index routines, no copy of A); factor once, solve many b. */
 #include <stdlib.h>
 #include <string.h>
 #include <cholmod.h>
@@ -18,19 +18,16 @@ struct dt2_chol {
 void dt2_chol_free(dt2_chol **C)
 {
     if (!C || !*C) return;
-    if ((*C)->L) cholmod_l_free_factor(&(*C)->L, &(*C)->cm);
-    cholmod_l_finish(&(*C)->cm);
+    if ((*C)->L) cholmod_free_factor(&(*C)->L, &(*C)->cm);
+    cholmod_finish(&(*C)->cm);
     free(*C); *C = NULL;
 }
 
 int dt2_chol_factor(const dt2_csr *A, dt2_chol **out)
 {
     dt2_chol *C = NULL;
-    cholmod_sparse *S = NULL;
-    SuiteSparse_long *Sp, *Si;
-    double *Sx;
-    int r, k, status = DT2_OK;
-    long long nzu = 0;
+    cholmod_sparse Sv, *S = NULL;
+    int status = DT2_OK;
     /* check inputs */
     if (!out) return DT2_ERROR(DT2_ERR_ARG, "chol_factor: NULL output");
     *out = NULL;
@@ -38,7 +35,7 @@ int dt2_chol_factor(const dt2_csr *A, dt2_chol **out)
         return DT2_ERROR(DT2_ERR_ARG, "chol_factor: matrix must be square and non-empty");
     C = calloc(1, sizeof *C);
     if (!C) return DT2_ERROR(DT2_ERR_NOMEM, "chol_factor: out of memory");
-    cholmod_l_start(&C->cm);
+    cholmod_start(&C->cm);
     C->n = A->nrow;
     C->cm.print = 0;                 /* failures are reported through dt2_error */
     C->cm.nmethods = 1;              /* AMD only: fast and deterministic */
@@ -46,22 +43,18 @@ int dt2_chol_factor(const dt2_csr *A, dt2_chol **out)
     C->cm.postorder = 1;
     C->cm.final_ll = 1;              /* simplicial LL^t too: an indefinite A must fail */
     C->cm.supernodal = A->nrow >= DT2_CHOL_SUPERNODAL_MIN ? CHOLMOD_SUPERNODAL : CHOLMOD_SIMPLICIAL;
-    /* CSR of a symmetric A is its CSC; keep the upper triangle (row <= col). */
-    for (r = 0; r < A->nrow; r++)
-        for (k = A->p[r]; k < A->p[r + 1]; k++) nzu += (A->j[k] <= r);
-    S = cholmod_l_allocate_sparse(A->nrow, A->ncol, nzu > 0 ? nzu : 1, 1, 1, 1,
-                                  CHOLMOD_REAL, &C->cm);
-    if (!S) { status = DT2_ERROR(DT2_ERR_NOMEM, "chol_factor: out of memory (n = %d)", A->nrow); goto done; }
-    Sp = S->p; Si = S->i; Sx = S->x;
-    Sp[0] = 0;
-    for (r = 0; r < A->nrow; r++) {
-        SuiteSparse_long q = Sp[r];
-        for (k = A->p[r]; k < A->p[r + 1] && A->j[k] <= r; k++) { Si[q] = A->j[k]; Sx[q] = A->x[k]; q++; }
-        Sp[r + 1] = q;
-    }
-    C->L = cholmod_l_analyze(S, &C->cm);
+    /* CSR of a symmetric A is its CSC: CHOLMOD reads A's arrays in place (int
+     * indices, as dt2_csr), told to use the upper triangle only (stype 1). */
+    S = &Sv;
+    memset(S, 0, sizeof *S);
+    S->nrow = S->ncol = (size_t)A->nrow;
+    S->nzmax = (size_t)A->p[A->nrow];
+    S->p = A->p, S->i = A->j, S->x = A->x;
+    S->stype = 1, S->itype = CHOLMOD_INT, S->xtype = CHOLMOD_REAL, S->dtype = CHOLMOD_DOUBLE;
+    S->sorted = 1, S->packed = 1;
+    C->L = cholmod_analyze(S, &C->cm);
     if (!C->L) { status = DT2_ERROR(DT2_ERR_NUMERIC, "chol_factor: analysis failed (CHOLMOD status %d)", C->cm.status); goto done; }
-    cholmod_l_factorize(S, C->L, &C->cm);
+    cholmod_factorize(S, C->L, &C->cm);
     if (C->cm.status == CHOLMOD_NOT_POSDEF || C->L->minor < (size_t)C->n) {
         status = DT2_ERROR(DT2_ERR_NUMERIC, "chol_factor: matrix (n = %d) is not positive definite "
                            "(pivot %ld)", C->n, (long)C->L->minor);
@@ -73,7 +66,6 @@ int dt2_chol_factor(const dt2_csr *A, dt2_chol **out)
         goto done;
     }
 done:
-    if (S) cholmod_l_free_sparse(&S, &C->cm);
     if (status < 0) dt2_chol_free(&C);
     *out = C;
     return status;
@@ -89,14 +81,14 @@ int dt2_chol_solve(dt2_chol *C, int nrhs, const double *b, double *x)
         return DT2_ERROR(DT2_ERR_ARG, "chol_solve: bad arguments");
     if (nrhs == 0) return DT2_OK;
     n = (size_t)C->n;
-    B = cholmod_l_allocate_dense(n, (size_t)nrhs, n, CHOLMOD_REAL, &C->cm);
+    B = cholmod_allocate_dense(n, (size_t)nrhs, n, CHOLMOD_REAL, &C->cm);
     if (!B) { status = DT2_ERROR(DT2_ERR_NOMEM, "chol_solve: out of memory"); goto done; }
     memcpy(B->x, b, n * (size_t)nrhs * sizeof(double));
-    X = cholmod_l_solve(CHOLMOD_A, C->L, B, &C->cm);
+    X = cholmod_solve(CHOLMOD_A, C->L, B, &C->cm);
     if (!X) { status = DT2_ERROR(DT2_ERR_NUMERIC, "chol_solve: CHOLMOD status %d", C->cm.status); goto done; }
     memcpy(x, X->x, n * (size_t)nrhs * sizeof(double));
 done:
-    if (B) cholmod_l_free_dense(&B, &C->cm);
-    if (X) cholmod_l_free_dense(&X, &C->cm);
+    if (B) cholmod_free_dense(&B, &C->cm);
+    if (X) cholmod_free_dense(&X, &C->cm);
     return status;
 }
