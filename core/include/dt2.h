@@ -289,6 +289,14 @@ typedef struct {
  * stops at the last ring that fits and returns DT2_WARN_ILL_PATCH. */
 int dt2_patch_edge(const dt2_mesh *m, int e, int rings, dt2_patch *p);
 int dt2_patch_face(const dt2_mesh *m, int f, int rings, dt2_patch *p);
+/* The same grown by rule `growth` (DT2_GROW_*, below) to `steps` (>= 1; 1 = the
+ * ring-1 stencil; p->rings counts the steps): RINGS as above; EDGES: each step
+ * adds the faces across the edges of the faces present when it starts. */
+int dt2_patch_edge_grow(const dt2_mesh *m, int e, int steps, int growth, dt2_patch *p);
+int dt2_patch_face_grow(const dt2_mesh *m, int f, int steps, int growth, dt2_patch *p);
+/* "ring" / "edge" <-> DT2_GROW_RINGS / DT2_GROW_EDGES (-1 / NULL if unknown). */
+int dt2_grow_from_name(const char *name);
+const char *dt2_grow_name(int growth);
 
 typedef struct {
     double v[6];      /* coefficients v1..v6 of the linear 1-form (Sec. 4.2), in the
@@ -308,9 +316,12 @@ typedef struct {
  * driver (rcond = sigma_min/sigma_max exactly).  Rank-deficient fits always
  * use DGELSS (minimum-norm solution).  Patch growth rules (the boundary rule
  * of docs/tensors.md): RINGS adds every face sharing a vertex with the
- * previous patch (the dt2_patch_* rings). */
+ * previous patch (the dt2_patch_* rings); EDGES adds only the faces across the
+ * previous patch's edges (its edge-adjacent faces), the smallest growth that
+ * adds edges to the fit (dt2_patch_*_grow).  Both grow the same patches (those
+ * with fewer than 6 edges or rcond < rcond_min); only the size differs. */
 enum { DT2_FIT_HOUSEHOLDER = 0, DT2_FIT_DGELS = 1, DT2_FIT_DGELSS = 2 };
-enum { DT2_GROW_RINGS = 0 };
+enum { DT2_GROW_RINGS = 0, DT2_GROW_EDGES = 1 };
 enum { DT2_VARIANT_FULL = 0,  /* mean tensor + Dirac residuals (paper) */
        DT2_VARIANT_MEAN = 1,  /* mean tensor only ("without residuals") */
        DT2_VARIANT_ORACLE = 2 /* exact analytic nabla alpha, by quadrature */ };

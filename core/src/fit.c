@@ -138,6 +138,8 @@ static int dt2_fit_grow(const dt2_mesh *m, int id, int is_face, int r, const dt2
 {
     switch (o->growth) {
     case DT2_GROW_RINGS: return is_face ? dt2_patch_face(m, id, r, p) : dt2_patch_edge(m, id, r, p);
+    case DT2_GROW_EDGES:
+        return is_face ? dt2_patch_face_grow(m, id, r, DT2_GROW_EDGES, p) : dt2_patch_edge_grow(m, id, r, DT2_GROW_EDGES, p);
     default: return DT2_ERROR(DT2_ERR_ARG, "fit: unknown patch growth rule %d", o->growth);
     }
 }

@@ -1,4 +1,4 @@
-/* patch.c: unfold a face tree isometrically from edge lengths: butterfly of an edge, face + flaps, grown by vertex rings. */
+/* patch.c: unfold a face tree isometrically from edge lengths: butterfly of an edge, face + flaps, grown by vertex rings or by edge-adjacent faces. */
 #include <math.h>
 #include <string.h>
 #include "tensor_internal.h"
@@ -132,12 +132,45 @@ static int dt2_patch_grow(const dt2_mesh *m, dt2_patch *p, int rings)
     return DT2_OK;
 }
 
+/* Grow p by `steps` - 1 layers of edge-adjacent faces: each step adds the faces
+ * across the edges of the faces present when it starts (DT2_GROW_EDGES).
+ * Returns DT2_OK or DT2_WARN_ILL_PATCH (capacity: the last complete step is kept). */
+static int dt2_patch_grow_edges(const dt2_mesh *m, dt2_patch *p, int steps)
+{
+    while (p->rings < steps) {
+        int nf0 = p->nf, ne0 = p->ne, nv0 = p->nv, fail = 0, k, c;
+        for (k = 0; k < nf0 && !fail; k++)
+            for (c = 0; c < 3 && !fail; c++) fail = dt2_patch_across(m, p, k, c, NULL, 0) < 0;
+        if (fail) { p->nf = nf0; p->ne = ne0; p->nv = nv0; return DT2_WARN_ILL_PATCH; }
+        if (p->nf == nf0) return DT2_OK;           /* nothing left to add: whole component */
+        p->rings++;
+    }
+    return DT2_OK;
+}
+
+static int dt2_patch_grow_by(const dt2_mesh *m, dt2_patch *p, int steps, int growth)
+{
+    if (steps <= 1) return DT2_OK;
+    return growth == DT2_GROW_EDGES ? dt2_patch_grow_edges(m, p, steps) : dt2_patch_grow(m, p, steps);
+}
+
 int dt2_patch_edge(const dt2_mesh *m, int e, int rings, dt2_patch *p)
+{
+    return dt2_patch_edge_grow(m, e, rings, DT2_GROW_RINGS, p);
+}
+
+int dt2_patch_face(const dt2_mesh *m, int f, int rings, dt2_patch *p)
+{
+    return dt2_patch_face_grow(m, f, rings, DT2_GROW_RINGS, p);
+}
+
+int dt2_patch_edge_grow(const dt2_mesh *m, int e, int rings, int growth, dt2_patch *p)
 {
     double P[2], Q[2], xy6[6], l;
     int s, k, nc;
-    if (!m || !p || e < 0 || e >= m->ne || rings < 1)
-        return DT2_ERROR(DT2_ERR_ARG, "patch_edge: bad argument (e = %d, rings = %d)", e, rings);
+    if (!m || !p || e < 0 || e >= m->ne || rings < 1 || !dt2_grow_name(growth))
+        return DT2_ERROR(DT2_ERR_ARG, "patch_edge: bad argument (e = %d, rings = %d, growth = %d)", e, rings,
+                         growth);
     p->nv = p->ne = p->nf = 0;
     p->rings = 1;
     l = m->len[e];
@@ -164,15 +197,16 @@ int dt2_patch_edge(const dt2_mesh *m, int e, int rings, dt2_patch *p)
             if (m->fe[3 * p->f[k] + c] != e) dt2_patch_across(m, p, k, c, NULL, 0);
     }
     p->nring1 = p->nf;
-    return rings > 1 ? dt2_patch_grow(m, p, rings) : DT2_OK;
+    return dt2_patch_grow_by(m, p, rings, growth);
 }
 
-int dt2_patch_face(const dt2_mesh *m, int f, int rings, dt2_patch *p)
+int dt2_patch_face_grow(const dt2_mesh *m, int f, int rings, int growth, dt2_patch *p)
 {
     double P[2] = {0.0, 0.0}, Q[2], xy6[6], cx, cy;
     int c, status = DT2_OK;
-    if (!m || !p || f < 0 || f >= m->nf || rings < 1)
-        return DT2_ERROR(DT2_ERR_ARG, "patch_face: bad argument (f = %d, rings = %d)", f, rings);
+    if (!m || !p || f < 0 || f >= m->nf || rings < 1 || !dt2_grow_name(growth))
+        return DT2_ERROR(DT2_ERR_ARG, "patch_face: bad argument (f = %d, rings = %d, growth = %d)", f, rings,
+                         growth);
     p->nv = p->ne = p->nf = 0;
     p->rings = 1;
     p->h = (m->len[m->fe[3 * f]] + m->len[m->fe[3 * f + 1]] + m->len[m->fe[3 * f + 2]]) / 3.0;
@@ -183,6 +217,19 @@ int dt2_patch_face(const dt2_mesh *m, int f, int rings, dt2_patch *p)
     dt2_patch_add(m, p, f, xy6);
     for (c = 0; c < 3; c++) dt2_patch_across(m, p, 0, c, NULL, 0);
     p->nring1 = p->nf;
-    if (rings > 1) status = dt2_patch_grow(m, p, rings);
+    if (rings > 1) status = dt2_patch_grow_by(m, p, rings, growth);
     return status;
+}
+
+int dt2_grow_from_name(const char *name)
+{
+    if (!name) return -1;
+    if (!strcmp(name, "ring")) return DT2_GROW_RINGS;
+    if (!strcmp(name, "edge")) return DT2_GROW_EDGES;
+    return -1;
+}
+
+const char *dt2_grow_name(int growth)
+{
+    return growth == DT2_GROW_RINGS ? "ring" : growth == DT2_GROW_EDGES ? "edge" : NULL;
 }

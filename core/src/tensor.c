@@ -19,7 +19,7 @@ int dt2_tensor_opts_check(const dt2_tensor_opts *o)
     if (!(o->rcond_min >= 0 && o->rcond_min < 1))
         return DT2_ERROR(DT2_ERR_ARG, "tensor options: rcond_min %g outside [0, 1)", o->rcond_min);
     if (o->max_rings < 1) return DT2_ERROR(DT2_ERR_ARG, "tensor options: max_rings %d < 1", o->max_rings);
-    if (o->growth != DT2_GROW_RINGS)
+    if (!dt2_grow_name(o->growth))
         return DT2_ERROR(DT2_ERR_ARG, "tensor options: unknown growth rule %d", o->growth);
     return DT2_OK;
 }
