@@ -175,6 +175,16 @@ full_sweep() {
         "$PY" scripts/sweep.py run --out results/ablation --levels "$abl" --jobs "$JOBS" --harness "$HARNESS" \
             --family-map disk=disk-lloyd --family-map concave=concave-lloyd --family-map sphere=sphere-regular || rc=1
     fi
+    if [ "$FULL" = 1 ] && [ "$NO_ABLATION" = 0 ]; then
+        # claim 2 under the other boundary patch rule (growth by edge-adjacent faces, docs/tensors.md):
+        # the planar cases again with harness --growth edge; scripts/growth.py pairs them with the sweep
+        say "ablation: boundary patches grown by edge-adjacent faces (disk, concave)"
+        "$PY" scripts/sweep.py run --out results/growth-edge --levels "$abl" --jobs "$JOBS" --harness "$HARNESS" \
+            --growth edge --family-map disk=disk --family-map concave=concave || rc=1
+    else
+        rm -rf results/growth-edge  # no stale pairing with a sweep of other levels
+    fi
+    "$PY" scripts/growth.py --results results || rc=1
     T_ABL=$(since "$t0")
     t0=$(now)
     if [ "$NO_APPS" = 0 ]; then

@@ -177,6 +177,7 @@ int dt2h_errors_compute_regions(const dt2_mesh *m, const dt2_csr *M, int nsol,
 typedef struct {
     double layer;        /* planar: boundary layer width d */
     double cap;          /* sphere: polar cap radius, radians */
+    int growth;          /* boundary patch growth rule, DT2_GROW_* (default DT2_GROW_RINGS) */
 } dt2h_opts;
 void dt2h_opts_default(dt2h_opts *o);
 /* in[f] (size nf) = 1 for the faces of the "in" region at distance r (layer or cap, >= 0);

@@ -12,7 +12,7 @@
 static const char usage_text[] =
     "usage: harness run --case FILE|DIR [--case ...] --mesh FILE.off --variant full|mean|oracle|all\n"
     "                   [--family NAME] [--level N] [--format tsv|json] [--header] [--summary]\n"
-    "                   [--vtk DIR] [--layer D] [--cap R]\n"
+    "                   [--vtk DIR] [--layer D] [--cap R] [--growth ring|edge]\n"
     "                   [--solver direct|pcg|auto]\n"
     "       harness check --case FILE\n"
     "       harness --help\n"
@@ -42,6 +42,9 @@ static const char usage_text[] =
     "       *_out on the other faces (each relative to the exact omega on its region; nan\n"
     "       if empty); region_r = D or R, area_out = area fraction outside, share_out =\n"
     "       fraction of the squared M^Id error outside (docs/metrics.md).\n"
+    "       --growth: how a patch that cannot determine its 6 coefficients (fewer than\n"
+    "       6 edges or rcond < 0.02) grows: ring (default, whole vertex rings) or edge\n"
+    "       (only the faces across its edges); docs/tensors.md.\n"
     "check  reads the case and checks its omega only.\n"
     "\n"
     "exit status: 0 ok, 1 bad case, mesh or failed run (one line on stderr), 2 bad usage.\n"
@@ -188,6 +191,10 @@ static int parse_run(int argc, char **argv, run_args *A)
         else if (is_opt(a, "--vtk")) A->vtk = value_of(argc, argv, &i, "--vtk");
         else if (is_opt(a, "--layer")) rc = parse_region("--layer", value_of(argc, argv, &i, "--layer"), &A->opts.layer);
         else if (is_opt(a, "--cap")) rc = parse_region("--cap", value_of(argc, argv, &i, "--cap"), &A->opts.cap);
+        else if (is_opt(a, "--growth")) {
+            const char *g = value_of(argc, argv, &i, "--growth");
+            if ((A->opts.growth = dt2_grow_from_name(g)) < 0) rc = usage("--growth needs ring or edge", g);
+        }
         else if (!strcmp(a, "--help") || !strcmp(a, "-h")) {
             fputs(usage_text, stdout);
             return -1;
@@ -208,6 +215,8 @@ static int parse_run(int argc, char **argv, run_args *A)
     else if (!strcmp(fmt, "json")) A->format = DT2H_JSON;
     else return usage("unknown format (expected tsv, json)", fmt);
     if (lev && (rc = parse_level(lev, &A->level))) return rc;
+    if (A->vtk && A->opts.growth != DT2_GROW_RINGS) /* vtkout.c computes its fields with the default rule */
+        return usage("--vtk is not available with --growth edge", NULL);
     if (A->family) {
         int ok = *A->family && strlen(A->family) < 64;
         for (const char *p = A->family; ok && *p; p++)

@@ -8,6 +8,7 @@ void dt2h_opts_default(dt2h_opts *o)
     if (!o) return;
     o->layer = DT2H_LAYER_D;
     o->cap = DT2H_POLE_CAP;
+    o->growth = DT2_GROW_RINGS;
 }
 
 /* Squared distance from p (2-D) to the segment a-b. */

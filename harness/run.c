@@ -54,6 +54,7 @@ int dt2h_run_cov_opts(const dt2h_case *c, const dt2_mesh *m, dt2_cov **covp, con
     if (!mesh_path) mesh_path = "(mesh)";
     if (!family) family = c->domain;
     if (!o) dt2h_opts_default(&defaults), o = &defaults;
+    if (!dt2_grow_name(o->growth)) return DT2_ERROR(DT2_ERR_ARG, "dt2h_run: unknown growth rule %d", o->growth);
     if (mask <= 0 || mask > 7) return DT2_ERROR(DT2_ERR_ARG, "dt2h_run: bad variant mask %d", mask);
     status = dt2h_mesh_check(c, m, mesh_path);
     if (status != DT2_OK) return status;
@@ -96,6 +97,7 @@ int dt2h_run_cov_opts(const dt2h_case *c, const dt2_mesh *m, dt2_cov **covp, con
         double *w = wh + (size_t)nr * ne;
         dt2_tensor_opts to = DT2_TENSOR_OPTS_INIT;
         to.variant = v;
+        to.growth = o->growth;
         status = dt2_cov_derivative(cov, alpha, beta, &to, v == DT2_VARIANT_ORACLE ? &orc : NULL, w);
         if (status < 0) {
             fail(status, "", c, mesh_path, vname);

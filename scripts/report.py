@@ -821,7 +821,8 @@ class Report:
         self.w()
 
     def md_section(self, name):
-        """A section written by another script into results/: regions.md (scripts/regions.py), peer_fenicsx.md
+        """A section written by another script into results/: regions.md (scripts/regions.py), growth.md
+        (scripts/growth.py), peer_fenicsx.md
         (scripts/peer_fenicsx.py, --full and --nightly only)."""
         p = os.path.join(self.res, name)
         if os.path.exists(p):
@@ -912,6 +913,7 @@ class Report:
         self.slopes()
         self.matrix_section()
         self.md_section("regions.md")
+        self.md_section("growth.md")
         self.domain_tables()
         self.fig1_section()
         self.mesh_section()

@@ -3,6 +3,7 @@
 
   sweep.py run   --out DIR [--levels N] [--jobs J] [--cases DIR] [--meshes DIR] [--harness BIN]
                  [--family-map DOMAIN=FAMILY ...]   (ablation: the DOMAIN cases on other meshes)
+                 [--growth ring|edge]               (the boundary patch rule, harness --growth)
   sweep.py fig1  --out DIR [--meshes DIR] [--case FILE] [--targets 173,609] ...
   sweep.py cases [--cases DIR]              print the case table (name domain color fig7 file error)
   sweep.py meshinfo --out DIR [--levels N]  DIR/meshes.tsv: quality of every mesh (index.tsv + mesh-info)
@@ -107,8 +108,9 @@ def off_counts(path):
 
 
 class Runner:
-    def __init__(self, harness, jobs, verbose, timeout=None):
+    def __init__(self, harness, jobs, verbose, timeout=None, extra=None):
         self.harness = harness
+        self.extra = list(extra or [])   # more harness options (--growth edge)
         self.timeout = timeout if timeout and timeout > 0 else None
         self.jobs = max(1, jobs)
         self.verbose = verbose
@@ -122,7 +124,7 @@ class Runner:
         for c in cases:
             cmd += ["--case", c["file"]]
         cmd += ["--mesh", mesh, "--variant", "all", "--family", family, "--level", str(level),
-                "--format", "tsv", "--header", "--summary"]
+                "--format", "tsv", "--header", "--summary"] + self.extra
         t = time.time()
         try:
             p = subprocess.run(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
@@ -290,12 +292,14 @@ def cmd_run(a):
         if os.path.exists(p):
             os.remove(p)
     t0 = time.time()
-    runner = Runner(a.harness, a.jobs, verbose, a.timeout)
+    runner = Runner(a.harness, a.jobs, verbose, a.timeout,
+                    ["--growth", a.growth] if getattr(a, "growth", None) else None)
     res = runner.run_all(tasks)
     wall = time.time() - t0
     fails, header, nrows = collect(res, a.out)
     write_failures(fails, os.path.join(a.out, "failures.tsv"), extra)
     info = {"levels": a.levels, "jobs": a.jobs, "runs": len(tasks), "case_runs": ncase_runs,
+            "growth": getattr(a, "growth", None) or "ring",
             "rows": nrows, "factorizations": sum(max(r["factorizations"], 0) for r in res),
             "failures": len(fails) + len(extra), "sweep_seconds": round(wall, 3),
             "cpu_seconds_in_runs": round(sum(r["seconds"] for r in res), 3),
@@ -500,6 +504,8 @@ def main(argv=None):
             p.add_argument("--family-map", action="append", metavar="DOMAIN=FAMILY",
                            help="run the cases of DOMAIN on meshes/FAMILY instead (repeatable); "
                                 "only mapped domains are run")
+            p.add_argument("--growth", choices=["ring", "edge"],
+                           help="boundary patch growth rule passed to the harness (default: the harness's, ring)")
         else:
             p.add_argument("--meshgen", default="build/bin/meshgen")
             p.add_argument("--case", default="cases/fig1-pink.ini")
