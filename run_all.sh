@@ -181,8 +181,17 @@ full_sweep() {
         say "ablation: boundary patches grown by edge-adjacent faces (disk, concave)"
         "$PY" scripts/sweep.py run --out results/growth-edge --levels "$abl" --jobs "$JOBS" --harness "$HARNESS" \
             --growth edge --family-map disk=disk --family-map concave=concave || rc=1
+        # and on the structured (perturbed lattice) families when they are meshed (cases/families.tsv)
+        set --
+        for f in disk-lattice concave-lattice; do
+            [ -f "meshes/$f/level$((abl - 1)).off" ] && set -- "$@" --family-map "${f%-lattice}=$f"
+        done
+        if [ $# -gt 0 ]; then
+            "$PY" scripts/sweep.py run --out results/growth-edge-lattice --levels "$abl" --jobs "$JOBS" \
+                --harness "$HARNESS" --growth edge "$@" || rc=1
+        fi
     else
-        rm -rf results/growth-edge  # no stale pairing with a sweep of other levels
+        rm -rf results/growth-edge results/growth-edge-lattice  # no stale pairing with a sweep of other levels
     fi
     "$PY" scripts/growth.py --results results || rc=1
     T_ABL=$(since "$t0")

@@ -9,7 +9,7 @@ planar cases with `harness --growth edge` (only the faces across the patch's edg
 RESULTS/growth-edge*/<family>.tsv. For every (case, family) present under both rules this
 pairs the two at their finest common level: full and mean under each rule, `edge/ring - 1` of each
 variant, and claim 2's `mean/full - 1` globally and on the interior (err_mass_in) under each rule,
-with report.py's claim-2 verdict per family and rule. Writes RESULTS/growth.{md,tsv} through temp
+with the report's claim-2 verdict (verdicts.claim2, via regions.verdict) per family and rule. Writes RESULTS/growth.{md,tsv} through temp
 files; nothing (and no stale section) when there is no growth-edge result.
 """
 import argparse
@@ -66,7 +66,11 @@ def rows_of(res):
                     "full_edge_vs_ring": ratio(fr[m], fe[m]), "mean_edge_vs_ring": ratio(mr[m], me[m]),
                     "mean_full_ring": ratio(fr[m], mr[m]), "mean_full_edge": ratio(fe[m], me[m]),
                     "mean_full_in_ring": ratio(fr.get(mi), mr.get(mi)),
-                    "mean_full_in_edge": ratio(fe.get(mi), me.get(mi))})
+                    "mean_full_in_edge": ratio(fe.get(mi), me.get(mi)),
+                    # (full, mean) err_mass over the common levels, coarse to fine, for verdicts.claim2
+                    "series": {rule: ([D[(case, fam, "full", l)][m] for l in levels],
+                                      [D[(case, fam, "mean", l)][m] for l in levels])
+                               for rule, D in (("ring", R), ("edge", E))}})
     return out
 
 
@@ -93,8 +97,7 @@ def markdown(rows):
     for fam in sorted(set(r["family"] for r in rows)):
         fr = [r for r in rows if r["family"] == fam and r["fig7"] == "yes"]
         L.append("- claim 2 on `%s`: rule ring %s; rule edge %s." % (
-            fam, regions.verdict([(r["case"], r["mean_full_ring"]) for r in fr]),
-            regions.verdict([(r["case"], r["mean_full_edge"]) for r in fr])))
+            fam, regions.verdict(fr, "ring"), regions.verdict(fr, "edge")))
     L.append("")
     return "\n".join(L) + "\n"
 
