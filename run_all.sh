@@ -18,14 +18,21 @@
 #          --no-ablation (skip the rerun of the cases on Lloyd-smoothed / icosahedral meshes)
 #          --no-bench (skip the stage benchmark build/bin/bench-cov; --full runs its 600k-edge mesh)
 #          --no-figures (skip scripts/figures.sh, the pictures of Figs. 1, 2, 3, 5)
+#          --no-wait (refuse, exit 2, instead of waiting when another run_all.sh holds the lock)
+# Outputs: every file is written to a temp file and renamed; timings (harness stage times, run wall
+# times, peak RSS, meshing and benchmark times) go to results/timings/ (not committed), never into
+# the committed error tables or results/baseline.tsv. --gate also writes results/gate.xml (JUnit)
+# and results/gate.md (Markdown summary). One run per tree: a second run_all.sh waits for the lock
+# results/tmp/run_all.lock. SIGINT/SIGTERM: the earlier results stay, exit status 130/143.
+# Exit status: 0 ok, 1 a run or the gate failed (regression), 2 usage or setup error.
 # Progress goes to stderr when stderr is a terminal; it is quiet under CI=true.
 # Environment: HARNESS, MESHGEN, MESH_INFO override the binaries (default build/bin/...).
 set -u
 cd "$(dirname "$0")" || exit 2
 
 MODE=sweep LEVELS="" FULL=0 JOBS="" GATE_LEVELS=3 FINEST=4 SLOPE_TOL=0.1 ERR_TOL=0.05
-NO_BUILD=0 NO_FIG1=0 NO_APPS=0 NO_BENCH=0 NO_ABLATION=0 NO_FIGURES=0
-usage() { sed -n '2,22p' "$0" | sed 's/^# \{0,1\}//'; exit "${1:-0}"; }
+NO_BUILD=0 NO_FIG1=0 NO_APPS=0 NO_BENCH=0 NO_ABLATION=0 NO_FIGURES=0 LOCK_WAIT=1
+usage() { sed -n '2,30p' "$0" | sed 's/^# \{0,1\}//'; exit "${1:-0}"; }
 need() { [ $# -ge 2 ] && [ -n "$2" ] || { echo "run_all.sh: $1 needs a value" >&2; exit 2; }; }
 while [ $# -gt 0 ]; do
     case "$1" in
@@ -46,6 +53,7 @@ while [ $# -gt 0 ]; do
         --no-ablation) NO_ABLATION=1 ;;
         --no-bench) NO_BENCH=1 ;;
         --no-figures) NO_FIGURES=1 ;;
+        --no-wait) LOCK_WAIT=0 ;;
         -h|--help) usage 0 ;;
         *) echo "run_all.sh: unknown argument '$1' (see --help)" >&2; exit 2 ;;
     esac
@@ -78,7 +86,68 @@ T_START=$(now)
 # Runs go in parallel over the cores, so each run is single-threaded (OpenMP, OpenBLAS);
 # the benchmark below gets the whole machine back.
 if [ "$JOBS" -gt 1 ]; then export OMP_NUM_THREADS=1 OPENBLAS_NUM_THREADS=1; fi
-mkdir -p results/tmp
+mkdir -p results/tmp results/timings || exit 2
+GATE_ARGS() { echo --baseline results/baseline.tsv --slope-tol "$SLOPE_TOL" --err-tol "$ERR_TOL" --finest "$FINEST" --cases cases --levels "$GATE_LEVELS"; }
+# a malformed baseline or tolerance is refused at once: before waiting for the lock or sweeping
+case "$MODE" in gate|nightly)
+    [ -f results/baseline.tsv ] || { echo "run_all.sh: results/baseline.tsv missing: run ./run_all.sh --update-baseline" >&2; exit 2; }
+    # shellcheck disable=SC2046
+    "$PY" scripts/gate.py $(GATE_ARGS) --check-only > /dev/null || exit 2 ;;
+esac
+
+# ------------------------------------------------------------------ one run per tree
+# Two runs in one clone would mesh into and rewrite the same files: the second waits (or, with
+# --no-wait, refuses). The lock is released when this shell and its children exit.
+exec 9> results/tmp/run_all.lock || { echo "run_all.sh: cannot open results/tmp/run_all.lock" >&2; exit 2; }
+if ! flock -n 9; then
+    if [ "$LOCK_WAIT" = 0 ]; then
+        echo "run_all.sh: another run_all.sh is running in this tree (results/tmp/run_all.lock held); not started (--no-wait)" >&2
+        exit 2
+    fi
+    echo "run_all.sh: another run_all.sh is running in this tree (results/tmp/run_all.lock held); waiting for it" >&2
+    flock 9 || { echo "run_all.sh: flock on results/tmp/run_all.lock failed" >&2; exit 2; }
+fi
+
+# ------------------------------------------------------------------ interrupts
+# Long steps run in the background (bg) so that a signal is handled at once: the trap stops the
+# step, removes temp files and exits 130 (SIGINT) or 143 (SIGTERM). Outputs are only ever
+# renamed into place, so the previous results stay as they were. The scripts below print
+# nothing of their own on a signal (DT2_SIGNAL_QUIET): one message, from here.
+export DT2_SIGNAL_QUIET=1
+exec 8>&2   # the trap may run inside a redirected step: its message goes to the original stderr
+CHILD=""
+cleanup_tmp() {
+    rm -f results/*.new results/tmp/*.new REPORT.md.tmp
+    rm -rf results/apps/tmp
+    find results meshes -name '.*.tmp.*' -prune -exec rm -rf {} + 2>/dev/null
+    return 0
+}
+# stop_tree PID: SIGTERM to PID and all its descendants (stopped first, so that e.g. xargs cannot
+# start another run between the signals; by PID, never by name)
+tree_pids() { local c; echo "$1"; for c in $(ps -o pid= --ppid "$1" 2>/dev/null); do tree_pids "$c"; done; }
+stop_tree() {
+    local pids; pids=$(tree_pids "$1")
+    # shellcheck disable=SC2086
+    kill -STOP $pids 2>/dev/null; kill -TERM $pids 2>/dev/null; kill -CONT $pids 2>/dev/null
+    wait "$1" 2>/dev/null
+    return 0
+}
+on_signal() {  # name status
+    trap '' INT TERM
+    [ -n "${CHILD:-}" ] && stop_tree "$CHILD"
+    cleanup_tmp
+    echo "run_all.sh: interrupted by SIG$1; earlier results left as they were" >&8
+    exit "$2"
+}
+trap 'on_signal INT 130' INT
+trap 'on_signal TERM 143' TERM
+bg() {  # command...: run it in the background and wait, so a trapped signal interrupts the wait
+    local rc
+    "$@" & CHILD=$!
+    wait "$CHILD"; rc=$?
+    CHILD=""
+    return $rc
+}
 
 # ------------------------------------------------------------------ build
 T_BUILD=0
@@ -89,9 +158,9 @@ build() {
     ./scripts/deps.sh base $([ "$FULL" = 1 ] && echo full) || die "scripts/deps.sh failed"
     say "make all"
     if [ "$VERBOSE" = 1 ]; then
-        make --no-print-directory -j"$JOBS" all peer >&2 || die "make all failed"
+        bg make --no-print-directory -j"$JOBS" all peer >&2 || die "make all failed"
     else
-        make --no-print-directory -j"$JOBS" all peer > results/tmp/build.log 2>&1 || { tail -30 results/tmp/build.log >&2; die "make all failed (log: results/tmp/build.log)"; }
+        bg make --no-print-directory -j"$JOBS" all peer > results/tmp/build.log 2>&1 || { tail -30 results/tmp/build.log >&2; die "make all failed (log: results/tmp/build.log)"; }
     fi
     T_BUILD=$(since "$t0")
 }
@@ -113,23 +182,28 @@ meshes() {  # levels [families, default $FAMILIES]
     t0=$(now)
     for fam in ${2:-$FAMILIES}; do
         mesh_family_fresh "$fam" "$1" && continue
-        rm -rf "meshes/$fam"
+        # mesh into a private directory, then rename it into place: a concurrent reader never
+        # sees a half-written family, and an interrupt leaves only the temp dir (removed)
+        local tmpd="meshes/.$fam.tmp.$$"
+        rm -rf "$tmpd"; mkdir -p meshes
         if [ -x scripts/mkmeshes.sh ] && [ -z "${NO_MKMESHES:-}" ]; then
             say "meshing $fam ($1 levels) with scripts/mkmeshes.sh"
             if [ "$VERBOSE" = 1 ]; then
-                MESHGEN=$MESHGEN ./scripts/mkmeshes.sh --levels "$1" "$fam" >&2 || die "scripts/mkmeshes.sh $fam failed"
+                bg env MESHGEN="$MESHGEN" ./scripts/mkmeshes.sh --levels "$1" --out "$tmpd.d" "$fam" >&2 || die "scripts/mkmeshes.sh $fam failed"
             else
-                MESHGEN=$MESHGEN ./scripts/mkmeshes.sh --levels "$1" "$fam" > results/tmp/mkmeshes.log 2>&1 ||
+                bg env MESHGEN="$MESHGEN" ./scripts/mkmeshes.sh --levels "$1" --out "$tmpd.d" "$fam" > results/tmp/mkmeshes.log 2>&1 ||
                     { cat results/tmp/mkmeshes.log >&2; die "scripts/mkmeshes.sh $fam failed"; }
             fi
+            mv "$tmpd.d/$fam" "$tmpd" && rm -rf "$tmpd.d" || die "meshes/$fam: cannot move the new meshes into place"
         else
             [ -x "$MESHGEN" ] || die "$MESHGEN not found (build meshgen, or set MESHGEN)"
             eval "h0=\$H0_$fam"; eval "st=\${STYLE_$fam:-}"
             args=""; [ -n "$st" ] && args="--style $st"
             say "meshing $fam: $MESHGEN $fam $args --levels $1 --h0 $h0"
             # shellcheck disable=SC2086
-            "$MESHGEN" "$fam" $args --levels "$1" --h0 "$h0" -o "meshes/$fam" >&2 || die "meshgen $fam failed"
+            bg "$MESHGEN" "$fam" $args --levels "$1" --h0 "$h0" -o "$tmpd" >&2 || die "meshgen $fam failed"
         fi
+        rm -rf "meshes/$fam" && mv "$tmpd" "meshes/$fam" || die "meshes/$fam: cannot move the new meshes into place"
         mesh_family_fresh "$fam" "$1" || die "meshes/$fam: levels 0..$(($1 - 1)) or index.tsv missing after meshing"
     done
     T_MESH=$(since "$t0")
@@ -145,7 +219,7 @@ sweep() {  # out levels
     local t0 rc; t0=$(now)
     mkdir -p "$1"
     [ -x "$HARNESS" ] || die "$HARNESS not found (build the harness, or set HARNESS)"
-    "$PY" scripts/sweep.py run --out "$1" --levels "$2" --jobs "$JOBS" --harness "$HARNESS"
+    bg "$PY" scripts/sweep.py run --out "$1" --levels "$2" --jobs "$JOBS" --harness "$HARNESS" --timings "$3"
     rc=$?
     if [ "$1" = results ]; then T_SWEEP=$(since "$t0"); else T_GATE=$(since "$t0"); fi
     return $rc
@@ -154,11 +228,11 @@ sweep() {  # out levels
 full_sweep() {
     local rc=0 t0 c
     build; meshes "$LEVELS"
-    sweep results "$LEVELS" || rc=1
+    sweep results "$LEVELS" results/timings || rc=1
     t0=$(now)
     if [ "$NO_FIG1" = 0 ] && [ -f cases/fig1-pink.ini ]; then
         say "Fig. 1: concave meshes near |V| = 173 and 609"
-        "$PY" scripts/sweep.py fig1 --out results --jobs "$JOBS" --harness "$HARNESS" --meshgen "$MESHGEN" || rc=1
+        bg "$PY" scripts/sweep.py fig1 --out results --timings results/timings/fig1 --jobs "$JOBS" --harness "$HARNESS" --meshgen "$MESHGEN" || rc=1
     else
         rm -f results/fig1.tsv results/fig1_meshes.tsv results/fig1_failures.tsv  # no stale Fig. 1 numbers
     fi
@@ -172,7 +246,7 @@ full_sweep() {
         say "ablation: Lloyd-smoothed disk and concave, icosahedral sphere ($abl levels)"
         meshes "$abl" "disk-lloyd concave-lloyd sphere-regular"
         T_MESH=$tm
-        "$PY" scripts/sweep.py run --out results/ablation --levels "$abl" --jobs "$JOBS" --harness "$HARNESS" \
+        bg "$PY" scripts/sweep.py run --out results/ablation --timings results/timings/ablation --levels "$abl" --jobs "$JOBS" --harness "$HARNESS" \
             --family-map disk=disk-lloyd --family-map concave=concave-lloyd --family-map sphere=sphere-regular || rc=1
     fi
     if [ "$FULL" = 1 ] && [ "$NO_ABLATION" = 0 ]; then
@@ -199,7 +273,7 @@ full_sweep() {
     if [ "$NO_APPS" = 0 ]; then
         say "applications: scripts/apps.sh"
         # shellcheck disable=SC2046
-        ./scripts/apps.sh --no-build --jobs "$JOBS" $([ "$FULL" = 1 ] && echo --full) > results/tmp/apps.log 2>&1 ||
+        bg ./scripts/apps.sh --no-build --jobs "$JOBS" $([ "$FULL" = 1 ] && echo --full) > results/tmp/apps.log 2>&1 ||
             { tail -20 results/tmp/apps.log >&2; echo "run_all.sh: scripts/apps.sh failed (log: results/tmp/apps.log)" >&2; rc=1; }
     fi
     T_APPS=$(since "$t0")
@@ -207,7 +281,7 @@ full_sweep() {
     if [ "$NO_FIGURES" = 0 ]; then
         say "figures: scripts/figures.sh"
         # shellcheck disable=SC2046
-        ./scripts/figures.sh --no-build $([ "$FULL" = 1 ] && echo --full) > results/tmp/figures.log 2>&1 ||
+        bg ./scripts/figures.sh --no-build $([ "$FULL" = 1 ] && echo --full) > results/tmp/figures.log 2>&1 ||
             { tail -20 results/tmp/figures.log >&2; echo "run_all.sh: scripts/figures.sh failed (log: results/tmp/figures.log)" >&2; rc=1; }
     fi
     T_FIGURES=$(since "$t0")
@@ -215,8 +289,9 @@ full_sweep() {
     if [ "$NO_BENCH" = 0 ]; then
         say "benchmark: build/bin/bench-cov"
         # shellcheck disable=SC2046
-        env -u OMP_NUM_THREADS -u OPENBLAS_NUM_THREADS build/bin/bench-cov --tsv $([ "$FULL" = 1 ] && echo "--runs 5" || echo "--quick --runs 3") \
-            > results/bench.tsv.new 2> results/tmp/bench.log && mv results/bench.tsv.new results/bench.tsv ||
+        # a benchmark is all timings: results/timings/bench.tsv (not committed)
+        bg env -u OMP_NUM_THREADS -u OPENBLAS_NUM_THREADS build/bin/bench-cov --tsv $([ "$FULL" = 1 ] && echo "--runs 5" || echo "--quick --runs 3") \
+            > results/tmp/bench.tsv.new 2> results/tmp/bench.log && mv results/tmp/bench.tsv.new results/timings/bench.tsv ||
             { cat results/tmp/bench.log >&2; echo "run_all.sh: bench-cov failed" >&2; rc=1; }
     fi
     T_BENCH=$(since "$t0")
@@ -224,14 +299,16 @@ full_sweep() {
         say "peer check: scripts/peer_fenicsx.py"
         set -- disk=meshes/disk/level2.off concave=meshes/concave/level2.off sphere=meshes/sphere/level2.off
         [ -f meshes/sphere-regular/level2.off ] && set -- "$@" sphere-regular=meshes/sphere-regular/level2.off
-        /usr/bin/python3 scripts/peer_fenicsx.py --dump-ops build/bin/dump-ops "$@" > results/tmp/peer.log 2>&1 ||
+        bg /usr/bin/python3 scripts/peer_fenicsx.py --dump-ops build/bin/dump-ops "$@" > results/tmp/peer.log 2>&1 ||
             { tail -5 results/tmp/peer.log >&2; echo "run_all.sh: scripts/peer_fenicsx.py failed (log: results/tmp/peer.log)" >&2; rc=1; }
     fi
-    "$PY" scripts/sweep.py meshinfo --out results --levels "$LEVELS" --mesh-info "$MESH_INFO" || rc=1
+    bg "$PY" scripts/sweep.py meshinfo --out results --timings results/timings --levels "$LEVELS" --mesh-info "$MESH_INFO" || rc=1
     # shellcheck disable=SC2046
-    "$PY" scripts/rates.py summary --finest "$FINEST" --tsv results/summary.tsv --json results/summary.json \
-        $(for f in $(family_files results); do [ -f "$f" ] && echo "$f"; done) || rc=1
-    "$PY" scripts/regions.py --results results --finest "$FINEST" || rc=1  # where the error lives (docs/metrics.md)
+    if bg "$PY" scripts/rates.py summary --finest "$FINEST" --tsv results/tmp/summary.tsv.new --json results/tmp/summary.json.new \
+        $(for f in $(family_files results); do [ -f "$f" ] && echo "$f"; done); then
+        mv results/tmp/summary.tsv.new results/summary.tsv && mv results/tmp/summary.json.new results/summary.json || rc=1
+    else rc=1; fi
+    bg "$PY" scripts/regions.py --results results --finest "$FINEST" || rc=1  # where the error lives (docs/metrics.md)
     t0=$(now)
     say "plots"
     gnuplot plots/fig7.gp || rc=1
@@ -254,16 +331,23 @@ full_sweep() {
 gate_sweep() {
     build; meshes "$GATE_LEVELS"
     rm -rf results/tmp/gate
-    sweep results/tmp/gate "$GATE_LEVELS"
+    sweep results/tmp/gate "$GATE_LEVELS" results/tmp/gate/timings
     return 0   # failures are in results/tmp/gate/failures.tsv; the gate reports them
 }
 
 run_gate() {
-    [ -f results/baseline.tsv ] || die "results/baseline.tsv missing: run ./run_all.sh --update-baseline"
-    gate_sweep
+    [ -f results/baseline.tsv ] || { echo "run_all.sh: results/baseline.tsv missing: run ./run_all.sh --update-baseline" >&2; return 2; }
+    # a malformed baseline or tolerance is refused before the sweep, not after it
     # shellcheck disable=SC2046
-    "$PY" scripts/gate.py --baseline results/baseline.tsv --failures results/tmp/gate/failures.tsv \
-        --slope-tol "$SLOPE_TOL" --err-tol "$ERR_TOL" --finest "$FINEST" $(family_files results/tmp/gate)
+    "$PY" scripts/gate.py $(GATE_ARGS) --check-only > /dev/null || return 2
+    gate_sweep
+    local rc
+    # shellcheck disable=SC2046
+    bg "$PY" scripts/gate.py $(GATE_ARGS) --failures results/tmp/gate/failures.tsv \
+        --junit results/gate.xml --summary-md results/gate.md $(family_files results/tmp/gate)
+    rc=$?
+    say "gate: JUnit results/gate.xml, summary results/gate.md"
+    return $rc
 }
 
 rc=0
@@ -272,7 +356,7 @@ case "$MODE" in
         full_sweep || rc=1
         ;;
     gate)
-        run_gate || rc=1
+        run_gate; rc=$?
         ;;
     baseline)
         gate_sweep
@@ -284,13 +368,20 @@ case "$MODE" in
             head -n 1 "$(family_files results/tmp/gate | awk '{print $1}')"
             # shellcheck disable=SC2046
             for f in $(family_files results/tmp/gate); do tail -n +2 "$f"; done
-        } > results/baseline.tsv.new && mv results/baseline.tsv.new results/baseline.tsv
-        echo "run_all: results/baseline.tsv updated ($(($(wc -l < results/baseline.tsv) - 1)) rows, levels 0..$((GATE_LEVELS - 1)))"
+        } > results/tmp/baseline.tsv.new || die "cannot write results/tmp/baseline.tsv.new"
+        # the baseline has no timing columns: only rows whose errors (or meshes) changed differ
+        nchg=$( { diff results/baseline.tsv results/tmp/baseline.tsv.new 2>/dev/null || true; } | grep -c '^>')
+        mv results/tmp/baseline.tsv.new results/baseline.tsv || die "cannot replace results/baseline.tsv"
+        echo "run_all: results/baseline.tsv updated ($(($(wc -l < results/baseline.tsv) - 1)) rows, levels 0..$((GATE_LEVELS - 1)), $nchg rows changed)"
         ;;
     nightly)
         full_sweep || rc=1
         run_gate || rc=1
-        "$PY" scripts/rates.py history --summary results/summary.json --out results/history.tsv || rc=1
+        # append to a copy, then rename: an interrupt cannot leave a half-appended history
+        cp results/history.tsv results/tmp/history.tsv.new 2>/dev/null || rm -f results/tmp/history.tsv.new
+        if bg "$PY" scripts/rates.py history --summary results/summary.json --out results/tmp/history.tsv.new; then
+            mv results/tmp/history.tsv.new results/history.tsv || rc=1
+        else rc=1; fi
         gnuplot plots/history.gp || rc=1
         ;;
 esac

@@ -37,9 +37,30 @@ BUILD=${BUILD:-build}
 PY=${PYTHON:-python3}
 B=$BUILD/bin
 APPS=$B/dt2-apps MESHGEN=$B/meshgen PARAM=$B/param-mesh CGAL=$B/cgal-heat
-M=meshes/apps R=results/apps P=plots/apps
+M=meshes/apps R=results/apps P=plots/apps TM=results/timings/apps
 say() { [ "${CI:-}" = true ] || echo "apps.sh: $*" >&2; }
 die() { echo "apps.sh: $*" >&2; exit 1; }
+# An interrupt stops the runs, removes results/apps/tmp and leaves the tables as they were (they
+# are only ever renamed into place); exit 130 (SIGINT) / 143 (SIGTERM); run_all.sh prints the line.
+# stop_tree PID: SIGTERM to PID and all its descendants (stopped first, so that e.g. xargs cannot
+# start another run between the signals; by PID, never by name)
+tree_pids() { local c; echo "$1"; for c in $(ps -o pid= --ppid "$1" 2>/dev/null); do tree_pids "$c"; done; }
+stop_tree() {
+    local pids; pids=$(tree_pids "$1")
+    # shellcheck disable=SC2086
+    kill -STOP $pids 2>/dev/null; kill -TERM $pids 2>/dev/null; kill -CONT $pids 2>/dev/null
+    wait "$1" 2>/dev/null
+    return 0
+}
+on_signal() {
+    trap '' INT TERM
+    [ -n "${XPID:-}" ] && stop_tree "$XPID"
+    rm -rf "$R/tmp" "$R"/*.tmp "$TM"/*.tmp "$M"/.*.tmp.* 2>/dev/null
+    [ "${DT2_SIGNAL_QUIET:-}" = 1 ] || echo "apps.sh: interrupted by SIG$1; earlier results left as they were" >&2
+    exit "$2"
+}
+trap 'on_signal INT 130' INT
+trap 'on_signal TERM 143' TERM
 
 if [ "$NO_BUILD" = 0 ]; then
     ./scripts/deps.sh || die "deps.sh failed"
@@ -47,8 +68,8 @@ if [ "$NO_BUILD" = 0 ]; then
 fi
 for x in "$APPS" "$PARAM" "$MESHGEN"; do [ -x "$x" ] || die "missing $x (make BUILD=$BUILD all)"; done
 HAVE_CGAL=0; [ -x "$CGAL" ] && HAVE_CGAL=1
-mkdir -p "$M" "$R" "$P" "$R/tmp"
-rm -f "$R"/tmp/*
+mkdir -p "$M" "$R" "$P" "$R/tmp" "$TM"
+rm -rf "$R"/tmp/*
 
 # ---- meshes --------------------------------------------------------------
 NDISK=3; NSPH=3; TORI="24 48 96"; ICO="2 3 4 5"
@@ -141,9 +162,9 @@ for l in $SPHS; do iso_job "sphere$l" "$M/sphere$l.off" sphere 0,0,1; done
 for l in $ICO; do iso_job "ico$l" "$M/ico$l.off" sphere 0,0,1; done
 
 say "$(wc -l < "$J") runs on $JOBS jobs"
-xargs -P "$JOBS" -I{} sh -c '{}' < "$J"
+xargs -P "$JOBS" -I{} sh -c '{}' < "$J" & XPID=$!; wait "$XPID"; XPID=""
 say "$(wc -l < "$JS") timed runs, one at a time"
-xargs -P 1 -I{} sh -c '{}' < "$JS"
+xargs -P 1 -I{} sh -c '{}' < "$JS" & XPID=$!; wait "$XPID"; XPID=""
 bad=0
 for e in "$R"/tmp/*.err; do
     if [ -s "$e" ]; then echo "apps.sh: $(basename "$e" .err): $(head -1 "$e")" >&2; bad=1; fi
@@ -151,7 +172,18 @@ done
 
 # ---- collect --------------------------------------------------------------
 hdr() { "$APPS" "$@" 2>/dev/null | head -1; }
-cat_rows() { local out=$1 pat=$2; shift 2; { hdr "$@"; for f in $(ls "$R"/tmp/$pat 2>/dev/null | grep -v '\.err$' | sort -V); do cat "$f"; done; } > "$R/$out"; }
+# cat_rows TABLE PATTERN CMD...: the header of CMD and the rows of the tmp files matching PATTERN.
+# The t_* (timing) columns change on every run: the committed table results/apps/TABLE has all
+# other columns, results/timings/apps/TABLE (not committed) the full rows; both renamed into place.
+cat_rows() {
+    local out=$1 pat=$2; shift 2
+    mkdir -p "$R/tmp/collect"
+    { hdr "$@"; for f in $(ls "$R"/tmp/$pat 2>/dev/null | grep -v '\.err$' | sort -V); do cat "$f"; done; } > "$R/tmp/collect/$out"
+    awk -F'\t' -v OFS='\t' 'NR == 1 { for (i = 1; i <= NF; i++) t[i] = ($i ~ /^t_/) }
+        { s = ""; for (i = 1; i <= NF; i++) if (!t[i]) s = s (s == "" ? "" : OFS) $i; print s }' \
+        "$R/tmp/collect/$out" > "$R/tmp/collect/$out.errors"
+    mv "$R/tmp/collect/$out.errors" "$R/$out" && mv "$R/tmp/collect/$out" "$TM/$out" || die "cannot write $R/$out"
+}
 D0=$M/disk0.off
 cat_rows poisson.tsv 'poisson.*' poisson --mesh "$D0" --case const
 cat_rows heat_aniso.tsv 'aniso.*' heat --mesh "$D0" --ratio 0.5 --exact plane
@@ -165,7 +197,7 @@ cat_rows fig46.tsv 'fig*' heat --mesh "$D0" --iso
     "$APPS" poisson --mesh "$d" --case face --wscale 2 --no-header; echo "exit status $?"
     "$APPS" poisson --mesh "$d" --case kbar --wscale 3 --no-header; echo "exit status $?"
     "$APPS" heat --mesh "$d" --tensor 1,0,-0.5 --no-header; echo "exit status $?"
-} > "$R/refusal.txt" 2>&1
+} > "$R/tmp/refusal.txt" 2>&1 && mv "$R/tmp/refusal.txt" "$R/refusal.txt"
 
 # ---- report and plots -------------------------------------------------------
 say "report"

@@ -261,20 +261,27 @@ def iso_section(R, pd):
     """Isotropic sanity and the CGAL Heat_method_3 peer."""
     md = []
     hi = read(os.path.join(R, "heat_iso.tsv"))
+    # timings are not in the committed tables (they change every run): the full rows, t_* columns
+    # included, are in results/timings/apps/ (not committed); the times go to times.md there
+    TM = os.path.join(os.path.dirname(os.path.normpath(R)), "timings", os.path.basename(os.path.normpath(R)))
+    ht = read(os.path.join(TM, "heat_iso.tsv"))
+    if len(ht) == len(hi):
+        for r, t in zip(hi, ht):
+            r.update({k: v for k, v in t.items() if k.startswith("t_")})
     if hi:
         md += ["### Isotropic sanity and the CGAL Heat_method_3 peer", "",
                "sigma = I, same mesh and source vertex for all rows.  disk: exact |x - x0|; sphere "
                "(meshgen irregular) and ico (icosphere): great-circle distance.  `cgal`: CGAL "
                "Heat_method_3 (t = h^2, Neumann, default direct Laplacian).  dpeer = max |d - d_cgal| / "
-               "max d_cgal.  Times in seconds: setup = assembly + factorization, solve = one source "
-               "(factorization reused).", ""]
+               "max d_cgal.  Times (setup = assembly + factorization, solve = one source, factorization "
+               "reused) are in `results/timings/apps/` (not committed: they change from run to run).", ""]
         irow = []
         def fam(mesh):
             return "disk" if mesh.startswith("level") and "sphere" not in mesh else mesh
         for r in hi:
             irow.append([r["mesh"], r["nv"], f(r["h"], "%.4f"), r["variant"], r["bc"], f(r["rel_l2"], "%.4f"),
-                         f(r["rel_max"], "%.4f"), f(r["dpeer"], "%.1e"), f(r["t_setup"], "%.4f"), f(r["t_solve"], "%.5f")])
-        md += [table(["mesh", "nv", "h", "method", "bc", "rel L2", "rel max", "dpeer", "t setup", "t solve"], irow), ""]
+                         f(r["rel_max"], "%.4f"), f(r["dpeer"], "%.1e")])
+        md += [table(["mesh", "nv", "h", "method", "bc", "rel L2", "rel max", "dpeer"], irow), ""]
         neu = [r for r in hi if r["variant"] == "paper" and r["bc"] == "neumann"]
         cg = {(r["mesh"], r["nv"]): r for r in hi if r["variant"] == "cgal"}
         pairs = [(r, cg[(r["mesh"], r["nv"])]) for r in neu if (r["mesh"], r["nv"]) in cg]
@@ -287,9 +294,15 @@ def iso_section(R, pd):
                 fam = re.sub(r"\d*\.off$", "", a["mesh"]) or a["mesh"]
                 if fam not in fin or a["nv"] > fin[fam][0]["nv"]:
                     fin[fam] = (a, b)
-            times = "; ".join("%s (nv %d): setup %.3f s vs CGAL %.3f s, solve %.4f s vs %.4f s"
-                              % (a["mesh"], a["nv"], a["t_setup"], b["t_setup"], a["t_solve"], b["t_solve"])
-                              for a, b in fin.values())
+            if all("t_setup" in a and "t_setup" in b for a, b in fin.values()):
+                times = "; ".join("%s (nv %d): setup %.3f s vs CGAL %.3f s, solve %.4f s vs %.4f s"
+                                  % (a["mesh"], a["nv"], a["t_setup"], b["t_setup"], a["t_solve"], b["t_solve"])
+                                  for a, b in fin.values())
+                os.makedirs(TM, exist_ok=True)
+                with open(os.path.join(TM, "times.md.tmp"), "w") as fp:
+                    fp.write("Times on the finest meshes (ours, Neumann row; one source, factorization reused; "
+                             "the machine is shared, so timings are indicative): %s.\n" % times)
+                os.replace(os.path.join(TM, "times.md.tmp"), os.path.join(TM, "times.md"))
             span = {}                                # coarsest and finest rel L2 per mesh family
             for a in sorted(neu, key=lambda r: r["nv"]):
                 fam = re.sub(r"\d*\.off$", "", a["mesh"]) or a["mesh"]
@@ -300,9 +313,8 @@ def iso_section(R, pd):
                    "CGAL's agree to %.1e in relative L2 error against the exact distance on every mesh; the "
                    "Robin rows differ from CGAL by at most %.1e (max, relative), near the boundary.  Both "
                    "have the heat method's slow convergence at t = h^2 (relative L2, coarsest -> finest mesh: "
-                   "%s).  Times on the finest meshes (ours, Neumann row; one "
-                   "source, factorization reused; the machine is shared, so timings are indicative): %s."
-                   % (dmax, peer, slow, times), ""]
+                   "%s)."
+                   % (dmax, peer, slow), ""]
     return md
 
 

@@ -191,10 +191,23 @@ class Report:
         self.fig1_meshes = read_tsv(os.path.join(self.res, "fig1_meshes.tsv"))
         self.fig1_fail = read_tsv(os.path.join(self.res, "fig1_failures.tsv"))
         self.info = {}
-        ip = os.path.join(self.res, "run_info.json")
-        if os.path.exists(ip):
-            with open(ip) as f:
-                self.info = json.load(f)
+        # run_info.json: what ran (committed); timings/run_info.json: how long it took (not committed)
+        for ip in (os.path.join(self.res, "timings", "run_info.json"), os.path.join(self.res, "run_info.json")):
+            if os.path.exists(ip):
+                with open(ip) as f:
+                    self.info.update(json.load(f))
+        self.timings = {}   # (case, variant, level) -> row of timings/<family>.tsv (t_* columns)
+        for fam in self.families:
+            for r in read_tsv(os.path.join(self.res, "timings", "%s.tsv" % fam)):
+                self.timings[(r["case"], r["variant"], int(r["level"]))] = r
+        for r in self.rows:
+            for c, v in self.timings.get((r["case"], r["variant"], r["level"]), {}).items():
+                if c.startswith("t_"):
+                    r.setdefault(c, rates.to_float(v))
+        msec = {(r["family"], r["level"]): r.get("seconds", "-")
+                for r in read_tsv(os.path.join(self.res, "timings", "meshes.tsv"))}
+        for r in self.meshes:
+            r.setdefault("seconds", msec.get((r.get("family"), r.get("level")), "-"))
         self.load_families()
 
     # ------------------------------------------------------------ mesh families
@@ -791,12 +804,12 @@ class Report:
                     "run max", "grown"], t, ["l"] + ["r"] * 10)
 
     def bench_section(self):
-        rows = read_tsv(os.path.join(self.res, "bench.tsv"))
+        rows = read_tsv(os.path.join(self.res, "timings", "bench.tsv"))
         if not rows:
             return
         self.w("## Benchmark: stages of the covariant-derivative operator")
         self.w()
-        self.w("`build/bin/bench-cov` (`results/bench.tsv`): jittered grids, alpha = -2xy dx - x^2 dy, variant `full`; "
+        self.w("`build/bin/bench-cov` (`results/timings/bench.tsv`, not committed): jittered grids, alpha = -2xy dx - x^2 dy, variant `full`; "
                "median of %s runs per stage. `operator` = patches and fits + assembly of M^K(alpha) and "
                "M^(d1 alpha); `us/edge` = operator time per edge (constant when the stage scales linearly in |E|). "
                "Each run does what a user run does (assemble and factorize M^Id, build the operator, solve), and "
@@ -940,8 +953,9 @@ def main(argv=None):
     ap.add_argument("--jobs", type=int)
     ap.add_argument("--levels", type=int)
     a = ap.parse_args(argv)
-    ip = os.path.join(a.results, "run_info.json")
+    ip = os.path.join(a.results, "timings", "run_info.json")
     if a.timing:
+        os.makedirs(os.path.dirname(ip), exist_ok=True)
         info = {}
         if os.path.exists(ip):
             with open(ip) as f:
@@ -952,9 +966,10 @@ def main(argv=None):
                 k, v = kv.split("=", 1)
                 st[k.strip()] = rates.to_float(v)
         info["stage_seconds"] = st
-        with open(ip, "w") as f:
+        with open(ip + ".tmp", "w") as f:
             json.dump(info, f, indent=1)
             f.write("\n")
+        os.replace(ip + ".tmp", ip)
     try:
         text = Report(a).build()
     except (OSError, ValueError) as ex:

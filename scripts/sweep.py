@@ -30,13 +30,19 @@ import glob
 import json
 import math
 import os
+import shutil
 import subprocess
 import sys
+import tempfile
+import threading
 import time
 from concurrent.futures import ThreadPoolExecutor, as_completed
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import engines  # noqa: E402
 import rates  # noqa: E402
+import runtools  # noqa: E402
+from runtools import atomic_open  # noqa: E402
 
 # Darker stand-ins for the paper's colour names (gnuplot's "yellow" is unreadable on white).
 COLOR_MAP = {"blue": "#1f5fbf", "pink": "#e0509a", "yellow": "#d9a400", "green": "#2ca02c",
@@ -55,14 +61,19 @@ def read_cases(case_dir):
     for path in sorted(glob.glob(os.path.join(case_dir, "*.ini"))):
         cp = configparser.ConfigParser(inline_comment_prefixes=(";",), interpolation=None)
         try:
-            cp.read(path)
+            # only regular files: a FIFO (or device) named *.ini would block the open forever
+            if not os.path.isfile(path):
+                raise ValueError("not a regular file")
+            with open(path, encoding="utf-8") as f:
+                cp.read_file(f, path)
             sec = cp["case"]
             name = sec.get("name", os.path.splitext(os.path.basename(path))[0]).strip()
             domain = sec.get("domain", "").strip()
-        except (configparser.Error, KeyError) as ex:
+        except (configparser.Error, KeyError, ValueError, OSError) as ex:
+            why = "not UTF-8 text" if isinstance(ex, UnicodeDecodeError) else str(ex).splitlines()[0]
             out.append({"name": os.path.splitext(os.path.basename(path))[0], "domain": "?",
                         "label": "", "color": "black", "fig7": "no", "file": path,
-                        "error": "unreadable case file: %s" % str(ex).splitlines()[0]})
+                        "error": "unreadable case file: %s" % why})
             continue
         color = sec.get("color", "black").strip()
         out.append({"name": name, "domain": domain,
@@ -77,7 +88,7 @@ def read_cases(case_dir):
 
 
 def write_cases_tsv(cases, path):
-    with open(path, "w") as f:
+    with atomic_open(path) as f:
         f.write("name\tdomain\tlabel\tcolor\tplotcolor\tfig7\tfile\n")
         for c in cases:
             f.write("\t".join([c["name"], c["domain"], c["label"] or c["name"], c["color"],
@@ -107,6 +118,70 @@ def off_counts(path):
     return -1, -1
 
 
+def run_cmd(cmd, timeout):
+    """(rc, stdout, stderr, peak RSS in kB) of cmd; the child is killed on a timeout or an
+    interrupt. Output goes through temp files so that the child can be reaped with wait4, which
+    gives its own peak RSS (ru_maxrss of that child alone)."""
+    with tempfile.TemporaryFile() as fo, tempfile.TemporaryFile() as fe:
+        try:
+            p = subprocess.Popen(cmd, stdout=fo, stderr=fe)
+        except OSError as ex:
+            return 127, "", str(ex), None
+        runtools.track(p)
+        timer, timed_out = None, []
+        if timeout:
+            def kill():
+                timed_out.append(1)
+                p.kill()
+            timer = threading.Timer(timeout, kill)
+            timer.start()
+        try:
+            while True:
+                try:
+                    _, status, ru = os.wait4(p.pid, 0)
+                    break
+                except InterruptedError:
+                    continue
+            p.returncode = os.waitstatus_to_exitcode(status)
+        finally:
+            if timer:
+                timer.cancel()
+            runtools.untrack(p)
+        fo.seek(0)
+        fe.seek(0)
+        out = fo.read().decode("utf-8", "replace")
+        err = fe.read().decode("utf-8", "replace")
+    if timed_out:
+        return 124, "", "timed out after %g s (sweep.py --timeout)" % timeout, ru.ru_maxrss
+    return p.returncode, out, err, ru.ru_maxrss
+
+
+def harness_run(harness, cases, mesh, family, level, timeout, extra=None):
+    """One harness process for every case in `cases` (dicts with name, file) on one mesh
+    (M^Id factorized once): the run record (exit status, output, wall time, peak RSS, the
+    number of factorizations from the harness's summary line)."""
+    cmd = [harness, "run"]
+    for c in cases:
+        cmd += ["--case", c["file"]]
+    cmd += ["--mesh", mesh, "--variant", "all", "--family", family, "--level", str(level),
+            "--format", "tsv", "--header", "--summary"] + list(extra or [])
+    t = time.time()
+    rc, out, err, rss = run_cmd(cmd, timeout)
+    summary = [ln for ln in err.splitlines() if ln.startswith("harness: summary:")]
+    err = "\n".join(ln for ln in err.splitlines() if not ln.startswith("harness: summary:"))
+    nfac = -1
+    if summary and "factorized " in summary[-1]:
+        try:
+            nfac = int(summary[-1].split("factorized ")[1].split()[0])
+        except (IndexError, ValueError):
+            pass
+    return {"cases": [{"name": c["name"], "file": c["file"]} for c in cases],
+            "case": ",".join(c["name"] for c in cases), "family": family,
+            "level": level, "mesh": mesh, "rc": rc, "stdout": out, "stderr": err,
+            "seconds": time.time() - t, "peak_rss_kb": rss, "factorizations": nfac,
+            "cmd": " ".join(cmd), "host": os.uname().nodename}
+
+
 class Runner:
     def __init__(self, harness, jobs, verbose, timeout=None, extra=None):
         self.harness = harness
@@ -120,31 +195,7 @@ class Runner:
 
     def one(self, cases, mesh, family, level):
         """One harness process for every case in `cases` on one mesh (M^Id factorized once)."""
-        cmd = [self.harness, "run"]
-        for c in cases:
-            cmd += ["--case", c["file"]]
-        cmd += ["--mesh", mesh, "--variant", "all", "--family", family, "--level", str(level),
-                "--format", "tsv", "--header", "--summary"] + self.extra
-        t = time.time()
-        try:
-            p = subprocess.run(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
-                               timeout=self.timeout)
-            rc, out, err = p.returncode, p.stdout, p.stderr
-        except subprocess.TimeoutExpired:
-            rc, out, err = 124, "", "timed out after %g s (sweep.py --timeout)" % self.timeout
-        except OSError as ex:
-            rc, out, err = 127, "", str(ex)
-        summary = [ln for ln in err.splitlines() if ln.startswith("harness: summary:")]
-        err = "\n".join(ln for ln in err.splitlines() if not ln.startswith("harness: summary:"))
-        nfac = -1
-        if summary and "factorized " in summary[-1]:
-            try:
-                nfac = int(summary[-1].split("factorized ")[1].split()[0])
-            except (IndexError, ValueError):
-                pass
-        return {"cases": cases, "case": ",".join(c["name"] for c in cases), "family": family,
-                "level": level, "mesh": mesh, "rc": rc, "stdout": out, "stderr": err,
-                "seconds": time.time() - t, "factorizations": nfac, "cmd": " ".join(cmd)}
+        return harness_run(self.harness, cases, mesh, family, level, self.timeout, self.extra)
 
     def run_all(self, tasks):
         """tasks: list of (cases, mesh, family, level). Returns results in completion order."""
@@ -207,10 +258,17 @@ def last_line(s):
     return ls[-1][:300].replace("\t", " ") if ls else ""
 
 
-def collect(results, out_dir, name_of=lambda fam: fam):
-    """Write <family>.tsv files; return (failures, header, nrows).  A failure is one
-    (result-like dict for one case, reason)."""
-    fails, header, byfam = [], None, {}
+def is_timing(col):
+    """Timing columns (t_*) vary from run to run: they go to the timings files, never into the
+    committed error tables or the baseline."""
+    return col.startswith("t_")
+
+
+def collect(results, out_dir, timings_dir, name_of=lambda fam: fam):
+    """Write <family>.tsv (every column but the timings) into out_dir and <family>.tsv (key
+    columns, the t_* columns, the run's wall time and peak RSS) into timings_dir.
+    Returns (failures, header, nrows)."""
+    fails, header, byfam, tbyfam = [], None, {}, {}
     for r in results:
         try:
             h, rows = parse_output(r, rates.VARIANTS)
@@ -225,22 +283,32 @@ def collect(results, out_dir, name_of=lambda fam: fam):
                 fails.append((one, bad))
                 continue
             try:
-                byfam.setdefault(r["family"], []).extend(case_rows(r, rows, c, rates.VARIANTS))
+                byfam.setdefault(r["family"], []).extend((f, r) for f in case_rows(r, rows, c, rates.VARIANTS))
             except ValueError as ex:
                 fails.append((one, str(ex)))
     header = header or rates.COLUMNS
+    keep = [i for i, c in enumerate(header) if not is_timing(c)]
+    tcols = [i for i, c in enumerate(header) if is_timing(c)]
+    key = [header.index(c) for c in ("case", "family", "level", "variant", "nv")]
     vorder = {v: i for i, v in enumerate(rates.VARIANTS)}
+    os.makedirs(timings_dir, exist_ok=True)
     for fam, rows in byfam.items():
-        rows.sort(key=lambda f: (f[0], int(f[2]), vorder.get(f[3], 99), f[3]))
-        with open(os.path.join(out_dir, "%s.tsv" % name_of(fam)), "w") as fo:
-            fo.write("\t".join(header) + "\n")
-            for f in rows:
-                fo.write("\t".join(f) + "\n")
+        rows.sort(key=lambda fr: (fr[0][0], int(fr[0][2]), vorder.get(fr[0][3], 99), fr[0][3]))
+        with atomic_open(os.path.join(out_dir, "%s.tsv" % name_of(fam))) as fo:
+            fo.write("\t".join(header[i] for i in keep) + "\n")
+            for f, _ in rows:
+                fo.write("\t".join(f[i] for i in keep) + "\n")
+        with atomic_open(os.path.join(timings_dir, "%s.tsv" % name_of(fam))) as fo:
+            fo.write("\t".join([header[i] for i in key + tcols] + ["run_seconds", "peak_rss_mb"]) + "\n")
+            for f, r in rows:
+                rss = r.get("peak_rss_kb")
+                fo.write("\t".join([f[i] for i in key + tcols] + [
+                    "%.3f" % r["seconds"], "%.1f" % (rss / 1024.0) if rss else "-"]) + "\n")
     return fails, header, sum(len(v) for v in byfam.values())
 
 
 def write_failures(fails, path, extra=()):
-    with open(path, "w") as f:
+    with atomic_open(path) as f:
         f.write("case\tfamily\tlevel\treason\n")
         for r, why in fails:
             f.write("%s\t%s\t%s\t%s\n" % (r["case"], r["family"], r["level"], why))
@@ -255,7 +323,7 @@ def cmd_run(a):
     if not cases:
         print("sweep.py: no case files in %s" % a.cases, file=sys.stderr)
         return 2
-    write_cases_tsv(cases, os.path.join(a.out, "cases.tsv"))
+    all_cases = cases   # cases.tsv lists them all (labels and colours for the plots)
     fmap = {}
     for kv in a.family_map or []:
         dom, _, fam = kv.partition("=")
@@ -265,6 +333,13 @@ def cmd_run(a):
         fmap[dom] = fam
     if fmap:   # only the cases of the mapped domains, run on the other family
         cases = [c for c in cases if c["domain"] in fmap or c.get("error")]
+    if a.domains:
+        doms = set(a.domains.split(","))
+        unknown = doms - set(c["domain"] for c in cases)
+        if unknown:
+            print("sweep.py: --domains: no case has domain %s" % ",".join(sorted(unknown)), file=sys.stderr)
+            return 2
+        cases = [c for c in cases if c["domain"] in doms]
     family_of = lambda c: fmap.get(c["domain"], c["domain"])
     tasks, extra = [], []
     for c in cases:
@@ -277,50 +352,108 @@ def cmd_run(a):
                 extra.append((c["name"], family_of(c), lev, "mesh not found: %s" % m))
                 continue
             tasks.append((c, m, family_of(c), lev))
-    # One job per (family, level): every case of that mesh in one harness process, so
-    # M^Id is factorized once per mesh.  Largest meshes first: the sweep's wall time is
-    # then close to total work / jobs.
-    jobs = {}
-    for c, m, fam, lev in tasks:
-        jobs.setdefault((fam, lev, m), []).append(c)
-    ncase_runs = len(tasks)
-    tasks = sorted(((cs, m, fam, lev) for (fam, lev, m), cs in jobs.items()),
-                   key=lambda t: (-os.path.getsize(t[1]) * len(t[0]), t[2]))
-    # Remove stale family files so a vanished case cannot survive in the results.
-    for fam in set(family_of(c) for c in cases):
-        p = os.path.join(a.out, "%s.tsv" % fam)
-        if os.path.exists(p):
-            os.remove(p)
-    t0 = time.time()
-    runner = Runner(a.harness, a.jobs, verbose, a.timeout,
-                    ["--growth", a.growth] if getattr(a, "growth", None) else None)
-    res = runner.run_all(tasks)
-    wall = time.time() - t0
-    fails, header, nrows = collect(res, a.out)
-    write_failures(fails, os.path.join(a.out, "failures.tsv"), extra)
-    info = {"levels": a.levels, "jobs": a.jobs, "runs": len(tasks), "case_runs": ncase_runs,
-            "growth": getattr(a, "growth", None) or "ring",
-            "rows": nrows, "factorizations": sum(max(r["factorizations"], 0) for r in res),
-            "failures": len(fails) + len(extra), "sweep_seconds": round(wall, 3),
-            "cpu_seconds_in_runs": round(sum(r["seconds"] for r in res), 3),
-            "per_run": sorted([{"case": r["case"], "family": r["family"], "level": r["level"],
-                                "seconds": round(r["seconds"], 3), "rc": r["rc"],
-                                "factorizations": r["factorizations"]} for r in res],
-                              key=lambda x: (x["family"], x["level"]))}
-    with open(os.path.join(a.out, "run_info.json"), "w") as f:
-        json.dump(info, f, indent=1)
-        f.write("\n")
-    for r, why in fails:
-        print("sweep: FAILED %s %s level %s: %s" % (r["case"], r["family"], r["level"], why), file=sys.stderr)
-        if verbose or os.environ.get("CI"):
-            print("  command: %s" % r["cmd"], file=sys.stderr)
-    for case, fam, lev, why in extra:
-        print("sweep: FAILED %s %s level %s: %s" % (case, fam, lev, why), file=sys.stderr)
-    print("sweep: %d harness runs (%d cases x %d levels, one run per mesh), %d rows, %d failed, "
-          "M^Id factorized %d times, %.1f s wall on %d jobs" % (
-              len(tasks), len(cases), a.levels, nrows, len(fails) + len(extra), info["factorizations"],
-              wall, a.jobs), file=sys.stderr)
-    return 1 if (fails or extra) else 0
+    # Largest meshes first: the sweep's wall time is then close to total work / jobs.
+    tasks.sort(key=lambda t: (-os.path.getsize(t[1]), t[0]["name"]))
+    timings = a.timings or os.path.join(a.out, "timings")
+    engine = a.engine
+    batch = a.batch if a.batch is not None else 0   # 0: all cases of a mesh in one harness process
+    work = os.path.abspath(a.work or os.path.join("results", "tmp", "jobs",
+                                                  os.path.normpath(a.out).strip(os.sep).replace(os.sep, "_")))
+    shutil.rmtree(work, ignore_errors=True)
+    jobs = engines.plan_jobs(tasks, batch, work, a.harness, a.timeout)
+    for j in jobs:   # more harness options (--growth edge)
+        j["extra"] = ["--growth", a.growth] if getattr(a, "growth", None) else []
+    plan = {"out": os.path.abspath(a.out), "timings": os.path.abspath(timings), "levels": a.levels,
+            "growth": getattr(a, "growth", None), "runs": len(jobs), "case_runs": len(tasks), "ncases": len(cases), "njobs": a.jobs, "engine": engine, "t0": time.time(),
+            "cases": all_cases, "families": sorted(set(family_of(c) for c in cases if not c.get("error"))),
+            "extra": extra, "jobs": jobs, "work": work}
+    engines.write_plan(work, plan)
+    progress = engines.Progress(jobs, a.progress)
+    if engine == "local":
+        rc = engines.run_local(jobs, a.jobs, progress, harness_run)
+    elif engine == "parallel":
+        rc = engines.run_parallel(jobs, a.jobs, progress, work, a.sshloginfile)
+    else:
+        rc = engines.run_slurm(jobs, progress, work, os.path.join(work, "plan.json"), a.slurm_arg or [])
+    if rc == 2:
+        return 2
+    if engine == "slurm" and engines.merged_by_slurm(work):
+        with open(os.path.join(work, "merge.done")) as f:
+            summ = json.load(f)
+    else:
+        if engine == "slurm":
+            print("sweep: the Slurm merge job did not run (a job failed or was cancelled); merged here",
+                  file=sys.stderr)
+        summ = merge(plan)
+    for why in summ["failed"]:
+        print("sweep: FAILED %s" % why, file=sys.stderr)
+    if a.progress != "never" or summ["failed"]:
+        print("sweep: %d harness runs (%d cases x %d levels, %s), %d rows, %d failed, M^Id factorized %d "
+              "times, %.1f s wall on %d jobs (engine %s)" % (
+                  len(jobs), len(cases), a.levels, "one run per mesh" if batch == 0 else "%d cases per run" % batch,
+                  summ["rows"], len(summ["failed"]), summ["factorizations"], time.time() - plan["t0"], a.jobs,
+                  engine), file=sys.stderr)
+    return 1 if summ["failed"] else 0
+
+
+def merge(plan):
+    """The result tables from the job records of a plan (any engine). Every output is replaced
+    by rename only now, after all runs: an interrupted sweep leaves the previous files as they were."""
+    out, timings, res, missing = plan["out"], plan["timings"], [], []
+    for j in plan["jobs"]:
+        recs = engines.read_result(j)
+        if recs is None:
+            missing.append((j, "job %s did not finish (engine %s)" % (j["id"], plan["engine"])))
+            continue
+        res += recs
+    os.makedirs(out, exist_ok=True)
+    write_cases_tsv(plan["cases"], os.path.join(out, "cases.tsv"))
+    fails, header, nrows = collect(res, out, timings)
+    # a family with no rows left (all its runs failed) must not keep its old table
+    got = set(r["family"] for r in res if r["rc"] == 0)
+    for fam in set(plan["families"]) - got:
+        for d in (out, timings):
+            if os.path.exists(os.path.join(d, "%s.tsv" % fam)):
+                os.remove(os.path.join(d, "%s.tsv" % fam))
+    extra = [tuple(x) for x in plan["extra"]]
+    extra += [(c["name"], j["family"], j["level"], why) for j, why in missing for c in j["cases"]]
+    write_failures(fails, os.path.join(out, "failures.tsv"), extra)
+    wall = time.time() - plan["t0"]
+    nfac = sum(max(r.get("factorizations", -1), 0) for r in res)
+    info = {"levels": plan["levels"], "runs": plan["runs"], "case_runs": plan["case_runs"],
+            "growth": plan.get("growth") or "ring", "rows": nrows,
+            "factorizations": nfac, "failures": len(fails) + len(extra)}
+    tinfo = {"jobs": plan["njobs"], "engine": plan["engine"], "sweep_seconds": round(wall, 3),
+             "cpu_seconds_in_runs": round(sum(r["seconds"] for r in res), 3),
+             "per_run": sorted([{"case": r["case"], "family": r["family"], "level": r["level"],
+                                 "seconds": round(r["seconds"], 3), "rc": r["rc"], "host": r.get("host", "-"),
+                                 "factorizations": r.get("factorizations", -1),
+                                 "peak_rss_mb": round((r.get("peak_rss_kb") or 0) / 1024.0, 1)} for r in res],
+                               key=lambda x: (x["family"], x["level"], x["case"]))}
+    for d, doc in ((out, info), (timings, tinfo)):
+        os.makedirs(d, exist_ok=True)
+        with atomic_open(os.path.join(d, "run_info.json")) as f:
+            json.dump(doc, f, indent=1)
+            f.write("\n")
+    failed = ["%s %s level %s: %s%s" % (r["case"], r["family"], r["level"], why,
+                                       "\n  command: %s" % r["cmd"] if os.environ.get("CI") else "")
+              for r, why in fails]
+    failed += ["%s %s level %s: %s" % x for x in extra]
+    summ = {"rows": nrows, "failed": failed, "factorizations": nfac}
+    runtools.atomic_write(os.path.join(plan["work"], "merge.done"), json.dumps(summ) + "\n")
+    return summ
+
+
+def cmd_merge(a):
+    try:
+        with open(a.plan) as f:
+            plan = json.load(f)
+    except (OSError, ValueError) as ex:
+        print("sweep.py merge: %s: %s" % (a.plan, ex), file=sys.stderr)
+        return 2
+    summ = merge(plan)
+    print("sweep merge: %d rows, %d failed" % (summ["rows"], len(summ["failed"])), file=sys.stderr)
+    return 0
 
 
 # ---------------------------------------------------------------- Fig. 1 meshes
@@ -403,13 +536,13 @@ def cmd_fig1(a):
         if verbose:
             sys.stderr.write("fig1: |V| target %d -> h = %.6g gives |V| = %d (%d meshes tried, %.1fs)\n" % (
                 tg, h, nv, len(tried), time.time() - t0))
-    with open(os.path.join(a.out, "fig1_meshes.tsv"), "w") as f:
+    with atomic_open(os.path.join(a.out, "fig1_meshes.tsv")) as f:
         f.write("level\ttarget_nv\th_target\tnv\ttries\tmesh\n")
         for i, (tg, h, nv, path, nt) in enumerate(meshes):
             f.write("%d\t%d\t%.6g\t%d\t%d\t%s\n" % (i, tg, h, nv, nt, path))
     runner = Runner(a.harness, a.jobs, verbose, a.timeout)
     res = runner.run_all([([case], m[3], "fig1", i) for i, m in enumerate(meshes)])
-    fails, _, _ = collect(res, a.out)
+    fails, _, _ = collect(res, a.out, a.timings or os.path.join(a.out, "timings"))
     for r, why in fails:
         print("sweep.py fig1: FAILED level %s: %s" % (r["level"], why), file=sys.stderr)
     if fails:
@@ -435,7 +568,8 @@ def mesh_info(binary, path):
 
 
 MESH_COLUMNS = ["family", "level", "h_target", "nv", "ne", "nf", "euler", "boundary_loops", "h_mean",
-                "h_min", "h_max", "angle_min_deg", "angle_max_deg", "obtuse_fraction", "seconds", "mesh"]
+                "h_min", "h_max", "angle_min_deg", "angle_max_deg", "obtuse_fraction", "mesh"]
+MESH_TIMING_COLUMNS = ["family", "level", "nv", "seconds"]   # meshgen's wall time: timings/meshes.tsv
 
 
 def cmd_meshinfo(a):
@@ -472,21 +606,30 @@ def cmd_meshinfo(a):
                     r.setdefault(k, v)
                 r.setdefault("nv", r0["nv"])
                 rows.append(r)
-    with open(os.path.join(a.out, "meshes.tsv"), "w") as f:
-        f.write("\t".join(MESH_COLUMNS) + "\n")
-        for r in rows:
-            f.write("\t".join(str(r.get(c, "-")) or "-" for c in MESH_COLUMNS) + "\n")
+    timings = a.timings or os.path.join(a.out, "timings")
+    os.makedirs(timings, exist_ok=True)
+    for path, cols in ((os.path.join(a.out, "meshes.tsv"), MESH_COLUMNS),
+                       (os.path.join(timings, "meshes.tsv"), MESH_TIMING_COLUMNS)):
+        with atomic_open(path) as f:
+            f.write("\t".join(cols) + "\n")
+            for r in rows:
+                f.write("\t".join(str(r.get(c, "-")) or "-" for c in cols) + "\n")
     return 0
 
 
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     sub = ap.add_subparsers(dest="cmd", required=True)
+    pj = sub.add_parser("job")
+    pj.add_argument("spec")
+    pm = sub.add_parser("merge")
+    pm.add_argument("--plan", required=True)
     for name in ("run", "fig1", "cases", "meshinfo"):
         p = sub.add_parser(name)
         p.add_argument("--cases", default="cases", help="case directory (default cases)")
         if name == "cases":
             continue
+        p.add_argument("--timings", help="directory of the timing files (default OUT/timings)")
         if name == "meshinfo":
             p.add_argument("--out", required=True)
             p.add_argument("--meshes", default="meshes")
@@ -501,6 +644,17 @@ def main(argv=None):
                        help="seconds before one harness run counts as failed (default 900; 0 = none)")
         if name == "run":
             p.add_argument("--levels", type=int, default=4)
+            p.add_argument("--engine", choices=["local", "parallel", "slurm"], default="local",
+                           help="who runs the jobs (default local: a thread pool here)")
+            p.add_argument("--batch", type=int, help="cases per job (default 1; slurm: all cases of a family and level)")
+            p.add_argument("--work", help="job directory (default results/tmp/jobs/<out>)")
+            p.add_argument("--sshloginfile", help="parallel: GNU parallel's --sshloginfile (several machines)")
+            p.add_argument("--slurm-arg", action="append", metavar="ARG",
+                           help="slurm: extra sbatch argument (repeatable), e.g. --slurm-arg=--partition=short")
+            p.add_argument("--progress", choices=["auto", "always", "never"], default="auto",
+                           help="one line per finished job: always; auto = on a terminal every job, "
+                                "else at most every 10 s; never")
+            p.add_argument("--domains", help="only the cases of these domains (comma-separated, e.g. disk)")
             p.add_argument("--family-map", action="append", metavar="DOMAIN=FAMILY",
                            help="run the cases of DOMAIN on meshes/FAMILY instead (repeatable); "
                                 "only mapped domains are run")
@@ -511,6 +665,11 @@ def main(argv=None):
             p.add_argument("--case", default="cases/fig1-pink.ini")
             p.add_argument("--targets", default="173,609")
     a = ap.parse_args(argv)
+    runtools.on_signals()
+    if a.cmd == "job":
+        return engines.job_main(a.spec, harness_run)
+    if a.cmd == "merge":
+        return cmd_merge(a)
     if a.cmd == "cases":
         for c in read_cases(a.cases):
             print("\t".join([c["name"], c["domain"], c["color"], c["fig7"], c["file"], c.get("error", "")]))

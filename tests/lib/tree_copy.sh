@@ -1,0 +1,34 @@
+# tree_copy.sh (sourced): tree_copy DIR copies what ./run_all.sh --no-build needs (scripts, cases,
+# plots' gnuplot scripts, the committed results, run_all.sh) into DIR, with the built binaries
+# linked and the default meshes copied, so a test can run, interrupt or race the pipeline without
+# touching the real tree. Sets TREE=DIR. With CASES="name ..." only those case files are kept.
+tree_copy() {
+    TREE=$1
+    mkdir -p "$TREE/plots/apps" "$TREE/meshes" || return 1
+    cp -r run_all.sh scripts cases "$TREE/" || return 1
+    cp plots/*.gp "$TREE/plots/" 2>/dev/null
+    git ls-files results | while read -r f; do
+        mkdir -p "$TREE/$(dirname "$f")" && cp "$f" "$TREE/$f"; done
+    ln -s "$(pwd)/${BUILD:-build}" "$TREE/build"
+    for d in meshes/*; do [ -d "$d" ] && [ "$d" != meshes/apps ] && cp -r "$d" "$TREE/meshes/"; done
+    [ -f .gitignore ] && cp .gitignore "$TREE/"
+    # CASES="a b ...": keep only these case files (a smaller, faster pipeline)
+    if [ -n "${CASES:-}" ]; then
+        for f in "$TREE"/cases/*.ini; do
+            case " $CASES " in *" $(basename "$f" .ini) "*) ;; *) rm -f "$f" ;; esac
+        done
+    fi
+    return 0
+}
+# tree_sums DIR: md5 of every file under DIR/results except the uncommitted ones (timings, tmp,
+# gate.xml/md) -- the files a run must replace atomically or leave alone
+tree_sums() {
+    (cd "$1" && find results -type f ! -path 'results/timings/*' ! -path 'results/*/timings/*' \
+        ! -path 'results/tmp/*' ! -name gate.xml ! -name gate.md ! -name '*.vtk' ! -name '*.seg' \
+        ! -path 'results/apps/plotdata/*' | LC_ALL=C sort | xargs md5sum)
+}
+# tree_temps DIR: leftover temp files of an interrupted run
+tree_temps() {
+    (cd "$1" && find results meshes REPORT.md.tmp \( -name '.*.tmp.*' -o -name '*.new' -o -name '*.tmp' \
+        -o -path results/apps/tmp \) -print 2>/dev/null)
+}

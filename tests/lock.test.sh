@@ -1,0 +1,59 @@
+#!/bin/sh
+# lock.test.sh (issue 10 items 8 and 9): one run_all.sh per tree. While another run holds
+# results/tmp/run_all.lock a second run waits for it (message), or with --no-wait refuses (exit 2);
+# two runs started together after `rm -rf meshes` both succeed (the meshes are made once, renamed
+# into place). A FIFO in cases/ (also under --gate) does not block: it is refused as not a
+# regular file and the gate fails instead of hanging.
+set -u
+cd "$(dirname "$0")/.." || exit 1
+BUILD=${BUILD:-build}
+. tests/lib/tree_copy.sh
+fail() { echo "lock.test.sh: FAIL: $*"; exit 1; }
+[ -x "$BUILD/bin/harness" ] && [ -x "$BUILD/bin/meshgen" ] || { echo "lock.test.sh: SKIP: $BUILD/bin not built"; exit 0; }
+T=$(mktemp -d)
+HOLD=""
+trap '[ -n "$HOLD" ] && kill "$HOLD" 2>/dev/null; rm -rf "$T"' EXIT
+CASES="disk-blue concave-pink sphere-pink fig1-pink" tree_copy "$T/tree" || fail "cannot copy the tree"
+mkdir -p "$T/tree/results/tmp"
+R=$T/tree/run_all.sh
+
+# 1. lock held by another process: --no-wait refuses at once, the default waits
+flock "$T/tree/results/tmp/run_all.lock" sleep 3 & HOLD=$!
+sleep 0.5
+"$R" --no-build --no-wait --levels 1 > "$T/out" 2> "$T/err"; rc=$?
+[ "$rc" -eq 2 ] || { cat "$T/err"; fail "--no-wait with the lock held: exit status $rc, expected 2"; }
+grep -q "another run_all.sh is running in this tree" "$T/err" || { cat "$T/err"; fail "--no-wait: no message"; }
+start=$(date +%s)
+"$R" --no-build --levels 1 --no-fig1 --no-apps --no-ablation --no-bench > "$T/out" 2> "$T/err"; rc=$?
+waited=$(($(date +%s) - start))
+grep -q "waiting for it" "$T/err" || { cat "$T/err"; fail "no 'waiting' message while the lock was held"; }
+[ "$waited" -ge 2 ] || fail "did not wait for the lock (${waited}s)"
+[ "$rc" -eq 0 ] || { cat "$T/err"; fail "the waiting run failed ($rc)"; }
+wait "$HOLD"; HOLD=""
+echo "lock.test.sh: a held lock makes --no-wait refuse and a plain run wait (${waited}s)"
+
+# 2. two runs at once after rm -rf meshes: both succeed, each family meshed once
+rm -rf "$T/tree/meshes"
+"$R" --no-build --levels 2 --no-fig1 --no-apps --no-bench > "$T/a.out" 2> "$T/a.err" & A=$!
+"$R" --no-build --levels 2 --no-fig1 --no-apps --no-bench > "$T/b.out" 2> "$T/b.err" & B=$!
+wait "$A"; ra=$?
+wait "$B"; rb=$?
+[ "$ra" -eq 0 ] && [ "$rb" -eq 0 ] || { tail -5 "$T/a.err" "$T/b.err"; fail "two concurrent runs: exit status $ra and $rb"; }
+cat "$T/a.err" "$T/b.err" | grep -q "waiting for it" || fail "the second run did not wait"
+ls -d "$T/tree"/meshes/.*.tmp.* > /dev/null 2>&1 && fail "temp mesh directories left"
+for f in disk concave sphere disk-lloyd; do [ -s "$T/tree/meshes/$f/index.tsv" ] || fail "meshes/$f missing"; done
+echo "lock.test.sh: two concurrent runs after rm -rf meshes both passed"
+
+# 3. a FIFO in cases/ does not block sweep.py cases, gate.py --cases, or run_all.sh --gate
+mkfifo "$T/tree/cases/zz-fifo.ini" || fail "mkfifo"
+(cd "$T/tree" && timeout 20 python3 scripts/sweep.py cases) > "$T/out" 2>&1; rc=$?
+[ "$rc" -eq 0 ] || { cat "$T/out"; fail "sweep.py cases with a FIFO: exit status $rc (124 = blocked)"; }
+grep -q "zz-fifo.*not a regular file" "$T/out" || { cat "$T/out"; fail "the FIFO is not reported as not a regular file"; }
+(cd "$T/tree" && timeout 20 python3 scripts/gate.py --baseline results/baseline.tsv --cases cases --levels 3 --check-only) > "$T/out" 2>&1 ||
+    { cat "$T/out"; fail "gate.py --cases with a FIFO blocked or failed"; }
+timeout 120 "$R" --gate --no-build > "$T/out" 2> "$T/err"; rc=$?
+[ "$rc" -ne 124 ] || fail "run_all.sh --gate blocked on the FIFO in cases/"
+[ "$rc" -eq 1 ] || { tail "$T/out" "$T/err"; fail "run_all.sh --gate with a FIFO case: exit status $rc, expected 1 (the unreadable case fails the gate)"; }
+grep -q "run-failed *zz-fifo" "$T/out" || { tail -20 "$T/out"; fail "the FIFO case is not in the gate's regressions"; }
+echo "lock.test.sh: a FIFO in cases/ is refused, never opened"
+echo "lock.test.sh: ok"

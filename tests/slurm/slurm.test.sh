@@ -1,0 +1,66 @@
+#!/bin/sh
+# slurm.test.sh (make test-slurm; issue 12 items 1-2): the sweep through a REAL Slurm. Starts a
+# private one-node Slurm on this machine (tests/lib/slurm_local.sh: munged as user munge on a
+# private socket, slurmctld + slurmd as root, generated slurm.conf with private ports and all
+# state/spool/log/pid files in a temp dir, clients pointed at it with SLURM_CONF), runs a small
+# sweep (2 levels, all cases) with --engine slurm and with --engine parallel, and checks that the
+# merged tables are byte-identical to --engine local. Stops the daemons it started, by PID, on
+# exit. Needs root and the packages of scripts/deps.sh test (slurm-wlm, munge, parallel).
+set -u
+cd "$(dirname "$0")/../.." || exit 1
+BUILD=${BUILD:-build}
+PY=${PYTHON:-python3}
+fail() { echo "slurm.test.sh: FAIL: $*"; exit 1; }
+[ "$(id -u)" = 0 ] || fail "needs root (SlurmUser=root, munged as user munge)"
+./scripts/deps.sh test || fail "scripts/deps.sh test failed"
+[ -x "$BUILD/bin/harness" ] || fail "$BUILD/bin/harness not built (make all)"
+. tests/lib/slurm_local.sh
+T=$(mktemp -d /tmp/dt2-slurm.XXXXXX)
+trap 'slurm_stop; rm -rf "$T"' EXIT
+trap 'exit 130' INT
+trap 'exit 143' TERM
+chmod 755 "$T"
+start=$(date +%s)
+slurm_start "$T/slurm" || fail "could not start the local Slurm (logs: $T/slurm/log)"
+echo "slurm.test.sh: local Slurm up in $(($(date +%s) - start)) s (pids $SLURM_PIDS, SLURM_CONF=$SLURM_CONF)"
+
+sweep() {  # engine out [args]
+    e=$1 o=$2; shift 2
+    "$PY" scripts/sweep.py run --engine "$e" --out "$o" --levels 2 --jobs 2 --harness "$BUILD/bin/harness" \
+        --work "$T/work-$e" --progress always "$@" 2> "$T/$e.err"
+}
+[ -s meshes/disk/index.tsv ] && [ -s meshes/sphere/level1.off ] || ./run_all.sh --no-build --gate-levels 2 --update-baseline > /dev/null 2>&1 || true
+for f in disk concave sphere; do [ -s "meshes/$f/level1.off" ] || fail "meshes/$f/level1.off missing (./run_all.sh makes it)"; done
+t0=$(date +%s); sweep local "$T/local" || { cat "$T/local.err"; fail "--engine local failed"; }; tl=$(($(date +%s) - t0))
+t0=$(date +%s); sweep slurm "$T/slurm-out" || { cat "$T/slurm.err"; tail -n 5 "$T/slurm/log/"*.log; fail "--engine slurm failed"; }; ts=$(($(date +%s) - t0))
+grep -q "engine slurm" "$T/slurm.err" || fail "no engine slurm summary line"
+grep -q "merged here" "$T/slurm.err" && { cat "$T/slurm.err"; fail "the Slurm merge job did not run"; }
+ls "$T/work-slurm/slurm/"merge-*.log > /dev/null 2>&1 || fail "no merge job log"
+grep -q "^sbatch .*--array=0-" "$T/work-slurm/slurm/submit.log" || fail "no job array submitted"
+grep -q "^sbatch .*--dependency=afterok:" "$T/work-slurm/slurm/submit.log" || fail "no afterok merge job"
+grep -q -- "--mem=[0-9]*M .*--time=[0-9]*" "$T/work-slurm/slurm/submit.log" || fail "no per-array --mem/--time"
+njobs=$(ls "$T/work-slurm/out/" | wc -l)
+t0=$(date +%s); sweep parallel "$T/parallel" || { cat "$T/parallel.err"; fail "--engine parallel failed"; }; tp=$(($(date +%s) - t0))
+for e in slurm-out parallel; do
+    for f in disk concave sphere failures cases; do
+        cmp -s "$T/local/$f.tsv" "$T/$e/$f.tsv" || { diff "$T/local/$f.tsv" "$T/$e/$f.tsv" | head; fail "$e: $f.tsv differs from --engine local"; }
+    done
+    cmp -s "$T/local/run_info.json" "$T/$e/run_info.json" || fail "$e: run_info.json differs"
+done
+[ "$(tail -n +2 "$T/local/disk.tsv" | wc -l)" -gt 0 ] || fail "no rows"
+[ "$(wc -l < "$T/local/failures.tsv")" -eq 1 ] || fail "failed runs in the local sweep"
+# the runs really ran under Slurm: array task logs, SLURM_* hosts recorded per run
+ls "$T/work-slurm/slurm/"L*-*_*.log > /dev/null 2>&1 || fail "no array task logs"
+echo "slurm.test.sh: $njobs Slurm jobs; local ${tl}s, slurm ${ts}s, parallel ${tp}s: error tables byte-identical"
+
+# an interrupted slurm sweep cancels its jobs (scancel by job id) and leaves no temp files
+"$PY" scripts/sweep.py run --engine slurm --out "$T/int" --levels 2 --jobs 2 --harness "$BUILD/bin/harness" \
+    --work "$T/work-int" --progress never 2> "$T/int.err" & SP=$!
+i=0; until grep -q -- "-> " "$T/work-int/slurm/submit.log" 2>/dev/null; do i=$((i + 1)); [ $i -gt 300 ] && break; sleep 0.1; done
+sleep 1
+kill -TERM "$SP"; wait "$SP"; rc=$?
+[ "$rc" -eq 143 ] || { cat "$T/int.err"; fail "interrupted slurm sweep: exit status $rc, expected 143"; }
+i=0; while [ -n "$(squeue -h -o %i 2>/dev/null)" ]; do i=$((i + 1)); [ $i -gt 100 ] && fail "jobs left in the queue after the interrupt: $(squeue -h)"; sleep 0.2; done
+[ -e "$T/int/disk.tsv" ] && fail "the interrupted sweep wrote results"
+echo "slurm.test.sh: an interrupted --engine slurm cancels its jobs"
+echo "slurm.test.sh: ok ($(($(date +%s) - start)) s)"

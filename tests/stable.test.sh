@@ -1,0 +1,33 @@
+#!/bin/sh
+# stable.test.sh (issue 12 item 4): a rerun of unchanged code leaves the committed results
+# byte-identical. On a copy of the tree (tests/lib/tree_copy.sh) the pipeline runs twice
+# (./run_all.sh --no-build --levels 2 --no-bench: sweep, Fig. 1, ablation, applications, mesh
+# table, summary, plots, report); every file under results/ and plots/ except the uncommitted
+# timings must be the same after both runs, the committed tables must have no timing column, and
+# the timings must be in results/timings/.
+set -u
+cd "$(dirname "$0")/.." || exit 1
+BUILD=${BUILD:-build}
+. tests/lib/tree_copy.sh
+fail() { echo "stable.test.sh: FAIL: $*"; exit 1; }
+[ -x "$BUILD/bin/harness" ] && [ -x "$BUILD/bin/dt2-apps" ] || { echo "stable.test.sh: SKIP: $BUILD/bin not built"; exit 0; }
+T=$(mktemp -d)
+trap 'rm -rf "$T"' EXIT
+CASES="disk-blue concave-pink sphere-pink fig1-pink" tree_copy "$T/tree" || fail "cannot copy the tree"
+sums() { tree_sums "$T/tree"; (cd "$T/tree" && find plots -type f | LC_ALL=C sort | xargs md5sum); }
+for i in 1 2; do
+    (cd "$T/tree" && ./run_all.sh --no-build --levels 2 --no-bench) > "$T/out$i" 2>&1 ||
+        { tail -20 "$T/out$i"; fail "run $i failed"; }
+    sums > "$T/sums$i"
+done
+diff "$T/sums1" "$T/sums2" > "$T/diff" || { cat "$T/diff"; fail "a rerun of unchanged code changed these committed files"; }
+# no timing column in any committed table, and the timings where they belong
+bad=$(cd "$T/tree" && for f in $(find results -name '*.tsv' ! -path 'results/timings/*' ! -path 'results/tmp/*'); do
+    head -n 1 "$f" | tr '\t' '\n' | grep -q -E '^(t_|seconds$|run_seconds$|peak_rss)' && echo "$f"; done)
+[ -z "$bad" ] || fail "timing columns in committed tables: $bad"
+for f in results/timings/disk.tsv results/timings/run_info.json results/timings/meshes.tsv results/timings/apps/heat_iso.tsv; do
+    [ -s "$T/tree/$f" ] || fail "$f missing"
+done
+head -n 1 "$T/tree/results/timings/disk.tsv" | grep -q "t_solve.*peak_rss_mb" || fail "timings/disk.tsv lacks t_solve / peak_rss_mb"
+grep -q '"sweep_seconds"' "$T/tree/results/run_info.json" && fail "results/run_info.json carries a wall time"
+echo "stable.test.sh: two runs, $(wc -l < "$T/sums1") committed files byte-identical; timings only in results/timings/"
