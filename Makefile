@@ -49,7 +49,7 @@ MESHGEN  := $(if $(MG_SRC),$(BUILD)/bin/meshgen)
 ASAN     := $(BUILD)/asan
 ASAN_FL   = -O1 -g -fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined
 
-.PHONY: all deps lib shared tools test check sanitize bench gate clean peer install
+.PHONY: all deps lib shared tools test test-slurm check sanitize bench gate clean peer install
 all: $(LIB) $(TOOLS) $(HARNESS) $(APPS) $(MESHGEN)
 
 deps:
@@ -154,6 +154,12 @@ test:
 	@./scripts/deps.sh base test
 	@$(MAKE) --no-print-directory all $(TESTS) sanitize
 	@BUILD=$(BUILD) ./tests/run_tests.sh
+
+# The sweep through a real (private, local) Slurm and GNU parallel, compared with the local
+# engine (tests/slurm/slurm.test.sh; ~90 s, needs root): not in `make test`, run by .ci/run.
+test-slurm: all
+	@./scripts/deps.sh base test
+	@BUILD=$(BUILD) sh tests/slurm/slurm.test.sh
 
 bench: all
 	@BUILD=$(BUILD) ./scripts/bench.sh

@@ -19,6 +19,12 @@
 #          --no-bench (skip the stage benchmark build/bin/bench-cov; --full runs its 600k-edge mesh)
 #          --no-figures (skip scripts/figures.sh, the pictures of Figs. 1, 2, 3, 5)
 #          --no-wait (refuse, exit 2, instead of waiting when another run_all.sh holds the lock)
+#          --engine local|parallel|slurm (who runs the sweep's jobs: a thread pool here, GNU parallel,
+#          a Slurm job array; docs/nightly.md)   --sshloginfile FILE (parallel: several machines)
+#          --domains LIST (only the cases of these domains, e.g. disk; only their mesh families)
+#          --progress auto|always|never (one line per finished job with an ETA, and one per stage;
+#          auto: every job on a terminal, else at most one every 10 s)
+#          --quiet (for cron: no output at all unless something failed)
 # Outputs: every file is written to a temp file and renamed; timings (harness stage times, run wall
 # times, peak RSS, meshing and benchmark times) go to results/timings/ (not committed), never into
 # the committed error tables or results/baseline.tsv. --gate also writes results/gate.xml (JUnit)
@@ -32,7 +38,8 @@ cd "$(dirname "$0")" || exit 2
 
 MODE=sweep LEVELS="" FULL=0 JOBS="" GATE_LEVELS=3 FINEST=4 SLOPE_TOL=0.1 ERR_TOL=0.05
 NO_BUILD=0 NO_FIG1=0 NO_APPS=0 NO_BENCH=0 NO_ABLATION=0 NO_FIGURES=0 LOCK_WAIT=1
-usage() { sed -n '2,30p' "$0" | sed 's/^# \{0,1\}//'; exit "${1:-0}"; }
+ENGINE=local SSHLOGIN="" DOMAINS="" PROGRESS=auto QUIET=0
+usage() { awk 'NR > 1 && !/^#/ { exit } NR > 1' "$0" | sed 's/^# \{0,1\}//'; exit "${1:-0}"; }
 need() { [ $# -ge 2 ] && [ -n "$2" ] || { echo "run_all.sh: $1 needs a value" >&2; exit 2; }; }
 while [ $# -gt 0 ]; do
     case "$1" in
@@ -54,6 +61,13 @@ while [ $# -gt 0 ]; do
         --no-bench) NO_BENCH=1 ;;
         --no-figures) NO_FIGURES=1 ;;
         --no-wait) LOCK_WAIT=0 ;;
+        --engine) need "$@"; ENGINE=$2; shift ;;
+        --engine=*) ENGINE=${1#*=} ;;
+        --sshloginfile) need "$@"; SSHLOGIN=$2; shift ;;
+        --domains) need "$@"; DOMAINS=$2; shift ;;
+        --progress) need "$@"; PROGRESS=$2; shift ;;
+        --progress=*) PROGRESS=${1#*=} ;;
+        --quiet) QUIET=1 ;;
         -h|--help) usage 0 ;;
         *) echo "run_all.sh: unknown argument '$1' (see --help)" >&2; exit 2 ;;
     esac
@@ -66,22 +80,43 @@ isint "$JOBS" || { echo "run_all.sh: --jobs must be a positive integer" >&2; exi
 isint "$LEVELS" || { echo "run_all.sh: --levels must be a positive integer" >&2; exit 2; }
 isint "$GATE_LEVELS" 2 || { echo "run_all.sh: --gate-levels must be >= 2" >&2; exit 2; }
 isint "$FINEST" 2 || { echo "run_all.sh: --finest must be >= 2" >&2; exit 2; }
+case "$ENGINE" in local|parallel|slurm) ;; *) echo "run_all.sh: --engine must be local, parallel or slurm" >&2; exit 2 ;; esac
+case "$PROGRESS" in auto|always|never) ;; *) echo "run_all.sh: --progress must be auto, always or never" >&2; exit 2 ;; esac
+[ "$QUIET" = 1 ] && PROGRESS=never
+case "$MODE" in gate|baseline) [ -z "$DOMAINS" ] || { echo "run_all.sh: --domains restricts a sweep; the gate compares every case of the baseline" >&2; exit 2; } ;; esac
+[ -z "$SSHLOGIN" ] || [ "$ENGINE" = parallel ] || { echo "run_all.sh: --sshloginfile needs --engine parallel" >&2; exit 2; }
+[ -z "$SSHLOGIN" ] || [ -f "$SSHLOGIN" ] || { echo "run_all.sh: --sshloginfile $SSHLOGIN: not a file" >&2; exit 2; }
+case "$ENGINE" in
+    parallel) command -v parallel > /dev/null || { echo "run_all.sh: --engine parallel needs GNU parallel (scripts/deps.sh test)" >&2; exit 2; } ;;
+    slurm) command -v sbatch > /dev/null || { echo "run_all.sh: --engine slurm needs sbatch (Slurm client; scripts/deps.sh test)" >&2; exit 2; } ;;
+esac
 
 HARNESS=${HARNESS:-build/bin/harness}
 MESHGEN=${MESHGEN:-build/bin/meshgen}
 MESH_INFO=${MESH_INFO:-build/bin/mesh-info}
 PY=${PYTHON:-python3}
 FAMILIES="disk concave sphere"
+ABL_MAP="disk=disk-lloyd concave=concave-lloyd sphere=sphere-regular"
+if [ -n "$DOMAINS" ]; then   # only these domains' families (and their ablation families)
+    f="" m=""
+    for d in $(echo "$DOMAINS" | tr ',' ' '); do
+        case " $FAMILIES " in *" $d "*) f="$f $d" ;; *) echo "run_all.sh: --domains: unknown domain '$d' (disk concave sphere)" >&2; exit 2 ;; esac
+        for kv in $ABL_MAP; do [ "${kv%%=*}" = "$d" ] && m="$m $kv"; done
+    done
+    FAMILIES=${f# } ABL_MAP=${m# }
+fi
 # Fallback family definitions, used only when scripts/mkmeshes.sh is absent:
 # h_l = H0 / 2^l; about 100 vertices at level 0 up to about 100k at level 5 (sphere from ~200).
 H0_disk=0.3 H0_concave=0.3 H0_sphere=0.4 STYLE_sphere=irregular
 
 VERBOSE=0
 if [ -t 2 ]; then case "${CI:-}" in 1|true|TRUE|yes) ;; *) VERBOSE=1 ;; esac; fi
-say() { [ "$VERBOSE" = 1 ] && printf 'run_all: %s\n' "$*" >&2; return 0; }
+# one line per stage (also in CI logs) unless --progress never / --quiet
+say() { [ "$PROGRESS" != never ] && printf 'run_all: %s\n' "$*" >&2; return 0; }
 die() { printf 'run_all.sh: %s\n' "$*" >&2; exit 1; }
 now() { date +%s.%N; }
-since() { awk -v a="$1" -v b="$(now)" 'BEGIN { printf "%.1f", b - a }'; }
+since() { awk -v a="$1" -v b="$(now)" 'BEGIN { printf "%.2f", b - a }'; }
+add() { awk -v a="$1" -v b="$2" 'BEGIN { printf "%.2f", a + b }'; }
 T_START=$(now)
 # Runs go in parallel over the cores, so each run is single-threaded (OpenMP, OpenBLAS);
 # the benchmark below gets the whole machine back.
@@ -169,10 +204,19 @@ build() {
 # meshes/<family>/level<l>.off and meshes/<family>/index.tsv, remade when missing, short of
 # levels, or older than the meshgen binary.
 T_MESH=0
+# Meshes are cached by content: meshes/<family>/cache.key is a hash of the meshgen binary, the
+# meshing script (the family definitions) and the family name. A rerun, or a rebuilt but
+# identical meshgen, does not re-mesh; a changed meshgen or family definition does.
+MESH_KEY_BASE=""
+mesh_key() {  # family
+    [ -n "$MESH_KEY_BASE" ] || MESH_KEY_BASE=$( { sha256sum < "$MESHGEN" 2>/dev/null; cat scripts/mkmeshes.sh 2>/dev/null
+        eval "echo \${H0_$1:-} \${STYLE_$1:-}"; } | sha256sum | cut -d' ' -f1)
+    printf '%s %s\n' "$MESH_KEY_BASE" "$1" | sha256sum | cut -d' ' -f1
+}
 mesh_family_fresh() {  # family levels
     local d="meshes/$1" l
     [ -f "$d/index.tsv" ] || return 1
-    [ -x "$MESHGEN" ] && [ "$MESHGEN" -nt "$d/index.tsv" ] && return 1
+    [ "$(cat "$d/cache.key" 2>/dev/null)" = "$(mesh_key "$1")" ] || return 1
     [ "$(awk 'NR > 1 && NF > 1' "$d/index.tsv" | wc -l)" -ge "$2" ] || return 1
     for l in $(seq 0 $(($2 - 1))); do [ -s "$d/level$l.off" ] || return 1; done
     return 0
@@ -203,10 +247,11 @@ meshes() {  # levels [families, default $FAMILIES]
             # shellcheck disable=SC2086
             bg "$MESHGEN" "$fam" $args --levels "$1" --h0 "$h0" -o "$tmpd" >&2 || die "meshgen $fam failed"
         fi
+        mesh_key "$fam" > "$tmpd/cache.key" || die "meshes/$fam: cannot write cache.key"
         rm -rf "meshes/$fam" && mv "$tmpd" "meshes/$fam" || die "meshes/$fam: cannot move the new meshes into place"
         mesh_family_fresh "$fam" "$1" || die "meshes/$fam: levels 0..$(($1 - 1)) or index.tsv missing after meshing"
     done
-    T_MESH=$(since "$t0")
+    T_MESH=$(add "$T_MESH" "$(since "$t0")")   # every meshes call adds (gate, ablation)
 }
 
 # ------------------------------------------------------------------ sweeps
@@ -214,14 +259,38 @@ family_files() {  # dir -> the <family>.tsv files of the case domains
     local d
     for d in $("$PY" scripts/sweep.py cases | cut -f2 | sort -u); do printf '%s/%s.tsv ' "$1" "$d"; done
 }
-T_SWEEP=0 T_GATE=0
-sweep() {  # out levels
-    local t0 rc; t0=$(now)
+# stage_list SEP [UNIT]: every stage with a time, then "other" (the wall time no stage claims:
+# option checks, locking, family lists), so that the parts add up to the total
+stage_list() {
+    local sep=$1 unit=${2:-} out="" sum=0 kv n v tot
+    for kv in build:T_BUILD meshing:T_MESH sweep:T_SWEEP fig1:T_FIG1 ablation:T_ABL apps:T_APPS \
+              figures:T_FIGURES bench:T_BENCH tables:T_TABLES plots:T_PLOTS report:T_REPORT \
+              gate-sweep:T_GATE gate:T_GATECMP history:T_HISTORY fuzz:T_FUZZ; do
+        n=${kv%%:*}; eval "v=\${${kv#*:}:-0}"
+        [ "$(awk -v x="$v" 'BEGIN { print (x > 0) }')" = 1 ] || continue
+        if [ -n "$unit" ]; then out="$out${out:+$sep}$n $v$unit"; else out="$out${out:+$sep}$n=$v"; fi
+        sum=$(add "$sum" "$v")
+    done
+    tot=${T_TOTAL:-$(since "$T_START")}
+    v=$(awk -v t="$tot" -v s="$sum" 'BEGIN { d = t - s; printf "%.2f", d < 0 ? 0 : d }')
+    if [ "$unit" = "" ]; then out="$out${out:+$sep}other=$v${sep}total=$tot"; else out="$out${out:+$sep}other $v$unit"; fi
+    printf '%s' "$out"
+}
+T_FUZZ=0 T_SWEEP=0 T_GATE=0 T_ABL=0 T_FIG1=0 T_APPS=0 T_FIGURES=0 T_BENCH=0 T_TABLES=0 T_PLOTS=0 T_REPORT=0 T_GATECMP=0 T_HISTORY=0
+sweep() {  # out levels timings-dir [sweep.py options]
+    local t0 rc out=$1 lv=$2 tm=$3; t0=$(now)
     mkdir -p "$1"
     [ -x "$HARNESS" ] || die "$HARNESS not found (build the harness, or set HARNESS)"
-    bg "$PY" scripts/sweep.py run --out "$1" --levels "$2" --jobs "$JOBS" --harness "$HARNESS" --timings "$3"
+    shift 3
+    # shellcheck disable=SC2086
+    bg "$PY" scripts/sweep.py run --out "$out" --levels "$lv" --jobs "$JOBS" --harness "$HARNESS" --timings "$tm" \
+        --engine "$ENGINE" --progress "$PROGRESS" ${SSHLOGIN:+--sshloginfile "$SSHLOGIN"} ${DOMAINS:+--domains "$DOMAINS"} "$@"
     rc=$?
-    if [ "$1" = results ]; then T_SWEEP=$(since "$t0"); else T_GATE=$(since "$t0"); fi
+    case "$out" in
+        results) T_SWEEP=$(add "$T_SWEEP" "$(since "$t0")") ;;
+        results/ablation) T_ABL=$(add "$T_ABL" "$(since "$t0")") ;;
+        *) T_GATE=$(add "$T_GATE" "$(since "$t0")") ;;
+    esac
     return $rc
 }
 
@@ -230,25 +299,25 @@ full_sweep() {
     build; meshes "$LEVELS"
     sweep results "$LEVELS" results/timings || rc=1
     t0=$(now)
-    if [ "$NO_FIG1" = 0 ] && [ -f cases/fig1-pink.ini ]; then
+    if [ "$NO_FIG1" = 0 ] && [ -f cases/fig1-pink.ini ] && case " $FAMILIES " in *" concave "*) true ;; *) false ;; esac; then
         say "Fig. 1: concave meshes near |V| = 173 and 609"
         bg "$PY" scripts/sweep.py fig1 --out results --timings results/timings/fig1 --jobs "$JOBS" --harness "$HARNESS" --meshgen "$MESHGEN" || rc=1
     else
         rm -f results/fig1.tsv results/fig1_meshes.tsv results/fig1_failures.tsv  # no stale Fig. 1 numbers
     fi
     T_FIG1=$(since "$t0")
-    t0=$(now)
-    if [ "$NO_ABLATION" = 0 ]; then
+    if [ "$NO_ABLATION" = 0 ] && [ -n "$ABL_MAP" ]; then
         # the same cases on smoother meshes (4 levels; 5 with --full: Lloyd's level 5 takes ~70 s)
-        local abl=4 tm=$T_MESH
+        local abl=4 kv fams="" maps=""
+        for kv in $ABL_MAP; do fams="$fams ${kv#*=}"; maps="$maps --family-map $kv"; done
         [ "$FULL" = 1 ] && abl=5
         [ "$LEVELS" -lt "$abl" ] && abl=$LEVELS
         say "ablation: Lloyd-smoothed disk and concave, icosahedral sphere ($abl levels)"
-        meshes "$abl" "disk-lloyd concave-lloyd sphere-regular"
-        T_MESH=$tm
-        bg "$PY" scripts/sweep.py run --out results/ablation --timings results/timings/ablation --levels "$abl" --jobs "$JOBS" --harness "$HARNESS" \
-            --family-map disk=disk-lloyd --family-map concave=concave-lloyd --family-map sphere=sphere-regular || rc=1
+        meshes "$abl" "$fams"
+        # shellcheck disable=SC2086
+        sweep results/ablation "$abl" results/timings/ablation $maps || rc=1
     fi
+    local t1; t1=$(now)
     if [ "$FULL" = 1 ] && [ "$NO_ABLATION" = 0 ]; then
         # claim 2 under the other boundary patch rule (growth by edge-adjacent faces, docs/tensors.md):
         # the planar cases again with harness --growth edge; scripts/growth.py pairs them with the sweep
@@ -268,7 +337,7 @@ full_sweep() {
         rm -rf results/growth-edge results/growth-edge-lattice  # no stale pairing with a sweep of other levels
     fi
     "$PY" scripts/growth.py --results results || rc=1
-    T_ABL=$(since "$t0")
+    T_ABL=$(add "$T_ABL" "$(since "$t1")")
     t0=$(now)
     if [ "$NO_APPS" = 0 ]; then
         say "applications: scripts/apps.sh"
@@ -295,6 +364,7 @@ full_sweep() {
             { cat results/tmp/bench.log >&2; echo "run_all.sh: bench-cov failed" >&2; rc=1; }
     fi
     T_BENCH=$(since "$t0")
+    t0=$(now)   # tables: the FEniCSx peer check (--full), mesh table, summary, regions
     if [ "$FULL" = 1 ]; then  # FEniCSx peer check of M^Id and Delta^sigma (Debian's python, dolfinx)
         say "peer check: scripts/peer_fenicsx.py"
         set -- disk=meshes/disk/level2.off concave=meshes/concave/level2.off sphere=meshes/sphere/level2.off
@@ -309,6 +379,7 @@ full_sweep() {
         mv results/tmp/summary.tsv.new results/summary.tsv && mv results/tmp/summary.json.new results/summary.json || rc=1
     else rc=1; fi
     bg "$PY" scripts/regions.py --results results --finest "$FINEST" || rc=1  # where the error lives (docs/metrics.md)
+    T_TABLES=$(since "$t0")
     t0=$(now)
     say "plots"
     gnuplot plots/fig7.gp || rc=1
@@ -321,9 +392,10 @@ full_sweep() {
     fi
     T_PLOTS=$(since "$t0")
     say "REPORT.md"
-    "$PY" scripts/report.py --results results --finest "$FINEST" --out REPORT.md \
-        --timing "build=$T_BUILD,meshing=$T_MESH,sweep=$T_SWEEP,fig1=$T_FIG1,ablation=$T_ABL,apps=$T_APPS,figures=$T_FIGURES,bench=$T_BENCH,plots=$T_PLOTS,total=$(since "$T_START")" \
-        --jobs "$JOBS" --levels "$LEVELS" || rc=1
+    t0=$(now)
+    bg "$PY" scripts/report.py --results results --finest "$FINEST" --out REPORT.md \
+        --timing "$(stage_list ,)" --jobs "$JOBS" --levels "$LEVELS" || rc=1
+    T_REPORT=$(since "$t0")
     if [ -f results/regularity.tsv ]; then gnuplot plots/regularity.gp || rc=1; fi
     return $rc
 }
@@ -341,11 +413,14 @@ run_gate() {
     # shellcheck disable=SC2046
     "$PY" scripts/gate.py $(GATE_ARGS) --check-only > /dev/null || return 2
     gate_sweep
-    local rc
+    local rc t0; t0=$(now)
+    # --quiet: the gate's tables only when it fails
     # shellcheck disable=SC2046
     bg "$PY" scripts/gate.py $(GATE_ARGS) --failures results/tmp/gate/failures.tsv \
-        --junit results/gate.xml --summary-md results/gate.md $(family_files results/tmp/gate)
+        --junit results/gate.xml --summary-md results/gate.md $(family_files results/tmp/gate) > results/tmp/gate.log
     rc=$?
+    T_GATECMP=$(since "$t0")
+    if [ "$QUIET" = 0 ] || [ "$rc" -ne 0 ]; then cat results/tmp/gate.log; fi
     say "gate: JUnit results/gate.xml, summary results/gate.md"
     return $rc
 }
@@ -379,16 +454,35 @@ case "$MODE" in
         run_gate || rc=1
         # append to a copy, then rename: an interrupt cannot leave a half-appended history
         cp results/history.tsv results/tmp/history.tsv.new 2>/dev/null || rm -f results/tmp/history.tsv.new
+        t0=$(now)
+        # errors exact against last night, timings against the run-to-run spread of the history
+        # (scripts/history.py); tonight's timings join results/history_timings.tsv
+        bg "$PY" scripts/history.py check --summary results/summary.json --history results/history.tsv \
+            --timings results/timings/run_info.json --timing-history results/history_timings.tsv \
+            --append --date "$(date -u +%Y-%m-%dT%H:%M:%S)" --commit "$(git rev-parse --short HEAD 2>/dev/null || echo -)" \
+            --out results/tmp/history_flags.txt > /dev/null || rc=1
+        [ "$QUIET" = 1 ] && ! grep -q FLAG results/tmp/history_flags.txt || cat results/tmp/history_flags.txt >&2
         if bg "$PY" scripts/rates.py history --summary results/summary.json --out results/tmp/history.tsv.new; then
             mv results/tmp/history.tsv.new results/history.tsv || rc=1
         else rc=1; fi
         gnuplot plots/history.gp || rc=1
+        T_HISTORY=$(since "$t0")
+        # the fuzzers' long pass (issue 10): 10^6 runs per target, when the tree has them
+        if grep -q '^fuzz-nightly:' Makefile 2>/dev/null; then
+            t0=$(now)
+            say "fuzzing: make fuzz-nightly"
+            bg make --no-print-directory fuzz-nightly > results/tmp/fuzz.log 2>&1 ||
+                { tail -20 results/tmp/fuzz.log >&2; echo "run_all.sh: make fuzz-nightly failed (log: results/tmp/fuzz.log)" >&2; rc=1; }
+            T_FUZZ=$(since "$t0")
+        fi
         ;;
 esac
+T_TOTAL=$(since "$T_START")
 case "$MODE" in
-    sweep) what="sweep ${T_SWEEP}s (levels 0..$((LEVELS - 1)))" ;;
-    gate|baseline) what="gate sweep ${T_GATE}s (levels 0..$((GATE_LEVELS - 1)))" ;;
-    nightly) what="sweep ${T_SWEEP}s (levels 0..$((LEVELS - 1))), gate sweep ${T_GATE}s" ;;
+    sweep|nightly) what=" (levels 0..$((LEVELS - 1)))" ;;
+    *) what=" (gate levels 0..$((GATE_LEVELS - 1)))" ;;
 esac
-echo "run_all: $MODE, jobs $JOBS: build ${T_BUILD}s, meshing ${T_MESH}s, $what, total wall time $(since "$T_START") s$([ $rc -ne 0 ] && echo ' (FAILED)')"
+if [ "$QUIET" = 0 ] || [ "$rc" -ne 0 ]; then
+    echo "run_all: $MODE$what, jobs $JOBS, engine $ENGINE: $(stage_list ' + ' s) = total $T_TOTAL s$([ $rc -ne 0 ] && echo ' (FAILED)')"
+fi
 exit $rc

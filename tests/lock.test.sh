@@ -12,30 +12,40 @@ fail() { echo "lock.test.sh: FAIL: $*"; exit 1; }
 [ -x "$BUILD/bin/harness" ] && [ -x "$BUILD/bin/meshgen" ] || { echo "lock.test.sh: SKIP: $BUILD/bin not built"; exit 0; }
 T=$(mktemp -d)
 HOLD=""
-trap '[ -n "$HOLD" ] && kill "$HOLD" 2>/dev/null; rm -rf "$T"' EXIT
+trap '[ -n "$HOLD" ] && touch "$T/release" && wait "$HOLD"; rm -rf "$T"' EXIT
 CASES="disk-blue concave-pink sphere-pink fig1-pink" tree_copy "$T/tree" || fail "cannot copy the tree"
 mkdir -p "$T/tree/results/tmp"
 R=$T/tree/run_all.sh
 
 # 1. lock held by another process: --no-wait refuses at once, the default waits
-flock "$T/tree/results/tmp/run_all.lock" sleep 3 & HOLD=$!
-sleep 0.5
+# the holder keeps the lock until we create $T/release
+flock "$T/tree/results/tmp/run_all.lock" sh -c 'while [ ! -e "$1" ]; do sleep 0.1; done' sh "$T/release" & HOLD=$!
+i=0; while flock -n "$T/tree/results/tmp/run_all.lock" true; do i=$((i + 1)); [ $i -gt 100 ] && fail "holder did not take the lock"; sleep 0.1; done
 "$R" --no-build --no-wait --levels 1 > "$T/out" 2> "$T/err"; rc=$?
 [ "$rc" -eq 2 ] || { cat "$T/err"; fail "--no-wait with the lock held: exit status $rc, expected 2"; }
 grep -q "another run_all.sh is running in this tree" "$T/err" || { cat "$T/err"; fail "--no-wait: no message"; }
-start=$(date +%s)
-"$R" --no-build --levels 1 --no-fig1 --no-apps --no-ablation --no-bench > "$T/out" 2> "$T/err"; rc=$?
-waited=$(($(date +%s) - start))
-grep -q "waiting for it" "$T/err" || { cat "$T/err"; fail "no 'waiting' message while the lock was held"; }
-[ "$waited" -ge 2 ] || fail "did not wait for the lock (${waited}s)"
+"$R" --no-build --levels 1 --no-fig1 --no-apps --no-ablation --no-bench --no-figures > "$T/out" 2> "$T/err" & W=$!
+i=0; until grep -q "waiting for it" "$T/err" 2>/dev/null; do
+    i=$((i + 1)); [ $i -gt 600 ] && { touch "$T/release"; cat "$T/err"; fail "no 'waiting' message while the lock was held"; }; sleep 0.1
+done
+sleep 1
+kill -0 "$W" 2>/dev/null || fail "the second run did not wait for the lock"
+grep -q "sweep:" "$T/err" && fail "the second run swept while the lock was held"
+touch "$T/release"
+wait "$W"; rc=$?
 [ "$rc" -eq 0 ] || { cat "$T/err"; fail "the waiting run failed ($rc)"; }
 wait "$HOLD"; HOLD=""
-echo "lock.test.sh: a held lock makes --no-wait refuse and a plain run wait (${waited}s)"
+last=$(tail -n 1 "$T/out")
+sum_ok "$last" || { echo "$last"; fail "the summary line's stages do not add up to the total"; }
+"$R" --no-build --levels 1 --no-fig1 --no-apps --no-ablation --no-bench --no-figures --quiet > "$T/out" 2>&1 ||
+    { cat "$T/out"; fail "--quiet run failed"; }
+[ -s "$T/out" ] && { cat "$T/out"; fail "--quiet printed something on success"; }
+echo "lock.test.sh: a held lock makes --no-wait refuse and a plain run wait"
 
 # 2. two runs at once after rm -rf meshes: both succeed, each family meshed once
 rm -rf "$T/tree/meshes"
-"$R" --no-build --levels 2 --no-fig1 --no-apps --no-bench > "$T/a.out" 2> "$T/a.err" & A=$!
-"$R" --no-build --levels 2 --no-fig1 --no-apps --no-bench > "$T/b.out" 2> "$T/b.err" & B=$!
+"$R" --no-build --levels 2 --no-fig1 --no-apps --no-bench --no-figures > "$T/a.out" 2> "$T/a.err" & A=$!
+"$R" --no-build --levels 2 --no-fig1 --no-apps --no-bench --no-figures > "$T/b.out" 2> "$T/b.err" & B=$!
 wait "$A"; ra=$?
 wait "$B"; rb=$?
 [ "$ra" -eq 0 ] && [ "$rb" -eq 0 ] || { tail -5 "$T/a.err" "$T/b.err"; fail "two concurrent runs: exit status $ra and $rb"; }

@@ -13,7 +13,7 @@ fail() { echo "stable.test.sh: FAIL: $*"; exit 1; }
 [ -x "$BUILD/bin/harness" ] && [ -x "$BUILD/bin/dt2-apps" ] || { echo "stable.test.sh: SKIP: $BUILD/bin not built"; exit 0; }
 T=$(mktemp -d)
 trap 'rm -rf "$T"' EXIT
-CASES="disk-blue concave-pink sphere-pink fig1-pink" tree_copy "$T/tree" || fail "cannot copy the tree"
+CASES="disk-blue concave-pink sphere-pink fig1-pink fig2-sphere" tree_copy "$T/tree" || fail "cannot copy the tree"
 sums() { tree_sums "$T/tree"; (cd "$T/tree" && find plots -type f | LC_ALL=C sort | xargs md5sum); }
 for i in 1 2; do
     (cd "$T/tree" && ./run_all.sh --no-build --levels 2 --no-bench) > "$T/out$i" 2>&1 ||

@@ -1,0 +1,71 @@
+#!/usr/bin/env python3
+"""scale.py: the wall time and peak memory per level of a sweep, as a table (python3 stdlib only).
+
+  scale.py --results DIR [--families disk,...] --out results/scale.tsv [--note TEXT]
+
+Reads what a run of ./run_all.sh left in DIR: timings/run_info.json (per harness process: family,
+level, wall seconds, peak RSS from wait4), timings/meshes.tsv (meshgen's seconds per level) and
+meshes.tsv (|V|, |E|). Writes one row per family and level:
+  family level nv ne cases mesh_seconds run_seconds peak_rss_mb jobs engine host
+where run_seconds / peak_rss_mb are those of the one harness process that ran every case of
+that (family, level) on the mesh (all variants), and mesh_seconds is meshgen's time for that
+level. The output is written to a temp file and renamed.
+"""
+import argparse
+import csv
+import json
+import os
+import sys
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import runtools  # noqa: E402
+
+COLS = ["family", "level", "nv", "ne", "cases", "mesh_seconds", "run_seconds", "peak_rss_mb", "jobs",
+        "engine", "host"]
+
+
+def read_tsv(path):
+    if not os.path.exists(path):
+        return []
+    with open(path, newline="") as f:
+        return list(csv.DictReader(f, delimiter="\t"))
+
+
+def main(argv=None):
+    ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    ap.add_argument("--results", required=True)
+    ap.add_argument("--families")
+    ap.add_argument("--out", required=True)
+    a = ap.parse_args(argv)
+    ip = os.path.join(a.results, "timings", "run_info.json")
+    try:
+        with open(ip) as f:
+            info = json.load(f)
+    except (OSError, ValueError) as ex:
+        print("scale.py: %s: %s" % (ip, ex), file=sys.stderr)
+        return 2
+    fams = set(a.families.split(",")) if a.families else None
+    mesh = {(r["family"], r["level"]): r for r in read_tsv(os.path.join(a.results, "meshes.tsv"))}
+    msec = {(r["family"], r["level"]): r.get("seconds", "-")
+            for r in read_tsv(os.path.join(a.results, "timings", "meshes.tsv"))}
+    rows = []
+    for r in info.get("per_run", []):
+        if fams and r["family"] not in fams:
+            continue
+        k = (r["family"], str(r["level"]))
+        m = mesh.get(k, {})
+        rows.append([r["family"], str(r["level"]), m.get("nv", "-"), m.get("ne", "-"),
+                     str(len(r["case"].split(","))), msec.get(k, "-"), "%.2f" % r["seconds"],
+                     "%.1f" % r.get("peak_rss_mb", 0), str(info.get("jobs", "-")), info.get("engine", "-"),
+                     r.get("host", "-")])
+    if not rows:
+        print("scale.py: no runs%s in %s" % (" of " + a.families if a.families else "", ip), file=sys.stderr)
+        return 1
+    rows.sort(key=lambda x: (x[0], int(x[1])))
+    runtools.atomic_write(a.out, "\t".join(COLS) + "\n" + "".join("\t".join(x) + "\n" for x in rows))
+    return 0
+
+
+if __name__ == "__main__":
+    runtools.on_signals()
+    sys.exit(main())

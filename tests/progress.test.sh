@@ -1,0 +1,72 @@
+#!/bin/sh
+# progress.test.sh (issue 12 items 1 and 6): sweep.py with a stand-in harness (a shell script in
+# a temp dir, 2 cases x 2 families x 3 levels = 6 jobs). With stderr not a terminal:
+# --progress always prints one line per finished job with counts and an ETA, auto at most one
+# every 10 s plus the last, never none (and no summary line when nothing failed). --engine
+# parallel (GNU parallel) gives tables byte-identical to --engine local.
+set -u
+cd "$(dirname "$0")/.." || exit 1
+PY=${PYTHON:-python3}
+T=$(mktemp -d)
+trap 'rm -rf "$T"' EXIT
+fail() { echo "progress.test.sh: FAIL: $*"; exit 1; }
+mkdir -p "$T/cases" "$T/meshes/disk" "$T/meshes/sphere"
+for c in a b; do for d in disk sphere; do
+    printf '[case]\nname = %s-%s\ndomain = %s\nlabel = %s\ncolor = blue\nfig7 = yes\n' "$d" "$c" "$d" "$c" > "$T/cases/$d-$c.ini"
+done; done
+for d in disk sphere; do for l in 0 1 2; do printf 'OFF\n%d 1 0\n' $((100 << (2 * l))) > "$T/meshes/$d/level$l.off"; done; done
+cat > "$T/harness" <<'SH'
+#!/bin/sh
+cs=""
+while [ $# -gt 0 ]; do case "$1" in --case) cs="$cs $2"; shift ;; --mesh) m=$2; shift ;; --family) f=$2; shift ;; --level) l=$2; shift ;; esac; shift; done
+nv=$(sed -n 2p "$m" | cut -d' ' -f1)
+printf 'case\tfamily\tlevel\tvariant\tnv\tne\tnf\th_mean\terr_mass\terr_l2\terr_edge_l2\terr_edge_max\tt_load\tt_patches\tt_assembly\tt_factor\tt_solve\tngrown\n'
+for c in $cs; do name=$(sed -n 's/^name *= *//p' "$c"); for v in full mean oracle; do
+    awk -v n="$name" -v f="$f" -v l="$l" -v v="$v" -v nv="$nv" -v r="$(od -An -N2 -tu2 /dev/urandom)" 'BEGIN { h = 2 / sqrt(nv); e = 0.3 * h;
+        printf "%s\t%s\t%s\t%s\t%d\t%d\t%d\t%.6e\t%.6e\t%.6e\t%.6e\t%.6e\t%g\t1e-3\t1e-3\t1e-3\t1e-3\t0\n", n, f, l, v, nv, 3 * nv, 2 * nv, h, e, e, e, e, r * 1e-6 }'
+done; done
+sleep 0.05
+echo "harness: summary: mesh $m: factorized 1 time(s) (0.001 s)" >&2
+SH
+chmod +x "$T/harness"
+sw() {  # out progress [args]: stderr to $T/err (a file: not a terminal)
+    o=$1 p=$2; shift 2
+    "$PY" scripts/sweep.py run --cases "$T/cases" --meshes "$T/meshes" --harness "$T/harness" --levels 3 --jobs 2 \
+        --out "$T/$o" --work "$T/work-$o" --progress "$p" "$@" 2> "$T/err" || { cat "$T/err"; fail "sweep $o failed"; }
+}
+sw always always
+n=$(grep -c '^sweep: \[[0-9]*/6 jobs\] .* done; elapsed [0-9.]*s, ETA [0-9?]*s' "$T/err")
+[ "$n" -eq 6 ] || { cat "$T/err"; fail "--progress always: $n job lines, expected 6"; }
+grep -q '^sweep: \[6/6 jobs\]' "$T/err" || fail "no last job line"
+grep -q '^sweep: 6 harness runs' "$T/err" || fail "no summary line"
+sw auto auto
+n=$(grep -c '^sweep: \[' "$T/err")
+[ "$n" -ge 1 ] && [ "$n" -lt 6 ] || { cat "$T/err"; fail "--progress auto off a terminal: $n lines, expected 1..5"; }
+grep -q '^sweep: \[6/6 jobs\]' "$T/err" || fail "--progress auto: no last job line"
+sw never never
+[ -s "$T/err" ] && { cat "$T/err"; fail "--progress never printed something"; }
+# the error tables: identical for every run and engine (the timing columns are elsewhere)
+if command -v parallel > /dev/null; then
+    sw par always --engine parallel
+    grep -q "engine parallel" "$T/err" || fail "no engine parallel summary"
+    engines="always auto never par"
+else
+    echo "progress.test.sh: SKIP --engine parallel: GNU parallel not installed (scripts/deps.sh test)"
+    engines="always auto never"
+fi
+for e in $engines; do
+    for f in disk.tsv sphere.tsv failures.tsv cases.tsv run_info.json; do
+        cmp -s "$T/always/$f" "$T/$e/$f" || { diff "$T/always/$f" "$T/$e/$f" | head -5; fail "$e: $f differs"; }
+    done
+    head -n 1 "$T/$e/disk.tsv" | grep -q t_load && fail "$e: timing column in disk.tsv"
+    head -n 1 "$T/$e/timings/disk.tsv" | grep -q "t_load.*run_seconds.*peak_rss_mb" || fail "$e: timings/disk.tsv"
+done
+cmp -s "$T/always/timings/disk.tsv" "$T/auto/timings/disk.tsv" && fail "the random t_load did not reach the timings file"
+echo "progress.test.sh: progress lines ok; local and parallel tables byte-identical"
+
+# run_all.sh's summary line: the stages add up to the total (sum_ok: tests/lib/tree_copy.sh;
+# lock.test.sh checks it on real runs)
+. tests/lib/tree_copy.sh
+sum_ok "run_all: sweep (levels 0..3), jobs 2, engine local: build 1.20 s + meshing 0.40 s + other 0.10 s = total 1.70 s" || fail "sum_ok rejects a good line"
+sum_ok "run_all: sweep (levels 0..3), jobs 2, engine local: build 1.20 s + meshing 0.40 s + other 0.10 s = total 2.70 s" && fail "sum_ok accepts a bad line"
+echo "progress.test.sh: ok"
