@@ -483,6 +483,6 @@ case "$MODE" in
     *) what=" (gate levels 0..$((GATE_LEVELS - 1)))" ;;
 esac
 if [ "$QUIET" = 0 ] || [ "$rc" -ne 0 ]; then
-    echo "run_all: $MODE$what, jobs $JOBS, engine $ENGINE: $(stage_list ' + ' s) = total $T_TOTAL s$([ $rc -ne 0 ] && echo ' (FAILED)')"
+    echo "run_all: $MODE$what, jobs $JOBS, engine $ENGINE: $(stage_list ' + ' ' s') = total $T_TOTAL s$([ $rc -ne 0 ] && echo ' (FAILED)')"
 fi
 exit $rc
