@@ -47,11 +47,20 @@ def plan_jobs(tasks, batch, work, harness, timeout):
     for fam, lev, m, cs in specs:
         jid = "job-%04d" % len(jobs)
         jobs.append({"id": jid, "family": fam, "level": lev, "mesh": os.path.abspath(m),
-                     "nv": mesh_nv(m), "harness": os.path.abspath(harness), "timeout": timeout,
+                     "nv": mesh_nv(m), "harness": os.path.abspath(harness),
+                     "timeout": job_timeout(timeout, mesh_nv(m), len(cs)),
                      "cases": [{"name": c["name"], "file": os.path.abspath(c["file"])} for c in cs],
                      "spec": os.path.join(work, jid + ".json"),
                      "result": os.path.join(work, "out", jid + ".json")})
     return jobs
+
+
+def job_timeout(timeout, nv, ncases):
+    """None (no limit) for timeout 0; the given seconds; or, when not given, 900 s + 2 ms per
+    vertex and case (about 20x a harness run's time on one core)."""
+    if timeout is None:
+        return 900.0 + 2e-3 * nv * ncases
+    return timeout if timeout > 0 else None
 
 
 def mesh_nv(path):

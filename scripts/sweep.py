@@ -540,7 +540,7 @@ def cmd_fig1(a):
         f.write("level\ttarget_nv\th_target\tnv\ttries\tmesh\n")
         for i, (tg, h, nv, path, nt) in enumerate(meshes):
             f.write("%d\t%d\t%.6g\t%d\t%d\t%s\n" % (i, tg, h, nv, nt, path))
-    runner = Runner(a.harness, a.jobs, verbose, a.timeout)
+    runner = Runner(a.harness, a.jobs, verbose, 900.0 if a.timeout is None else a.timeout)
     res = runner.run_all([([case], m[3], "fig1", i) for i, m in enumerate(meshes)])
     fails, _, _ = collect(res, a.out, a.timings or os.path.join(a.out, "timings"))
     for r, why in fails:
@@ -640,8 +640,9 @@ def main(argv=None):
         p.add_argument("--meshes", default="meshes")
         p.add_argument("--harness", default="build/bin/harness")
         p.add_argument("--jobs", type=int, default=os.cpu_count() or 1)
-        p.add_argument("--timeout", type=float, default=900.0,
-                       help="seconds before one harness run counts as failed (default 900; 0 = none)")
+        p.add_argument("--timeout", type=float, default=None,
+                       help="seconds before one harness run counts as failed (0 = none; default: "
+                            "900 + 2 ms per vertex and case of the run, so level 7-8 meshes are not cut off)")
         if name == "run":
             p.add_argument("--levels", type=int, default=4)
             p.add_argument("--engine", choices=["local", "parallel", "slurm"], default="local",
