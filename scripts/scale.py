@@ -6,10 +6,11 @@
 Reads what a run of ./run_all.sh left in DIR: timings/run_info.json (per harness process: family,
 level, wall seconds, peak RSS from wait4), timings/meshes.tsv (meshgen's seconds per level) and
 meshes.tsv (|V|, |E|). Writes one row per family and level:
-  family level nv ne cases mesh_seconds run_seconds peak_rss_mb jobs engine host
+  family level nv ne cases mesh_seconds run_seconds peak_rss_mb status jobs engine host
 where run_seconds / peak_rss_mb are those of the one harness process that ran every case of
 that (family, level) on the mesh (all variants), and mesh_seconds is meshgen's time for that
-level. The output is written to a temp file and renamed.
+level; status is ok, or killed-at-timeout / exit-N, and then the seconds and peak RSS are those
+reached until the run ended (lower bounds). The output is written to a temp file and renamed.
 """
 import argparse
 import csv
@@ -20,8 +21,16 @@ import sys
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import runtools  # noqa: E402
 
-COLS = ["family", "level", "nv", "ne", "cases", "mesh_seconds", "run_seconds", "peak_rss_mb", "jobs",
-        "engine", "host"]
+COLS = ["family", "level", "nv", "ne", "cases", "mesh_seconds", "run_seconds", "peak_rss_mb", "status",
+        "jobs", "engine", "host"]
+
+
+def status(r):
+    """ok, or why the run ended: its seconds and peak RSS are then those reached until it did
+    (lower bounds; a timeout kills the run)."""
+    if r["rc"] == 0:
+        return "ok"
+    return "killed-at-timeout" if r["rc"] == 124 else "exit-%d" % r["rc"]
 
 
 def read_tsv(path):
@@ -56,7 +65,7 @@ def main(argv=None):
         m = mesh.get(k, {})
         rows.append([r["family"], str(r["level"]), m.get("nv", "-"), m.get("ne", "-"),
                      str(len(r["case"].split(","))), msec.get(k, "-"), "%.2f" % r["seconds"],
-                     "%.1f" % r.get("peak_rss_mb", 0), str(info.get("jobs", "-")), info.get("engine", "-"),
+                     "%.1f" % r.get("peak_rss_mb", 0), status(r), str(info.get("jobs", "-")), info.get("engine", "-"),
                      r.get("host", "-")])
     if not rows:
         print("scale.py: no runs%s in %s" % (" of " + a.families if a.families else "", ip), file=sys.stderr)
