@@ -238,8 +238,6 @@ void dt2_star0(const dt2_mesh *m, double *s0);
 void dt2_hodge1_diag(const dt2_mesh *m, double *h);
 /* Galerkin Whitney mass matrix M^Id (Eq. 25), |E| x |E|, SPD. */
 dt2_csr *dt2_mass1(const dt2_mesh *m);
-/* Cotan Laplacian d0^T H^Id d0, |V| x |V| (positive semidefinite; dt2_delta_sigma of H^Id). */
-dt2_csr *dt2_cotan_laplacian(const dt2_mesh *m);
 /* Ambient gradients of the barycentric functions of face f: g[3*c+0..2] for
  * corner c (size 9), and the unit normal nrm (size 3, may be NULL). */
 void dt2_face_gradients(const dt2_mesh *m, int f, double g[9], double nrm[3]);
@@ -480,6 +478,9 @@ int dt2_hsigma_Kbar(const dt2_mesh *m, const double *omega, double *H);
  * stored) from H (size ne).  antisym = 0: d0^t diag(H) d0;
  * antisym = 1 (for mu): entry (v0,v1) = -H_e, (v1,v0) = +H_e, zero diagonal. */
 dt2_csr *dt2_delta_sigma(const dt2_mesh *m, const double *H, int antisym);
+/* Cotan Laplacian d0^t H^Id d0 (dt2_delta_sigma of dt2_hodge1_diag), |V| x |V|,
+ * positive semidefinite. */
+dt2_csr *dt2_cotan_laplacian(const dt2_mesh *m);
 /* Discrete trace (Sec. 5.3) of the Dirac tensor K(omega): tr_i = sum_E int_E
  * t_E phi_i ds (T = 0 on the boundary), size nv.  At interior vertices it
  * equals -(d0^t M^Id omega)_i, so it vanishes for omega = (M^Id)^-1 d1^t g. */

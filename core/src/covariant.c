@@ -3,7 +3,7 @@
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
-#include "tensor_internal.h"
+#include "whitney.h"
 
 struct dt2_cov {
     const dt2_mesh *m;   /* not owned */

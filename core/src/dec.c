@@ -142,19 +142,6 @@ nomem:
     return NULL;
 }
 
-dt2_csr *dt2_cotan_laplacian(const dt2_mesh *m)
-{
-    dt2_csr *L = NULL;
-    double *h;
-    if (!m) { DT2_ERROR(DT2_ERR_ARG, "cotan_laplacian: NULL mesh"); return NULL; }
-    h = dt2_malloc((size_t)m->ne, sizeof(double));
-    if (!h) { DT2_ERROR(DT2_ERR_NOMEM, "cotan_laplacian: out of memory"); return NULL; }
-    dt2_hodge1_diag(m, h);
-    L = dt2_delta_sigma(m, h, 0);               /* the one assembler of d0^t diag(H) d0 */
-    free(h);
-    return L;
-}
-
 /* grad phi_c = N x (p_{c+2} - p_{c+1}) / |N|^2 with N = (p1-p0) x (p2-p0). */
 void dt2_face_gradients(const dt2_mesh *m, int f, double g[9], double nrm[3])
 {

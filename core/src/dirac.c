@@ -1,6 +1,6 @@
 /* dirac.c: residual line-Dirac tensors t_ij = t^k + t^l (Eq. 17), T_ij^k (Eq. 18 with d1), profile slopes. */
 #include <math.h>
-#include "tensor_internal.h"
+#include "whitney.h"
 
 void dt2_dirac_trace(const dt2_mesh *m, int f, int c, const double A[3], double t[2])
 {

@@ -3,7 +3,7 @@
 #include <stdlib.h>
 #include <string.h>
 #include <lapacke.h>
-#include "tensor_internal.h"
+#include "whitney.h"
 
 /* Design matrix (column-major, leading dimension n = p->ne) in the frame
  * scaled by 1/h: row k holds the integrals of the six basis 1-forms along

@@ -1,7 +1,7 @@
 /* laplace.c: generalized Laplacian weights H^sigma (App. C, errata corrected), Delta^sigma = d0^t H^sigma d0, discrete trace (Sec. 5.3). */
 #include <math.h>
 #include <stdlib.h>
-#include "tensor_internal.h"
+#include "whitney.h"
 #include "field.h"
 
 int dt2_hsigma_id(const dt2_mesh *m, double *H)
@@ -147,6 +147,19 @@ dt2_csr *dt2_delta_sigma(const dt2_mesh *m, const double *H, int antisym)
         DT2_TADD(st, Tr, a, b, -H[e]); DT2_TADD(st, Tr, b, a, -H[e]);
     }
     return dt2_triplet_finish(&Tr, st);
+}
+
+dt2_csr *dt2_cotan_laplacian(const dt2_mesh *m)
+{
+    dt2_csr *L = NULL;
+    double *h;
+    if (!m) { DT2_ERROR(DT2_ERR_ARG, "cotan_laplacian: NULL mesh"); return NULL; }
+    h = dt2_malloc((size_t)m->ne, sizeof(double));
+    if (!h) { DT2_ERROR(DT2_ERR_NOMEM, "cotan_laplacian: out of memory"); return NULL; }
+    dt2_hodge1_diag(m, h);
+    L = dt2_delta_sigma(m, h, 0);               /* the one assembler of d0^t diag(H) d0 */
+    free(h);
+    return L;
 }
 
 int dt2_trace_K(const dt2_mesh *m, const double *omega, double *tr)

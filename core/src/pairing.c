@@ -1,7 +1,7 @@
 /* pairing.c: M^sigma_ab = int sigma(Phi_a, Phi_b) in closed form (App. D, errata corrected) for Id, mu, B, C, K, Kbar. */
 #include <math.h>
 #include <stdlib.h>
-#include "tensor_internal.h"
+#include "whitney.h"
 
 /* cot of the angle at vertex v in face f */
 static double dt2_cotv(const dt2_mesh *m, int f, int v) { return m->cot[3 * f + dt2_nav_corner(m, f, v)]; }

@@ -1,7 +1,7 @@
 /* patch.c: unfold a face tree isometrically from edge lengths: butterfly of an edge, face + flaps, grown by vertex rings or by edge-adjacent faces. */
 #include <math.h>
 #include <string.h>
-#include "tensor_internal.h"
+#include "whitney.h"
 
 /* Corner coordinates (out, size 6) of face g placed with its local edge cg
  * running from P (corner cg+1) to Q (corner cg+2), the third corner to the

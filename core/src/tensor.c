@@ -1,7 +1,7 @@
 /* tensor.c: the discrete 2-tensor nabla alpha of a 1-form (Sec. 4): the first pass, in parallel over
  * edge and face patches -- least-squares fit (mean tensor, Sec. 4.2) and Dirac residual profiles (Sec. 4.3). */
 #include <string.h>
-#include "tensor_internal.h"
+#include "whitney.h"
 
 void dt2_tensor_opts_default(dt2_tensor_opts *o)
 {

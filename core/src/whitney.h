@@ -1,6 +1,6 @@
-/* tensor_internal.h: Whitney-field helpers shared by the tensor modules (dirac.c, pairing.c, laplace.c, tensor.c, covariant.c). */
-#ifndef DT2_TENSOR_INTERNAL_H
-#define DT2_TENSOR_INTERNAL_H
+/* whitney.h: Whitney-field helpers shared by the tensor modules (dirac.c, pairing.c, laplace.c, tensor.c, covariant.c). */
+#ifndef DT2_WHITNEY_H
+#define DT2_WHITNEY_H
 #include "util.h"
 
 /* Normal traces of the three local Whitney fields W_d (d = 0,1,2, oriented
