@@ -25,6 +25,10 @@ static int exact_distance(const opts *o, const dt2_mesh *m, int s, double *d)
     if (!o->exact || !strcmp(o->exact, "none")) return 0;
     if (!strcmp(o->exact, "plane")) {
         double t[3] = {1, 0, 1}, det, a, b, c;
+        if (!m->planar) {
+            fprintf(stderr, "dt2-apps: %s: --exact plane needs a planar mesh (z = 0 everywhere)\n", o->mesh);
+            exit(1);
+        }
         if (o->sigma_kind == 1) da_const_tensor(o, t);
         else if (o->sigma_kind == 2) { fprintf(stderr, "dt2-apps: --exact plane needs a constant sigma\n"); da_usage(); }
         det = t[0] * t[2] - t[1] * t[1];
@@ -40,6 +44,14 @@ static int exact_distance(const opts *o, const dt2_mesh *m, int s, double *d)
         double R = 0;
         for (v = 0; v < m->nv; v++) R += sqrt(m->pos[3 * v] * m->pos[3 * v] + m->pos[3 * v + 1] * m->pos[3 * v + 1] +
                                              m->pos[3 * v + 2] * m->pos[3 * v + 2]) / m->nv;
+        for (v = 0; v < m->nv; v++) {          /* a sphere about the origin, or the formula is wrong */
+            const double *p = m->pos + 3 * v, rv = sqrt(p[0] * p[0] + p[1] * p[1] + p[2] * p[2]);
+            if (!(fabs(rv - R) <= DA_SPHERE_TOL * R)) {
+                fprintf(stderr, "dt2-apps: %s: --exact sphere needs a sphere about the origin: vertex %d is at "
+                        "radius %.6g, the mean radius is %.6g\n", o->mesh, v, rv, R);
+                exit(1);
+            }
+        }
         for (v = 0; v < m->nv; v++) {
             const double *p = m->pos + 3 * v;
             double c = (p[0] * p0[0] + p[1] * p0[1] + p[2] * p0[2]) /
@@ -104,11 +116,29 @@ static double levelset_aspect(const dt2_mesh *m, const double *d, int s, double 
     return sqrt(l0 / l1);
 }
 
-static void write_contours(FILE *fp, const dt2_mesh *m, const double *d, double step, double dmax)
+/* Number of contour segments write_contours would print: per face, the levels
+ * c = i step (1 <= i < nlev) crossed by it (one segment each). */
+static double count_segments(const dt2_mesh *m, const double *d, double step, long nlev)
 {
-    double c;
+    double total = 0;
+    int f;
+    for (f = 0; f < m->nf; f++) {
+        const int *q = m->fv + 3 * f;
+        double lo = fmin(d[q[0]], fmin(d[q[1]], d[q[2]])), hi = fmax(d[q[0]], fmax(d[q[1]], d[q[2]]));
+        double i0 = fmax(1.0, floor(lo / step)), i1 = fmin((double)nlev - 1, ceil(hi / step));
+        if (i1 >= i0) total += i1 - i0 + 1;
+    }
+    return total;
+}
+
+/* Levels c = i step, i = 1 .. nlev-1 (an integer count: c += step stalls when
+ * step is below c's rounding unit). */
+static void write_contours(FILE *fp, const dt2_mesh *m, const double *d, double step, long nlev)
+{
+    long i;
     int f, k;
-    for (c = step; c < dmax; c += step)
+    for (i = 1; i < nlev; i++) {
+        const double c = (double)i * step;
         for (f = 0; f < m->nf; f++) {
             double pts[2][2];
             int np = 0;
@@ -123,16 +153,63 @@ static void write_contours(FILE *fp, const dt2_mesh *m, const double *d, double 
             }
             if (np == 2) fprintf(fp, "%.6e %.6e %.4g\n%.6e %.6e %.4g\n\n", pts[0][0], pts[0][1], c, pts[1][0], pts[1][1], c);
         }
+    }
     fprintf(fp, "\n\n");
+}
+
+/* --contour-out: refuse (one line, exit 1) a step giving more than DA_MAX_LEVELS
+ * levels or DA_MAX_SEGMENTS segments before anything is written. */
+static void contour_plan(const opts *o, const dt2_mesh *m, const double *ex, double *const dvar[2],
+                         double *step_out, long *nlev_out)
+{
+    const double *fld[3] = {ex, dvar[0], dvar[1]};
+    double dmax = 0, step = o->cstep, nseg = 0;
+    long nlev;
+    int v, k;
+    for (v = 0; v < m->nv; v++) dmax = fmax(dmax, ex ? ex[v] : (dvar[0] ? dvar[0][v] : dvar[1][v]));
+    if (!(step > 0)) step = dmax / 12;
+    if (!(dmax > 0) || !(step > 0)) {
+        fprintf(stderr, "dt2-apps: %s: --contour-out: the distance is zero everywhere, no contours\n", o->mesh);
+        exit(1);
+    }
+    if (dmax / step >= DA_MAX_LEVELS) {
+        fprintf(stderr, "dt2-apps: %s: --contour-step %g gives %.3g levels below the largest distance %.6g "
+                "(at most %d)\n", o->mesh, step, dmax / step, dmax, DA_MAX_LEVELS);
+        exit(1);
+    }
+    nlev = (long)ceil(dmax / step);
+    for (k = 0; k < 3; k++) if (fld[k]) nseg += count_segments(m, fld[k], step, nlev);
+    if (nseg > DA_MAX_SEGMENTS) {
+        fprintf(stderr, "dt2-apps: %s: --contour-step %g gives %.3g contour segments (at most %ld)\n",
+                o->mesh, step, nseg, DA_MAX_SEGMENTS);
+        exit(1);
+    }
+    *step_out = step; *nlev_out = nlev;
+}
+
+static void contours(const opts *o, const dt2_mesh *m, const double *ex, double *const dvar[2])
+{
+    const double *fld[3] = {ex, dvar[0], dvar[1]};
+    double step;
+    long nlev;
+    FILE *fp;
+    int k;
+    contour_plan(o, m, ex, dvar, &step, &nlev);
+    fp = fopen(o->contour_out, "w");
+    if (!fp) { fprintf(stderr, "dt2-apps: %s: cannot open for writing\n", o->contour_out); exit(1); }
+    fprintf(fp, "# iso-distance segments; index 0 exact, 1 paper, 2 metric (empty if not run)\n");
+    for (k = 0; k < 3; k++) if (fld[k]) write_contours(fp, m, fld[k], step, nlev); else fprintf(fp, "\n\n");
+    if (fclose(fp) != 0) { fprintf(stderr, "dt2-apps: %s: write failed\n", o->contour_out); exit(1); }
 }
 
 static double *read_peer(const opts *o, int nv, double *tset, double *tsol)
 {
-    FILE *fp = fopen(o->peer, "r");
+    const char *why;
+    FILE *fp = dt2_fopen_input(o->peer, "r", &why);
     char line[512];
     double *d;
     int n = 0;
-    if (!fp) { fprintf(stderr, "dt2-apps: %s: cannot open peer distances\n", o->peer); exit(1); }
+    if (!fp) { fprintf(stderr, "dt2-apps: %s: cannot open peer distances: %s\n", o->peer, why); exit(1); }
     d = da_xcalloc((size_t)nv, sizeof(double));
     *tset = *tsol = NAN;
     while (fgets(line, sizeof line, fp)) {
@@ -196,6 +273,10 @@ int da_cmd_heat(const opts *o)
         double c[3] = {0, 0, 0};
         src = nearest_vertex(m, o->have_xyz ? o->xyz : c);
     }
+    if (o->nsrc > m->nv) {
+        fprintf(stderr, "dt2-apps: %s: --nsrc %d is more than the %d vertices\n", o->mesh, o->nsrc, m->nv);
+        exit(1);
+    }
     ex = da_xcalloc((size_t)m->nv, sizeof(double));
     s0 = da_xcalloc((size_t)m->nv, sizeof(double));
     dt2_star0(m, s0);
@@ -231,10 +312,26 @@ int da_cmd_heat(const opts *o)
             int sj = (int)(((long long)src + (long long)j * 7919) % m->nv);
             if (dt2_heat_distance(h, 1, &sj, dvar[variants[k]]) < 0) da_fail(o, "heat distance");
         }
+        if (o->contour_out) {               /* refuse a bad --contour-step before any row */
+            double step_;
+            long nlev_;
+            contour_plan(o, m, have_ex ? ex : NULL, dvar, &step_, &nlev_);
+        }
         st = dt2_heat_get_stats(h);
         tsolve = st->t_solve / st->nsolve;
+        for (v = 0; v < m->nv; v++)
+            if (!isfinite(dvar[variants[k]][v])) {
+                fprintf(stderr, "dt2-apps: %s: heat method (%s): the distance is not finite at vertex %d\n",
+                        o->mesh, vname[variants[k]], v);
+                exit(1);
+            }
         if (have_ex) {
             errors(m, s0, dvar[variants[k]], ex, &l2, &mx);
+            if (!isfinite(l2) || !isfinite(mx)) {
+                fprintf(stderr, "dt2-apps: %s: the relative errors are undefined (the exact distance is zero "
+                        "everywhere)\n", o->mesh);
+                exit(1);
+            }
             if (lev > 0 && !strcmp(o->exact, "plane")) asp = levelset_aspect(m, dvar[variants[k]], src, lev, &npts);
         }
         if (peer) {
@@ -267,17 +364,7 @@ int da_cmd_heat(const opts *o)
                     dvar[0] ? dvar[0][v] : NAN, dvar[1] ? dvar[1][v] : NAN, have_ex ? ex[v] : NAN);
         fclose(fp);
     }
-    if (o->contour_out) {
-        FILE *fp = fopen(o->contour_out, "w");
-        double dmax = 0, step = o->cstep;
-        if (!fp) { fprintf(stderr, "dt2-apps: %s: cannot open for writing\n", o->contour_out); exit(1); }
-        for (v = 0; v < m->nv; v++) dmax = fmax(dmax, have_ex ? ex[v] : (dvar[0] ? dvar[0][v] : dvar[1][v]));
-        if (!(step > 0)) step = dmax / 12;
-        fprintf(fp, "# iso-distance segments; index 0 exact, 1 paper, 2 metric (empty if not run)\n");
-        if (have_ex) write_contours(fp, m, ex, step, dmax); else fprintf(fp, "\n\n");
-        for (k = 0; k < 2; k++) if (dvar[k]) write_contours(fp, m, dvar[k], step, dmax); else fprintf(fp, "\n\n");
-        fclose(fp);
-    }
+    if (o->contour_out) contours(o, m, have_ex ? ex : NULL, dvar);
     if (o->vtk) {
         double *fl[4] = {dvar[0], dvar[1], have_ex ? ex : NULL, peer};
         const char *nm[4] = {"distance_paper", "distance_metric", "distance_exact", "distance_peer"};

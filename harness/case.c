@@ -274,8 +274,9 @@ static int load(const char *path, int check, dt2h_case **out)
     if (!path) return DT2_ERROR(DT2_ERR_ARG, "dt2h_case_load: path is NULL");
     memset(&S, 0, sizeof S);
     S.path = path;
-    S.fp = fopen(path, "r");
-    if (!S.fp) return DT2_ERROR(DT2_ERR_IO, "case %s: cannot open: %s", path, strerror(errno));
+    const char *why;
+    S.fp = dt2_fopen_input(path, "r", &why);
+    if (!S.fp) return DT2_ERROR(DT2_ERR_IO, "case %s: cannot open: %s", path, why);
     bool ml = ini_allow_multiline;
     ini_allow_multiline = false; /* an indented line is a line of its own */
     int rc = ini_parse_stream(reader, &S, handler, &S);

@@ -10,6 +10,10 @@
 #include <numeric>
 #include <sstream>
 
+#include <fcntl.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
 namespace mg {
 
 // ---------------------------------------------------------------- Hilbert --
@@ -338,10 +342,8 @@ void orient_outward(Mesh &m, const Implicit &s)
 // before it); each later loop must start with "hole".  Loops are closed
 // implicitly (a last vertex equal to the first is dropped); either
 // orientation is accepted.
-Domain read_polygon_file(const std::string &path)
+Domain parse_polygon(std::istream &in, const std::string &path)
 {
-    std::ifstream in(path);
-    if (!in) throw Error("cannot read polygon file " + path + ": " + std::strerror(errno));
     Domain d;
     std::string line;
     long lineno = 0;
@@ -396,6 +398,38 @@ Domain read_polygon_file(const std::string &path)
                         " has " + std::to_string(p.size()) + " distinct vertices, need at least 3");
     }
     return d;
+}
+
+// Only a regular file is read: a FIFO would block, a device never end.
+// O_NONBLOCK makes the open of a FIFO return at once; fstat then refuses it.
+Domain read_polygon_file(const std::string &path)
+{
+    const int fd = open(path.c_str(), O_RDONLY | O_NONBLOCK | O_CLOEXEC);
+    if (fd < 0) throw Error("cannot read polygon file " + path + ": " + std::strerror(errno));
+    struct stat st;
+    if (fstat(fd, &st) != 0) {
+        const int err = errno;
+        close(fd);
+        throw Error("cannot read polygon file " + path + ": " + std::strerror(err));
+    }
+    if (!S_ISREG(st.st_mode)) {
+        const mode_t m = st.st_mode;
+        close(fd);
+        throw Error("cannot read polygon file " + path + ": " +
+                    (S_ISDIR(m) ? "is a directory" : S_ISFIFO(m) ? "is a FIFO (named pipe)"
+                     : S_ISCHR(m) ? "is a character device" : S_ISBLK(m) ? "is a block device" : "is a socket") +
+                    ", not a regular file");
+    }
+    std::string text;
+    char buf[65536];
+    ssize_t got;
+    fcntl(fd, F_SETFL, fcntl(fd, F_GETFL) & ~O_NONBLOCK);
+    while ((got = read(fd, buf, sizeof buf)) > 0) text.append(buf, std::size_t(got));
+    const int err = errno;
+    close(fd);
+    if (got < 0) throw Error("cannot read polygon file " + path + ": " + std::strerror(err));
+    std::istringstream in(text);
+    return parse_polygon(in, path);
 }
 
 static double loop_signed_area(const Loop &l)

@@ -13,6 +13,7 @@
 #include <array>
 #include <cstdint>
 #include <cstdio>
+#include <istream>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -60,6 +61,7 @@ struct PlanarOptions {
     bool lloyd = false;        // Lloyd smoothing, then re-refinement
     int lloyd_iterations = 20;
     int max_passes = 30;       // curved-boundary projection passes
+    double max_vertices = 4e6; // refinement stops with an Error past this many vertices
 };
 
 // An implicit closed surface f = 0 with f < 0 inside.  grad is used to orient
@@ -104,6 +106,8 @@ void hilbert_renumber(Mesh &m);
 void orient_outward(Mesh &m, const Implicit &s);
 Stats mesh_stats(const Mesh &m);
 Domain read_polygon_file(const std::string &path);
+// The polygon file format from a stream (path names it in messages); for tests and fuzzing.
+Domain parse_polygon(std::istream &in, const std::string &path);
 double domain_area(const Domain &d);
 double domain_perimeter(const Domain &d);
 // Writes m as OFF to an already open stream; throws Error on I/O failure.

@@ -69,7 +69,7 @@ done < "$T.tab"
 "$MI" "$D/bad/no_such_file.off" 2> "$T.err"; rc=$?
 [ "$rc" -eq 1 ] && grep -q "no_such_file.off: cannot open" "$T.err" || bad "missing file: exit $rc: $(cat "$T.err")"
 "$MI" "$D/bad" 2> "$T.err"; rc=$?
-[ "$rc" -eq 1 ] && grep -q "$D/bad: cannot read" "$T.err" || bad "directory: exit $rc: $(cat "$T.err")"
+[ "$rc" -eq 1 ] && grep -q "$D/bad: cannot open: is a directory" "$T.err" || bad "directory: exit $rc: $(cat "$T.err")"
 "$MI" --bogus "$D/good/fan.off" > /dev/null 2>&1; rc=$?
 [ "$rc" -eq 2 ] || bad "bad flag: exit $rc, want 2"
 "$MI" > /dev/null 2>&1; rc=$?

@@ -797,6 +797,16 @@ int dt2_solver_from_name(const char *name); /* direct | pcg | auto; -1 if unknow
  * DT2_SOLVER_AUTO needs nsolves, the expected solves (dt2_solver_choose). */
 int dt2_cov_new_solver(const dt2_mesh *m, int solver, int nsolves, dt2_cov **out);
 
+/* ---------------------------------------------------------------------- */
+/* 16. input files (file.c)                                                */
+/* ---------------------------------------------------------------------- */
+/* Open path for reading ("r" or "rb") only if it is a regular file: FIFOs
+ * (which would block), devices (which never end), directories and sockets are
+ * refused without blocking.  Returns the stream, or NULL with *why (may be
+ * NULL) set to a short reason for the caller's one-line message, e.g. "is a
+ * FIFO (named pipe), not a regular file" or strerror's text.  Prints nothing. */
+FILE *dt2_fopen_input(const char *path, const char *mode, const char **why);
+
 #ifdef __cplusplus
 }
 #endif

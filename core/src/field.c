@@ -135,6 +135,9 @@ int dt2_aniso_edge_lengths(const dt2_mesh *m, const dt2_sym_field *s, double *ls
             dt2_face_frame(m, f, ex, ey);
             for (k = 0; k < 3; k++) { t[0] += (p1[k] - p0[k]) * ex[k]; t[1] += (p1[k] - p0[k]) * ey[k]; }
             det = S2[0] * S2[3] - S2[1] * S2[1];
+            if (!isfinite(det) || !isfinite(S2[0]))
+                return DT2_ERROR(DT2_ERR_NOT_PSD, "aniso_edge_lengths: edge %d: tensor on face %d is not "
+                                 "finite or too large (entries %.3g %.3g %.3g)", e, f, S2[0], S2[1], S2[3]);
             if (!(det > 0) || !(S2[0] > 0))
                 return DT2_ERROR(DT2_ERR_NOT_PSD, "aniso_edge_lengths: edge %d: tensor is not positive "
                                  "definite on face %d (det %.3e)", e, f, det);

@@ -177,6 +177,12 @@ int dt2_heat_new(const dt2_mesh *m, const dt2_sym_field *s, const double *Hin,
         status = DT2_ERROR(DT2_ERR_NOMEM, "heat_new: out of memory"); goto done;
     }
     dt2_star0(m, h->s0);
+    for (int v = 0; v < m->nv; v++)    /* an unused vertex makes every system singular */
+        if (!(h->s0[v] > 0)) {
+            status = DT2_ERROR(DT2_ERR_MESH, "heat_new: vertex %d is used by no face (isolated vertex): "
+                               "the heat method needs every vertex in a triangle", v);
+            goto done;
+        }
     if (Hin) memcpy(H, Hin, (size_t)m->ne * sizeof(double));
     else if ((status = dt2_aniso_weights(m, s, H)) < 0) goto done;
     dt2_heat_faces(h, s);

@@ -240,15 +240,16 @@ static int dt2_read_obj(dt2_rd *r, dt2_soup *S)
     return DT2_OK;
 }
 
-/* Whole file into memory; a directory or a read error is reported here. */
+/* Whole file into memory; a non-regular file or a read error is reported here. */
 static int dt2_slurp(const char *path, char **buf, size_t *n)
 {
-    FILE *fp = fopen(path, "rb");
+    const char *why;
+    FILE *fp = dt2_fopen_input(path, "rb", &why);
     size_t cap = 1 << 16, len = 0, got;
     char *b = NULL, *t;
     int status = DT2_OK;
     *buf = NULL; *n = 0;
-    if (!fp) return DT2_ERROR(DT2_ERR_IO, "%s: cannot open: %s", path, strerror(errno));
+    if (!fp) return DT2_ERROR(DT2_ERR_IO, "%s: cannot open: %s", path, why);
     b = malloc(cap + 1);
     if (!b) { status = DT2_ERROR(DT2_ERR_NOMEM, "%s: out of memory", path); goto done; }
     while ((got = fread(b + len, 1, cap - len, fp)) > 0) {

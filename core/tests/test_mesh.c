@@ -208,7 +208,7 @@ static void test_bad_files(void **state)
         {"zero_area.off", DT2_ERR_MESH, "zero area"},
         {"zero_index.obj", DT2_ERR_MESH, "index 0 out of range"},
         {"no_such_file.off", DT2_ERR_IO, "cannot open"},
-        {"", DT2_ERR_IO, "cannot read"},                     /* the directory itself */
+        {"", DT2_ERR_IO, "is a directory"},                  /* the directory itself */
     };
     char path[512], rel[256];
     size_t k;
