@@ -100,6 +100,18 @@ int da_cmd_bracket(const opts *o)
     variant = dt2_variant_from_name(o->variant ? o->variant : "full");
     if (variant != DT2_VARIANT_FULL && variant != DT2_VARIANT_MEAN) { fprintf(stderr, "dt2-apps: bracket --variant full|mean\n"); da_usage(); }
     m = da_load(o);
+    for (k = 0; k < m->nv; k++) {           /* the exact bracket is that of this torus only */
+        const double *p = m->pos + 3 * k, dist = fabs(hypot(hypot(p[0], p[1]) - T.R, p[2]) - T.r);
+        if (!(dist <= DA_SPHERE_TOL * T.r)) {
+            fprintf(stderr, "dt2-apps: %s: bracket needs the torus --R %g --r %g: vertex %d is %.3g away from it\n",
+                    o->mesh, T.R, T.r, k, dist);
+            exit(1);
+        }
+    }
+    if (T.zamp == 0) {
+        fprintf(stderr, "dt2-apps: bracket --zamp 0: the exact bracket is zero, its relative error undefined\n");
+        exit(2);
+    }
     dt2_mesh_get_stats(m, &ms);
     a = da_xcalloc((size_t)m->ne, sizeof(double)); b = da_xcalloc((size_t)m->ne, sizeof(double));
     g = da_xcalloc((size_t)m->ne, sizeof(double)); g2 = da_xcalloc((size_t)m->ne, sizeof(double));
@@ -143,6 +155,16 @@ int da_cmd_bracket(const opts *o)
             if (cb * (ge[0] * bt[0] + ge[1] * bt[1] + ge[2] * bt[2]) > 0) sgn_ok++;
             (void)ngh;
         }
+    }
+    {
+        const double val[6] = {l2m, sqrt(l2v / l2vd), angw > 0 ? angm / angw : NAN, anti, self,
+                                sgn_n ? (double)sgn_ok / sgn_n : NAN};
+        static const char *const nm[6] = {"rel_err_M", "rel_err_vec", "angle_mean_deg", "antisym", "self", "sign_ok"};
+        for (k = 0; k < 6; k++)
+            if (!isfinite(val[k])) {
+                fprintf(stderr, "dt2-apps: %s: bracket: %s is not finite\n", o->mesh, nm[k]);
+                exit(1);
+            }
     }
     if (o->header) printf("mesh\tnv\th\tvariant\tzamp\trel_err_M\trel_err_vec\tangle_mean_deg\tangle_max_deg\tsign_ok\tantisym\tself\n");
     printf("%s\t%d\t%.6e\t%s\t%.6e\t%.6e\t%.6e\t%.6e\t%.6e\t%.6e\t%.6e\t%.6e\n", da_base(o->mesh), m->nv, ms.hmean,

@@ -15,6 +15,19 @@
 #include "dt2.h"
 
 #define PI 3.14159265358979323846
+/* Option ranges (every numeric option is checked before use, see options.c).
+ * DA_BIG keeps products of tensor entries and coordinates finite; the ratio
+ * bound keeps sigma's condition number where double precision still has 4 digits. */
+#define DA_BIG 1e6
+#define DA_RATIO_MIN 1e-6
+#define DA_RATIO_MAX 1e6
+#define DA_NSRC_MAX 1000000
+/* --contour-step: at most this many levels, and at most DA_MAX_SEGMENTS segments in
+ * all (about 70 bytes each): a tiny step would otherwise fill the disk. */
+#define DA_MAX_LEVELS 1000
+#define DA_MAX_SEGMENTS 2000000L
+/* --exact sphere / bracket: vertices on the surface within this relative distance */
+#define DA_SPHERE_TOL 1e-6
 
 typedef struct {
     const char *cmd, *mesh, *variant, *bc, *exact, *peer, *dist_out, *contour_out, *vtk, *pcase;

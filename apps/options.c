@@ -1,4 +1,6 @@
 /* options.c: dt2-apps command line (--mesh, sigma, variants) and the helpers every command shares. */
+#include <errno.h>
+#include <limits.h>
 #include "dt2apps.h"
 /* Print the usage to stderr and exit 2 (bad arguments), or to stdout and exit 0 (--help). */
 static void da_usage_exit(int code)
@@ -22,28 +24,59 @@ void da_usage(void) { da_usage_exit(2); }
 /* ---------------------------------------------------------------------- */
 
 
-static double num(const char *s)
+/* A bad option value: one line, exit 2 (a bad flag, like the usage errors). */
+static void bad_value(const char *opt, const char *s, const char *why)
 {
-    char *end;
+    fprintf(stderr, "dt2-apps: %s '%s': %s (see dt2-apps --help)\n", opt, s ? s : "", why);
+    exit(2);
+}
+
+/* A finite number in [lo, hi] (lo excluded if lo_open) for option opt. */
+static double num_in(const char *opt, const char *s, double lo, double hi, int lo_open)
+{
+    char *end, why[96];
     double x;
     if (!s) da_usage();
+    errno = 0;
     x = strtod(s, &end);
-    if (end == s || *end || !isfinite(x)) { fprintf(stderr, "dt2-apps: bad number '%s'\n", s); da_usage(); }
+    if (end == s || *end) bad_value(opt, s, "not a number");
+    if (!isfinite(x) || errno == ERANGE) bad_value(opt, s, "not a finite number in double range");
+    if (x < lo || x > hi || (lo_open && x == lo)) {
+        snprintf(why, sizeof why, "out of range %s%g, %g]", lo_open ? "(" : "[", lo, hi);
+        bad_value(opt, s, why);
+    }
     return x;
 }
 
-static void num3(const char *s, double v[3])
+/* A decimal integer in [lo, hi] (no fraction, no exponent: no float-to-int cast). */
+static int int_in(const char *opt, const char *s, long lo, long hi)
+{
+    char *end, why[96];
+    long x;
+    if (!s) da_usage();
+    errno = 0;
+    x = strtol(s, &end, 10);
+    if (end == s || *end) bad_value(opt, s, "not an integer");
+    if (errno == ERANGE || x < lo || x > hi) {
+        snprintf(why, sizeof why, "out of range [%ld, %ld]", lo, hi);
+        bad_value(opt, s, why);
+    }
+    return (int)x;
+}
+
+/* Three comma-separated numbers, each in [lo, hi]. */
+static void num3_in(const char *opt, const char *s, double v[3], double lo, double hi)
 {
     char buf[256], *a, *b;
-    if (!s || strlen(s) >= sizeof buf) da_usage();
+    if (!s) da_usage();
+    if (strlen(s) >= sizeof buf) bad_value(opt, "...", "too long");
     strcpy(buf, s);
     a = strchr(buf, ',');
-    if (!a) da_usage();
+    b = a ? strchr(a + 1, ',') : NULL;
+    if (!a || !b || strchr(b + 1, ',')) bad_value(opt, s, "expected three numbers A,B,C");
     *a++ = '\0';
-    b = strchr(a, ',');
-    if (!b) da_usage();
     *b++ = '\0';
-    v[0] = num(buf); v[1] = num(a); v[2] = num(b);
+    v[0] = num_in(opt, buf, lo, hi, 0); v[1] = num_in(opt, a, lo, hi, 0); v[2] = num_in(opt, b, lo, hi, 0);
 }
 
 void da_parse(int argc, char **argv, opts *o)
@@ -66,35 +99,37 @@ void da_parse(int argc, char **argv, opts *o)
         if (!strcmp(k, "--mesh")) o->mesh = ARG;
         else if (!strcmp(k, "--no-header")) o->header = 0;
         else if (!strcmp(k, "--iso")) { o->sigma_kind = 0; o->have_sigma = 1; }
-        else if (!strcmp(k, "--ratio")) { o->ratio = num(ARG); o->sigma_kind = 1; o->have_sigma = 1;
+        else if (!strcmp(k, "--ratio")) { o->ratio = num_in(k, ARG, DA_RATIO_MIN, DA_RATIO_MAX, 0); o->sigma_kind = 1; o->have_sigma = 1;
                                           o->tensor[0] = -1; }
-        else if (!strcmp(k, "--angle")) o->angle = num(ARG);
-        else if (!strcmp(k, "--tensor")) { num3(ARG, o->tensor); o->sigma_kind = 1; o->have_sigma = 2; }
-        else if (!strcmp(k, "--curvature")) { o->curvature = num(ARG); o->sigma_kind = 2; o->have_sigma = 1; }
+        else if (!strcmp(k, "--angle")) o->angle = num_in(k, ARG, -360, 360, 0);
+        else if (!strcmp(k, "--tensor")) { num3_in(k, ARG, o->tensor, -DA_BIG, DA_BIG); o->sigma_kind = 1; o->have_sigma = 2; }
+        else if (!strcmp(k, "--curvature")) { o->curvature = num_in(k, ARG, -DA_BIG, DA_BIG, 0); o->sigma_kind = 2; o->have_sigma = 1; }
         else if (!strcmp(k, "--variant")) o->variant = ARG;
         else if (!strcmp(k, "--bc")) o->bc = ARG;
-        else if (!strcmp(k, "--tscale")) o->tscale = num(ARG);
-        else if (!strcmp(k, "--source")) o->source = (int)num(ARG);
-        else if (!strcmp(k, "--source-xyz")) { num3(ARG, o->xyz); o->have_xyz = 1; }
+        else if (!strcmp(k, "--tscale")) o->tscale = num_in(k, ARG, 0, DA_BIG, 1);
+        else if (!strcmp(k, "--source")) o->source = int_in(k, ARG, 0, INT_MAX);
+        else if (!strcmp(k, "--source-xyz")) { num3_in(k, ARG, o->xyz, -DA_BIG, DA_BIG); o->have_xyz = 1; }
         else if (!strcmp(k, "--exact")) o->exact = ARG;
-        else if (!strcmp(k, "--level")) { o->level = num(ARG); o->have_level = 1; }
-        else if (!strcmp(k, "--nsrc")) o->nsrc = (int)num(ARG);
+        else if (!strcmp(k, "--level")) { o->level = num_in(k, ARG, 0, DA_BIG, 1); o->have_level = 1; }
+        else if (!strcmp(k, "--nsrc")) o->nsrc = int_in(k, ARG, 1, DA_NSRC_MAX);
         else if (!strcmp(k, "--peer")) o->peer = ARG;
         else if (!strcmp(k, "--dist-out")) o->dist_out = ARG;
         else if (!strcmp(k, "--contour-out")) o->contour_out = ARG;
-        else if (!strcmp(k, "--contour-step")) o->cstep = num(ARG);
+        else if (!strcmp(k, "--contour-step")) o->cstep = num_in(k, ARG, 0, DA_BIG, 1);
         else if (!strcmp(k, "--vtk")) o->vtk = ARG;
         else if (!strcmp(k, "--case")) o->pcase = ARG;
-        else if (!strcmp(k, "--wscale")) o->wscale = num(ARG);
-        else if (!strcmp(k, "--R")) o->R = num(ARG);
-        else if (!strcmp(k, "--r")) o->r = num(ARG);
-        else if (!strcmp(k, "--zamp")) o->zamp = num(ARG);
+        else if (!strcmp(k, "--wscale")) o->wscale = num_in(k, ARG, -100, 100, 0);
+        else if (!strcmp(k, "--R")) o->R = num_in(k, ARG, 0, DA_BIG, 1);
+        else if (!strcmp(k, "--r")) o->r = num_in(k, ARG, 0, DA_BIG, 1);
+        else if (!strcmp(k, "--zamp")) o->zamp = num_in(k, ARG, -1000, 1000, 0);
         else { fprintf(stderr, "dt2-apps: unknown option '%s'\n", k); da_usage(); }
 #undef ARG
     }
     if (!o->mesh) { fprintf(stderr, "dt2-apps: --mesh is required\n"); da_usage(); }
-    if (o->sigma_kind == 1 && o->have_sigma == 1 && o->tensor[0] < 0 && !(o->ratio > 0)) da_usage();
-    if (o->nsrc < 1 || !(o->tscale > 0)) da_usage();
+    if (!(o->r < o->R)) {
+        fprintf(stderr, "dt2-apps: --r %g must be below --R %g (a torus with a hole)\n", o->r, o->R);
+        exit(2);
+    }
 }
 
 const char *da_base(const char *p)

@@ -89,8 +89,14 @@ int da_cmd_poisson(const opts *o)
     dt2_mesh_stats ms;
     dt2_sym_field fld;
     double *H, *S = NULL, *f, *g, *u, *s0, *z, *Lz, l2 = 0, nrm = 0, mx = 0, lp = 0, hmax = 0;
-    int cs = case_id(o), v, e, st;
+    int cs = case_id(o), v, e, st, nin = 0;
     dt2_csr *L;
+    for (v = 0; v < m->nv; v++) nin += !m->vbnd[v];
+    if (!nin) {
+        fprintf(stderr, "dt2-apps: %s: poisson: no interior vertex (every vertex carries Dirichlet data), "
+                "nothing to solve\n", o->mesh);
+        exit(1);
+    }
     dt2_mesh_get_stats(m, &ms);
     H = da_xcalloc((size_t)m->ne, sizeof(double));
     f = da_xcalloc((size_t)m->nv, sizeof(double)); g = da_xcalloc((size_t)m->nv, sizeof(double));
@@ -119,6 +125,10 @@ int da_cmd_poisson(const opts *o)
     dt2_csr_spmv(L, z, Lz);
     for (e = 0; e < m->ne; e++) hmax = fmax(hmax, fabs(H[e]));
     for (v = 0; v < m->nv; v++) if (!m->vbnd[v]) lp = fmax(lp, fabs(Lz[v]));
+    if (!isfinite(l2) || !(nrm > 0) || !isfinite(mx) || !(hmax > 0) || !isfinite(lp)) {
+        fprintf(stderr, "dt2-apps: %s: poisson: the error or the linear-precision residual is not finite\n", o->mesh);
+        exit(1);
+    }
     if (o->header) printf("mesh\tnv\th\tcase\twscale\tl2\trel_l2\tmax\tlinprec\n");
     printf("%s\t%d\t%.6e\t%s\t%.6e\t%.6e\t%.6e\t%.6e\t%.6e\n", da_base(o->mesh), m->nv, ms.hmean, cname[cs],
            cs == 0 ? 0.0 : o->wscale, sqrt(l2), sqrt(l2 / nrm), mx, lp / hmax);

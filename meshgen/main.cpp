@@ -37,7 +37,9 @@ const char *USAGE =
     "         --levels N --h0 H0  family h_l = H0 / 2^l, l = 0..N-1, written to DIR/levelL.off\n"
     "                          and DIR/index.tsv\n"
     "         --poly FILE      polygon file (shape polygon only)\n"
-    "         --max-vertices N refuse meshes estimated above N vertices (default 4000000)\n"
+    "         --max-vertices N refuse meshes estimated above N vertices and stop the\n"
+    "                          refinement past N (default 4000000; without the option\n"
+    "                          it also stops past 10 x the estimate + 100000)\n"
     "         --seed N         random seed of the irregular sphere (default 1)\n"
     "         --boundary-spacing F  planar boundary pre-sampling at F*h (default 0.7)\n"
     "         -v, --verbose    print quality statistics of each mesh to stderr\n"
@@ -101,7 +103,7 @@ struct Args {
     std::string shape, style, out, poly;
     double h = 0, h0 = 0;
     int levels = 0;
-    bool have_h = false, have_h0 = false, verbose = false;
+    bool have_h = false, have_h0 = false, verbose = false, have_max = false;
     double max_vertices = 4000000;
     double boundary_spacing = BOUNDARY_SPACING;
     unsigned seed = 1;
@@ -211,6 +213,11 @@ mg::Mesh generate(const Args &a, const mg::Domain &raw, double h, int ico_n)
         mg::PlanarOptions o;
         o.h = h;
         o.lloyd = a.style == "lloyd";
+        // The refinement stops past the cap; by default also past 10x the estimate
+        // (+100k): the estimate is within 2.5% on sane domains, and a polygon with a
+        // tiny angle would otherwise take ~2 min and 1.2 GB to reach the 4M cap.
+        o.max_vertices = a.have_max ? a.max_vertices
+                                    : std::min(a.max_vertices, 10 * estimate_nv(a, raw, h, ico_n) + 1e5);
         const mg::Domain d =
             a.shape == "disk" ? disk_domain(h, a.boundary_spacing) : sample_domain(raw, a.boundary_spacing * h);
         m = mg::mesh_planar(d, o);
@@ -340,9 +347,12 @@ double parse_double(const std::string &opt, const std::string &s)
     char *end = nullptr;
     errno = 0;
     const double v = std::strtod(s.c_str(), &end);
-    if (s.empty() || *end != '\0' || !std::isfinite(v) || errno == ERANGE)
-        throw Usage(opt + " expects a finite number, got '" + s + "'");
-    return v;
+    if (s.empty() || *end != '\0') throw Usage(opt + " expects a number, got '" + s + "'");
+    if (!std::isfinite(v) || (errno == ERANGE && std::fabs(v) >= 1))
+        throw Usage(opt + " expects a finite number, got '" + s + "' (not finite, or beyond double range)");
+    if (errno == ERANGE && v == 0)
+        throw Usage(opt + " '" + s + "' underflows to 0 in double precision (must be > 0)");
+    return v;  // an underflow to a tiny subnormal is kept: the vertex cap then refuses it
 }
 
 long parse_long(const std::string &opt, const std::string &s, long lo, long hi)
@@ -393,7 +403,10 @@ Args parse_args(int argc, char **argv)
             else if (arg == "--levels") { a.levels = int(parse_long(arg, val, 1, 16)); have_levels = true; }
             else if (arg == "-o" || arg == "--output") { a.out = val; have_out = true; }
             else if (arg == "--poly") a.poly = val;
-            else if (arg == "--max-vertices") a.max_vertices = double(parse_long(arg, val, 1, 2000000000L));
+            else if (arg == "--max-vertices") {
+                a.max_vertices = double(parse_long(arg, val, 1, 2000000000L));
+                a.have_max = true;
+            }
             else if (arg == "--boundary-spacing") {
                 a.boundary_spacing = parse_double(arg, val);
                 if (!(a.boundary_spacing > 0 && a.boundary_spacing <= 4))
@@ -447,7 +460,8 @@ void check_cap(const Args &a, const mg::Domain &raw, double h, int ico_n)
 {
     const double est = estimate_nv(a, raw, h, ico_n);
     if (!(est <= a.max_vertices))
-        throw Error("h = " + g(h, 6) + " would give about " + g(est, 3) + " vertices, over the cap of " +
+        throw Error("h = " + g(h, 6) + " would give " +
+                    (est < 1e18 ? "about " + g(est, 3) : std::string("more than 1e18")) + " vertices, over the cap of " +
                     g(a.max_vertices, 10) + " (--max-vertices)");
 }
 

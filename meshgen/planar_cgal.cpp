@@ -52,6 +52,13 @@ std::string fmt_pt(const Pt2 &p)
     return s.str();
 }
 
+std::string fmt_g(double v)
+{
+    std::ostringstream s;
+    s << v;
+    return s.str();
+}
+
 std::string loop_name(std::size_t i)
 {
     return i == 0 ? std::string("outer boundary") : "hole " + std::to_string(i);
@@ -94,6 +101,23 @@ std::vector<Point> hole_seeds(const CDT &cdt)
         }
     }
     return seeds;
+}
+
+// Delaunay refinement one step at a time (the same steps, in the same order,
+// as Mesher::refine_mesh, so the mesh is unchanged), stopping with an Error
+// once the triangulation holds more than cap vertices: no a-priori estimate
+// bounds the vertex count of an arbitrary polygon (tiny angles and features
+// make Mesh_2 refine without a useful bound), so the cap is checked here.
+void refine_capped(CDT &cdt, const Criteria &criteria, const std::vector<Point> &seeds, double cap, double h)
+{
+    Mesher mesher(cdt, criteria);
+    mesher.set_seeds(seeds.begin(), seeds.end(), false);
+    mesher.init();
+    while (mesher.try_one_step_refine_mesh())
+        if (double(cdt.number_of_vertices()) > cap)
+            throw Error("meshing at h = " + fmt_g(h) + " was stopped at " +
+                        std::to_string(long(cap)) + " vertices, far above the estimate: the domain has a "
+                        "tiny angle or feature (see --max-vertices)");
 }
 
 } // namespace
@@ -189,19 +213,13 @@ Mesh mesh_planar(const Domain &d0, const PlanarOptions &o)
                 cdt.insert_constraint(vh[i], vh[(i + 1) % vh.size()]);
         }
         const std::vector<Point> seeds = hole_seeds(cdt);
-        {
-            Mesher mesher(cdt, criteria);
-            mesher.set_seeds(seeds.begin(), seeds.end(), false);
-            mesher.refine_mesh();
-        }
+        refine_capped(cdt, criteria, seeds, o.max_vertices, o.h);
         if (o.lloyd) {
             CGAL::lloyd_optimize_mesh_2(cdt, CGAL::parameters::max_iteration_number = o.lloyd_iterations,
                                         CGAL::parameters::seeds_begin = seeds.begin(),
                                         CGAL::parameters::seeds_end = seeds.end(),
                                         CGAL::parameters::mark = false);
-            Mesher mesher(cdt, criteria);
-            mesher.set_seeds(seeds.begin(), seeds.end(), false);
-            mesher.refine_mesh();
+            refine_capped(cdt, criteria, seeds, o.max_vertices, o.h);
         }
 
         // Boundary vertices that the mesher put on chords of circle loops.

@@ -24,7 +24,7 @@ G=tests/data/good/square2d.off
 "$PM" ellipsoid --level 1 --a 1 --b 0.7 --c 0.5 -o "$T.ell.off" || bad "param-mesh ellipsoid"
 "$A" heat --mesh "$T.ell.off" --tensor 1,0,-1 >/dev/null 2>"$T.err"; rc=$?
 [ $rc -eq 1 ] && [ "$(wc -l < "$T.err")" -eq 1 ] && grep -q "not positive definite" "$T.err" || bad "indefinite heat: want one line, exit 1"
-"$A" poisson --mesh "$G" --case const --tensor 1,0,-1 >/dev/null 2>"$T.err"; rc=$?
+"$A" poisson --mesh harness/tests/data/disk_h0.3.off --case const --tensor 1,0,-1 >/dev/null 2>"$T.err"; rc=$?
 [ $rc -eq 1 ] && grep -q "refusing" "$T.err" || bad "indefinite Poisson: want a refusal, exit 1"
 
 # one header + one row per run (two for heat --variant both)

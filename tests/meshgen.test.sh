@@ -171,6 +171,29 @@ expect 1 "family folder below a regular file"   "$T/afile/f" disk --levels 2 --h
 expect 1 "output path is a directory"           "$T/bad/none" disk --h 0.1 -o "$T/bad"
 expect 1 "output under /proc"                   "/proc/meshgen-test.off" disk --h 0.1 -o /proc/meshgen-test.off
 
+# issue 10: hostile inputs (FIFO/device polygon files, tiny angles, underflowing h)
+mkfifo "$T/fifo.poly"
+expect 1 "polygon file is a FIFO (used to block forever)" "$o" polygon --poly "$T/fifo.poly" --h 0.1 -o "$o"
+expect 1 "polygon file is a device"     "$o" polygon --poly /dev/zero --h 0.1 -o "$o"
+expect 1 "h = 1e-320 (subnormal: over the cap, not 'not finite')" "$o" disk --h 1e-320 -o "$o"
+"$MG" disk --h 1e-320 -o "$o" 2>&1 | grep -q "over the cap" || fail "--h 1e-320: want the cap message"
+expect 2 "h = 1e-400 (underflows to 0)" "$o" disk --h 1e-400 -o "$o"
+# a polygon with a tiny angle passed the area/perimeter estimate and grew ~30 MB/s without
+# end; now the refinement stops past 10x the estimate: one line, fast, bounded memory
+printf 'outer\n0 0\n1 0\n0.5 1e-12\n' > "$T/thin.poly"
+printf 'outer\n0 0\n1 0\n0.5 1e-6\n' > "$T/thin6.poly"
+for p in thin thin6; do
+    t0=$(date +%s)
+    ( ulimit -v 600000; exec timeout 60 "$MG" polygon --poly "$T/$p.poly" --h 0.1 -o "$o" ) > "$T/out" 2> "$T/err"; rc=$?
+    t1=$(date +%s)
+    if [ "$rc" = 1 ] && [ "$(wc -l < "$T/err")" = 1 ] && grep -q "tiny angle" "$T/err" && [ ! -e "$o" ]; then
+        pass "$p.poly: refused in $((t1 - t0)) s under ulimit -v 600000: $(cat "$T/err")"
+    else
+        fail "$p.poly: exit $rc (want 1, one line, under 600 MB), $(head -c 300 "$T/err")"
+    fi
+done
+expect 1 "thin polygon with an explicit --max-vertices" "$o" polygon --poly "$T/thin.poly" --h 0.1 --max-vertices 20000 -o "$o"
+
 # interrupted run: SIGTERM mid-mesh removes the temporary file
 mkdir -p "$T/sig"
 "$MG" sphere --h 0.012 -o "$T/sig/x.off" 2> /dev/null &
