@@ -374,33 +374,119 @@ int dt2h_case_samples(const dt2h_case *c, double *pts)
     return n;
 }
 
+/* Halton radical inverse of i in base b (a deterministic low-discrepancy sequence). */
+static double halton(unsigned i, unsigned b)
+{
+    double f = 1.0, r = 0.0;
+    for (; i > 0; i /= b) {
+        f /= b;
+        r += f * (double)(i % b);
+    }
+    return r;
+}
+
+int dt2h_case_check_points(const dt2h_case *c, double *pts)
+{
+    const double pi = 3.14159265358979323846;
+    int n = 0;
+    if (!c || !pts) return 0;
+    if (c->frame == DT2H_SPHERICAL) {
+        /* area-uniform Halton points, then rings around both poles (down to
+         * DT2H_POLE_EPS, where the oracle clamps) and the equator */
+        static const double cap[DT2H_CHECK_NCAP] = {DT2H_POLE_EPS, 1e-4, 1e-2, 0.05, 0.1, 0.15, 0.2, 0.25};
+        for (unsigned i = 1; i <= DT2H_CHECK_NQMC; i++, n++) {
+            pts[2 * n] = acos(1.0 - 2.0 * halton(i, 2));
+            pts[2 * n + 1] = 2.0 * pi * halton(i, 3) - pi;
+        }
+        for (int k = 0; k < 2 * DT2H_CHECK_NCAP + 1; k++)
+            for (int j = 0; j < DT2H_CHECK_NRING; j++, n++) {
+                double t = k == 2 * DT2H_CHECK_NCAP ? pi / 2 : k % 2 ? pi - cap[k / 2] : cap[k / 2];
+                pts[2 * n] = t;
+                pts[2 * n + 1] = 2.0 * pi * (j + 0.5 * (k % 2)) / DT2H_CHECK_NRING - pi;
+            }
+    } else if (strcmp(c->domain, "disk") == 0) {
+        /* the centre, area-uniform Halton points, the boundary ring r = 1 and r = 0.99 */
+        pts[0] = pts[1] = 0.0;
+        n = 1;
+        for (unsigned i = 1; i <= DT2H_CHECK_NQMC; i++, n++) {
+            double r = sqrt(halton(i, 2)), t = 2.0 * pi * halton(i, 3);
+            pts[2 * n] = r * cos(t);
+            pts[2 * n + 1] = r * sin(t);
+        }
+        for (int k = 0; k < 2; k++)
+            for (int j = 0; j < DT2H_CHECK_NRING; j++, n++) {
+                double r = k ? 0.99 : 1.0, t = 2.0 * pi * (j + 0.5 * k) / DT2H_CHECK_NRING;
+                pts[2 * n] = r * cos(t);
+                pts[2 * n + 1] = r * sin(t);
+            }
+    } else {
+        /* Halton points over the bounding box [-1, 1]^2 and its boundary (the
+         * concave polygon's outer sides lie on it) */
+        for (unsigned i = 1; i <= DT2H_CHECK_NQMC; i++, n++) {
+            pts[2 * n] = 2.0 * halton(i, 2) - 1.0;
+            pts[2 * n + 1] = 2.0 * halton(i, 3) - 1.0;
+        }
+        for (int k = 0; k < 4; k++)
+            for (int j = 0; j < DT2H_CHECK_NRING / 2; j++, n++) {
+                double u = -1.0 + 2.0 * (j + 0.5) / (DT2H_CHECK_NRING / 2);
+                pts[2 * n] = k < 2 ? u : (k == 2 ? -1.0 : 1.0);
+                pts[2 * n + 1] = k < 2 ? (k == 0 ? -1.0 : 1.0) : u;
+            }
+    }
+    return n;
+}
+
 static int finite2(const double v[2]) { return isfinite(v[0]) && isfinite(v[1]); }
+
+/* The size of the terms of nabla_beta alpha at q (its round-off scale): the
+ * sphere's cot(theta) and 1/sin(theta) terms are large near the poles. */
+static double term_scale(const dt2h_case *c, const double q[2], const double al[2],
+                         const double be[2], const double D[4])
+{
+    double b = fabs(be[0]) + fabs(be[1]), d = fmax(fmax(fabs(D[0]), fabs(D[1])), fmax(fabs(D[2]), fabs(D[3])));
+    if (c->frame != DT2H_SPHERICAL) return b * d;
+    double s = fabs(sin(q[0]));
+    return b * (d / s + (fabs(al[0]) + fabs(al[1])) * fabs(cos(q[0])) / s);
+}
 
 int dt2h_case_check(const dt2h_case *c, double tol)
 {
-    double pts[2 * DT2H_MAX_SAMPLES];
     if (!c) return DT2_ERROR(DT2_ERR_ARG, "dt2h_case_check: case is NULL");
-    int n = dt2h_case_samples(c, pts);
+    double *pts = malloc(sizeof(double) * 2 * DT2H_CHECK_MAXPTS);
+    if (!pts) return DT2_ERROR(DT2_ERR_NOMEM, "case %s: out of memory", c->path);
+    int n = dt2h_case_check_points(c, pts), worst = -1, status = DT2_OK;
+    double wratio = 0.0, wom[2] = {0, 0}, wnb[2] = {0, 0}, wdiff = 0, wlim = 0;
     const char *v0 = frame_vars[c->frame][0], *v1 = frame_vars[c->frame][1];
-    for (int i = 0; i < n; i++) {
+    for (int i = 0; i < n && status == DT2_OK; i++) {
         const double *q = pts + 2 * i;
         double v[3][2], D[4], w[2];
-        for (int f = 0; f < 3; f++) {
+        for (int f = 0; f < 3 && status == DT2_OK; f++) {
             dt2h_eval(c, f, q, v[f]);
             if (!finite2(v[f]))
-                return DT2_ERROR(DT2_ERR_NUMERIC, "case %s: %s is not finite at (%s,%s) = (%.6g, %.6g)",
-                                  c->path, field_name[f], v0, v1, q[0], q[1]);
+                status = DT2_ERROR(DT2_ERR_NUMERIC, "case %s: %s is not finite at (%s,%s) = (%.6g, %.6g)",
+                                    c->path, field_name[f], v0, v1, q[0], q[1]);
         }
+        if (status != DT2_OK) break;
         dt2h_eval_dalpha(c, q, D);
         dt2h_covariant(c, q, w);
-        if (!finite2(D) || !finite2(D + 2) || !finite2(w))
-            return DT2_ERROR(DT2_ERR_NUMERIC, "case %s: the derivative of alpha is not finite at (%s,%s) = (%.6g, %.6g)",
-                              c->path, v0, v1, q[0], q[1]);
+        if (!finite2(D) || !finite2(D + 2) || !finite2(w)) {
+            status = DT2_ERROR(DT2_ERR_NUMERIC, "case %s: the derivative of alpha is not finite at (%s,%s) = (%.6g, %.6g)",
+                                c->path, v0, v1, q[0], q[1]);
+            break;
+        }
         double diff = hypot(v[DT2H_OMEGA][0] - w[0], v[DT2H_OMEGA][1] - w[1]);
-        double lim = tol * fmax(1.0, hypot(w[0], w[1]));
-        if (!(diff <= lim))
-            return DT2_ERROR(DT2_ERR_NUMERIC, "case %s: omega disagrees with nabla_beta alpha at (%s,%s) = (%.6g, %.6g): |diff| = %.3e, tolerance %.3e",
-                              c->path, v0, v1, q[0], q[1], diff, lim);
+        double lim = tol * fmax(fmax(1.0, hypot(w[0], w[1])), term_scale(c, q, v[DT2H_ALPHA], v[DT2H_BETA], D));
+        if (diff / lim > wratio) {
+            wratio = diff / lim, worst = i, wdiff = diff, wlim = lim;
+            wom[0] = v[DT2H_OMEGA][0], wom[1] = v[DT2H_OMEGA][1], wnb[0] = w[0], wnb[1] = w[1];
+        }
     }
-    return DT2_OK;
+    if (status == DT2_OK && worst >= 0 && wratio > 1.0)
+        status = DT2_ERROR(DT2_ERR_NUMERIC, "case %s: omega disagrees with nabla_beta alpha at (%s,%s) = (%.6g, %.6g) "
+                            "(the worst of %d points): omega = (%.9g, %.9g), nabla_beta alpha = (%.9g, %.9g), "
+                            "|diff| = %.3e, tolerance %.3e",
+                            c->path, v0, v1, pts[2 * worst], pts[2 * worst + 1], n, wom[0], wom[1], wnb[0], wnb[1],
+                            wdiff, wlim);
+    free(pts);
+    return status;
 }

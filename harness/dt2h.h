@@ -62,15 +62,32 @@ void dt2h_case_free(dt2h_case **c);
 /* Variable names of the frame: "x","y" or "theta","phi". */
 const char *dt2h_frame_var(int frame, int k);
 
-/* The deterministic sample points of the omega check for a case (frame
- * coordinates, 2 per point; away from the poles on the sphere).  Returns the
+/* A few deterministic interior sample points for a case (frame coordinates,
+ * 2 per point; away from the poles on the sphere), for tests that need a
+ * small set (finite differences); the omega check uses dt2h_case_check_points.  Returns the
  * number of points written (at most DT2H_MAX_SAMPLES). */
 #define DT2H_MAX_SAMPLES 64
 int dt2h_case_samples(const dt2h_case *c, double *pts);
 
-/* Check omega against nabla_beta alpha at the sample points: |diff| <= tol *
- * max(1, |nabla_beta alpha|) componentwise in the frame.  Also refuses
- * non-finite values.  0 if it agrees. */
+/* The points of the omega check (frame coordinates, 2 per point): the whole
+ * domain, not a few rings a wrong omega can vanish on.  DT2H_CHECK_NQMC
+ * Halton (2,3) points, area-uniform over the disk / the sphere / the box
+ * [-1,1]^2 of the concave domain; plus DT2H_CHECK_NRING-point rings: disk r = 1
+ * and 0.99; box: its four sides; sphere: the equator and polar angles
+ * DT2H_POLE_EPS .. 0.25 around both poles (DT2H_CHECK_NCAP each).  Returns
+ * the count (at most DT2H_CHECK_MAXPTS); deterministic. */
+#define DT2H_CHECK_NQMC 4096
+#define DT2H_CHECK_NRING 64
+#define DT2H_CHECK_NCAP 8
+#define DT2H_CHECK_MAXPTS (DT2H_CHECK_NQMC + (2 * DT2H_CHECK_NCAP + 1) * DT2H_CHECK_NRING + 1)
+int dt2h_case_check_points(const dt2h_case *c, double *pts);
+
+/* Check omega against nabla_beta alpha at every point of
+ * dt2h_case_check_points: |diff| <= tol * max(1, |nabla_beta alpha|, s) with s
+ * the size of the terms of nabla_beta alpha (|beta| |D alpha|, on the sphere
+ * also the 1/sin and cot terms: their round-off near the poles).  Refuses
+ * non-finite values.  On disagreement one line names the worst point with the
+ * stated omega and nabla_beta alpha there.  0 if it agrees. */
 #define DT2H_CHECK_TOL 1e-9
 int dt2h_case_check(const dt2h_case *c, double tol);
 
@@ -142,6 +159,17 @@ typedef struct {
     double err_l2_out;   /* err_l2 on the other faces */
     double share_out;    /* fraction of the squared M^Id error norm on the "out" faces */
 } dt2h_errors;
+
+/* The rule against a vanishing reference: relative errors are refused when the
+ * exact omega's edge integrals we are round-off noise, i.e. |we|_2 <= ratio *
+ * |A|_2 with A_e = |e| max |omega| (ends and midpoint of e): the size the
+ * integrals would have without cancellation.  DT2H_NOISE_RATIO = 1e-10 lies
+ * far above quadrature round-off (~1e-16 relative) and far below any mesh of a
+ * real case (its integrals cancel at most to the order h^2).  Guards e.g. a
+ * one-triangle mesh on which omega's potential vanishes at every vertex
+ * (err_mass 2.9e16 with exit 0 before).  Returns 0 or DT2_ERR_NUMERIC. */
+#define DT2H_NOISE_RATIO 1e-10
+int dt2h_exact_noise_check(const dt2_mesh *m, const dt2h_case *c, const double *we);
 
 /* Degree-5 7-point triangle rule (barycentric b[3*q..], weights sum to 1). */
 #define DT2H_TRI_POINTS 7

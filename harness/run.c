@@ -80,6 +80,8 @@ int dt2h_run_cov_opts(const dt2h_case *c, const dt2_mesh *m, dt2_cov **covp, con
         status = dt2h_edge_integrals(m, sphere, dt2h_field_ambient, &F, dst[k]);
         if (status != DT2_OK) fail(status, what[k], c, mesh_path, NULL);
     }
+    if (status == DT2_OK && (status = dt2h_exact_noise_check(m, c, we)) != DT2_OK)
+        fail(status, "", c, mesh_path, NULL);
     /* M^Id assembled and factorized once for every variant (and every case on m) */
     if (status == DT2_OK && !cov) {
         status = dt2_cov_new(m, &cov);

@@ -46,5 +46,15 @@ done
 # item 10: a Latin-1 byte in a case comment is fine for the C reader
 cp "$C" "$T.lat.ini" && printf '# caf\351 au lait\n' >> "$T.lat.ini"
 "$B/harness" check --case "$T.lat.ini" >/dev/null 2>"$T.err" || bad "Latin-1 comment refused: $(cat "$T.err")"
+# ... and sweep.py's case table takes it without a traceback (it crashed with a UnicodeDecodeError)
+mkdir "$T.lat" && cp "$T.lat.ini" "$T.lat/disk-pink.ini"
+python3 -c "import sys; sys.path.insert(0, 'scripts'); import sweep; c = sweep.read_cases(sys.argv[1]); \
+assert len(c) == 1 and c[0]['name'] == 'disk-pink', c" "$T.lat" 2>"$T.err" \
+    || bad "sweep.read_cases on a Latin-1 comment: $(tail -1 "$T.err")"
+
+# item 6: on one triangle the exact edge integrals of disk-pink are round-off noise (its
+# potential -2xy vanishes at every vertex): refused by the stated rule, not err_mass 2.9e16
+printf 'OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n' > "$T.tri.off"
+refuse "harness run on one triangle (exact omega = noise)" "round-off noise" "$B/harness" run --case "$C" --mesh "$T.tri.off" --variant all
 [ $fail -eq 0 ] && echo "hostile_inputs: ok"
 exit $fail

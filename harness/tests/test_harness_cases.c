@@ -97,6 +97,10 @@ static void test_bad_files(void **state)
         {"bad_omega_transposed.ini", "bad_omega_transposed.ini: omega disagrees with nabla_beta alpha at (x,y) = "},
         {"bad_sphere_coordinate_dphi.ini",
          "bad_sphere_coordinate_dphi.ini: omega disagrees with nabla_beta alpha at (theta,phi) = "},
+        /* issue 10: wrong omegas that vanish on the old 33 sample points */
+        {"bad_omega_radial.ini", "bad_omega_radial.ini: omega disagrees with nabla_beta alpha at (x,y) = "},
+        {"bad_omega_ring.ini", "bad_omega_ring.ini: omega disagrees with nabla_beta alpha at (x,y) = "},
+        {"bad_omega_cap.ini", "bad_omega_cap.ini: omega disagrees with nabla_beta alpha at (theta,phi) = "},
         {"no_such_file.ini", "no_such_file.ini: cannot open"},
     };
     for (size_t i = 0; i < sizeof T / sizeof T[0]; i++) {
@@ -119,8 +123,11 @@ static void test_wrong_omega_message(void **state)
     assert_true(dt2h_case_load(DATA "bad_omega_transposed.ini", &c) < 0);
     const char *m = dt2_last_error();
     assert_contains(m, "case " DATA "bad_omega_transposed.ini: omega disagrees");
-    assert_contains(m, "|diff| = ");
-    assert_contains(m, ", tolerance 1.000e-09");
+    assert_contains(m, "|diff| = 2.000e+00");   /* the worst point: omega_y = 0 against -2 */
+    assert_contains(m, ", tolerance 2.000e-09");
+    /* the worst point with both values (issue 10) */
+    assert_contains(m, "(the worst of 4225 points): omega = (");
+    assert_contains(m, "), nabla_beta alpha = (");
     /* the same file parses: only its answer is wrong */
     assert_int_equal(dt2h_case_parse(DATA "bad_omega_transposed.ini", &c), DT2_OK);
     assert_true(dt2h_case_check(c, 1e-9) < 0);
