@@ -150,9 +150,45 @@ $(ASAN)/bin/mesh-info: tools/mesh-info.c $(LIB_SRC) core/include/dt2.h
 	@mkdir -p $(@D)
 	$(CC) $(filter-out -O2,$(CFLAGS)) $(ASAN_FL) tools/mesh-info.c $(LIB_SRC) -o $@ $(LDLIBS)
 
+# libFuzzer targets (clang, -fsanitize=fuzzer,address,undefined) for the OFF, OBJ, case INI
+# and polygon readers; seeds in fuzz/corpus/<target>/ (plus the test data), crashes kept in
+# fuzz/regress/<target>/ and replayed by make test.  `make fuzz [FUZZ_RUNS=N]` runs each
+# target N times (default 200000; the nightly: 1000000); make test runs 20000 with seed 1.
+FUZZ      := $(BUILD)/fuzz
+FUZZ_CC  ?= $(CCACHE) clang
+FUZZ_CXX ?= $(CCACHE) clang++
+FUZZ_FL   = -g -O1 -fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer
+FUZZ_CFL  = $(FUZZ_FL) -fsanitize=fuzzer-no-link -std=c11 -Wall -Wno-unknown-pragmas -Icore/include \
+            -I/usr/include/suitesparse -D_POSIX_C_SOURCE=200809L
+FUZZ_RUNS ?= 200000
+FUZZ_BINS := $(FUZZ)/fuzz_off $(FUZZ)/fuzz_obj $(FUZZ)/fuzz_case $(FUZZ)/fuzz_poly
+FZ_LIB    := $(LIB_SRC:core/src/%.c=$(FUZZ)/obj/core/%.o)
+FZ_H      := $(H_SRC:harness/%.c=$(FUZZ)/obj/harness/%.o)
+.PHONY: fuzz fuzz-build
+fuzz-build: $(FUZZ_BINS)
+fuzz: fuzz-build
+	@BUILD=$(BUILD) ./fuzz/run.sh --runs $(FUZZ_RUNS)
+$(FUZZ)/obj/core/%.o: core/src/%.c core/include/dt2.h $(wildcard core/src/*.h)
+	@mkdir -p $(@D)
+	$(FUZZ_CC) $(FUZZ_CFL) -c $< -o $@
+$(FUZZ)/obj/harness/%.o: harness/%.c core/include/dt2.h $(wildcard harness/*.h)
+	@mkdir -p $(@D)
+	$(FUZZ_CC) $(FUZZ_CFL) -Iharness -c $< -o $@
+$(FUZZ)/fuzz_off: fuzz/fuzz_mesh.c $(FZ_LIB)
+	$(FUZZ_CC) $(FUZZ_CFL) -fsanitize=fuzzer '-DFUZZ_EXT=".off"' $^ -o $@ $(LDLIBS)
+$(FUZZ)/fuzz_obj: fuzz/fuzz_mesh.c $(FZ_LIB)
+	$(FUZZ_CC) $(FUZZ_CFL) -fsanitize=fuzzer '-DFUZZ_EXT=".obj"' $^ -o $@ $(LDLIBS)
+$(FUZZ)/fuzz_case: fuzz/fuzz_case.c $(FZ_H) $(FZ_LIB)
+	$(FUZZ_CC) $(FUZZ_CFL) -fsanitize=fuzzer -Iharness $^ -o $@ $(HLIBS) $(LDLIBS)
+$(FUZZ)/obj/meshgen/%.o: meshgen/%.cpp $(wildcard meshgen/*.hpp)
+	@mkdir -p $(@D)
+	$(FUZZ_CXX) $(FUZZ_FL) -fsanitize=fuzzer-no-link -std=c++17 -DCGAL_NDEBUG -c $< -o $@
+$(FUZZ)/fuzz_poly: fuzz/fuzz_poly.cpp $(FUZZ)/obj/meshgen/mesh_util.o $(FUZZ)/obj/meshgen/planar_cgal.o
+	$(FUZZ_CXX) $(FUZZ_FL) -fsanitize=fuzzer -std=c++17 $^ -o $@ $(MGLIBS)
+
 test:
 	@./scripts/deps.sh base test
-	@$(MAKE) --no-print-directory all $(TESTS) sanitize
+	@$(MAKE) --no-print-directory all $(TESTS) sanitize fuzz-build
 	@BUILD=$(BUILD) ./tests/run_tests.sh
 
 # The sweep through a real (private, local) Slurm and GNU parallel, compared with the local
