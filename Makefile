@@ -186,9 +186,17 @@ $(FUZZ)/obj/meshgen/%.o: meshgen/%.cpp $(wildcard meshgen/*.hpp)
 $(FUZZ)/fuzz_poly: fuzz/fuzz_poly.cpp $(FUZZ)/obj/meshgen/mesh_util.o $(FUZZ)/obj/meshgen/planar_cgal.o
 	$(FUZZ_CXX) $(FUZZ_FL) -fsanitize=fuzzer -std=c++17 $^ -o $@ $(MGLIBS)
 
+# Allocation-failure test (tests/alloc/alloc_fail.c, CSparse Tcov style): the library under
+# ASan + UBSan with malloc/calloc/realloc wrapped (-Wl,--wrap), CHOLMOD's through
+# SuiteSparse_config; run by tests/alloc_fail.test.sh.
+ALLOC_WRAP = -Wl,--wrap=malloc -Wl,--wrap=calloc -Wl,--wrap=realloc
+$(ASAN)/bin/alloc_fail: tests/alloc/alloc_fail.c $(LIB_SRC) core/include/dt2.h $(wildcard core/src/*.h)
+	@mkdir -p $(@D)
+	$(CC) $(filter-out -O2,$(CFLAGS)) $(ASAN_FL) $(ALLOC_WRAP) tests/alloc/alloc_fail.c $(LIB_SRC) -o $@ $(LDLIBS)
+
 test:
 	@./scripts/deps.sh base test
-	@$(MAKE) --no-print-directory all $(TESTS) sanitize fuzz-build
+	@$(MAKE) --no-print-directory all $(TESTS) sanitize fuzz-build $(ASAN)/bin/alloc_fail
 	@BUILD=$(BUILD) ./tests/run_tests.sh
 
 # The sweep through a real (private, local) Slurm and GNU parallel, compared with the local

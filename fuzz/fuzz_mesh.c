@@ -21,7 +21,6 @@ int LLVMFuzzerInitialize(int *argc, char ***argv)
     const char *dir = getenv("TMPDIR");
     (void)argc; (void)argv;
     snprintf(path, sizeof path, "%s/dt2_fuzz_mesh.%d" FUZZ_EXT, dir && *dir ? dir : "/tmp", (int)getpid());
-    dt2_error_set_quiet(1);
     return 0;
 }
 

@@ -53,8 +53,16 @@ int dt2_chol_factor(const dt2_csr *A, dt2_chol **out)
     S->stype = 1, S->itype = CHOLMOD_INT, S->xtype = CHOLMOD_REAL, S->dtype = CHOLMOD_DOUBLE;
     S->sorted = 1, S->packed = 1;
     C->L = cholmod_analyze(S, &C->cm);
-    if (!C->L) { status = DT2_ERROR(DT2_ERR_NUMERIC, "chol_factor: analysis failed (CHOLMOD status %d)", C->cm.status); goto done; }
+    if (!C->L) {
+        status = DT2_ERROR(C->cm.status == CHOLMOD_OUT_OF_MEMORY ? DT2_ERR_NOMEM : DT2_ERR_NUMERIC,
+                           "chol_factor: analysis failed (CHOLMOD status %d)", C->cm.status);
+        goto done;
+    }
     cholmod_factorize(S, C->L, &C->cm);
+    if (C->cm.status == CHOLMOD_OUT_OF_MEMORY) {   /* also leaves minor < n: not an indefinite A */
+        status = DT2_ERROR(DT2_ERR_NOMEM, "chol_factor: out of memory in CHOLMOD (n = %d)", C->n);
+        goto done;
+    }
     if (C->cm.status == CHOLMOD_NOT_POSDEF || C->L->minor < (size_t)C->n) {
         status = DT2_ERROR(DT2_ERR_NUMERIC, "chol_factor: matrix (n = %d) is not positive definite "
                            "(pivot %ld)", C->n, (long)C->L->minor);
@@ -85,7 +93,11 @@ int dt2_chol_solve(dt2_chol *C, int nrhs, const double *b, double *x)
     if (!B) { status = DT2_ERROR(DT2_ERR_NOMEM, "chol_solve: out of memory"); goto done; }
     memcpy(B->x, b, n * (size_t)nrhs * sizeof(double));
     X = cholmod_solve(CHOLMOD_A, C->L, B, &C->cm);
-    if (!X) { status = DT2_ERROR(DT2_ERR_NUMERIC, "chol_solve: CHOLMOD status %d", C->cm.status); goto done; }
+    if (!X) {
+        status = DT2_ERROR(C->cm.status == CHOLMOD_OUT_OF_MEMORY ? DT2_ERR_NOMEM : DT2_ERR_NUMERIC,
+                           "chol_solve: CHOLMOD status %d", C->cm.status);
+        goto done;
+    }
     memcpy(x, X->x, n * (size_t)nrhs * sizeof(double));
 done:
     if (B) cholmod_free_dense(&B, &C->cm);

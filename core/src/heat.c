@@ -65,6 +65,7 @@ static int dt2_factor_sub(const dt2_csr *A, const int *map, int n, const char *w
     if (!B) return DT2_ERR_NOMEM;
     status = dt2_chol_factor(B, C);
     dt2_csr_free(&B);
+    if (status == DT2_ERR_NOMEM) return status;
     if (status < 0)
         return DT2_ERROR(DT2_ERR_NOT_PSD, "heat: %s is not positive definite (n = %d); "
                          "is H^sigma elliptic? (see dt2_aniso_ellipticity)", what, n);

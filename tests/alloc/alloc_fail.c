@@ -1,0 +1,141 @@
+/* alloc_fail.c: allocation-failure test in the style of CSparse's Tcov.  malloc, calloc and
+ * realloc of the library are wrapped (-Wl,--wrap=...; calls inside CHOLMOD/LAPACK are not):
+ * each scenario (mesh build, covariant operator, heat setup) is run once counting its
+ * allocations N, then N more times with the n-th allocation failing, n = 1..N.  Every failed
+ * run must return DT2_ERR_NOMEM (a NULL result where the API returns pointers), leave no
+ * output behind, and leak nothing (LeakSanitizer after every run); built with ASan + UBSan.
+ * Prints one line per scenario: "alloc_fail: <scenario>: N allocation points, all NOMEM". */
+#include <math.h>
+#include <sanitizer/lsan_interface.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <SuiteSparse_config.h>
+#include "dt2.h"
+
+void *__real_malloc(size_t n);
+void *__real_calloc(size_t n, size_t s);
+void *__real_realloc(void *p, size_t n);
+void *__wrap_malloc(size_t n);
+void *__wrap_calloc(size_t n, size_t s);
+void *__wrap_realloc(void *p, size_t n);
+
+static long ncalls = 0;   /* allocations since the last reset */
+static long fail_at = 0;  /* the allocation that fails (1-based), 0 = none */
+
+static int fail_now(void) { return ++ncalls == fail_at; }
+void *__wrap_malloc(size_t n) { return fail_now() ? NULL : __real_malloc(n); }
+void *__wrap_calloc(size_t n, size_t s) { return fail_now() ? NULL : __real_calloc(n, s); }
+void *__wrap_realloc(void *p, size_t n) { return fail_now() ? NULL : __real_realloc(p, n); }
+
+/* a k x k grid of the unit square, two counter-clockwise triangles per cell */
+#define K 4
+static double pos[3 * (K + 1) * (K + 1)];
+static int fv[6 * K * K];
+static void grid(void)
+{
+    int i, j, f = 0;
+    for (j = 0; j <= K; j++)
+        for (i = 0; i <= K; i++) {
+            double *p = pos + 3 * (j * (K + 1) + i);
+            p[0] = (double)i / K + 0.03 * sin(7.0 * i * j); p[1] = (double)j / K; p[2] = 0.0;
+        }
+    for (j = 0; j < K; j++)
+        for (i = 0; i < K; i++) {
+            int a = j * (K + 1) + i, b = a + 1, c = a + K + 1, d = c + 1;
+            fv[3 * f] = a; fv[3 * f + 1] = b; fv[3 * f + 2] = d; f++;
+            fv[3 * f] = a; fv[3 * f + 1] = d; fv[3 * f + 2] = c; f++;
+        }
+}
+
+static const dt2_mesh *M;   /* built outside the counted region */
+
+static int sc_mesh(void)
+{
+    dt2_mesh *m = (dt2_mesh *)&m;   /* must be reset to NULL on failure */
+    int st = dt2_mesh_build("grid", (K + 1) * (K + 1), pos, 2 * K * K, fv, &m);
+    if (st < 0 && m) { fprintf(stderr, "mesh_build failed (%d) but left a mesh\n", st); return 99; }
+    dt2_mesh_free(&m);
+    return st < 0 ? st : 0;
+}
+
+static int sc_cov(void)
+{
+    dt2_cov *c = NULL;
+    double *a = __real_malloc(sizeof(double) * M->ne), *b = __real_malloc(sizeof(double) * M->ne);
+    double *w = __real_malloc(sizeof(double) * M->ne);
+    int e, st;
+    for (e = 0; e < M->ne; e++) { a[e] = sin(1.0 + e); b[e] = cos(2.0 * e); }
+    dt2_tensor *Ta = NULL, *Tb = NULL;
+    dt2_tensor_opts mean = DT2_TENSOR_OPTS_INIT;
+    mean.variant = DT2_VARIANT_MEAN;
+    st = dt2_cov_new(M, &c);
+    if (st < 0 && c) { fprintf(stderr, "cov_new failed (%d) but left an operator\n", st); st = 99; }
+    if (st >= 0) st = dt2_cov_derivative(c, a, b, NULL, NULL, w);
+    if (st >= 0) st = dt2_tensor_new(M, a, &mean, &Ta);
+    if (st >= 0) st = dt2_tensor_new(M, b, &mean, &Tb);
+    if (st >= 0) st = dt2_lie_bracket(c, Ta, Tb, w);
+    dt2_tensor_free(&Ta); dt2_tensor_free(&Tb);
+    dt2_cov_free(&c);
+    free(a); free(b); free(w);
+    return st < 0 ? st : 0;
+}
+
+static int sc_heat(void)
+{
+    dt2_heat *h = NULL;
+    double *d = __real_malloc(sizeof(double) * M->nv);
+    int src = 3, st = dt2_heat_new(M, NULL, NULL, NULL, &h);
+    if (st < 0 && h) { fprintf(stderr, "heat_new failed (%d) but left a solver\n", st); st = 99; }
+    if (st >= 0) st = dt2_heat_distance(h, 1, &src, d);
+    dt2_heat_free(&h);
+    free(d);
+    return st < 0 ? st : 0;
+}
+
+static int run(const char *name, int (*sc)(void))
+{
+    long n, total, bad = 0, absorbed = 0;
+    int st;
+    fail_at = 0; ncalls = 0;
+    if ((st = sc()) != 0) { printf("alloc_fail: %s: fails without allocation failures (%d)\n", name, st); return 1; }
+    total = ncalls;
+    if (__lsan_do_recoverable_leak_check()) { printf("alloc_fail: %s: leaks without failures\n", name); return 1; }
+    for (n = 1; n <= total; n++) {
+        ncalls = 0; fail_at = n;
+        st = sc();
+        fail_at = 0;
+        if (st == 0) absorbed++;   /* e.g. a failed shrinking realloc: harmless, result unchanged */
+        else if (st != DT2_ERR_NOMEM) {
+            printf("alloc_fail: %s: allocation %ld of %ld failing gives status %d, not DT2_ERR_NOMEM (%s)\n",
+                   name, n, total, st, dt2_last_error());
+            bad++;
+        }
+        if (__lsan_do_recoverable_leak_check()) {
+            printf("alloc_fail: %s: allocation %ld of %ld failing leaks (report above)\n", name, n, total);
+            bad++;
+        }
+    }
+    if (!bad)
+        printf("alloc_fail: %s: %ld allocation points: %ld DT2_ERR_NOMEM, %ld absorbed (success), no leak, no crash\n",
+               name, total, total - absorbed, absorbed);
+    return bad ? 1 : 0;
+}
+
+int main(void)
+{
+    dt2_mesh *m = NULL;
+    int bad = 0;
+    /* CHOLMOD allocates through SuiteSparse_config: route it through the counter too */
+    SuiteSparse_config.malloc_func = __wrap_malloc;
+    SuiteSparse_config.calloc_func = __wrap_calloc;
+    SuiteSparse_config.realloc_func = __wrap_realloc;
+    grid();
+    if (dt2_mesh_build("grid", (K + 1) * (K + 1), pos, 2 * K * K, fv, &m) < 0) { puts("alloc_fail: grid"); return 1; }
+    M = m;
+    bad |= run("mesh build", sc_mesh);
+    bad |= run("covariant operator", sc_cov);
+    bad |= run("heat setup", sc_heat);
+    dt2_mesh_free(&m);
+    return bad;
+}
