@@ -939,6 +939,7 @@ class Report:
         self.apps_section("figures")
         self.w("---")
         self.w("Errata and deviations from the paper: [docs/errata.md](docs/errata.md). "
+               "Hostile inputs, fuzzing and allocation-failure tests: [docs/reliability.md](docs/reliability.md). "
                "Regenerate with `./run_all.sh` (`--full` for all 6 levels).")
         return "\n".join(self.lines) + "\n"
 
