@@ -1,5 +1,5 @@
 #!/bin/sh
-# bad_inputs.test.sh: mesh-info rejects each tests/data/bad file with one line naming the file and
+# bad_inputs.test.sh: mesh-info rejects each tests/data/bad file (OFF, OBJ, MSH, PLY) with one line naming the file and
 # the fault, accepts tests/data/good, stays clean under ASan+UBSan and valgrind.
 BUILD=${BUILD:-build}
 MI=$BUILD/bin/mesh-info
@@ -20,6 +20,46 @@ coincident_vertices.off       1 zero area
 empty.off                     1 empty file
 inconsistent_orientation.off  1 inconsistent orientation
 index_out_of_range.obj        1 out of range
+msh_binary.msh                1 binary MSH
+msh_clockwise.msh             1 clockwise
+msh_duplicate_tag.msh         1 node tag 3 appears twice
+msh_elements_first.msh        1 \$Elements before \$Nodes
+msh_inf_coordinate.msh        1 non-finite coordinate
+msh_missing_header.msh        1 missing '\$MeshFormat' header
+msh_nan_coordinate.msh        1 :8: vertex 2: non-finite coordinate
+msh_no_end_section.msh        1 truncated: section \$NodeData has no \$EndNodeData
+msh_no_triangles.msh          1 wrong counts: no faces
+msh_node_out_of_range.msh     1 :20: element 2: .*9 out of range
+msh_node_zero.msh             1 node tag\) 0 out of range
+msh_non_numeric_index.msh     1 non-numeric vertex index
+msh_quad.msh                  1 non-triangular element of type 3
+msh_repeated_index.msh        1 repeated vertex index
+msh_second_order.msh          1 non-triangular element of type 9
+msh_tet.msh                   1 :22: element 3: non-triangular element of type 4
+msh_truncated_element.msh     1 :14: element 2: truncated
+msh_truncated_eof.msh         1 truncated: end of file inside Elements
+msh_truncated_nodes.msh       1 truncated: expected 4 nodes, found 3
+msh_version.msh               1 unsupported MSH version '3.0'
+msh_wrong_counts_blocks.msh   1 wrong counts: 1 element blocks hold 2 elements, 3 declared
+msh_wrong_counts_elements.msh 1 wrong counts: expected \$EndElements
+msh_wrong_counts_nodes.msh    1 wrong counts: 1 node blocks hold 4 nodes, 5 declared
+ply_binary.ply                1 binary_little_endian PLY is not read
+ply_index_out_of_range.ply    1 :15: face 1: vertex index 4 out of range
+ply_list_vertex_property.ply  1 vertex property 'bad' is a list
+ply_missing_header.ply        1 missing 'ply' header
+ply_nan_coordinate.ply        1 non-finite coordinate
+ply_nan_normal.ply            1 non-finite value 'nan' of 'nx'
+ply_negative_index.ply        1 out of range
+ply_no_end_header.ply         1 truncated: no 'end_header'
+ply_no_face_element.ply       1 no 'face' element
+ply_quad.ply                  1 non-triangular face
+ply_repeated_index.ply        1 repeated vertex index
+ply_truncated_face_line.ply   1 truncated: expected 3 vertex indices
+ply_truncated_faces.ply       1 truncated: expected 2 faces, found 1
+ply_truncated_vertices.ply    1 truncated: expected 4 vertices, found 3
+ply_unknown_type.ply          1 unknown property type 'quad'
+ply_wrong_counts_extra.ply    1 wrong counts: data after the elements
+ply_wrong_value_count.ply     1 expected 3 values, got 2
 index_out_of_range.off        1 out of range
 missing_header.off            1 missing 'OFF' header
 nan_coordinate.off            1 non-finite coordinate
@@ -84,6 +124,11 @@ for f in "$D"/good/*; do
     "$MI" --tsv "$f" > "$T.tsv"
     [ "$(head -1 "$T.tsv" | tr '\t' ' ')" = "$keys" ] || bad "$f: --tsv header"
     [ "$(sed -n 2p "$T.tsv" | tr '\t' ' ')" = "$(cut -d' ' -f2 "$T.out" | tr '\n' ' ' | sed 's/ $//')" ] || bad "$f: --tsv row"
+done
+# MSH and PLY copies of the OFF meshes read to the same mesh (same statistics, bit for bit)
+for pair in square2d_v22.msh:square2d.off tetrahedron_v41.msh:tetrahedron.off tetrahedron.ply:tetrahedron.off; do
+    "$MI" "$D/good/${pair%%:*}" > "$T.a" 2>&1; "$MI" "$D/good/${pair#*:}" > "$T.b" 2>&1
+    cmp -s "$T.a" "$T.b" || bad "${pair%%:*} differs from ${pair#*:}: $(diff "$T.a" "$T.b" | head -4)"
 done
 grep -q '^euler 2$' <<EOT || bad "tetrahedron: euler"
 $("$MI" "$D/good/tetrahedron.off")

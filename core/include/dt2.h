@@ -196,7 +196,9 @@ typedef struct {
  * warning returned.  Linear time.  See docs/conventions.md. */
 int dt2_mesh_build(const char *name, int nv, const double *pos, int nf,
                    const int *fv, dt2_mesh **out);
-/* Read an OFF or OBJ file (chosen by extension, else content) and build it;
+/* Read an OFF, OBJ, gmsh MSH (2.2/4.1 ASCII; triangles read, points and lines skipped,
+ * other elements refused) or PLY (ASCII) file, chosen by extension, else by content, and
+ * build it (mesh_io.c, mesh_io_msh.c, mesh_io_ply.c);
  * parse errors name "path:line". */
 int dt2_mesh_read(const char *path, dt2_mesh **out);
 /* The one OFF writer: positions (3 per vertex) and triangles, "%.17g"

@@ -1,4 +1,5 @@
-/* mesh_io.c: OFF / OBJ triangle meshes in and OFF out, every fault one line "file:line: problem". */
+/* mesh_io.c: OFF / OBJ triangle meshes in (MSH: mesh_io_msh.c, PLY: mesh_io_ply.c) and OFF out,
+ * every fault one line "file:line: problem". */
 #include <ctype.h>
 #include <errno.h>
 #include <limits.h>
@@ -6,28 +7,10 @@
 #include <stdlib.h>
 #include <string.h>
 #include "dt2.h"
-
-#define DT2_MAXTOK 16      /* tokens kept per line; more are counted */
-
-typedef struct {
-    const char *path;      /* file name, for messages */
-    char *buf;             /* whole file, NUL-terminated, size n+1 */
-    size_t n;              /* bytes */
-    size_t at;             /* read position */
-    int line;              /* current line number (1-based) */
-    char *tok[DT2_MAXTOK]; /* tokens of the current line */
-    int ntok;              /* number of tokens on the line (may exceed DT2_MAXTOK) */
-} dt2_rd;
-
-typedef struct {
-    int nv, nf;            /* counts */
-    int vcap, fcap;        /* capacities */
-    double *pos;           /* 3 per vertex */
-    int *fv;               /* 3 per face */
-} dt2_soup;
+#include "mesh_io_internal.h"
 
 /* Next line with at least one token (comments '#' stripped); 0 at end of file. */
-static int dt2_rd_next(dt2_rd *r)
+int dt2_rd_next(dt2_rd *r)
 {
     while (r->at < r->n) {
         char *s = r->buf + r->at, *e = memchr(s, '\n', r->n - r->at), *h;
@@ -50,7 +33,7 @@ static int dt2_rd_next(dt2_rd *r)
     return 0;
 }
 
-static int dt2_parse_double(const char *s, double *x)
+int dt2_parse_double(const char *s, double *x)
 {
     char *end;
     errno = 0;
@@ -58,7 +41,7 @@ static int dt2_parse_double(const char *s, double *x)
     return end != s && *end == '\0';
 }
 
-static int dt2_parse_int(const char *s, long *x, char stop)
+int dt2_parse_int(const char *s, long *x, char stop)
 {
     char *end;
     errno = 0;
@@ -66,7 +49,7 @@ static int dt2_parse_int(const char *s, long *x, char stop)
     return end != s && (*end == '\0' || *end == stop) && errno == 0 && *x >= INT_MIN && *x <= INT_MAX;
 }
 
-static int dt2_soup_vertex(dt2_rd *r, dt2_soup *S, char **tok, int ntok)
+int dt2_soup_vertex(dt2_rd *r, dt2_soup *S, char **tok, int ntok)
 {
     int c;
     double x;
@@ -95,7 +78,7 @@ static int dt2_soup_vertex(dt2_rd *r, dt2_soup *S, char **tok, int ntok)
 }
 
 /* Append face (a,b,c) (0-based, already range-checked by the caller). */
-static int dt2_soup_face(dt2_rd *r, dt2_soup *S, const long t[3])
+int dt2_soup_face(dt2_rd *r, dt2_soup *S, const long t[3])
 {
     if (t[0] == t[1] || t[1] == t[2] || t[2] == t[0])
         return DT2_ERROR(DT2_ERR_MESH, "%s:%d: face %d: repeated vertex index (%ld %ld %ld)",
@@ -282,7 +265,7 @@ int dt2_mesh_read(const char *path, dt2_mesh **out)
 {
     dt2_rd r;
     dt2_soup S;
-    int status, obj;
+    int status, fmt;                                   /* 0 OFF, 1 OBJ, 2 MSH, 3 PLY */
     /* check inputs */
     if (!out) return DT2_ERROR(DT2_ERR_ARG, "mesh_read: NULL output");
     *out = NULL;
@@ -290,14 +273,17 @@ int dt2_mesh_read(const char *path, dt2_mesh **out)
     memset(&r, 0, sizeof r); memset(&S, 0, sizeof S);
     r.path = path;
     if ((status = dt2_slurp(path, &r.buf, &r.n)) < 0) return status;
-    if (dt2_ends_with(path, ".obj")) obj = 1;
-    else if (dt2_ends_with(path, ".off")) obj = 0;
-    else {                                             /* sniff: OFF files start with "OFF" */
+    if (dt2_ends_with(path, ".obj")) fmt = 1;
+    else if (dt2_ends_with(path, ".off")) fmt = 0;
+    else if (dt2_ends_with(path, ".msh")) fmt = 2;
+    else if (dt2_ends_with(path, ".ply")) fmt = 3;
+    else {                                             /* sniff the first word */
         const char *s = r.buf;
         while (*s && isspace((unsigned char)*s)) s++;
-        obj = strncmp(s, "OFF", 3) != 0;
+        fmt = !strncmp(s, "OFF", 3) ? 0 : !strncmp(s, "$MeshFormat", 11) ? 2 : !strncmp(s, "ply", 3) ? 3 : 1;
     }
-    status = obj ? dt2_read_obj(&r, &S) : dt2_read_off(&r, &S);
+    status = fmt == 0 ? dt2_read_off(&r, &S) : fmt == 1 ? dt2_read_obj(&r, &S)
+           : fmt == 2 ? dt2_read_msh(&r, &S) : dt2_read_ply(&r, &S);
     if (status >= 0) status = dt2_mesh_build(path, S.nv, S.pos, S.nf, S.fv, out);
     free(r.buf); free(S.pos); free(S.fv);
     return status;
