@@ -22,7 +22,9 @@ for i in 1 2; do
 done
 diff "$T/sums1" "$T/sums2" > "$T/diff" || { cat "$T/diff"; fail "a rerun of unchanged code changed these committed files"; }
 # no timing column in any committed table, and the timings where they belong
-bad=$(cd "$T/tree" && for f in $(find results -name '*.tsv' ! -path 'results/timings/*' ! -path 'results/tmp/*'); do
+# (scale.tsv and history_timings.tsv are timing tables by design: measured once / appended nightly)
+bad=$(cd "$T/tree" && for f in $(find results -name '*.tsv' ! -path 'results/timings/*' ! -path 'results/tmp/*' \
+        ! -name scale.tsv ! -name history_timings.tsv); do
     head -n 1 "$f" | tr '\t' '\n' | grep -q -E '^(t_|seconds$|run_seconds$|peak_rss)' && echo "$f"; done)
 [ -z "$bad" ] || fail "timing columns in committed tables: $bad"
 for f in results/timings/disk.tsv results/timings/run_info.json results/timings/meshes.tsv results/timings/apps/heat_iso.tsv; do
