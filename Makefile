@@ -46,11 +46,13 @@ APPS_SRC := $(wildcard apps/*.c)
 APPS     := $(if $(APPS_SRC),$(BUILD)/bin/dt2-apps)
 MG_SRC   := $(wildcard meshgen/*.cpp)
 MESHGEN  := $(if $(MG_SRC),$(BUILD)/bin/meshgen)
+RF_SRC   := $(wildcard refine/*.cpp)
+REFINE   := $(if $(RF_SRC),$(BUILD)/bin/dt2-refine)
 ASAN     := $(BUILD)/asan
 ASAN_FL   = -O1 -g -fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined
 
 .PHONY: all deps lib shared tools test test-slurm check sanitize bench gate clean peer install
-all: $(LIB) $(TOOLS) $(HARNESS) $(APPS) $(MESHGEN)
+all: $(LIB) $(TOOLS) $(HARNESS) $(APPS) $(MESHGEN) $(REFINE)
 
 deps:
 	@./scripts/deps.sh base test
@@ -116,6 +118,11 @@ $(BUILD)/obj/meshgen/%.o: meshgen/%.cpp $(wildcard meshgen/*.hpp)
 $(BUILD)/bin/meshgen: $(MG_SRC:meshgen/%.cpp=$(BUILD)/obj/meshgen/%.o)
 	@mkdir -p $(@D)
 	$(CXX) $(CXXFLAGS) $^ -o $@ $(MGLIBS)
+
+# Loop subdivision and edge-collapse simplification (CGAL): one translation unit.
+$(BUILD)/bin/dt2-refine: refine/dt2-refine.cpp
+	@mkdir -p $(@D)
+	$(CXX) $(CXXFLAGS) $< -o $@ $(MGLIBS)
 
 # The CGAL Heat_method_3 peer of the applications (scripts/apps.sh; CGAL's heat method
 # needs Eigen, the library does not): `make peer`, built by run_all.sh, not by `all`.

@@ -76,11 +76,15 @@ def read_vtk(path):
     return out
 
 
-def view_matrix(az, el):
-    """Rows: screen x, screen y, towards the viewer."""
+def view_matrix(az, el, up_axis=2):
+    """Rows: screen x, screen y, towards the viewer (azimuth/elevation about the up axis)."""
     a, e = math.radians(az), math.radians(el)
     d = np.array([math.cos(e) * math.cos(a), math.cos(e) * math.sin(a), math.sin(e)])
     up = np.array([0.0, 0.0, 1.0])
+    if up_axis != 2:     # rotate the z-up frame so that the chosen axis is up
+        perm = [(up_axis + 1) % 3, (up_axis + 2) % 3, up_axis]
+        d2 = np.zeros(3); d2[perm] = d; d = d2
+        up = np.zeros(3); up[up_axis] = 1.0
     x = np.cross(up, d)
     x /= np.linalg.norm(x)
     y = np.cross(d, x)
@@ -260,6 +264,127 @@ def cmd_fields(a, planar):
     render(script, a.out, a.tmp)
 
 
+def read_curves(path):
+    """-> {field: [(pts (k,3), faces (k,))]} from dt2-eigen --curves."""
+    out, cur, name = {}, [], None
+    try:
+        with open(path) as f:
+            for line in f:
+                if line.startswith("#"):
+                    name = line.split()[1]
+                    cur = []
+                elif not line.strip():
+                    if name is not None and cur:
+                        a = np.array(cur, float)
+                        out.setdefault(name, []).append((a[:, :3], a[:, 3].astype(int)))
+                    cur = []
+                else:
+                    cur.append([float(x) for x in line.split()])
+    except (OSError, ValueError, IndexError) as e:
+        die("%s: %s" % (path, e))
+    return out
+
+
+def zbuffer(pts, tris, R, box, res):
+    """Per-pixel depth and grey shade of the nearest front face, by splatting points of every
+    face (vectorized); box = (x0, x1, y0, y1) of the projected mesh."""
+    n = np.cross(pts[tris[:, 1]] - pts[tris[:, 0]], pts[tris[:, 2]] - pts[tris[:, 0]])
+    n /= np.linalg.norm(n, axis=1)[:, None]
+    d = R[2]
+    front = n @ d > 0
+    T = tris[front]
+    L = d + 0.4 * R[1]
+    L /= np.linalg.norm(L)
+    shade = 0.5 + 0.45 * np.clip(n[front] @ L, 0, 1)
+    w = []
+    k = 7
+    for i in range(k + 1):
+        for j in range(k + 1 - i):
+            w.append((i / k, j / k, 1 - (i + j) / k))
+    w = np.array(w)
+    P = np.einsum("sk,fkc->fsc", w, pts[T])          # (faces, samples, 3)
+    sx = P @ R[0]; sy = P @ R[1]; dz = P @ R[2]
+    x0, x1, y0, y1 = box
+    ix = np.clip(((sx - x0) / (x1 - x0) * (res - 1)).round().astype(int), 0, res - 1)
+    iy = np.clip(((sy - y0) / (y1 - y0) * (res - 1)).round().astype(int), 0, res - 1)
+    # each sample covers a 2 x 2 pixel block: no holes between the samples
+    flat = np.concatenate([(np.minimum(iy + oy, res - 1) * res + np.minimum(ix + ox, res - 1)).ravel()
+                           for oy in (0, 1) for ox in (0, 1)])
+    dep = np.tile(dz.ravel(), 4)
+    sh = np.tile(np.repeat(shade, w.shape[0]), 4)
+    order = np.argsort(dep, kind="stable")           # nearest last: it wins the assignment
+    zb = np.full(res * res, -np.inf)
+    img = np.full(res * res, 1.0)
+    zb[flat[order]] = dep[order]
+    img[flat[order]] = sh[order]
+    return zb, img
+
+
+def cmd_curves(a):
+    fields = a.fields.split(",")
+    titles = a.titles.split(";")
+    if len(titles) != len(fields):
+        die("--titles needs one title per field")
+    os.makedirs(a.tmp, exist_ok=True)
+    base = os.path.join(a.tmp, os.path.basename(a.out))
+    view = tuple(float(x) for x in a.view.split(","))
+    v = read_vtk(a.vtk[0])
+    cv = read_curves(a.curves)
+    pts, tris = v["pts"], v["tris"]
+    R = view_matrix(view[0], view[1], "xyz".index(a.up))
+    xy = pts @ R[:2].T
+    lo, hi = xy.min(0), xy.max(0)
+    pad = 0.03 * float((hi - lo).max())
+    box = (lo[0] - pad, hi[0] + pad, lo[1] - pad, hi[1] + pad)
+    res = a.res
+    zb, img = zbuffer(pts, tris, R, box, res)
+    h = mean_edge(pts, tris)
+    imgf = base + ".img"
+    with open(imgf, "w") as f:
+        for iy in range(res):
+            for ix in range(res):
+                g = int(255 * img[iy * res + ix])
+                f.write("%.5g %.5g %d\n" % (box[0] + ix * (box[1] - box[0]) / (res - 1),
+                                             box[2] + iy * (box[3] - box[2]) / (res - 1), g))
+            f.write("\n")
+    ratio = (box[3] - box[2]) / (box[1] - box[0])
+    L = ["load 'plots/figures_style.gp'",
+         "eval set_term(%d, %d)" % (a.panel * len(fields), int(a.panel * ratio) + 40),
+         "set multiplot layout 1,%d" % len(fields),
+         "set xrange [%.6g:%.6g]; set yrange [%.6g:%.6g]" % box]
+    for c, fld in enumerate(fields):
+        vec = v["cell"].get(fld)
+        if vec is None or fld not in cv:
+            die("no field '%s' in %s / %s" % (fld, a.vtk[0], a.curves))
+        mag = np.linalg.norm(vec, axis=1)
+        # colour scale to the 98th percentile: a few spikes on poor triangles would wash it out
+        vmax = float(np.percentile(mag, 98)) if mag.max() > 0 else 1.0
+        cf = "%s_c%d.dat" % (base, c)
+        with open(cf, "w") as f:
+            for P, F in cv[fld]:
+                sx, sy, dz = P @ R[0], P @ R[1], P @ R[2]
+                ix = np.clip(((sx - box[0]) / (box[1] - box[0]) * (res - 1)).round().astype(int), 0, res - 1)
+                iy = np.clip(((sy - box[2]) / (box[3] - box[2]) * (res - 1)).round().astype(int), 0, res - 1)
+                vis = dz >= zb[iy * res + ix] - 0.75 * h
+                prev = False
+                for k in range(len(P)):
+                    if vis[k]:
+                        f.write("%.5g %.5g %.4g\n" % (sx[k], sy[k], mag[F[k]]))
+                    elif prev:
+                        f.write("\n")
+                    prev = vis[k]
+                f.write("\n")
+        L.append("set title %s" % gp_str(titles[c]))
+        L.append("set cbrange [0:%.6g]; set cblabel '|v|'" % vmax)
+        L.append("plot %s using 1:2:3:3:3 with rgbimage notitle, "
+                 "%s using 1:2:3 with lines lc palette lw 0.9 notitle" % (gp_str(imgf), gp_str(cf)))
+    L.append("unset multiplot")
+    script = base + ".gp"
+    with open(script, "w") as f:
+        f.write("\n".join(L) + "\n")
+    render(script, a.out, a.tmp)
+
+
 def read_rows(path):
     with open(path) as f:
         lines = [l.rstrip("\n").split("\t") for l in f if l.strip()]
@@ -275,7 +400,7 @@ def cmd_section(a):
     by = {}
     for r in rows:
         by.setdefault(r["figure"], []).append(r)
-    L = ["## Figures 1, 2 and 5 as pictures", "",
+    L = ["## Figures 1, 2, 3 and 5 as pictures", "",
          "Vector fields are the Whitney interpolants of the discrete 1-forms at face barycenters "
          "(arrow length proportional to the magnitude, colour = magnitude), over the mesh (faint edges); "
          "surfaces in a fixed orthographic view, back faces and hidden barycenters removed, arrows thinned "
@@ -296,11 +421,64 @@ def cmd_section(a):
         for r in by[fig]:
             L.append("| %s | %s | %s | %s | %s |" % (r["mesh"], r["nv"], r["variant"], pct(r["err_mass"]), pct(r["err_l2"])))
         L += ["", "![%s](../../plots/figures/%s.png) ([SVG](../../plots/figures/%s.svg))" % (fig, fig, fig), ""]
+    if a.fig3 and os.path.exists(a.fig3):
+        L += fig3_section(read_rows(a.fig3))
+    if a.selfconv and os.path.exists(a.selfconv):
+        L += selfconv_section(read_rows(a.selfconv))
     tmp = a.out + ".tmp"
     with open(tmp, "w") as f:
         f.write("\n".join(L).rstrip("\n") + "\n")
     os.replace(tmp, a.out)
     return 0
+
+
+def fig3_section(rows):
+    L = ["### Fig. 3: covariant derivative of the smoothest eigenfields on real meshes", "",
+         "alpha and beta are the eigenvectors of the two smallest eigenvalues of the Hodge Laplacian on "
+         "1-forms (`dt2_hodge1_eigs`, ARPACK-NG shift-invert with a CHOLMOD factor; docs/hodge.md), "
+         "normalized in M^Id; omega = nabla_beta alpha (variant full). Drawn as integral curves traced across "
+         "the triangles (`dt2_trace`, 160 deterministic seeds, both directions, length <= 12 % of the bounding "
+         "box; colour = magnitude, scale clipped at its 98th percentile) over the shaded surface, hidden parts removed by a depth buffer. "
+         "Meshes: libcgal-demo's `bunny00.off` simplified to 6000 faces by `dt2-refine simplify` (CGAL edge "
+         "collapse), a twisted torus (`param-mesh torus --twist 1`); `--full` adds the 37.7k-vertex bunny, "
+         "`knot1.off` and `elephant.off`. *zero eigenvalues* counts those below 1e-8 of the largest computed: "
+         "the harmonic 1-forms, 2g of them (g from the Euler characteristic).", "",
+         "| mesh | \\|V\\| | genus | zero eigenvalues | smallest eigenvalues | \\|omega\\|_M |", "|:--|--:|--:|--:|:--|--:|"]
+    for r in rows:
+        lam = ", ".join("%.4g" % float(x) for x in r["lambda"].split(","))
+        ok = "" if int(r["nzero"]) == 2 * int(r["genus"]) else " (expected %d)" % (2 * int(r["genus"]))
+        L.append("| %s | %s | %s | %s%s | %s | %.4g |" % (r["mesh"], r["nv"], r["genus"], r["nzero"], ok, lam, float(r["omega_norm"])))
+    L.append("")
+    for r in rows:
+        n = r["mesh"][:-4] if r["mesh"].endswith(".off") else r["mesh"]
+        L += ["![Fig. 3 %s](../../plots/figures/fig3_%s.png) ([SVG](../../plots/figures/fig3_%s.svg))" % (n, n, n), ""]
+    return L
+
+
+def selfconv_section(rows):
+    L = ["### Self-convergence under Loop subdivision (no analytic answer)", "",
+         "`eight.off` (libcgal-demo, genus 2) and its Loop subdivisions (CGAL `Subdivision_method_3` via "
+         "`dt2-refine loop`). alpha, beta = the M^Id-projections of two fixed reference 1-forms onto the harmonic "
+         "eigenspace (4 zero eigenvalues; a projection does not depend on the basis or the signs ARPACK returns "
+         "in a degenerate eigenspace), omega = nabla_beta alpha. Samples: the barycenters of the coarse faces, "
+         "followed through the levels as barycenters of the middle sub-faces (the same point of the subdivision's "
+         "parametrization). Cauchy differences |v_(j+1) - v_j| / |v_(j+1)| in L2 over the samples (coarse face "
+         "areas), the relative change of the first nonzero eigenvalue, and the rates log2(d_(j-1) / d_j) "
+         "(`scripts/selfconv.py`, `results/figures/selfconv.tsv`).", "",
+         "| levels | \\|V\\| | alpha | beta | omega | lambda_5 | rate alpha | rate beta | rate omega | rate lambda |",
+         "|:--|:--|--:|--:|--:|--:|--:|--:|--:|--:|"]
+    for r in rows:
+        j = int(r["level"])
+        L.append("| %d -> %d | %s -> %s | %s | %s | %s | %s | %s | %s | %s | %s |" % (
+            j, j + 1, r["nv"], r["nv_next"], r["alpha"], r["beta"], r["omega"], r["lambda"],
+            r["rate_alpha"], r["rate_beta"], r["rate_omega"], r["rate_lambda"]))
+    L.append("")
+    last = rows[-1]
+    if last["rate_omega"] != "-":
+        L += ["Measured: the Cauchy differences of omega fall at rate %s between the last levels (alpha %s, "
+              "eigenvalue %s), i.e. the fields converge under refinement of a real mesh without a known "
+              "answer." % (last["rate_omega"], last["rate_alpha"], last["rate_lambda"]), ""]
+    return L
 
 
 def main(argv=None):
@@ -320,12 +498,28 @@ def main(argv=None):
         p.add_argument("--panel", type=int, default=330)
         p.add_argument("--aspect", type=float, default=1.0)
         p.add_argument("--scalar-label", default="error")
+    p = sub.add_parser("curves")
+    p.add_argument("--vtk", action="append", required=True)
+    p.add_argument("--curves", required=True)
+    p.add_argument("--fields", required=True)
+    p.add_argument("--titles", required=True)
+    p.add_argument("--out", required=True)
+    p.add_argument("--tmp", default="results/tmp/figures")
+    p.add_argument("--view", default="-60,25")
+    p.add_argument("--panel", type=int, default=420)
+    p.add_argument("--res", type=int, default=360)
+    p.add_argument("--up", default="z", choices=["x", "y", "z"])
     p = sub.add_parser("section")
+    p.add_argument("--fig3")
+    p.add_argument("--selfconv")
     p.add_argument("--rows", required=True)
     p.add_argument("--out", required=True)
     a = ap.parse_args(argv)
     if a.cmd == "section":
         return cmd_section(a)
+    if a.cmd == "curves":
+        cmd_curves(a)
+        return 0
     cmd_fields(a, a.cmd == "planar")
     return 0
 

@@ -7,6 +7,13 @@
 #         run_all.sh's Fig. 1 step; remade here from results/fig1_meshes.tsv's h if missing)
 # Fig. 2  harness run --vtk on an irregular and a uniform sphere mesh (meshgen, ~650 vertices)
 # Fig. 5  dt2-apps bracket --vtk on the torus (param-mesh, 48 x 19)
+# Fig. 3  dt2-eigen (smoothest eigenfields alpha, beta of the Hodge Laplacian, omega = nabla_beta
+#         alpha, integral curves) on the bunny (libcgal-demo's bunny00.off, simplified by dt2-refine
+#         to 6000 faces; --full: the 37.7k-vertex original too) and a twisted torus (param-mesh
+#         --twist 1); --full adds knot1 (genus 1) and elephant (genus 3).
+# Self-convergence: eight.off (genus 2) and its Loop subdivisions (dt2-refine loop; 2 levels,
+#         --full 3), scripts/selfconv.py -> results/figures/selfconv.tsv.
+# Real meshes are extracted at run time into meshes/real/ by scripts/realmeshes.sh (never committed).
 # Each: VTK files in results/figures/vtk/ (gitignored; open them in ParaView), one numbers row
 # per run in results/figures/figures.tsv (errors only: byte-stable), the pictures
 # plots/figures/figN.{png,svg} (scripts/figures.py + plots/figures_style.gp) and the REPORT.md
@@ -21,7 +28,7 @@ while [ $# -gt 0 ]; do
         --full) FULL=1 ;;
         --no-build) NO_BUILD=1 ;;
         --vtk-only) VTK_ONLY=1 ;;
-        -h|--help) sed -n '2,17p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
+        -h|--help) sed -n '2,24p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
         *) echo "figures.sh: unknown argument '$1' (see --help)" >&2; exit 2 ;;
     esac
     shift
@@ -36,11 +43,11 @@ for p in ${PYTHON:-} python3 /usr/bin/python3; do
 done
 [ -n "$PY" ] || die "no python3 with numpy (Debian: python3-numpy, scripts/deps.sh base)"
 if [ "$NO_BUILD" = 0 ]; then
-    make --no-print-directory -s BUILD="$BUILD" "$B/harness" "$B/dt2-apps" "$B/param-mesh" "$B/meshgen" >&2 || die "build failed"
+    make --no-print-directory -s BUILD="$BUILD" "$B/harness" "$B/dt2-apps" "$B/param-mesh" "$B/meshgen" "$B/dt2-eigen" "$B/dt2-refine" >&2 || die "build failed"
 fi
-for x in harness dt2-apps param-mesh meshgen; do [ -x "$B/$x" ] || die "missing $B/$x (make all)"; done
+for x in harness dt2-apps param-mesh meshgen dt2-eigen dt2-refine; do [ -x "$B/$x" ] || die "missing $B/$x (make all)"; done
+rm -rf "$T"
 mkdir -p "$M" "$R" "$V" "$P" "$T"
-rm -f "$T"/*
 
 # ---- meshes ---------------------------------------------------------------
 for n in 173 609; do
@@ -57,6 +64,12 @@ if [ ! -s "$M/sphere_uniform.off" ]; then
     "$B/meshgen" sphere --style regular --levels 2 --h0 0.3 -o "$M/sph-reg" >/dev/null || die "meshgen sphere"
     cp "$M/sph-irr/level1.off" "$M/sphere_irregular.off" && cp "$M/sph-reg/level1.off" "$M/sphere_uniform.off" || die "cp"
 fi
+REAL=meshes/real
+./scripts/realmeshes.sh "$REAL" bunny00 eight $([ "$FULL" = 1 ] && echo knot1 elephant) || die "real meshes"
+[ -s "$M/bunny6k.off" ] || "$B/dt2-refine" simplify --faces 6000 "$REAL/bunny00.off" "$M/bunny6k.off" || die "dt2-refine simplify"
+[ -s "$M/twisted_torus.off" ] || "$B/param-mesh" torus --nu 96 --nv 32 --R 1 --r 0.35 --twist 1 -o "$M/twisted_torus.off" || die "param-mesh twisted torus"
+NLOOP=2; [ "$FULL" = 1 ] && NLOOP=3
+[ -s "$M/eight_loop$NLOOP.off" ] || "$B/dt2-refine" loop --levels "$NLOOP" "$REAL/eight.off" "$M/eight_loop" || die "dt2-refine loop"
 [ -s "$M/torus48.off" ] || "$B/param-mesh" torus --nu 48 --nv 19 --R 1 --r 0.4 -o "$M/torus48.off" || die "param-mesh torus"
 
 # ---- runs: VTK files and numbers ------------------------------------------
@@ -74,6 +87,23 @@ harness_vtk fig2 cases/fig2-sphere.ini "$M/sphere_uniform.off"
 out=$("$B/dt2-apps" bracket --mesh "$M/torus48.off" --vtk "$V/bracket_torus48.vtk" --no-header) || die "dt2-apps bracket failed"
 printf '%s\n' "$out" | awk -F'\t' '{ print "fig5\t" $1 "\t" $2 "\t" $4 "\t" $6 "\t" $7 }' >> "$rows"
 mv "$rows" "$R/figures.tsv"
+# Fig. 3: eigenfields, omega and integral curves
+F3="$M/bunny6k.off $M/twisted_torus.off"
+[ "$FULL" = 1 ] && F3="$F3 $REAL/bunny00.off $REAL/knot1.off $REAL/elephant.off"
+f3=$T/fig3.tsv hdr=--header
+: > "$f3"
+for f in $F3; do
+    n=$(basename "$f" .off)
+    "$B/dt2-eigen" --mesh "$f" --nev 8 --seeds 160 --vtk "$V/fig3_$n.vtk" --curves "$T/fig3_$n.curves" $([ -n "$hdr" ] || echo --no-header) \
+        >> "$f3" 2> "$T/fig3_$n.log" || { cat "$T/fig3_$n.log" >&2; die "dt2-eigen on $f failed"; }
+    hdr=""
+done
+mv "$f3" "$R/fig3.tsv"
+# self-convergence under Loop subdivision
+lv="$REAL/eight.off"
+for l in $(seq 1 "$NLOOP"); do lv="$lv $M/eight_loop$l.off"; done
+# shellcheck disable=SC2086
+"$PY" scripts/selfconv.py --levels $lv --eigen "$B/dt2-eigen" --nev 8 --tmp "$T/selfconv" --out "$R/selfconv.tsv" || die "self-convergence failed"
 [ "$VTK_ONLY" = 1 ] && exit 0
 
 # ---- pictures -------------------------------------------------------------
@@ -86,4 +116,11 @@ mv "$rows" "$R/figures.tsv"
 "$PY" scripts/figures.py surface --vtk "$V/bracket_torus48.vtk" --fields alpha,z_beta,bracket,bracket_exact \
     --titles "α = (∂_u)^♭;z β, z = 1 + sin(u)/2;[α, z β]_h;[α, z β] exact" --view=-60,40 --spacing 1.5 --aspect 0.7 \
     --out "$P/fig5" --tmp "$T" || die "Fig. 5 failed"
-"$PY" scripts/figures.py section --rows "$R/figures.tsv" --out "$R/section.md" || die "section failed"
+for f in $F3; do
+    n=$(basename "$f" .off)
+    view=-60,25; [ "$n" = twisted_torus ] && view=-60,50
+    up=z; case $n in bunny*) view=0,15; up=y ;; esac
+    "$PY" scripts/figures.py curves --vtk "$V/fig3_$n.vtk" --curves "$T/fig3_$n.curves" --fields alpha,beta,omega \
+        --titles "α (smoothest);β (next);ω = ∇_β α" --view="$view" --up "$up" --out "$P/fig3_$n" --tmp "$T" || die "Fig. 3 ($n) failed"
+done
+"$PY" scripts/figures.py section --rows "$R/figures.tsv" --fig3 "$R/fig3.tsv" --selfconv "$R/selfconv.tsv" --out "$R/section.md" || die "section failed"

@@ -76,6 +76,25 @@ for n in ("alpha", "z_beta", "bracket", "bracket_exact"):
 PYEOF
 "$PY" scripts/figures.py surface --vtk "$T/b.vtk" --fields bracket --titles "g" --out "$T/s" --tmp "$T/tmp" || fail "figures.py surface"
 [ -s "$T/s.png" ] || fail "no surface PNG"
+# Fig. 3's pipeline on a small torus: eigenfields, curves, VTK arrays, the curves picture
+"$B/dt2-eigen" --mesh "$T/t.off" --nev 4 --seeds 10 --vtk "$T/e.vtk" --curves "$T/e.curves" > "$T/e.tsv" 2>/dev/null || fail "dt2-eigen"
+[ "$(cut -f7 "$T/e.tsv" | tail -1)" = 2 ] || fail "torus: not 2 zero eigenvalues: $(cat "$T/e.tsv")"
+grep -q "^# omega " "$T/e.curves" || fail "no omega curves"
+"$PY" - "$T/e.vtk" <<'PYEOF' || fail "dt2-eigen VTK arrays"
+import sys
+import numpy as np
+import vtk
+from vtk.util.numpy_support import vtk_to_numpy
+r = vtk.vtkUnstructuredGridReader(); r.SetFileName(sys.argv[1]); r.ReadAllScalarsOn(); r.ReadAllVectorsOn(); r.Update()
+cd = r.GetOutput().GetCellData()
+for n in ("ev0", "ev1", "ev2", "ev3", "alpha", "beta", "omega"):
+    assert cd.GetArray(n) is not None, n
+a, e0 = vtk_to_numpy(cd.GetArray("alpha")), vtk_to_numpy(cd.GetArray("ev0"))
+assert np.allclose(a, e0)            # alpha = eigenvector 0 by default
+PYEOF
+"$PY" scripts/figures.py curves --vtk "$T/e.vtk" --curves "$T/e.curves" --fields alpha,omega --titles "a;w" --out "$T/c" \
+    --tmp "$T/tmp" --res 80 || fail "figures.py curves"
+[ -s "$T/c.png" ] && [ -s "$T/c.svg" ] || fail "no curves PNG/SVG"
 # bad --vtk targets: one line, exit 1
 : > "$T/file"
 "$B/harness" run --case cases/fig1-pink.ini --mesh "$M" --variant full --vtk "$T/file/sub" > /dev/null 2> "$T/err"

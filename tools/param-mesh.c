@@ -7,6 +7,9 @@
  *       diagonal; faces are counter-clockwise seen from outside (d_u x d_v is the
  *       outward normal).  --jitter J moves each (u,v) by up to J grid steps with a
  *       fixed linear congruential sequence (vertices stay on the torus).
+ *       --twist T [--lobes K] [--amp A]: a twisted torus (Fig. 3): the tube radius is
+ *       r (1 + A cos(K v - T u)) (K = 3, A = 0.3 by default; T integer), a K-lobed
+ *       cross-section that turns by T/K of a turn around the loop.
  *   param-mesh ellipsoid --level L [--a 1] [--b 1] [--c 1] -o F.off
  *       the icosahedron subdivided L times (midpoints pushed to the unit sphere),
  *       then scaled to x^2/a^2 + y^2/b^2 + z^2/c^2 = 1 (a = b = c: a sphere).
@@ -23,7 +26,8 @@
 static void usage(void)
 {
     fprintf(stderr,
-            "usage: param-mesh torus --nu N [--nv M] [--R 1] [--r 0.4] [--jitter J] -o FILE.off\n"
+            "usage: param-mesh torus --nu N [--nv M] [--R 1] [--r 0.4] [--jitter J]\n"
+            "                        [--twist T [--lobes K] [--amp A]] -o FILE.off\n"
             "       param-mesh ellipsoid --level L [--a 1] [--b 1] [--c 1] -o FILE.off\n");
     exit(2);
 }
@@ -42,7 +46,9 @@ static double lcg(unsigned long long *s)          /* uniform in [-1, 1) */
     return (double)(*s >> 11) / (double)(1ULL << 53) * 2.0 - 1.0;
 }
 
-static int torus(int nu, int nv, double R, double r, double jit, const char *out)
+typedef struct { double twist, amp; int lobes; } twist_t;
+
+static int torus(int nu, int nv, double R, double r, double jit, const twist_t *tw, const char *out)
 {
     double *p = malloc((size_t)3 * nu * nv * sizeof(double));
     int *f = malloc((size_t)6 * nu * nv * sizeof(int)), i, j, k = 0, rc;
@@ -51,10 +57,10 @@ static int torus(int nu, int nv, double R, double r, double jit, const char *out
     for (i = 0; i < nu; i++)
         for (j = 0; j < nv; j++) {
             double u = 2 * PI * (i + jit * lcg(&seed)) / nu, v = 2 * PI * (j + jit * lcg(&seed)) / nv;
-            double *q = p + 3 * (i * nv + j);
-            q[0] = (R + r * cos(v)) * cos(u);
-            q[1] = (R + r * cos(v)) * sin(u);
-            q[2] = r * sin(v);
+            double *q = p + 3 * (i * nv + j), rr = r * (1 + tw->amp * cos(tw->lobes * v - tw->twist * u));
+            q[0] = (R + rr * cos(v)) * cos(u);
+            q[1] = (R + rr * cos(v)) * sin(u);
+            q[2] = rr * sin(v);
         }
     for (i = 0; i < nu; i++)
         for (j = 0; j < nv; j++) {
@@ -141,6 +147,8 @@ int main(int argc, char **argv)
 {
     const char *out = NULL;
     double R = 1.0, r = 0.4, jit = 0.0, a = 1.0, b = 1.0, c = 1.0;
+    twist_t tw = {0.0, 0.0, 3};
+    int twisted = 0, lobes_set = 0, amp_set = 0;
     int nu = 0, nv = 0, level = -1, i;
     if (argc < 2) usage();
     for (i = 2; i < argc; i++) {
@@ -153,6 +161,9 @@ int main(int argc, char **argv)
         else if (!strcmp(o, "--r")) r = num(argv[++i]);
         else if (!strcmp(o, "--jitter")) jit = num(argv[++i]);
         else if (!strcmp(o, "--level")) level = (int)num(argv[++i]);
+        else if (!strcmp(o, "--twist")) { tw.twist = num(argv[++i]); twisted = 1; }
+        else if (!strcmp(o, "--lobes")) { tw.lobes = (int)num(argv[++i]); lobes_set = 1; }
+        else if (!strcmp(o, "--amp")) { tw.amp = num(argv[++i]); amp_set = 1; }
         else if (!strcmp(o, "--a")) a = num(argv[++i]);
         else if (!strcmp(o, "--b")) b = num(argv[++i]);
         else if (!strcmp(o, "--c")) c = num(argv[++i]);
@@ -161,9 +172,15 @@ int main(int argc, char **argv)
     if (!out) usage();
     if (!strcmp(argv[1], "torus")) {
         if (nu < 3 || !(R > r) || !(r > 0) || jit < 0 || jit >= 0.5) usage();
+        if ((lobes_set || amp_set) && !twisted) usage();
+        if (twisted) {
+            if (!amp_set) tw.amp = 0.3;
+            if (tw.twist != floor(tw.twist) || tw.lobes < 1 || tw.lobes > 64 || !(tw.amp >= 0) || !(tw.amp < 1) ||
+                !(R > r * (1 + tw.amp))) usage();
+        }
         if (nv == 0) nv = (int)floor(nu * r / R + 0.5);
         if (nv < 3) nv = 3;
-        return torus(nu, nv, R, r, jit, out);
+        return torus(nu, nv, R, r, jit, &tw, out);
     }
     if (!strcmp(argv[1], "ellipsoid")) {
         if (level < 0 || level > 9 || !(a > 0) || !(b > 0) || !(c > 0)) usage();
