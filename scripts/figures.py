@@ -423,8 +423,9 @@ def cmd_section(a):
         L += ["", "![%s](../../plots/figures/%s.png) ([SVG](../../plots/figures/%s.svg))" % (fig, fig, fig), ""]
     if a.fig3 and os.path.exists(a.fig3):
         L += fig3_section(read_rows(a.fig3))
-    if a.selfconv and os.path.exists(a.selfconv):
-        L += selfconv_section(read_rows(a.selfconv))
+    sc = [(p, read_rows(p)) for p in a.selfconv if os.path.exists(p)]
+    if sc:
+        L += selfconv_section(sc)
     tmp = a.out + ".tmp"
     with open(tmp, "w") as f:
         f.write("\n".join(L).rstrip("\n") + "\n")
@@ -455,31 +456,35 @@ def fig3_section(rows):
     return L
 
 
-def selfconv_section(rows):
+def selfconv_section(tables):
     L = ["### Self-convergence under Loop subdivision (no analytic answer)", "",
-         "`eight.off` (libcgal-demo, genus 2) and its Loop subdivisions (CGAL `Subdivision_method_3` via "
-         "`dt2-refine loop`). alpha, beta = the M^Id-projections of two fixed reference 1-forms onto the harmonic "
-         "eigenspace (4 zero eigenvalues; a projection does not depend on the basis or the signs ARPACK returns "
-         "in a degenerate eigenspace), omega = nabla_beta alpha. Samples: the barycenters of the coarse faces, "
-         "followed through the levels as barycenters of the middle sub-faces (the same point of the subdivision's "
-         "parametrization). Cauchy differences |v_(j+1) - v_j| / |v_(j+1)| in L2 over the samples (coarse face "
-         "areas), the relative change of the first nonzero eigenvalue, and the rates log2(d_(j-1) / d_j) "
-         "(`scripts/selfconv.py`, `results/figures/selfconv.tsv`).", "",
-         "| levels | \\|V\\| | alpha | beta | omega | lambda_5 | rate alpha | rate beta | rate omega | rate lambda |",
-         "|:--|:--|--:|--:|--:|--:|--:|--:|--:|--:|"]
-    for r in rows:
-        j = int(r["level"])
-        L.append("| %d -> %d | %s -> %s | %s | %s | %s | %s | %s | %s | %s | %s |" % (
-            j, j + 1, r["nv"], r["nv_next"], r["alpha"], r["beta"], r["omega"], r["lambda"],
-            r["rate_alpha"], r["rate_beta"], r["rate_omega"], r["rate_lambda"]))
-    L.append("")
-    last = rows[-1]
-    if last["rate_omega"] != "-":
-        L += ["Measured: the Cauchy differences of omega fall at rate %s between the last levels (alpha %s, "
-              "eigenvalue %s), i.e. the fields converge under refinement of a real mesh without a known "
-              "answer." % (last["rate_omega"], last["rate_alpha"], last["rate_lambda"]), ""]
+         "Fig. 3's construction on real meshes and their Loop subdivisions (CGAL `Subdivision_method_3` via "
+         "`dt2-refine loop`): libcgal-demo's `eight.off` (genus 2: alpha, beta harmonic) and the bunny "
+         "simplified to 1000 faces (genus 0: alpha, beta in the first eigen-cluster). alpha, beta = the "
+         "M^Id-projections of two fixed reference 1-forms onto the eigen-cluster of the smallest eigenvalue "
+         "(a projection does not depend on the basis or the signs ARPACK returns in a degenerate or "
+         "nearly degenerate eigenspace), omega = nabla_beta alpha. Samples: the barycenters of the coarse "
+         "faces, followed through the levels as barycenters of the middle sub-faces (the same point of the "
+         "subdivision's parametrization). Cauchy differences |v_(j+1) - v_j| / |v_(j+1)| in L2 over the "
+         "samples (coarse face areas), the relative change of the first nonzero eigenvalue, and the rates "
+         "log2(d_(j-1) / d_j) between consecutive differences (`scripts/selfconv.py`, "
+         "`results/figures/selfconv_*.tsv`).", ""]
+    for path, rows in tables:
+        name = os.path.basename(path)[len("selfconv_"):-len(".tsv")] if os.path.basename(path).startswith("selfconv_") else path
+        L += ["**%s** (%s zero eigenvalues)" % (name, rows[-1]["nzero"]), "",
+              "| levels | \\|V\\| | alpha | beta | omega | first nonzero lambda | rate alpha | rate beta | rate omega | rate lambda |",
+              "|:--|:--|--:|--:|--:|--:|--:|--:|--:|--:|"]
+        for r in rows:
+            j = int(r["level"])
+            L.append("| %d -> %d | %s -> %s | %s | %s | %s | %s | %s | %s | %s | %s |" % (
+                j, j + 1, r["nv"], r["nv_next"], r["alpha"], r["beta"], r["omega"], r["lambda"],
+                r["rate_alpha"], r["rate_beta"], r["rate_omega"], r["rate_lambda"]))
+        L.append("")
+        last = rows[-1]
+        if last["rate_omega"] != "-":
+            L += ["Measured (%s): between the last levels the Cauchy differences fall at rate %s for omega, %s for "
+                  "alpha and %s for the eigenvalue." % (name, last["rate_omega"], last["rate_alpha"], last["rate_lambda"]), ""]
     return L
-
 
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
@@ -511,7 +516,7 @@ def main(argv=None):
     p.add_argument("--up", default="z", choices=["x", "y", "z"])
     p = sub.add_parser("section")
     p.add_argument("--fig3")
-    p.add_argument("--selfconv")
+    p.add_argument("--selfconv", action="append", default=[])
     p.add_argument("--rows", required=True)
     p.add_argument("--out", required=True)
     a = ap.parse_args(argv)

@@ -11,8 +11,9 @@
 #         alpha, integral curves) on the bunny (libcgal-demo's bunny00.off, simplified by dt2-refine
 #         to 6000 faces; --full: the 37.7k-vertex original too) and a twisted torus (param-mesh
 #         --twist 1); --full adds knot1 (genus 1) and elephant (genus 3).
-# Self-convergence: eight.off (genus 2) and its Loop subdivisions (dt2-refine loop; 2 levels,
-#         --full 3), scripts/selfconv.py -> results/figures/selfconv.tsv.
+# Self-convergence: Fig. 3's fields under Loop subdivision (dt2-refine loop; 2 levels, --full 3) of
+#         eight.off (genus 2, harmonic alpha, beta) and of the bunny simplified to 1000 faces
+#         (genus 0), scripts/selfconv.py -> results/figures/selfconv_{eight,bunny}.tsv.
 # Real meshes are extracted at run time into meshes/real/ by scripts/realmeshes.sh (never committed).
 # Each: VTK files in results/figures/vtk/ (gitignored; open them in ParaView), one numbers row
 # per run in results/figures/figures.tsv (errors only: byte-stable), the pictures
@@ -69,7 +70,11 @@ REAL=meshes/real
 [ -s "$M/bunny6k.off" ] || "$B/dt2-refine" simplify --faces 6000 "$REAL/bunny00.off" "$M/bunny6k.off" || die "dt2-refine simplify"
 [ -s "$M/twisted_torus.off" ] || "$B/param-mesh" torus --nu 96 --nv 32 --R 1 --r 0.35 --twist 1 -o "$M/twisted_torus.off" || die "param-mesh twisted torus"
 NLOOP=2; [ "$FULL" = 1 ] && NLOOP=3
-[ -s "$M/eight_loop$NLOOP.off" ] || "$B/dt2-refine" loop --levels "$NLOOP" "$REAL/eight.off" "$M/eight_loop" || die "dt2-refine loop"
+[ -s "$M/bunny1k.off" ] || "$B/dt2-refine" simplify --faces 1000 "$REAL/bunny00.off" "$M/bunny1k.off" || die "dt2-refine simplify"
+cp "$REAL/eight.off" "$M/eight_loop0.off" && cp "$M/bunny1k.off" "$M/bunny_loop0.off" || die "cp"
+for sc in eight bunny; do
+    [ -s "$M/${sc}_loop$NLOOP.off" ] || "$B/dt2-refine" loop --levels "$NLOOP" "$M/${sc}_loop0.off" "$M/${sc}_loop" || die "dt2-refine loop"
+done
 [ -s "$M/torus48.off" ] || "$B/param-mesh" torus --nu 48 --nv 19 --R 1 --r 0.4 -o "$M/torus48.off" || die "param-mesh torus"
 
 # ---- runs: VTK files and numbers ------------------------------------------
@@ -100,10 +105,14 @@ for f in $F3; do
 done
 mv "$f3" "$R/fig3.tsv"
 # self-convergence under Loop subdivision
-lv="$REAL/eight.off"
-for l in $(seq 1 "$NLOOP"); do lv="$lv $M/eight_loop$l.off"; done
-# shellcheck disable=SC2086
-"$PY" scripts/selfconv.py --levels $lv --eigen "$B/dt2-eigen" --nev 8 --tmp "$T/selfconv" --out "$R/selfconv.tsv" || die "self-convergence failed"
+rm -f "$R/selfconv.tsv"
+for sc in eight bunny; do
+    lv=""
+    for l in $(seq 0 "$NLOOP"); do lv="$lv $M/${sc}_loop$l.off"; done
+    # shellcheck disable=SC2086
+    "$PY" scripts/selfconv.py --levels $lv --eigen "$B/dt2-eigen" --nev 8 --tmp "$T/selfconv_$sc" --out "$R/selfconv_$sc.tsv" ||
+        die "self-convergence ($sc) failed"
+done
 [ "$VTK_ONLY" = 1 ] && exit 0
 
 # ---- pictures -------------------------------------------------------------
@@ -123,4 +132,4 @@ for f in $F3; do
     "$PY" scripts/figures.py curves --vtk "$V/fig3_$n.vtk" --curves "$T/fig3_$n.curves" --fields alpha,beta,omega \
         --titles "α (smoothest);β (next);ω = ∇_β α" --view="$view" --up "$up" --out "$P/fig3_$n" --tmp "$T" || die "Fig. 3 ($n) failed"
 done
-"$PY" scripts/figures.py section --rows "$R/figures.tsv" --fig3 "$R/fig3.tsv" --selfconv "$R/selfconv.tsv" --out "$R/section.md" || die "section failed"
+"$PY" scripts/figures.py section --rows "$R/figures.tsv" --fig3 "$R/fig3.tsv" --selfconv "$R/selfconv_eight.tsv" --selfconv "$R/selfconv_bunny.tsv" --out "$R/section.md" || die "section failed"
