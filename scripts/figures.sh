@@ -82,15 +82,19 @@ rows=$T/rows.tsv
 printf 'figure\tmesh\tnv\tvariant\terr_mass\terr_l2\n' > "$rows"
 harness_vtk() {  # figure case mesh
     local out
-    out=$("$B/harness" run --case "$2" --mesh "$3" --variant full --vtk "$V") || die "harness on $3 failed"
-    printf '%s\n' "$out" | awk -F'\t' -v fig="$1" -v mesh="${3##*/}" '{ print fig "\t" mesh "\t" $5 "\t" $4 "\t" $9 "\t" $10 }' >> "$rows"
+    out=$("$B/harness" run --case "$2" --mesh "$3" --variant full --header --vtk "$V") || die "harness on $3 failed"
+    # columns by name (the harness's table may gain columns)
+    printf '%s\n' "$out" | awk -F'\t' -v fig="$1" -v mesh="${3##*/}" '
+        NR == 1 { for (i = 1; i <= NF; i++) c[$i] = i; next }
+        { print fig "\t" mesh "\t" $c["nv"] "\t" $c["variant"] "\t" $c["err_mass"] "\t" $c["err_l2"] }' >> "$rows"
 }
 harness_vtk fig1 cases/fig1-pink.ini meshes/fig1/v173.off
 harness_vtk fig1 cases/fig1-pink.ini meshes/fig1/v609.off
 harness_vtk fig2 cases/fig2-sphere.ini "$M/sphere_irregular.off"
 harness_vtk fig2 cases/fig2-sphere.ini "$M/sphere_uniform.off"
-out=$("$B/dt2-apps" bracket --mesh "$M/torus48.off" --vtk "$V/bracket_torus48.vtk" --no-header) || die "dt2-apps bracket failed"
-printf '%s\n' "$out" | awk -F'\t' '{ print "fig5\t" $1 "\t" $2 "\t" $4 "\t" $6 "\t" $7 }' >> "$rows"
+out=$("$B/dt2-apps" bracket --mesh "$M/torus48.off" --vtk "$V/bracket_torus48.vtk") || die "dt2-apps bracket failed"
+printf '%s\n' "$out" | awk -F'\t' 'NR == 1 { for (i = 1; i <= NF; i++) c[$i] = i; next }
+    { print "fig5\t" $c["mesh"] "\t" $c["nv"] "\t" $c["variant"] "\t" $c["rel_err_M"] "\t" $c["rel_err_vec"] }' >> "$rows"
 mv "$rows" "$R/figures.tsv"
 # Fig. 3: eigenfields, omega and integral curves
 F3="$M/bunny6k.off $M/twisted_torus.off"
@@ -128,7 +132,7 @@ done
 for f in $F3; do
     n=$(basename "$f" .off)
     view=-60,25; [ "$n" = twisted_torus ] && view=-60,50
-    up=z; case $n in bunny*) view=0,15; up=y ;; esac
+    up=z; case $n in bunny*) view=0,15; up=y ;; elephant) view=30,15; up=y ;; esac
     "$PY" scripts/figures.py curves --vtk "$V/fig3_$n.vtk" --curves "$T/fig3_$n.curves" --fields alpha,beta,omega \
         --titles "α (smoothest);β (next);ω = ∇_β α" --view="$view" --up "$up" --out "$P/fig3_$n" --tmp "$T" || die "Fig. 3 ($n) failed"
 done

@@ -218,7 +218,6 @@ int main(int argc, char **argv)
     dt2_cov *cov = NULL;
     dt2_hodge_stats st;
     parse(argc, argv, &o);
-    dt2_error_set_quiet(1);
     if (dt2_mesh_read(o.mesh, &m) < 0 || !m) {
         const char *msg = dt2_last_error();
         fprintf(stderr, "dt2-eigen: %s%s%s\n", strstr(msg, o.mesh) ? "" : o.mesh, strstr(msg, o.mesh) ? "" : ": ", msg);
@@ -232,6 +231,9 @@ int main(int argc, char **argv)
     if (dt2_hodge1_eigs(m, o.nev, NULL, lam, X, &st) != DT2_OK) fail(o.mesh, "Hodge Laplacian eigenpairs");
     const double *alpha = X + (size_t)o.ia * ne, *beta = X + (size_t)o.ib * ne;
     double *ca = NULL, *cb = NULL;
+    dt2_tensor_opts topts;
+    dt2_tensor_opts_default(&topts);
+    topts.variant = dt2_variant_from_name(o.variant);
     if (dt2_cov_new(m, &cov) < 0) fail(o.mesh, "covariant derivative");
     if (o.canonical) {
         static const double a1[3] = {1.0, 0.3, 0.2}, a2[3] = {0.2, 1.0, 0.4}, b1[3] = {0.1, 0.2, 1.0}, b2[3] = {1.0, -0.5, 0.3};
@@ -240,7 +242,7 @@ int main(int argc, char **argv)
         project(m, dt2_cov_mass(cov), lam, X, o.nev, o.ib, b1, b2, cb, w, o.mesh);
         alpha = ca; beta = cb;
     }
-    if ( dt2_cov_derivative(cov, alpha, beta, dt2_variant_from_name(o.variant), NULL, omega) < 0)
+    if ( dt2_cov_derivative(cov, alpha, beta, &topts, NULL, omega) < 0)
         fail(o.mesh, "covariant derivative");
     int nzero = 0;
     for (int k = 0; k < o.nev; k++) nzero += fabs(lam[k]) < 1e-8 * fabs(lam[o.nev - 1]);
