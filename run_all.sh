@@ -1,10 +1,11 @@
 #!/usr/bin/env bash
 # run_all.sh: the convergence study of the paper's Fig. 7 (and the Fig. 1 check), end to end.
 #
-#   ./run_all.sh                 deps, build what is missing, mesh the default families (first 4
-#                                levels), run every case (cases/*.ini) x level with --variant all
-#                                in parallel, write results/, plots/ and REPORT.md
-#   ./run_all.sh --full          the same on all 6 levels
+#   ./run_all.sh                 deps, build what is missing, mesh the default families (set
+#                                "default" of cases/families.tsv, first 4 levels), run every case
+#                                (cases/*.ini) on every family of its domain x level with --variant
+#                                all in parallel, write results/, plots/ and REPORT.md
+#   ./run_all.sh --full          the same on every family (set "full") and all 6 levels
 #   ./run_all.sh --gate          fresh small sweep (levels 0..2) into results/tmp/gate, compared with
 #                                results/baseline.tsv by scripts/gate.py; exit 1 on a regression
 #   ./run_all.sh --update-baseline   rerun the gate's sweep and overwrite results/baseline.tsv
@@ -15,7 +16,8 @@
 #          --slope-tol X (default 0.1) --err-tol X (relative, default 0.05)
 #          --no-build (skip deps.sh and make)  --no-fig1 (skip the Fig. 1 meshes and runs)
 #          --no-apps (skip scripts/apps.sh, the applications of issue 6)
-#          --no-ablation (skip the rerun of the cases on Lloyd-smoothed / icosahedral meshes)
+#          --no-ablation (skip the --full rerun with boundary patches grown by edges; the Lloyd and
+#          icosahedral families are ordinary families of cases/families.tsv now)
 #          --no-bench (skip the stage benchmark build/bin/bench-cov; --full runs its 600k-edge mesh)
 #          --no-figures (skip scripts/figures.sh, the pictures of Figs. 1, 2, 3, 5)
 #          --no-wait (refuse, exit 2, instead of waiting when another run_all.sh holds the lock)
@@ -32,7 +34,7 @@
 # results/tmp/run_all.lock. SIGINT/SIGTERM: the earlier results stay, exit status 130/143.
 # Exit status: 0 ok, 1 a run or the gate failed (regression), 2 usage or setup error.
 # Progress goes to stderr when stderr is a terminal; it is quiet under CI=true.
-# Environment: HARNESS, MESHGEN, MESH_INFO override the binaries (default build/bin/...).
+# Environment: HARNESS, MESHGEN, MESH_INFO, MESH_QUALITY override the binaries (default build/bin/...).
 set -u
 cd "$(dirname "$0")" || exit 2
 
@@ -94,20 +96,21 @@ esac
 HARNESS=${HARNESS:-build/bin/harness}
 MESHGEN=${MESHGEN:-build/bin/meshgen}
 MESH_INFO=${MESH_INFO:-build/bin/mesh-info}
+MESH_QUALITY=${MESH_QUALITY:-build/bin/mesh-quality}
 PY=${PYTHON:-python3}
-FAMILIES="disk concave sphere"
-ABL_MAP="disk=disk-lloyd concave=concave-lloyd sphere=sphere-regular"
-if [ -n "$DOMAINS" ]; then   # only these domains' families (and their ablation families)
-    f="" m=""
+# The mesh families are defined in one place, cases/families.tsv: the default run sweeps
+# its set "default", --full and --nightly the set "full", the gate (and the baseline) "gate".
+# --domains keeps only the families of those domains.
+family_set() {  # set -> its family names (of $DOMAINS only, when given), space-separated
+    if [ -z "$DOMAINS" ]; then "$PY" scripts/families.py list --set "$1" | tr '\n' ' '; return; fi
+    local d
     for d in $(echo "$DOMAINS" | tr ',' ' '); do
-        case " $FAMILIES " in *" $d "*) f="$f $d" ;; *) echo "run_all.sh: --domains: unknown domain '$d' (disk concave sphere)" >&2; exit 2 ;; esac
-        for kv in $ABL_MAP; do [ "${kv%%=*}" = "$d" ] && m="$m $kv"; done
-    done
-    FAMILIES=${f# } ABL_MAP=${m# }
-fi
-# Fallback family definitions, used only when scripts/mkmeshes.sh is absent:
-# h_l = H0 / 2^l; about 100 vertices at level 0 up to about 100k at level 5 (sphere from ~200).
-H0_disk=0.3 H0_concave=0.3 H0_sphere=0.4 STYLE_sphere=irregular
+        "$PY" scripts/families.py list --set "$1" --domain "$d" 2>/dev/null ||
+            { echo "run_all.sh: --domains: unknown domain '$d' (disk concave sphere)" >&2; return 2; }
+    done | tr '\n' ' '
+}
+FAMILIES=$(family_set "$([ "$FULL" = 1 ] && echo full || echo default)") || exit 2
+GATE_FAMILIES=$(family_set gate) || exit 2
 
 VERBOSE=0
 if [ -t 2 ]; then case "${CI:-}" in 1|true|TRUE|yes) ;; *) VERBOSE=1 ;; esac; fi
@@ -201,63 +204,64 @@ build() {
 }
 
 # ------------------------------------------------------------------ meshes
-# meshes/<family>/level<l>.off and meshes/<family>/index.tsv, remade when missing, short of
-# levels, or older than the meshgen binary.
+# meshes/<family>/level<l>.{off,msh,ply,obj} and quality.tsv (scripts/mkmeshes.sh, generator
+# from cases/families.tsv), remade when missing, short of levels, made by another generator
+# command, or older than the meshgen binary or a file the generator command names (.geo).
 T_MESH=0
-# Meshes are cached by content: meshes/<family>/cache.key is a hash of the meshgen binary, the
-# meshing script (the family definitions) and the family name. A rerun, or a rebuilt but
-# identical meshgen, does not re-mesh; a changed meshgen or family definition does.
+# Meshes are cached by content: meshes/<family>/cache.key is a hash of the meshgen and
+# mesh-quality binaries, the meshing scripts, the family's line of cases/families.tsv (its
+# generator command) and every file that command names (a gmsh .geo). A rerun, or a rebuilt but
+# identical meshgen, does not re-mesh; a changed meshgen, generator or .geo does.
 MESH_KEY_BASE=""
 mesh_key() {  # family
-    [ -n "$MESH_KEY_BASE" ] || MESH_KEY_BASE=$( { sha256sum < "$MESHGEN" 2>/dev/null; cat scripts/mkmeshes.sh 2>/dev/null
-        eval "echo \${H0_$1:-} \${STYLE_$1:-}"; } | sha256sum | cut -d' ' -f1)
-    printf '%s %s\n' "$MESH_KEY_BASE" "$1" | sha256sum | cut -d' ' -f1
+    local gen w
+    gen=$("$PY" scripts/families.py get "$1" generator) || return 1
+    [ -n "$MESH_KEY_BASE" ] || MESH_KEY_BASE=$( { sha256sum < "$MESHGEN" 2>/dev/null; sha256sum < "$MESH_QUALITY" 2>/dev/null
+        cat scripts/mkmeshes.sh scripts/gmsh-family.sh 2>/dev/null; } | sha256sum | cut -d' ' -f1)
+    { printf '%s\n%s\n%s\n' "$MESH_KEY_BASE" "$1" "$gen"
+      for w in $gen; do [ -f "$w" ] && sha256sum < "$w"; done; } | sha256sum | cut -d' ' -f1
 }
 mesh_family_fresh() {  # family levels
     local d="meshes/$1" l
-    [ -f "$d/index.tsv" ] || return 1
+    [ -f "$d/quality.tsv" ] || return 1
     [ "$(cat "$d/cache.key" 2>/dev/null)" = "$(mesh_key "$1")" ] || return 1
-    [ "$(awk 'NR > 1 && NF > 1' "$d/index.tsv" | wc -l)" -ge "$2" ] || return 1
-    for l in $(seq 0 $(($2 - 1))); do [ -s "$d/level$l.off" ] || return 1; done
+    [ "$(awk 'NR > 1 && NF > 1' "$d/quality.tsv" | wc -l)" -ge "$2" ] || return 1
+    for l in $(seq 0 $(($2 - 1))); do
+        [ -s "$d/level$l.off" ] || [ -s "$d/level$l.msh" ] || [ -s "$d/level$l.ply" ] || [ -s "$d/level$l.obj" ] || return 1
+    done
     return 0
 }
-meshes() {  # levels [families, default $FAMILIES]
-    local t0 fam h0 st args
+meshes() {  # levels families
+    local t0 fam
     t0=$(now)
-    for fam in ${2:-$FAMILIES}; do
+    for fam in $2; do
         mesh_family_fresh "$fam" "$1" && continue
         # mesh into a private directory, then rename it into place: a concurrent reader never
         # sees a half-written family, and an interrupt leaves only the temp dir (removed)
-        local tmpd="meshes/.$fam.tmp.$$"
-        rm -rf "$tmpd"; mkdir -p meshes
-        if [ -x scripts/mkmeshes.sh ] && [ -z "${NO_MKMESHES:-}" ]; then
-            say "meshing $fam ($1 levels) with scripts/mkmeshes.sh"
-            if [ "$VERBOSE" = 1 ]; then
-                bg env MESHGEN="$MESHGEN" ./scripts/mkmeshes.sh --levels "$1" --out "$tmpd.d" "$fam" >&2 || die "scripts/mkmeshes.sh $fam failed"
-            else
-                bg env MESHGEN="$MESHGEN" ./scripts/mkmeshes.sh --levels "$1" --out "$tmpd.d" "$fam" > results/tmp/mkmeshes.log 2>&1 ||
-                    { cat results/tmp/mkmeshes.log >&2; die "scripts/mkmeshes.sh $fam failed"; }
-            fi
-            mv "$tmpd.d/$fam" "$tmpd" && rm -rf "$tmpd.d" || die "meshes/$fam: cannot move the new meshes into place"
+        local tmpd="meshes/.$fam.tmp.$$" gen
+        gen=$("$PY" scripts/families.py get "$fam" generator) || die "cases/families.tsv: no family '$fam'"
+        rm -rf "$tmpd" "$tmpd.d"; mkdir -p "$tmpd.d"
+        # generator "-": the level files were put into meshes/<family>/ by hand; only quality.tsv is made
+        if [ "$gen" = "-" ]; then cp -R "meshes/$fam" "$tmpd.d/$fam" || die "meshes/$fam: hand-made family missing"; fi
+        say "meshing $fam ($1 levels) with scripts/mkmeshes.sh"
+        if [ "$VERBOSE" = 1 ]; then
+            bg env MESHGEN="$MESHGEN" MESH_INFO="$MESH_INFO" MESH_QUALITY="$MESH_QUALITY" ./scripts/mkmeshes.sh --levels "$1" --out "$tmpd.d" "$fam" >&2 || die "scripts/mkmeshes.sh $fam failed"
         else
-            [ -x "$MESHGEN" ] || die "$MESHGEN not found (build meshgen, or set MESHGEN)"
-            eval "h0=\$H0_$fam"; eval "st=\${STYLE_$fam:-}"
-            args=""; [ -n "$st" ] && args="--style $st"
-            say "meshing $fam: $MESHGEN $fam $args --levels $1 --h0 $h0"
-            # shellcheck disable=SC2086
-            bg "$MESHGEN" "$fam" $args --levels "$1" --h0 "$h0" -o "$tmpd" >&2 || die "meshgen $fam failed"
+            bg env MESHGEN="$MESHGEN" MESH_INFO="$MESH_INFO" MESH_QUALITY="$MESH_QUALITY" ./scripts/mkmeshes.sh --levels "$1" --out "$tmpd.d" "$fam" > results/tmp/mkmeshes.log 2>&1 ||
+                { cat results/tmp/mkmeshes.log >&2; die "scripts/mkmeshes.sh $fam failed"; }
         fi
+        mv "$tmpd.d/$fam" "$tmpd" && rm -rf "$tmpd.d" || die "meshes/$fam: cannot move the new meshes into place"
         mesh_key "$fam" > "$tmpd/cache.key" || die "meshes/$fam: cannot write cache.key"
         rm -rf "meshes/$fam" && mv "$tmpd" "meshes/$fam" || die "meshes/$fam: cannot move the new meshes into place"
-        mesh_family_fresh "$fam" "$1" || die "meshes/$fam: levels 0..$(($1 - 1)) or index.tsv missing after meshing"
+        mesh_family_fresh "$fam" "$1" || die "meshes/$fam: levels 0..$(($1 - 1)) or quality.tsv missing after meshing"
     done
     T_MESH=$(add "$T_MESH" "$(since "$t0")")   # every meshes call adds (gate, ablation)
 }
 
 # ------------------------------------------------------------------ sweeps
-family_files() {  # dir -> the <family>.tsv files of the case domains
-    local d
-    for d in $("$PY" scripts/sweep.py cases | cut -f2 | sort -u); do printf '%s/%s.tsv ' "$1" "$d"; done
+family_files() {  # dir families -> the <family>.tsv files
+    local f
+    for f in $2; do printf '%s/%s.tsv ' "$1" "$f"; done
 }
 # stage_list SEP [UNIT]: every stage with a time, then "other" (the wall time no stage claims:
 # option checks, locking, family lists), so that the parts add up to the total
@@ -277,13 +281,14 @@ stage_list() {
     printf '%s' "$out"
 }
 T_FUZZ=0 T_SWEEP=0 T_GATE=0 T_ABL=0 T_FIG1=0 T_APPS=0 T_FIGURES=0 T_BENCH=0 T_TABLES=0 T_PLOTS=0 T_REPORT=0 T_GATECMP=0 T_HISTORY=0
-sweep() {  # out levels timings-dir [sweep.py options]
-    local t0 rc out=$1 lv=$2 tm=$3; t0=$(now)
+sweep() {  # out levels timings-dir families [sweep.py options]
+    local t0 rc out=$1 lv=$2 tm=$3 fams=$4; t0=$(now)
     mkdir -p "$1"
     [ -x "$HARNESS" ] || die "$HARNESS not found (build the harness, or set HARNESS)"
-    shift 3
+    shift 4
     # shellcheck disable=SC2086
     bg "$PY" scripts/sweep.py run --out "$out" --levels "$lv" --jobs "$JOBS" --harness "$HARNESS" --timings "$tm" \
+        --families "$(echo $fams | tr ' ' ',')" \
         --engine "$ENGINE" --progress "$PROGRESS" ${SSHLOGIN:+--sshloginfile "$SSHLOGIN"} ${DOMAINS:+--domains "$DOMAINS"} "$@"
     rc=$?
     case "$out" in
@@ -296,8 +301,8 @@ sweep() {  # out levels timings-dir [sweep.py options]
 
 full_sweep() {
     local rc=0 t0 c
-    build; meshes "$LEVELS"
-    sweep results "$LEVELS" results/timings || rc=1
+    build; meshes "$LEVELS" "$FAMILIES"
+    sweep results "$LEVELS" results/timings "$FAMILIES" || rc=1
     t0=$(now)
     if [ "$NO_FIG1" = 0 ] && [ -f cases/fig1-pink.ini ] && case " $FAMILIES " in *" concave "*) true ;; *) false ;; esac; then
         say "Fig. 1: concave meshes near |V| = 173 and 609"
@@ -306,18 +311,12 @@ full_sweep() {
         rm -f results/fig1.tsv results/fig1_meshes.tsv results/fig1_failures.tsv  # no stale Fig. 1 numbers
     fi
     T_FIG1=$(since "$t0")
-    if [ "$NO_ABLATION" = 0 ] && [ -n "$ABL_MAP" ]; then
-        # the same cases on smoother meshes (4 levels; 5 with --full: Lloyd's level 5 takes ~70 s)
-        local abl=4 kv fams="" maps=""
-        for kv in $ABL_MAP; do fams="$fams ${kv#*=}"; maps="$maps --family-map $kv"; done
-        [ "$FULL" = 1 ] && abl=5
-        [ "$LEVELS" -lt "$abl" ] && abl=$LEVELS
-        say "ablation: Lloyd-smoothed disk and concave, icosahedral sphere ($abl levels)"
-        meshes "$abl" "$fams"
-        # shellcheck disable=SC2086
-        sweep results/ablation "$abl" results/timings/ablation $maps || rc=1
-    fi
-    local t1; t1=$(now)
+    # the Lloyd-smoothed and icosahedral families, once an ablation rerun, are in the sweep
+    # (cases/families.tsv); what is left of the ablation is the --full edge-growth rerun
+    rm -rf results/ablation results/timings/ablation
+    local t1 abl=4; t1=$(now)
+    [ "$FULL" = 1 ] && abl=5
+    [ "$LEVELS" -lt "$abl" ] && abl=$LEVELS
     if [ "$FULL" = 1 ] && [ "$NO_ABLATION" = 0 ]; then
         # claim 2 under the other boundary patch rule (growth by edge-adjacent faces, docs/tensors.md):
         # the planar cases again with harness --growth edge; scripts/growth.py pairs them with the sweep
@@ -372,10 +371,12 @@ full_sweep() {
         bg /usr/bin/python3 scripts/peer_fenicsx.py --dump-ops build/bin/dump-ops "$@" > results/tmp/peer.log 2>&1 ||
             { tail -5 results/tmp/peer.log >&2; echo "run_all.sh: scripts/peer_fenicsx.py failed (log: results/tmp/peer.log)" >&2; rc=1; }
     fi
-    bg "$PY" scripts/sweep.py meshinfo --out results --timings results/timings --levels "$LEVELS" --mesh-info "$MESH_INFO" || rc=1
+    bg "$PY" scripts/sweep.py meshinfo --out results --timings results/timings --levels "$LEVELS" --mesh-info "$MESH_INFO" \
+        --families "$(echo $FAMILIES | tr ' ' ',')" || rc=1
+    bg "$PY" scripts/families.py table --out results/families.tsv --levels "$LEVELS" --families "$(echo $FAMILIES | tr ' ' ',')" || rc=1
     # shellcheck disable=SC2046
     if bg "$PY" scripts/rates.py summary --finest "$FINEST" --tsv results/tmp/summary.tsv.new --json results/tmp/summary.json.new \
-        $(for f in $(family_files results); do [ -f "$f" ] && echo "$f"; done); then
+        $(for f in $(family_files results "$FAMILIES"); do [ -f "$f" ] && echo "$f"; done); then
         mv results/tmp/summary.tsv.new results/summary.tsv && mv results/tmp/summary.json.new results/summary.json || rc=1
     else rc=1; fi
     bg "$PY" scripts/regions.py --results results --finest "$FINEST" || rc=1  # where the error lives (docs/metrics.md)
@@ -401,9 +402,9 @@ full_sweep() {
 }
 
 gate_sweep() {
-    build; meshes "$GATE_LEVELS"
+    build; meshes "$GATE_LEVELS" "$GATE_FAMILIES"
     rm -rf results/tmp/gate
-    sweep results/tmp/gate "$GATE_LEVELS" results/tmp/gate/timings
+    sweep results/tmp/gate "$GATE_LEVELS" results/tmp/gate/timings "$GATE_FAMILIES"
     return 0   # failures are in results/tmp/gate/failures.tsv; the gate reports them
 }
 
@@ -417,7 +418,7 @@ run_gate() {
     # --quiet: the gate's tables only when it fails
     # shellcheck disable=SC2046
     bg "$PY" scripts/gate.py $(GATE_ARGS) --failures results/tmp/gate/failures.tsv \
-        --junit results/gate.xml --summary-md results/gate.md $(family_files results/tmp/gate) > results/tmp/gate.log
+        --junit results/gate.xml --summary-md results/gate.md $(family_files results/tmp/gate "$GATE_FAMILIES") > results/tmp/gate.log
     rc=$?
     T_GATECMP=$(since "$t0")
     if [ "$QUIET" = 0 ] || [ "$rc" -ne 0 ]; then cat results/tmp/gate.log; fi
@@ -440,9 +441,9 @@ case "$MODE" in
             die "some runs failed: baseline not updated"
         fi
         {
-            head -n 1 "$(family_files results/tmp/gate | awk '{print $1}')"
+            head -n 1 "$(family_files results/tmp/gate "$GATE_FAMILIES" | awk '{print $1}')"
             # shellcheck disable=SC2046
-            for f in $(family_files results/tmp/gate); do tail -n +2 "$f"; done
+            for f in $(family_files results/tmp/gate "$GATE_FAMILIES"); do tail -n +2 "$f"; done
         } > results/tmp/baseline.tsv.new || die "cannot write results/tmp/baseline.tsv.new"
         # the baseline has no timing columns: only rows whose errors (or meshes) changed differ
         nchg=$( { diff results/baseline.tsv results/tmp/baseline.tsv.new 2>/dev/null || true; } | grep -c '^>')

@@ -29,10 +29,10 @@ using mg::Error;
 const char *USAGE =
     "usage: meshgen SHAPE [--style S] --h H -o FILE.off\n"
     "       meshgen SHAPE [--style S] --levels N --h0 H0 -o DIR\n"
-    "shapes:  disk      unit disk                  styles: delaunay (default), lloyd\n"
-    "         concave   fixed concave polygon      styles: delaunay (default), lloyd\n"
-    "         polygon   --poly FILE (outer + holes) styles: delaunay (default), lloyd\n"
-    "         sphere    unit sphere                styles: irregular (default), regular\n"
+    "shapes:  disk      unit disk                  styles: delaunay (default), lloyd, lattice\n"
+    "         concave   fixed concave polygon      styles: delaunay (default), lloyd, lattice\n"
+    "         polygon   --poly FILE (outer + holes) styles: delaunay (default), lloyd, lattice\n"
+    "         sphere    unit sphere                styles: irregular (default), regular, fibonacci\n"
     "options: --h H            target size (planar: max edge length; sphere: see README)\n"
     "         --levels N --h0 H0  family h_l = H0 / 2^l, l = 0..N-1, written to DIR/levelL.off\n"
     "                          and DIR/index.tsv\n"
@@ -40,7 +40,8 @@ const char *USAGE =
     "         --max-vertices N refuse meshes estimated above N vertices and stop the\n"
     "                          refinement past N (default 4000000; without the option\n"
     "                          it also stops past 10 x the estimate + 100000)\n"
-    "         --seed N         random seed of the irregular sphere (default 1)\n"
+    "         --seed N         random seed of the irregular sphere and the lattice (default 1)\n"
+    "         --jitter F       lattice: random offsets of length <= F*h (default 0.2, in [0, 0.5])\n"
     "         --boundary-spacing F  planar boundary pre-sampling at F*h (default 0.7)\n"
     "         -v, --verbose    print quality statistics of each mesh to stderr\n"
     "exit status: 0 ok, 1 failure (no output left behind), 2 bad arguments\n";
@@ -86,17 +87,17 @@ void sphere_project(double *p)
 }
 const mg::Implicit SPHERE = {sphere_f, sphere_grad, sphere_project, 2.0, {{0, 0, 0}}};
 
-enum Kind { PLANAR, IMPLICIT, ICOSPHERE };
+enum Kind { PLANAR, LATTICE, IMPLICIT, ICOSPHERE, FIBONACCI };
 
 struct Shape {
     const char *name;
     std::vector<std::string> styles;  // first is the default
 };
 const Shape SHAPES[] = {
-    {"disk", {"delaunay", "lloyd"}},
-    {"concave", {"delaunay", "lloyd"}},
-    {"polygon", {"delaunay", "lloyd"}},
-    {"sphere", {"irregular", "regular"}},
+    {"disk", {"delaunay", "lloyd", "lattice"}},
+    {"concave", {"delaunay", "lloyd", "lattice"}},
+    {"polygon", {"delaunay", "lloyd", "lattice"}},
+    {"sphere", {"irregular", "regular", "fibonacci"}},
 };
 
 struct Args {
@@ -106,6 +107,8 @@ struct Args {
     bool have_h = false, have_h0 = false, verbose = false, have_max = false;
     double max_vertices = 4000000;
     double boundary_spacing = BOUNDARY_SPACING;
+    bool have_spacing = false;
+    double jitter = 0.2;
     unsigned seed = 1;
 };
 
@@ -175,9 +178,18 @@ mg::Domain planar_raw(const Args &a)
 
 Kind kind_of(const Args &a)
 {
-    if (a.shape == "sphere") return a.style == "regular" ? ICOSPHERE : IMPLICIT;
-    return PLANAR;
+    if (a.shape == "sphere") return a.style == "regular" ? ICOSPHERE : a.style == "fibonacci" ? FIBONACCI : IMPLICIT;
+    return a.style == "lattice" ? LATTICE : PLANAR;
 }
+
+bool planar_kind(Kind k) { return k == PLANAR || k == LATTICE; }
+
+// Fibonacci sphere: the point count whose equilateral triangulation has edge h
+// (2n faces of area sqrt(3)/4 h^2 cover 4 pi), clamped like ico_frequency.
+long fib_count(double h) { return long(std::min(1e9, std::max(12.0, std::round(8 * M_PI / (std::sqrt(3.0) * h * h))))); }
+
+// Lattice boundary spacing: the lattice spacing h unless --boundary-spacing is given.
+double lattice_spacing(const Args &a) { return a.have_spacing ? a.boundary_spacing : 1.0; }
 
 // Clamped so that absurd h cannot overflow; the vertex cap rejects those.
 int ico_frequency(double h) { return int(std::min(1e6, std::max(1.0, std::ceil(ICOSA_EDGE / h - 1e-9)))); }
@@ -185,11 +197,14 @@ int ico_frequency(double h) { return int(std::min(1e6, std::max(1.0, std::ceil(I
 // Estimated vertex count, for the cap.  Calibrated on the default families
 // (level 5: disk 90189 vs 92.1k estimated, concave 90540 vs 92.8k, sphere
 // 167719 vs 168.9k).
-double estimate_nv(const Args &a, const mg::Domain &raw, double h, int ico_n)
+double estimate_nv(const Args &a, const mg::Domain &raw, double h, long ico_n)
 {
     switch (kind_of(a)) {
     case ICOSPHERE: return 10.0 * double(ico_n) * double(ico_n) + 2.0;
+    case FIBONACCI: return double(ico_n);
     case IMPLICIT: return 2.1 * 4 * M_PI / (h * h);
+    case LATTICE:
+        return mg::domain_area(raw) / (std::sqrt(3.0) / 2 * h * h) + mg::domain_perimeter(raw) / (lattice_spacing(a) * h);
     case PLANAR:
     default:
         return 2.55 * mg::domain_area(raw) / (h * h) +
@@ -197,11 +212,22 @@ double estimate_nv(const Args &a, const mg::Domain &raw, double h, int ico_n)
     }
 }
 
-mg::Mesh generate(const Args &a, const mg::Domain &raw, double h, int ico_n)
+mg::Mesh generate(const Args &a, const mg::Domain &raw, double h, long ico_n)
 {
     mg::Mesh m;
     switch (kind_of(a)) {
-    case ICOSPHERE: m = mg::icosphere(ico_n); break;
+    case ICOSPHERE: m = mg::icosphere(int(ico_n)); break;
+    case FIBONACCI: m = mg::convex_hull_sphere(mg::fibonacci_points(ico_n)); break;
+    case LATTICE: {
+        mg::LatticeOptions o;
+        o.h = h;
+        o.jitter = a.jitter;
+        o.seed = a.seed;
+        const double sp = lattice_spacing(a);
+        const mg::Domain d = a.shape == "disk" ? disk_domain(h, sp) : sample_domain(raw, sp * h);
+        m = mg::mesh_points_planar(d, mg::lattice_points(d, o));
+        break;
+    }
     case IMPLICIT: {
         mg::SurfaceOptions o;
         o.h = h;
@@ -389,7 +415,7 @@ Args parse_args(int argc, char **argv)
                 inline_val = true;
             }
             const char *known[] = {"--style", "--h", "--levels", "--h0", "-o", "--output",
-                                   "--poly",  "--max-vertices", "--seed", "--boundary-spacing"};
+                                   "--poly",  "--max-vertices", "--seed", "--boundary-spacing", "--jitter"};
             bool ok = false;
             for (const char *k : known) ok = ok || arg == k;
             if (!ok) throw Usage("unknown option '" + arg + "'");
@@ -411,6 +437,11 @@ Args parse_args(int argc, char **argv)
                 a.boundary_spacing = parse_double(arg, val);
                 if (!(a.boundary_spacing > 0 && a.boundary_spacing <= 4))
                     throw Usage("--boundary-spacing must be in (0, 4]");
+                a.have_spacing = true;
+            }
+            else if (arg == "--jitter") {
+                a.jitter = parse_double(arg, val);
+                if (!(a.jitter >= 0 && a.jitter <= 0.5)) throw Usage("--jitter must be in [0, 0.5]");
             }
             else if (arg == "--seed") a.seed = unsigned(parse_long(arg, val, 0, 2147483647L));
             continue;
@@ -456,7 +487,7 @@ std::string exact(double v)
     return std::strtod(s.c_str(), nullptr) == v ? s : g(v, 17);
 }
 
-void check_cap(const Args &a, const mg::Domain &raw, double h, int ico_n)
+void check_cap(const Args &a, const mg::Domain &raw, double h, long ico_n)
 {
     const double est = estimate_nv(a, raw, h, ico_n);
     if (!(est <= a.max_vertices))
@@ -477,10 +508,10 @@ void print_stats(const char *what, const mg::Mesh &m, double secs)
 
 int run(const Args &a)
 {
-    const mg::Domain raw = kind_of(a) == PLANAR ? planar_raw(a) : mg::Domain();
+    const mg::Domain raw = planar_kind(kind_of(a)) ? planar_raw(a) : mg::Domain();
     typedef std::chrono::steady_clock clk;
     if (a.have_h) {
-        const int ico_n = ico_frequency(a.h);
+        const long ico_n = kind_of(a) == FIBONACCI ? fib_count(a.h) : ico_frequency(a.h);
         check_cap(a, raw, a.h, ico_n);
         TempFile t = open_temp(a.out);
         const auto t0 = clk::now();
@@ -492,12 +523,14 @@ int run(const Args &a)
         return 0;
     }
     // family: check the finest level against the cap before writing anything
-    const bool ico = kind_of(a) == ICOSPHERE;
-    const int n0 = ico ? ico_frequency(a.h0) : 1;
+    // icosphere: frequency n_l = n_0 2^l (exact halving); Fibonacci sphere: the point count
+    // of h_l, as with --h (so --h h0/2^l gives level l for every style)
+    const bool ico = kind_of(a) == ICOSPHERE, fib = kind_of(a) == FIBONACCI;
+    const long n0 = ico ? ico_frequency(a.h0) : 1;
     const double n_fine = double(n0) * std::ldexp(1.0, a.levels - 1);
     const double h_fine = a.h0 / std::ldexp(1.0, a.levels - 1);
     if (ico && n_fine > 1e6) check_cap(a, raw, h_fine, 1000000);  // over any sane cap
-    check_cap(a, raw, h_fine, ico ? int(n_fine) : 1);
+    check_cap(a, raw, h_fine, ico ? long(n_fine) : fib ? fib_count(h_fine) : 1);
     make_dirs(a.out);
     std::vector<TempFile> files;
     std::string index =
@@ -508,7 +541,7 @@ int run(const Args &a)
         const std::string path = a.out + "/level" + std::to_string(l) + ".off";
         files.push_back(open_temp(path));
         const auto t0 = clk::now();
-        const mg::Mesh m = generate(a, raw, h, n0 << l);
+        const mg::Mesh m = generate(a, raw, h, ico ? n0 << l : fib ? fib_count(h) : 1);
         mg::write_off(m, files.back().fp, path);
         close_temp(files.back());
         const double secs = std::chrono::duration<double>(clk::now() - t0).count();

@@ -464,6 +464,79 @@ double domain_perimeter(const Domain &d)
     return p;
 }
 
+// ---------------------------------------------------- lattice, Fibonacci --
+
+namespace {
+// splitmix64: a counter-based generator, so the offset of lattice point (i, j)
+// depends on (i, j, seed) only, not on the order points are visited.
+std::uint64_t mix64(std::uint64_t z)
+{
+    z += 0x9e3779b97f4a7c15ULL;
+    z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
+    z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
+    return z ^ (z >> 31);
+}
+double unit(std::uint64_t z) { return double(z >> 11) * (1.0 / 9007199254740992.0); }  // [0, 1)
+
+// Inside the domain (crossing number over all loops: odd = inside the outer loop and
+// outside every hole) and at distance >= dmin from every boundary edge.
+bool inside_with_margin(const Domain &d, double x, double y, double dmin)
+{
+    bool in = false;
+    for (const Loop &l : d.loops) {
+        const std::size_t n = l.pts.size();
+        for (std::size_t i = 0; i < n; i++) {
+            const Pt2 &a = l.pts[i], &b = l.pts[(i + 1) % n];
+            if ((a.y > y) != (b.y > y) && x < a.x + (y - a.y) * (b.x - a.x) / (b.y - a.y)) in = !in;
+            const double ex = b.x - a.x, ey = b.y - a.y, ee = ex * ex + ey * ey;
+            double t = ee > 0 ? ((x - a.x) * ex + (y - a.y) * ey) / ee : 0.0;
+            t = std::min(1.0, std::max(0.0, t));
+            if (std::hypot(x - a.x - t * ex, y - a.y - t * ey) < dmin) return false;
+        }
+    }
+    return in;
+}
+} // namespace
+
+std::vector<Pt2> lattice_points(const Domain &d, const LatticeOptions &o)
+{
+    double lo[2] = {HUGE_VAL, HUGE_VAL}, hi[2] = {-HUGE_VAL, -HUGE_VAL};
+    for (const Loop &l : d.loops)
+        for (const Pt2 &p : l.pts) {
+            lo[0] = std::min(lo[0], p.x); hi[0] = std::max(hi[0], p.x);
+            lo[1] = std::min(lo[1], p.y); hi[1] = std::max(hi[1], p.y);
+        }
+    const double dy = o.h * std::sqrt(3.0) / 2.0;
+    const long j0 = long(std::floor(lo[1] / dy)) - 1, j1 = long(std::ceil(hi[1] / dy)) + 1;
+    const long i0 = long(std::floor(lo[0] / o.h)) - 1, i1 = long(std::ceil(hi[0] / o.h)) + 1;
+    std::vector<Pt2> pts;
+    for (long j = j0; j <= j1; j++)
+        for (long i = i0; i <= i1; i++) {
+            const std::uint64_t key = mix64(mix64(mix64(o.seed) ^ std::uint64_t(i)) ^ std::uint64_t(j));
+            const double r = o.jitter * o.h * std::sqrt(unit(key)), t = 2 * M_PI * unit(mix64(key));
+            const double x = (double(i) + 0.5 * double(j & 1)) * o.h + r * std::cos(t);
+            const double y = double(j) * dy + r * std::sin(t);
+            if (inside_with_margin(d, x, y, o.margin * o.h)) pts.push_back({x, y});
+        }
+    return pts;
+}
+
+std::vector<double> fibonacci_points(long n)
+{
+    if (n < 4) throw Error("a Fibonacci sphere needs at least 4 points");
+    const double golden = M_PI * (3.0 - std::sqrt(5.0));  // the golden angle
+    std::vector<double> xyz;
+    xyz.reserve(3 * std::size_t(n));
+    for (long i = 0; i < n; i++) {
+        const double z = 1.0 - (2.0 * double(i) + 1.0) / double(n), r = std::sqrt(1.0 - z * z);
+        const double t = golden * double(i);
+        double p[3] = {r * std::cos(t), r * std::sin(t), z};
+        const double len = std::sqrt(p[0] * p[0] + p[1] * p[1] + p[2] * p[2]);
+        xyz.insert(xyz.end(), {p[0] / len, p[1] / len, p[2] / len});
+    }
+    return xyz;
+}
+
 // -------------------------------------------------------------------- OFF --
 
 void write_off(const Mesh &m, std::FILE *fp, const std::string &path)

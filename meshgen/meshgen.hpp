@@ -93,15 +93,35 @@ struct Stats {
     std::size_t boundary_edges = 0;
 };
 
+// Perturbed-lattice style (planar shapes): the equilateral triangular lattice of spacing h,
+// every point moved by a seeded pseudo-random offset of length <= jitter*h, points closer
+// than margin*h to the boundary dropped; boundary sampled at spacing h.
+struct LatticeOptions {
+    double h = 0;
+    double jitter = 0.2;
+    double margin = 0.6;
+    unsigned seed = 1;
+};
+
 // planar_cgal.cpp
 void validate_domain(const Domain &d, const std::string &name);
 Mesh mesh_planar(const Domain &d, const PlanarOptions &o);
+// Constrained Delaunay triangulation of the boundary loops of d and the interior points
+// (no refinement): the faces inside the domain.
+Mesh mesh_points_planar(const Domain &d, const std::vector<Pt2> &interior);
 
 // surface_cgal.cpp
 Mesh mesh_implicit(const Implicit &s, const SurfaceOptions &o);
+// CGAL convex_hull_3 of points on the unit sphere (3 per point): every point a vertex,
+// faces oriented outwards.
+Mesh convex_hull_sphere(const std::vector<double> &xyz);
 
 // mesh_util.cpp
 Mesh icosphere(int frequency);
+// Interior lattice points of the lattice style (see LatticeOptions), in a fixed order.
+std::vector<Pt2> lattice_points(const Domain &d, const LatticeOptions &o);
+// n points of the Fibonacci (golden-angle) spiral on the unit sphere, 3 per point.
+std::vector<double> fibonacci_points(long n);
 void hilbert_renumber(Mesh &m);
 void orient_outward(Mesh &m, const Implicit &s);
 Stats mesh_stats(const Mesh &m);

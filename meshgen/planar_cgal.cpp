@@ -287,4 +287,59 @@ Mesh mesh_planar(const Domain &d0, const PlanarOptions &o)
                 " meshing passes");
 }
 
+Mesh mesh_points_planar(const Domain &d, const std::vector<Pt2> &interior)
+{
+    CDT cdt;
+    for (const Loop &l : d.loops) {
+        std::vector<Vertex_handle> vh;
+        vh.reserve(l.pts.size());
+        for (const Pt2 &p : l.pts) vh.push_back(cdt.insert(Point(p.x, p.y)));
+        for (std::size_t i = 0; i < vh.size(); i++) cdt.insert_constraint(vh[i], vh[(i + 1) % vh.size()]);
+    }
+    std::vector<Point> pts;
+    pts.reserve(interior.size());
+    for (const Pt2 &p : interior) pts.push_back(Point(p.x, p.y));
+    cdt.insert(pts.begin(), pts.end());
+    // faces at odd nesting depth (constraint crossings from the infinite face) are inside
+    std::map<Face_handle, int> depth;
+    std::queue<std::pair<Face_handle, int>> border;
+    border.push({cdt.infinite_face(), 0});
+    while (!border.empty()) {
+        const Face_handle start = border.front().first;
+        const int level = border.front().second;
+        border.pop();
+        if (depth.count(start)) continue;
+        std::queue<Face_handle> q;
+        depth[start] = level;
+        q.push(start);
+        while (!q.empty()) {
+            const Face_handle f = q.front();
+            q.pop();
+            for (int i = 0; i < 3; i++) {
+                const Face_handle n = f->neighbor(i);
+                if (depth.count(n)) continue;
+                if (f->is_constrained(i)) border.push({n, level + 1});
+                else { depth[n] = level; q.push(n); }
+            }
+        }
+    }
+    Mesh m;
+    m.planar = true;
+    std::map<Vertex_handle, int> id;
+    for (auto f = cdt.finite_faces_begin(); f != cdt.finite_faces_end(); ++f) {
+        if (depth[f] % 2 == 0) continue;
+        for (int k = 0; k < 3; k++) {
+            const Vertex_handle v = f->vertex(k);
+            auto it = id.find(v);
+            if (it == id.end()) {
+                it = id.emplace(v, int(id.size())).first;
+                m.xyz.insert(m.xyz.end(), {v->point().x(), v->point().y(), 0.0});
+            }
+            m.tri.push_back(it->second);
+        }
+    }
+    if (m.tri.empty()) throw Error("triangulating the lattice produced no triangles");
+    return m;
+}
+
 } // namespace mg

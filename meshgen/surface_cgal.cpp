@@ -1,5 +1,6 @@
-// surface_cgal.cpp: CGAL's surface mesher on an implicit surface (the only
-// translation unit that includes the 3D Delaunay triangulation headers).
+// surface_cgal.cpp: CGAL's surface mesher on an implicit surface and CGAL's
+// convex_hull_3 of points on the sphere (the only translation unit that includes
+// 3D CGAL headers, to keep CGAL compile time in one place).
 //
 // Pitfalls handled here (see issue 3):
 //  * the mesher draws its initial points from CGAL's default random
@@ -18,6 +19,9 @@
 #include <CGAL/Surface_mesh_default_criteria_3.h>
 #include <CGAL/Surface_mesh_default_triangulation_3.h>
 #include <CGAL/make_surface_mesh.h>
+#include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
+#include <CGAL/Surface_mesh.h>
+#include <CGAL/convex_hull_3.h>
 
 #include <cmath>
 #include <map>
@@ -82,6 +86,34 @@ Mesh mesh_implicit(const Implicit &s, const SurfaceOptions &o)
     }
     if (m.tri.empty()) throw Error("surface mesher produced no facets");
     orient_outward(m, s);
+    return m;
+}
+
+Mesh convex_hull_sphere(const std::vector<double> &xyz)
+{
+    typedef CGAL::Exact_predicates_inexact_constructions_kernel K3;
+    typedef CGAL::Surface_mesh<K3::Point_3> SM;
+    std::vector<K3::Point_3> pts;
+    pts.reserve(xyz.size() / 3);
+    for (std::size_t i = 0; i + 2 < xyz.size(); i += 3) pts.push_back(K3::Point_3(xyz[i], xyz[i + 1], xyz[i + 2]));
+    SM hull;
+    CGAL::convex_hull_3(pts.begin(), pts.end(), hull);
+    if (hull.number_of_vertices() != pts.size())
+        throw Error("convex hull has " + std::to_string(hull.number_of_vertices()) + " of the " +
+                    std::to_string(pts.size()) + " points as vertices");
+    Mesh m;
+    m.planar = false;
+    for (SM::Vertex_index v : hull.vertices()) {
+        const K3::Point_3 &p = hull.point(v);
+        m.xyz.insert(m.xyz.end(), {p.x(), p.y(), p.z()});
+    }
+    for (SM::Face_index f : hull.faces()) {
+        int k = 0;
+        for (SM::Vertex_index v : CGAL::vertices_around_face(hull.halfedge(f), hull)) {
+            if (k++ == 3) throw Error("convex hull has a non-triangular face");
+            m.tri.push_back(int(v));
+        }
+    }
     return m;
 }
 

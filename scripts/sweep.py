@@ -2,11 +2,13 @@
 """sweep.py: run every case x level of the convergence study in parallel (python3 stdlib only).
 
   sweep.py run   --out DIR [--levels N] [--jobs J] [--cases DIR] [--meshes DIR] [--harness BIN]
+                 [--families A,B,...]   every case on each listed family of its domain (cases/families.tsv)
                  [--family-map DOMAIN=FAMILY ...]   (ablation: the DOMAIN cases on other meshes)
                  [--growth ring|edge]               (the boundary patch rule, harness --growth)
   sweep.py fig1  --out DIR [--meshes DIR] [--case FILE] [--targets 173,609] ...
   sweep.py cases [--cases DIR]              print the case table (name domain color fig7 file error)
-  sweep.py meshinfo --out DIR [--levels N]  DIR/meshes.tsv: quality of every mesh (index.tsv + mesh-info)
+  sweep.py meshinfo --out DIR [--levels N] [--families A,B]  DIR/meshes.tsv: quality of every mesh
+                                            (index.tsv + mesh-info)
 
 `run` calls `harness run --case C1 --case C2 ... --mesh MESHES/<domain>/level<l>.off
 --variant all --family <domain> --level l --format tsv --header --summary` once per mesh
@@ -40,6 +42,7 @@ from concurrent.futures import ThreadPoolExecutor, as_completed
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import engines  # noqa: E402
+import families  # noqa: E402
 import rates  # noqa: E402
 import runtools  # noqa: E402
 from runtools import atomic_open  # noqa: E402
@@ -96,7 +99,25 @@ def write_cases_tsv(cases, path):
 
 
 def mesh_path(meshes, family, level):
-    return os.path.join(meshes, family, "level%d.off" % level)
+    """meshes/<family>/level<l>.{off,msh,ply,obj} (families.mesh_file)."""
+    return families.mesh_file(meshes, family, level)
+
+
+def family_domains(a):
+    """--families NAMES -> {domain: [family, ...]} from cases/families.tsv, or None when
+    not given (then each case runs on the family named like its domain); ValueError."""
+    if not getattr(a, "families", None):
+        return None
+    try:
+        known = families.by_name(families.read(a.families_file))
+    except families.FamilyError as ex:
+        raise ValueError(str(ex))
+    out = {}
+    for n in [x for x in a.families.replace(",", " ").split() if x]:
+        if n not in known:
+            raise ValueError("unknown family '%s' (not in %s)" % (n, a.families_file))
+        out.setdefault(known[n]["domain"], []).append(n)
+    return out
 
 
 def off_counts(path):
@@ -331,8 +352,18 @@ def cmd_run(a):
             print("sweep.py: --family-map wants DOMAIN=FAMILY, got '%s'" % kv, file=sys.stderr)
             return 2
         fmap[dom] = fam
+    try:
+        bydom = family_domains(a)
+    except ValueError as ex:
+        print("sweep.py: %s" % ex, file=sys.stderr)
+        return 2
+    if fmap and bydom is not None:
+        print("sweep.py: give either --families or --family-map", file=sys.stderr)
+        return 2
     if fmap:   # only the cases of the mapped domains, run on the other family
         cases = [c for c in cases if c["domain"] in fmap or c.get("error")]
+    if bydom is not None:   # every case on every listed family of its domain
+        cases = [c for c in cases if c["domain"] in bydom or c.get("error")]
     if a.domains:
         doms = set(a.domains.split(","))
         unknown = doms - set(c["domain"] for c in cases)
@@ -340,18 +371,19 @@ def cmd_run(a):
             print("sweep.py: --domains: no case has domain %s" % ",".join(sorted(unknown)), file=sys.stderr)
             return 2
         cases = [c for c in cases if c["domain"] in doms]
-    family_of = lambda c: fmap.get(c["domain"], c["domain"])
+    families_of = lambda c: bydom.get(c["domain"], []) if bydom is not None else [fmap.get(c["domain"], c["domain"])]
     tasks, extra = [], []
     for c in cases:
         if c.get("error"):
             extra.append((c["name"], c["domain"], "-", c["error"]))
             continue
-        for lev in range(a.levels):
-            m = mesh_path(a.meshes, family_of(c), lev)
-            if not os.path.exists(m):
-                extra.append((c["name"], family_of(c), lev, "mesh not found: %s" % m))
-                continue
-            tasks.append((c, m, family_of(c), lev))
+        for fam in families_of(c):
+            for lev in range(a.levels):
+                m = mesh_path(a.meshes, fam, lev)
+                if not os.path.exists(m):
+                    extra.append((c["name"], fam, lev, "mesh not found: %s" % m))
+                    continue
+                tasks.append((c, m, fam, lev))
     # Largest meshes first: the sweep's wall time is then close to total work / jobs.
     tasks.sort(key=lambda t: (-os.path.getsize(t[1]), t[0]["name"]))
     timings = a.timings or os.path.join(a.out, "timings")
@@ -365,7 +397,7 @@ def cmd_run(a):
         j["extra"] = ["--growth", a.growth] if getattr(a, "growth", None) else []
     plan = {"out": os.path.abspath(a.out), "timings": os.path.abspath(timings), "levels": a.levels,
             "growth": getattr(a, "growth", None), "runs": len(jobs), "case_runs": len(tasks), "ncases": len(cases), "njobs": a.jobs, "engine": engine, "t0": time.time(),
-            "cases": all_cases, "families": sorted(set(family_of(c) for c in cases if not c.get("error"))),
+            "cases": all_cases, "families": sorted(set(f for c in cases if not c.get("error") for f in families_of(c))),
             "extra": extra, "jobs": jobs, "work": work}
     engines.write_plan(work, plan)
     progress = engines.Progress(jobs, a.progress)
@@ -575,7 +607,13 @@ MESH_TIMING_COLUMNS = ["family", "level", "nv", "seconds"]   # meshgen's wall ti
 def cmd_meshinfo(a):
     """results/meshes.tsv: quality of every mesh used (meshgen's index.tsv, completed by mesh-info)."""
     rows = []
-    fams = sorted(set(c["domain"] for c in read_cases(a.cases) if not c.get("error")))
+    try:
+        bydom = family_domains(a)
+    except ValueError as ex:
+        print("sweep.py: %s" % ex, file=sys.stderr)
+        return 2
+    doms = sorted(set(c["domain"] for c in read_cases(a.cases) if not c.get("error")))
+    fams = [f for d in doms for f in bydom.get(d, [])] if bydom is not None else doms
     for fam in fams:
         idx = {}
         ip = os.path.join(a.meshes, fam, "index.tsv")
@@ -630,6 +668,11 @@ def main(argv=None):
         if name == "cases":
             continue
         p.add_argument("--timings", help="directory of the timing files (default OUT/timings)")
+        if name in ("run", "meshinfo"):
+            p.add_argument("--families", metavar="NAMES",
+                           help="comma-separated families of cases/families.tsv: every case runs on each "
+                                "listed family of its domain (default: the family named like the domain)")
+            p.add_argument("--families-file", default=families.DEFAULT_FILE, help=argparse.SUPPRESS)
         if name == "meshinfo":
             p.add_argument("--out", required=True)
             p.add_argument("--meshes", default="meshes")

@@ -34,6 +34,9 @@ fam concave     "--planar --euler 1 --loops 1 --min-angle 20" concave --levels 3
 fam sphere      "--sphere --euler 2 --loops 0"                sphere --levels 3 --h0 0.4
 fam sphere-reg  "--sphere --euler 2 --loops 0"                sphere --style regular --levels 3 --h0 0.3
 fam disk-lloyd  "--circle --euler 1 --loops 1 --min-angle 20" disk --style lloyd --levels 2 --h0 0.3
+fam disk-lat    "--circle --euler 1 --loops 1 --min-angle 20" disk --style lattice --levels 3 --h0 0.2
+fam concave-lat "--planar --euler 1 --loops 1 --min-angle 20" concave --style lattice --levels 3 --h0 0.2
+fam sphere-fib  "--sphere --euler 2 --loops 0 --min-angle 30" sphere --style fibonacci --levels 3 --h0 0.3
 
 # ------------------------------------------------------------------ format
 f=$T/disk/level0.off
@@ -51,11 +54,13 @@ fi
 
 # ------------------------------------------------------------------ determinism
 same=1
-for name in disk concave sphere sphere-reg disk-lloyd; do
+for name in disk concave sphere sphere-reg disk-lloyd disk-lat concave-lat sphere-fib; do
     case $name in
         disk) a="disk --levels 3 --h0 0.3" ;; concave) a="concave --levels 3 --h0 0.3" ;;
         sphere) a="sphere --levels 3 --h0 0.4" ;; sphere-reg) a="sphere --style regular --levels 3 --h0 0.3" ;;
         disk-lloyd) a="disk --style lloyd --levels 2 --h0 0.3" ;;
+        disk-lat) a="disk --style lattice --levels 3 --h0 0.2" ;; concave-lat) a="concave --style lattice --levels 3 --h0 0.2" ;;
+        sphere-fib) a="sphere --style fibonacci --levels 3 --h0 0.3" ;;
     esac
     # shellcheck disable=SC2086
     "$MG" $a -o "$T/$name.again" || { same=0; continue; }
@@ -69,7 +74,12 @@ same=1
 "$MG" disk --h 0.15 -o "$T/d1.off" && cmp -s "$T/d1.off" "$T/disk/level1.off" || same=0
 "$MG" sphere --h 0.2 -o "$T/s1.off" && cmp -s "$T/s1.off" "$T/sphere/level1.off" || same=0
 "$MG" sphere --style regular --h 0.15 -o "$T/r1.off" && cmp -s "$T/r1.off" "$T/sphere-reg/level1.off" || same=0
-[ $same = 1 ] && pass "--h h0/2 equals level 1 of the --levels family (disk, sphere, regular sphere)" \
+"$MG" concave --style lattice --h 0.1 -o "$T/l1.off" && cmp -s "$T/l1.off" "$T/concave-lat/level1.off" || same=0
+"$MG" sphere --style fibonacci --h 0.15 -o "$T/f1.off" && cmp -s "$T/f1.off" "$T/sphere-fib/level1.off" || same=0
+# the Fibonacci sphere has the point count round(8 pi / (sqrt(3) h^2)): 645 at h = 0.15
+[ "$(sed -n 2p "$T/f1.off" | cut -d' ' -f1)" = 645 ] || { same=0; echo "       fibonacci h = 0.15: $(sed -n 2p "$T/f1.off")"; }
+"$MG" disk --style lattice --jitter 0 --h 0.1 -o "$T/l0.off" && ! cmp -s "$T/l0.off" "$T/disk-lat/level1.off" || same=0
+[ $same = 1 ] && pass "--h h0/2 equals level 1 of the --levels family (disk, sphere, regular sphere, lattice, fibonacci); --jitter changes the lattice" \
     || fail "--h and --levels disagree"
 
 # ------------------------------------------------------------------ polygon files
@@ -144,6 +154,8 @@ expect() {  # status description output-path meshgen-args...
 o=$T/bad/x.off
 expect 2 "unknown shape"          "$o" torus --h 0.1 -o "$o"
 expect 2 "unknown style"          "$o" sphere --style bumpy --h 0.1 -o "$o"
+expect 2 "jitter out of range"    "$o" disk --style lattice --jitter 0.7 --h 0.1 -o "$o"
+expect 1 "fibonacci over the cap" "$o" sphere --style fibonacci --h 0.0001 -o "$o"
 expect 2 "unknown option"         "$o" disk --h 0.1 --frobnicate -o "$o"
 expect 2 "h = 0"                  "$o" disk --h 0 -o "$o"
 expect 2 "h < 0"                  "$o" disk --h -0.1 -o "$o"
