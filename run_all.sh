@@ -101,16 +101,20 @@ PY=${PYTHON:-python3}
 # The mesh families are defined in one place, cases/families.tsv: the default run sweeps
 # its set "default", --full and --nightly the set "full", the gate (and the baseline) "gate".
 # --domains keeps only the families of those domains.
-family_set() {  # set -> its family names (of $DOMAINS only, when given), space-separated
-    if [ -z "$DOMAINS" ]; then "$PY" scripts/families.py list --set "$1" | tr '\n' ' '; return; fi
-    local d
+FAMILY_TABLE=$("$PY" scripts/families.py show) || exit 2   # family domain kind sets generator
+if [ -n "$DOMAINS" ]; then
     for d in $(echo "$DOMAINS" | tr ',' ' '); do
-        "$PY" scripts/families.py list --set "$1" --domain "$d" 2>/dev/null ||
-            { echo "run_all.sh: --domains: unknown domain '$d' (disk concave sphere)" >&2; return 2; }
-    done | tr '\n' ' '
+        printf '%s\n' "$FAMILY_TABLE" | awk -F'\t' -v d="$d" '$2 == d { f = 1 } END { exit !f }' ||
+            { echo "run_all.sh: --domains: no family in cases/families.tsv has domain '$d'" >&2; exit 2; }
+    done
+fi
+family_set() {  # set -> its families (of $DOMAINS only, when given), space-separated
+    printf '%s\n' "$FAMILY_TABLE" | awk -F'\t' -v s="$1" -v d=",$DOMAINS," \
+        '("," $4 ",") ~ ("," s ",") && (d == ",," || index(d, "," $2 ",")) { printf "%s ", $1 }'
 }
-FAMILIES=$(family_set "$([ "$FULL" = 1 ] && echo full || echo default)") || exit 2
-GATE_FAMILIES=$(family_set gate) || exit 2
+family_generator() { printf '%s\n' "$FAMILY_TABLE" | awk -F'\t' -v f="$1" '$1 == f { print $5 }'; }
+FAMILIES=$(family_set "$([ "$FULL" = 1 ] && echo full || echo default)")
+GATE_FAMILIES=$(family_set gate)
 
 VERBOSE=0
 if [ -t 2 ]; then case "${CI:-}" in 1|true|TRUE|yes) ;; *) VERBOSE=1 ;; esac; fi
@@ -215,7 +219,7 @@ T_MESH=0
 MESH_KEY_BASE=""
 mesh_key() {  # family
     local gen w
-    gen=$("$PY" scripts/families.py get "$1" generator) || return 1
+    gen=$(family_generator "$1"); [ -n "$gen" ] || return 1
     [ -n "$MESH_KEY_BASE" ] || MESH_KEY_BASE=$( { sha256sum < "$MESHGEN" 2>/dev/null; sha256sum < "$MESH_QUALITY" 2>/dev/null
         cat scripts/mkmeshes.sh scripts/gmsh-family.sh 2>/dev/null; } | sha256sum | cut -d' ' -f1)
     { printf '%s\n%s\n%s\n' "$MESH_KEY_BASE" "$1" "$gen"
@@ -239,7 +243,7 @@ meshes() {  # levels families
         # mesh into a private directory, then rename it into place: a concurrent reader never
         # sees a half-written family, and an interrupt leaves only the temp dir (removed)
         local tmpd="meshes/.$fam.tmp.$$" gen
-        gen=$("$PY" scripts/families.py get "$fam" generator) || die "cases/families.tsv: no family '$fam'"
+        gen=$(family_generator "$fam"); [ -n "$gen" ] || die "cases/families.tsv: no family '$fam'"
         rm -rf "$tmpd" "$tmpd.d"; mkdir -p "$tmpd.d"
         # generator "-": the level files were put into meshes/<family>/ by hand; only quality.tsv is made
         if [ "$gen" = "-" ]; then cp -R "meshes/$fam" "$tmpd.d/$fam" || die "meshes/$fam: hand-made family missing"; fi

@@ -3,6 +3,9 @@
 
   families.py list [--set gate|default|full] [--domain D] [--file F]   family names, one a line
   families.py get FAMILY FIELD [--file F]          one field (domain, kind, sets, generator)
+  families.py show [--set S] [--file F]            the families as tab-separated rows (no header):
+                                                   family domain kind sets generator (one call for
+                                                   the shell scripts instead of one per field)
   families.py check [--file F]                     validate the file; exit 1 with one line per fault
   families.py table --out FILE [--levels N] [--meshes DIR] [--set S | --families A,B]
                                                    FILE (results/families.tsv): one row per family and
@@ -137,6 +140,8 @@ def main(argv=None):
     p = sub.add_parser("list")
     p.add_argument("--set", choices=SETS)
     p.add_argument("--domain", choices=DOMAINS)
+    p = sub.add_parser("show")
+    p.add_argument("--set", choices=SETS)
     p = sub.add_parser("get")
     p.add_argument("family")
     p.add_argument("field", choices=FIELDS)
@@ -156,6 +161,9 @@ def main(argv=None):
         if a.cmd == "list":
             for r in select(fams, a.set, a.domain):
                 print(r["family"])
+        elif a.cmd == "show":
+            for r in select(fams, a.set):
+                print("\t".join([r["family"], r["domain"], r["kind"], ",".join(r["sets"]), r["generator"]]))
         elif a.cmd == "get":
             r = by_name(fams).get(a.family)
             if r is None:

@@ -36,7 +36,12 @@ while [ $# -gt 0 ]; do
         *) break ;;
     esac
 done
-FAMS=${*:-$("$PY" scripts/families.py list --set "$SET")}
+TABLE=$("$PY" scripts/families.py show) || exit 2   # family domain kind sets generator
+field() {  # family column -> value (exit 2 for an unknown family)
+    printf '%s\n' "$TABLE" | awk -F'\t' -v f="$1" -v c="$2" '$1 == f { print $c; found = 1 } END { exit !found }' ||
+        { echo "mkmeshes.sh: unknown family '$1' (cases/families.tsv: $(printf '%s\n' "$TABLE" | cut -f1 | tr '\n' ' '))" >&2; exit 2; }
+}
+FAMS=${*:-$(printf '%s\n' "$TABLE" | awk -F'\t' -v s="$SET" '("," $4 ",") ~ ("," s ",") { print $1 }')}
 [ -n "$FAMS" ] || { echo "mkmeshes.sh: no families in set '$SET'" >&2; exit 2; }
 [ -x "$MESH_QUALITY" ] || { echo "mkmeshes.sh: $MESH_QUALITY not found (make all, or set MESH_QUALITY)" >&2; exit 1; }
 export MESH_INFO BUILD
@@ -63,13 +68,13 @@ quality() {  # dir
 }
 
 check_family() {  # family dir
-    dom=$("$PY" scripts/families.py get "$1" domain)
+    dom=$(field "$1" 2)
     case $dom in
         disk)    chk="--circle --euler 1 --loops 1" euler=1 loops=1 rad=1 ;;
         concave) chk="--planar --euler 1 --loops 1" euler=1 loops=1 rad=0 ;;
         *)       chk="--sphere --euler 2 --loops 0" euler=2 loops=0 rad=1 ;;
     esac
-    case $("$PY" scripts/families.py get "$1" kind) in cgal|cgal-lloyd) [ "$dom" = sphere ] || chk="$chk --min-angle 20" ;; esac
+    case $(field "$1" 3) in cgal|cgal-lloyd) [ "$dom" = sphere ] || chk="$chk --min-angle 20" ;; esac
     if [ -f "$2/level0.off" ]; then
         log=$(mktemp)
         # shellcheck disable=SC2086
@@ -100,7 +105,7 @@ check_family() {  # family dir
 total0=$(now)
 rc=0
 for fam in $FAMS; do
-    gen=$("$PY" scripts/families.py get "$fam" generator) || exit 2
+    gen=$(field "$fam" 5) || exit 2
     dir=$OUT/$fam
     t0=$(now)
     if [ "$gen" != "-" ]; then
