@@ -140,13 +140,14 @@ int main(int argc, char **argv)
     if (!row && nfile) { fprintf(stderr, "mesh-quality: --no-row takes no files\n"); return 2; }
     if (!nfile && row) return usage(stderr, 2);
     if (header) printf("%s\n", COLS);
-    dt2_error_set_quiet(1);                   /* we print the one line ourselves */
     for (k = 1; k < argc; k++) {
         dt2_mesh *m = NULL;
         mq_stats q = {0};
         if (argv[k][0] == '-' && argv[k][1] != '\0') continue;
-        if (dt2_mesh_read(argv[k], &m) < 0 || mq_compute(m, &q) < 0) {
-            fprintf(stderr, "mesh-quality: %s\n", dt2_last_error());
+        int st = dt2_mesh_read(argv[k], &m);
+        if (st > 0) dt2_error_print(stderr, "mesh-quality");   /* a warning: the mesh is still used */
+        if (st < 0 || mq_compute(m, &q) < 0) {
+            dt2_error_print(stderr, "mesh-quality");      /* one line */
             dt2_mesh_free(&m);
             rc = 1;
             break;
