@@ -30,7 +30,8 @@ signal.signal(signal.SIGINT, signal.SIG_DFL); os.setsid(); os.execvp(sys.argv[1]
     pid=$!
     case $3 in
         # the sweep has started when its harness runs have
-        sweep) wait_for 'pgrep -s "$pid" -f "harness run" > /dev/null' 60 || fail "$3: the sweep did not start" ;;
+        # (up to 300 s: the first run meshes the default families, gmsh ones included, under load)
+        sweep) wait_for 'pgrep -s "$pid" -f "harness run" > /dev/null' 300 || fail "$3: the sweep did not start" ;;
         apps) wait_for '[ -d "$T/tree/results/apps/tmp" ] && pgrep -s "$pid" -f dt2-apps > /dev/null' 90 || fail "$3: apps did not start" ;;
     esac
     sleep 0.5

@@ -1,11 +1,13 @@
 # tree_copy.sh (sourced): tree_copy DIR copies what ./run_all.sh --no-build needs (scripts, cases,
-# plots' gnuplot scripts, the committed results, run_all.sh) into DIR, with the built binaries
+# meshgen/gmsh/*.geo, plots' gnuplot scripts, the committed results, run_all.sh) into DIR, with the built binaries
 # linked and the default meshes copied, so a test can run, interrupt or race the pipeline without
 # touching the real tree. Sets TREE=DIR. With CASES="name ..." only those case files are kept.
 tree_copy() {
     TREE=$1
     mkdir -p "$TREE/plots/apps" "$TREE/meshes" || return 1
     cp -r run_all.sh scripts cases "$TREE/" || return 1
+    # the gmsh families' geometry (generators named in cases/families.tsv)
+    mkdir -p "$TREE/meshgen" && cp -r meshgen/gmsh "$TREE/meshgen/" || return 1
     cp plots/*.gp "$TREE/plots/" 2>/dev/null
     git ls-files results | while read -r f; do
         mkdir -p "$TREE/$(dirname "$f")" && cp "$f" "$TREE/$f"; done
