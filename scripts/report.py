@@ -844,15 +844,17 @@ class Report:
             self.w()
 
     def ablation_section(self):
-        d = os.path.join(self.res, "ablation")
-        abl = [f for f in self.fam_order if f not in self.families and os.path.exists(os.path.join(d, "%s.tsv" % f))]
+        # every family in results/ other than the default one of its domain (results/<family>.tsv; older
+        # result sets: results/ablation/); Fig. 2 is judged even when there is none
+        abl = [f for f in self.fam_order if f not in self.families]
         if not abl:
+            self.fig2_section()
             return
         m, K = self.metric, self.a.finest
         self.w("## Mesh ablation: the same cases on smoother meshes")
         self.w()
-        self.w("The cases of each domain rerun on other mesh families (`results/ablation/`, `scripts/sweep.py run "
-               "--family-map`): %s. `mean/full - 1` is taken at the finest ablation level and, for comparison, at "
+        self.w("The cases of each domain on the other mesh families (`results/<family>.tsv`, `cases/families.tsv`): "
+               "%s. `mean/full - 1` is taken at the finest ablation level and, for comparison, at "
                "the same level of the default family. Slopes: least squares over the finest %d levels of `%s`, "
                "with 95 %% intervals." % (", ".join("`%s`" % f for f in abl), K, m))
         self.w()
