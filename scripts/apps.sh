@@ -42,16 +42,7 @@ say() { [ "${CI:-}" = true ] || echo "apps.sh: $*" >&2; }
 die() { echo "apps.sh: $*" >&2; exit 1; }
 # An interrupt stops the runs, removes results/apps/tmp and leaves the tables as they were (they
 # are only ever renamed into place); exit 130 (SIGINT) / 143 (SIGTERM); run_all.sh prints the line.
-# stop_tree PID: SIGTERM to PID and all its descendants (stopped first, so that e.g. xargs cannot
-# start another run between the signals; by PID, never by name)
-tree_pids() { local c; echo "$1"; for c in $(ps -o pid= --ppid "$1" 2>/dev/null); do tree_pids "$c"; done; }
-stop_tree() {
-    local pids; pids=$(tree_pids "$1")
-    # shellcheck disable=SC2086
-    kill -STOP $pids 2>/dev/null; kill -TERM $pids 2>/dev/null; kill -CONT $pids 2>/dev/null
-    wait "$1" 2>/dev/null
-    return 0
-}
+. scripts/proc.sh   # stop_tree PID
 on_signal() {
     trap '' INT TERM
     [ -n "${XPID:-}" ] && stop_tree "$XPID"
