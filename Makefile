@@ -107,9 +107,13 @@ $(BUILD)/bin/harness: harness/main.c $(HLIB) $(LIB)
 	$(CC) $(CFLAGS) -Iharness $< -o $@ $(HLIB) $(LIB) $(HLIBS) $(LDLIBS)
 
 # The application driver: one file per command (apps/).
-$(BUILD)/bin/dt2-apps: $(APPS_SRC) apps/dt2apps.h $(LIB)
+# Compiled per file and linked apart, so ccache serves every compilation (it caches no link).
+$(BUILD)/obj/apps/%.o: apps/%.c apps/dt2apps.h core/include/dt2.h
 	@mkdir -p $(@D)
-	$(CC) $(CFLAGS) -Iapps $(APPS_SRC) -o $@ $(LIB) $(LDLIBS)
+	$(CC) $(CFLAGS) -Iapps -c $< -o $@
+$(BUILD)/bin/dt2-apps: $(APPS_SRC:apps/%.c=$(BUILD)/obj/apps/%.o) $(LIB)
+	@mkdir -p $(@D)
+	$(CC) $(CFLAGS) $(APPS_SRC:apps/%.c=$(BUILD)/obj/apps/%.o) -o $@ $(LIB) $(LDLIBS)
 
 # CGAL is compiled once per translation unit; keep them few.
 $(BUILD)/obj/meshgen/%.o: meshgen/%.cpp $(wildcard meshgen/*.hpp)
@@ -119,10 +123,14 @@ $(BUILD)/bin/meshgen: $(MG_SRC:meshgen/%.cpp=$(BUILD)/obj/meshgen/%.o)
 	@mkdir -p $(@D)
 	$(CXX) $(CXXFLAGS) $^ -o $@ $(MGLIBS)
 
-# Loop subdivision and edge-collapse simplification (CGAL): one translation unit.
-$(BUILD)/bin/dt2-refine: refine/dt2-refine.cpp
+# Loop subdivision and edge-collapse simplification (CGAL): one translation unit, compiled and
+# linked in two steps (ccache caches the compilation; a fresh clone's build then takes seconds).
+$(BUILD)/obj/refine/%.o: refine/%.cpp
 	@mkdir -p $(@D)
-	$(CXX) $(CXXFLAGS) $< -o $@ $(MGLIBS)
+	$(CXX) $(CXXFLAGS) -c $< -o $@
+$(BUILD)/bin/dt2-refine: $(RF_SRC:refine/%.cpp=$(BUILD)/obj/refine/%.o)
+	@mkdir -p $(@D)
+	$(CXX) $(CXXFLAGS) $^ -o $@ $(MGLIBS)
 
 # The CGAL Heat_method_3 peer of the applications (scripts/apps.sh; CGAL's heat method
 # needs Eigen, the library does not): `make peer`, built by run_all.sh, not by `all`.

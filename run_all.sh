@@ -24,6 +24,7 @@
 #          --engine local|parallel|slurm (who runs the sweep's jobs: a thread pool here, GNU parallel,
 #          a Slurm job array; docs/nightly.md)   --sshloginfile FILE (parallel: several machines)
 #          --domains LIST (only the cases of these domains, e.g. disk; only their mesh families)
+#          --families LIST (only these families of cases/families.tsv, e.g. disk,sphere-regular)
 #          --progress auto|always|never (one line per finished job with an ETA, and one per stage;
 #          auto: every job on a terminal, else at most one every 10 s)
 #          --quiet (for cron: no output at all unless something failed)
@@ -37,10 +38,11 @@
 # Environment: HARNESS, MESHGEN, MESH_INFO, MESH_QUALITY override the binaries (default build/bin/...).
 set -u
 cd "$(dirname "$0")" || exit 2
+ARGS=("$@")   # --full/--nightly hand them to the run in full/
 
 MODE=sweep LEVELS="" FULL=0 JOBS="" GATE_LEVELS=3 FINEST=4 SLOPE_TOL=0.1 ERR_TOL=0.05
 NO_BUILD=0 NO_FIG1=0 NO_APPS=0 NO_BENCH=0 NO_ABLATION=0 NO_FIGURES=0 LOCK_WAIT=1
-ENGINE=local SSHLOGIN="" DOMAINS="" PROGRESS=auto QUIET=0
+ENGINE=local SSHLOGIN="" DOMAINS="" ONLY_FAMILIES="" PROGRESS=auto QUIET=0
 usage() { awk 'NR > 1 && !/^#/ { exit } NR > 1' "$0" | sed 's/^# \{0,1\}//'; exit "${1:-0}"; }
 need() { [ $# -ge 2 ] && [ -n "$2" ] || { echo "run_all.sh: $1 needs a value" >&2; exit 2; }; }
 while [ $# -gt 0 ]; do
@@ -67,6 +69,7 @@ while [ $# -gt 0 ]; do
         --engine=*) ENGINE=${1#*=} ;;
         --sshloginfile) need "$@"; SSHLOGIN=$2; shift ;;
         --domains) need "$@"; DOMAINS=$2; shift ;;
+        --families) need "$@"; ONLY_FAMILIES=$2; shift ;;
         --progress) need "$@"; PROGRESS=$2; shift ;;
         --progress=*) PROGRESS=${1#*=} ;;
         --quiet) QUIET=1 ;;
@@ -114,6 +117,13 @@ family_set() {  # set -> its families (of $DOMAINS only, when given), space-sepa
 }
 family_generator() { printf '%s\n' "$FAMILY_TABLE" | awk -F'\t' -v f="$1" '$1 == f { print $5 }'; }
 FAMILIES=$(family_set "$([ "$FULL" = 1 ] && echo full || echo default)")
+if [ -n "$ONLY_FAMILIES" ]; then   # --families: these families of cases/families.tsv, in any set
+    FAMILIES=""
+    for f in $(echo "$ONLY_FAMILIES" | tr ',' ' '); do
+        [ -n "$(family_generator "$f")" ] || { echo "run_all.sh: --families: no family '$f' in cases/families.tsv" >&2; exit 2; }
+        FAMILIES="$FAMILIES$f "
+    done
+fi
 GATE_FAMILIES=$(family_set gate)
 
 VERBOSE=0
@@ -124,7 +134,7 @@ die() { printf 'run_all.sh: %s\n' "$*" >&2; exit 1; }
 now() { date +%s.%N; }
 since() { awk -v a="$1" -v b="$(now)" 'BEGIN { printf "%.2f", b - a }'; }
 add() { awk -v a="$1" -v b="$2" 'BEGIN { printf "%.2f", a + b }'; }
-T_START=$(now)
+T_START=${DT2_T_START:-$(now)}   # the run in full/ counts from the outer run's start
 # Runs go in parallel over the cores, so each run is single-threaded (OpenMP, OpenBLAS);
 # the benchmark below gets the whole machine back.
 if [ "$JOBS" -gt 1 ]; then export OMP_NUM_THREADS=1 OPENBLAS_NUM_THREADS=1; fi
@@ -169,7 +179,8 @@ on_signal() {  # name status
     trap '' INT TERM
     [ -n "${CHILD:-}" ] && stop_tree "$CHILD"
     cleanup_tmp
-    echo "run_all.sh: interrupted by SIG$1; earlier results left as they were" >&8
+    # the run in full/ is stopped by the outer run_all.sh, which prints the one line
+    [ -n "${DT2_FULL_TREE:-}" ] || echo "run_all.sh: interrupted by SIG$1; earlier results left as they were" >&8
     exit "$2"
 }
 trap 'on_signal INT 130' INT
@@ -183,7 +194,7 @@ bg() {  # command...: run it in the background and wait, so a trapped signal int
 }
 
 # ------------------------------------------------------------------ build
-T_BUILD=0
+T_BUILD=${DT2_T_BUILD:-0}   # the run in full/ reports the build the outer run did
 build() {
     [ "$NO_BUILD" = 1 ] && return 0
     local t0; t0=$(now)
@@ -208,11 +219,14 @@ T_MESH=0
 # generator command) and every file that command names (a gmsh .geo). A rerun, or a rebuilt but
 # identical meshgen, does not re-mesh; a changed meshgen, generator or .geo does.
 MESH_KEY_BASE=""
+mesh_key_base() {
+    { sha256sum < "$MESHGEN" 2>/dev/null; sha256sum < "$MESH_QUALITY" 2>/dev/null
+      cat scripts/mkmeshes.sh scripts/gmsh-family.sh 2>/dev/null; } | sha256sum | cut -d' ' -f1
+}
 mesh_key() {  # family
     local gen w
     gen=$(family_generator "$1"); [ -n "$gen" ] || return 1
-    [ -n "$MESH_KEY_BASE" ] || MESH_KEY_BASE=$( { sha256sum < "$MESHGEN" 2>/dev/null; sha256sum < "$MESH_QUALITY" 2>/dev/null
-        cat scripts/mkmeshes.sh scripts/gmsh-family.sh 2>/dev/null; } | sha256sum | cut -d' ' -f1)
+    [ -n "$MESH_KEY_BASE" ] || MESH_KEY_BASE=$(mesh_key_base)
     { printf '%s\n%s\n%s\n' "$MESH_KEY_BASE" "$1" "$gen"
       for w in $gen; do [ -f "$w" ] && sha256sum < "$w"; done; } | sha256sum | cut -d' ' -f1
 }
@@ -226,30 +240,48 @@ mesh_family_fresh() {  # family levels
     done
     return 0
 }
-meshes() {  # levels families
-    local t0 fam
-    t0=$(now)
-    for fam in $2; do
-        mesh_family_fresh "$fam" "$1" && continue
-        # mesh into a private directory, then rename it into place: a concurrent reader never
-        # sees a half-written family, and an interrupt leaves only the temp dir (removed)
-        local tmpd="meshes/.$fam.tmp.$$" gen
-        gen=$(family_generator "$fam"); [ -n "$gen" ] || die "cases/families.tsv: no family '$fam'"
-        rm -rf "$tmpd" "$tmpd.d"; mkdir -p "$tmpd.d"
-        # generator "-": the level files were put into meshes/<family>/ by hand; only quality.tsv is made
-        if [ "$gen" = "-" ]; then cp -R "meshes/$fam" "$tmpd.d/$fam" || die "meshes/$fam: hand-made family missing"; fi
-        say "meshing $fam ($1 levels) with scripts/mkmeshes.sh"
-        if [ "$VERBOSE" = 1 ]; then
-            bg env MESHGEN="$MESHGEN" MESH_INFO="$MESH_INFO" MESH_QUALITY="$MESH_QUALITY" ./scripts/mkmeshes.sh --levels "$1" --out "$tmpd.d" "$fam" >&2 || die "scripts/mkmeshes.sh $fam failed"
-        else
-            bg env MESHGEN="$MESHGEN" MESH_INFO="$MESH_INFO" MESH_QUALITY="$MESH_QUALITY" ./scripts/mkmeshes.sh --levels "$1" --out "$tmpd.d" "$fam" > results/tmp/mkmeshes.log 2>&1 ||
-                { cat results/tmp/mkmeshes.log >&2; die "scripts/mkmeshes.sh $fam failed"; }
-        fi
-        mv "$tmpd.d/$fam" "$tmpd" && rm -rf "$tmpd.d" || die "meshes/$fam: cannot move the new meshes into place"
-        mesh_key "$fam" > "$tmpd/cache.key" || die "meshes/$fam: cannot write cache.key"
-        rm -rf "meshes/$fam" && mv "$tmpd" "meshes/$fam" || die "meshes/$fam: cannot move the new meshes into place"
-        mesh_family_fresh "$fam" "$1" || die "meshes/$fam: levels 0..$(($1 - 1)) or quality.tsv missing after meshing"
+mesh_one() {  # levels family: mesh one family into a private directory, then rename it into place
+    # (a concurrent reader never sees a half-written family; an interrupt leaves only the temp
+    # dir, which cleanup_tmp removes). Runs in a subshell of mesh_pool: die ends just this family.
+    local fam=$2 tmpd="meshes/.$2.tmp.$BASHPID" gen
+    gen=$(family_generator "$fam"); [ -n "$gen" ] || die "cases/families.tsv: no family '$fam'"
+    rm -rf "$tmpd" "$tmpd.d"; mkdir -p "$tmpd.d"
+    # generator "-": the level files were put into meshes/<family>/ by hand; only quality.tsv is made
+    if [ "$gen" = "-" ]; then cp -R "meshes/$fam" "$tmpd.d/$fam" || die "meshes/$fam: hand-made family missing"; fi
+    env MESHGEN="$MESHGEN" MESH_INFO="$MESH_INFO" MESH_QUALITY="$MESH_QUALITY" ./scripts/mkmeshes.sh --levels "$1" --out "$tmpd.d" "$fam" ||
+        die "scripts/mkmeshes.sh $fam failed"
+    mv "$tmpd.d/$fam" "$tmpd" && rm -rf "$tmpd.d" || die "meshes/$fam: cannot move the new meshes into place"
+    mesh_key "$fam" > "$tmpd/cache.key" || die "meshes/$fam: cannot write cache.key"
+    rm -rf "meshes/$fam" && mv "$tmpd" "meshes/$fam" || die "meshes/$fam: cannot move the new meshes into place"
+    mesh_family_fresh "$fam" "$1" || die "meshes/$fam: levels 0..$(($1 - 1)) or quality.tsv missing after meshing"
+}
+mesh_pool() {  # levels family...: the families JOBS at a time (the generators are single-threaded)
+    local lv=$1 n=0 rc=0 fam
+    shift
+    for fam in "$@"; do
+        say "meshing $fam ($lv levels) with scripts/mkmeshes.sh"
+        if [ "$VERBOSE" = 1 ] && [ "$JOBS" = 1 ]; then mesh_one "$lv" "$fam" >&2 || rc=1; continue; fi
+        ( mesh_one "$lv" "$fam" > "results/tmp/mkmeshes.$fam.log" 2>&1 ) &
+        n=$((n + 1))
+        if [ "$n" -ge "$JOBS" ]; then wait -n || rc=1; n=$((n - 1)); fi
     done
+    while [ "$n" -gt 0 ]; do wait -n || rc=1; n=$((n - 1)); done
+    return $rc
+}
+meshes() {  # levels families
+    local t0 fam todo=""
+    t0=$(now)
+    MESH_KEY_BASE=$(mesh_key_base)   # once, before the subshells (each would hash the binaries again)
+    for fam in $2; do mesh_family_fresh "$fam" "$1" || todo="$todo $fam"; done
+    if [ -n "$todo" ]; then
+        # shellcheck disable=SC2086
+        if ! bg mesh_pool "$1" $todo; then
+            for fam in $todo; do
+                mesh_family_fresh "$fam" "$1" || { cat "results/tmp/mkmeshes.$fam.log" >&2 2>/dev/null; die "meshing $fam failed (log: results/tmp/mkmeshes.$fam.log)"; }
+            done
+            die "meshing failed"
+        fi
+    fi
     T_MESH=$(add "$T_MESH" "$(since "$t0")")   # every meshes call adds (gate, ablation)
 }
 
@@ -361,8 +393,11 @@ full_sweep() {
     t0=$(now)   # tables: the FEniCSx peer check (--full), mesh table, summary, regions
     if [ "$FULL" = 1 ]; then  # FEniCSx peer check of M^Id and Delta^sigma (Debian's python, dolfinx)
         say "peer check: scripts/peer_fenicsx.py"
-        set -- disk=meshes/disk/level2.off concave=meshes/concave/level2.off sphere=meshes/sphere/level2.off
-        [ -f meshes/sphere-regular/level2.off ] && set -- "$@" sphere-regular=meshes/sphere-regular/level2.off
+        pl=2; [ "$LEVELS" -le 2 ] && pl=$((LEVELS - 1))   # level 2 (|V| ~1.5k) or the finest there is
+        set --
+        for f in disk concave sphere sphere-regular; do
+            [ -f "meshes/$f/level$pl.off" ] && set -- "$@" "$f=meshes/$f/level$pl.off"
+        done
         bg /usr/bin/python3 scripts/peer_fenicsx.py --dump-ops build/bin/dump-ops "$@" > results/tmp/peer.log 2>&1 ||
             { tail -5 results/tmp/peer.log >&2; echo "run_all.sh: scripts/peer_fenicsx.py failed (log: results/tmp/peer.log)" >&2; rc=1; }
     fi
@@ -389,8 +424,12 @@ full_sweep() {
     T_PLOTS=$(since "$t0")
     say "REPORT.md"
     t0=$(now)
+    # The default run's REPORT.md has no timings (they would change it on every rerun): they are in
+    # results/timings/ (not committed); full/REPORT.md, from --full, carries that run's timings.
+    # shellcheck disable=SC2046
     bg "$PY" scripts/report.py --results results --finest "$FINEST" --out REPORT.md \
-        --timing "$(stage_list ,)" --jobs "$JOBS" --levels "$LEVELS" || rc=1
+        --timing "$(stage_list ,)" --jobs "$JOBS" --levels "$LEVELS" \
+        $([ -z "${DT2_FULL_TREE:-}" ] && echo --no-timings --full-report full/REPORT.md) || rc=1
     T_REPORT=$(since "$t0")
     if [ -f results/regularity.tsv ]; then gnuplot plots/regularity.gp || rc=1; fi
     return $rc
@@ -420,6 +459,24 @@ run_gate() {
     say "gate: JUnit results/gate.xml, summary results/gate.md"
     return $rc
 }
+
+# ------------------------------------------------------------------ the full tree
+# --full and --nightly run in full/ (scripts/fulltree.sh: links to the sources, its own results/,
+# plots/, meshes/, REPORT.md), so that the committed outputs of the default run and of the full
+# sweep never overwrite each other. Then the top-level REPORT.md is rendered again: it quotes the
+# full sweep's claim x family matrix (full/REPORT.md).
+if [ "$FULL" = 1 ] && [ -z "${DT2_FULL_TREE:-}" ]; then
+    build
+    ./scripts/fulltree.sh full || die "scripts/fulltree.sh failed"
+    say "--full runs in full/: full/REPORT.md, full/results/, full/plots/"
+    bg env DT2_FULL_TREE=1 DT2_T_BUILD="$T_BUILD" DT2_T_START="$T_START" ./full/run_all.sh "${ARGS[@]}" --no-build --jobs "$JOBS"
+    rc=$?
+    if [ -f results/summary.json ]; then
+        bg "$PY" scripts/report.py --results results --finest "$FINEST" --out REPORT.md --no-timings --full-report full/REPORT.md ||
+            { echo "run_all.sh: scripts/report.py (top-level REPORT.md) failed" >&2; rc=1; }
+    fi
+    exit $rc
+fi
 
 rc=0
 case "$MODE" in

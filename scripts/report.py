@@ -16,6 +16,7 @@ import json
 import math
 import os
 import platform
+import re
 import statistics
 import subprocess
 import sys
@@ -191,21 +192,24 @@ class Report:
         self.fig1_meshes = read_tsv(os.path.join(self.res, "fig1_meshes.tsv"))
         self.fig1_fail = read_tsv(os.path.join(self.res, "fig1_failures.tsv"))
         self.info = {}
-        # run_info.json: what ran (committed); timings/run_info.json: how long it took (not committed)
-        for ip in (os.path.join(self.res, "timings", "run_info.json"), os.path.join(self.res, "run_info.json")):
+        # run_info.json: what ran (committed); timings/run_info.json: how long it took (not committed).
+        # --no-timings (the default run's REPORT.md): no timing at all, so a rerun leaves it unchanged.
+        self.no_timings = a.no_timings
+        tdir = os.path.join(self.res, "timings") if not a.no_timings else os.path.join(self.res, "-no-timings-")
+        for ip in (os.path.join(tdir, "run_info.json"), os.path.join(self.res, "run_info.json")):
             if os.path.exists(ip):
                 with open(ip) as f:
                     self.info.update(json.load(f))
         self.timings = {}   # (case, variant, level) -> row of timings/<family>.tsv (t_* columns)
         for fam in self.families:
-            for r in read_tsv(os.path.join(self.res, "timings", "%s.tsv" % fam)):
+            for r in read_tsv(os.path.join(tdir, "%s.tsv" % fam)):
                 self.timings[(r["case"], r["variant"], int(r["level"]))] = r
         for r in self.rows:
             for c, v in self.timings.get((r["case"], r["variant"], r["level"]), {}).items():
                 if c.startswith("t_"):
                     r.setdefault(c, rates.to_float(v))
         msec = {(r["family"], r["level"]): r.get("seconds", "-")
-                for r in read_tsv(os.path.join(self.res, "timings", "meshes.tsv"))}
+                for r in read_tsv(os.path.join(tdir, "meshes.tsv"))}
         for r in self.meshes:
             r.setdefault("seconds", msec.get((r.get("family"), r.get("level")), "-"))
         self.load_families()
@@ -227,8 +231,10 @@ class Report:
         self.regularity = self.load_regularity()
 
     def load_regularity(self):
-        """{family: (statistic name, value at the finest level)}: results/families.tsv (families
-        helper, column REGULARITY) if present, else the obtuse fraction of results/meshes.tsv."""
+        """{family: (obtuse fraction, par_dev) of the finest level}: results/families.tsv (tools/mesh-quality,
+        scripts/families.py), else the obtuse fraction of results/meshes.tsv (par_dev NaN). par_dev, the mean
+        deviation from the parallelogram condition of the edge-adjacent triangle pairs (docs/metrics.md), is
+        the statistic that explains superconvergence; the obtuse fraction is shown next to it."""
         out = {}
         for path, col in ((os.path.join(self.res, "families.tsv"), "obtuse_frac"),
                           (os.path.join(self.res, "meshes.tsv"), "obtuse_fraction")):
@@ -236,8 +242,8 @@ class Report:
                 fam, x = r.get("family"), rates.to_float(r.get(col))
                 lev = int(rates.to_float(r.get("level")) if math.isfinite(rates.to_float(r.get("level"))) else -1)
                 if fam in self.fam and math.isfinite(x) and (fam not in out or lev > out[fam][0]):
-                    out[fam] = (lev, x)
-        return {f: ("obtuse fraction", v[1]) for f, v in out.items()}
+                    out[fam] = (lev, x, rates.to_float(r.get("par_dev")))
+        return {f: (v[1], v[2]) for f, v in out.items()}
 
     def fam_series(self, case, fam, var, m=None):
         rs = self.fam_groups.get((case, fam, var), [])
@@ -332,9 +338,42 @@ class Report:
             ["LAPACK / BLAS", h["lapack"]],
             ["other", h["other"]],
             ["sweep", sweep_desc],
-            ["wall time (s)", ", ".join("%s %s" % (k, v) for k, v in st.items()) if st else
-             "sweep %s" % self.info.get("sweep_seconds", "?")],
+            ["wall time (s)", self.wall_time_cell(st)],
         ], ["l", "l"])
+
+    def wall_time_cell(self, st):
+        if self.no_timings:
+            return ("not in this report (it would change on every rerun): this run's stage times are in "
+                    "`results/timings/run_info.json` (not committed); the last `--full` run's are in "
+                    "[full/REPORT.md](full/REPORT.md)")
+        return ", ".join("%s %s" % (k, v) for k, v in st.items()) if st else "sweep %s" % self.info.get("sweep_seconds", "?")
+
+    def full_section(self):
+        """The full sweep's claim x family matrix, quoted from full/REPORT.md (./run_all.sh --full)."""
+        p = self.a.full_report
+        if not p:
+            return
+        self.w("## The full sweep: every mesh family, 6 levels (`./run_all.sh --full`)")
+        self.w()
+        if not os.path.exists(p):
+            self.w("No full sweep in this tree yet: `./run_all.sh --full` writes `%s`." % p)
+            self.w()
+            return
+        with open(p) as f:
+            text = f.read()
+        d = os.path.dirname(p)
+        m = re.search(r"^## Claims x mesh families\n(.*?)(?=^## )", text, re.S | re.M)
+        self.w("This report is the default sweep (levels 0..%d of the default families). The full sweep's own report, "
+               "with its timings, benchmark and every section below on all families, is [%s](%s); its claim x "
+               "family matrix, quoted:" % (self.info.get("levels", 0) - 1, p, p))
+        self.w()
+        if m:
+            body = m.group(1).rstrip("\n")
+            body = re.sub(r"\]\((?=plots/|results/)", "](%s/" % d, body)   # its outputs; sources are shared
+            self.w(re.sub(r"^(#+) ", r"\1## ", body, flags=re.M))
+        else:
+            self.w("(%s has no claim x family matrix)" % p)
+        self.w()
 
     def fig7(self):
         self.w("## Fig. 7")
@@ -615,7 +654,8 @@ class Report:
             c2 = self.verdict_claim2(fam)
             rr = sorted(p["finest"] for p in c2["cases"].values() if math.isfinite(p["finest"]) and p["class"] != V.NO_RESIDUAL)
             if sl and rr:
-                out.append((fam, self.fam[fam]["domain"], self.fam[fam]["kind"], self.regularity[fam][1],
+                ob, pd = self.regularity[fam]
+                out.append((fam, self.fam[fam]["domain"], self.fam[fam]["kind"], ob, pd,
                             statistics.median(sl), statistics.median(rr)))
         return out
 
@@ -647,15 +687,16 @@ class Report:
         for fam in self.fam_order:
             meta = self.fam[fam]
             reg = self.regularity.get(fam)
-            row = [fam, meta["domain"], meta["kind"], meta["nlevels"], meta["nv"], "%.3f" % reg[1] if reg else "-"]
+            row = [fam, meta["domain"], meta["kind"], meta["nlevels"], meta["nv"], "%.3f" % reg[0] if reg else "-",
+                   "%.3f" % reg[1] if reg and math.isfinite(reg[1]) else "-"]
             for k, _ in self.CLAIMS:
                 v = fv[fam].get(k)
                 row.append("%s (%s)" % (bold(v[0]), v[1]) if v else "")
                 if v:
                     vt.append([k, fam, meta["domain"], meta["kind"], meta["nlevels"], v[0], v[1]])
             t.append(row)
-        self.table(["family", "domain", "kind", "levels", "max \\|V\\|", "obtuse"] + [x for _, x in self.CLAIMS], t,
-                   ["l", "l", "l", "r", "r", "r"] + ["l"] * len(self.CLAIMS))
+        self.table(["family", "domain", "kind", "levels", "max \\|V\\|", "obtuse", "par_dev"] + [x for _, x in self.CLAIMS],
+                   t, ["l", "l", "l", "r", "r", "r", "r"] + ["l"] * len(self.CLAIMS))
         # the claims table of the default families first (family "all-default")
         vt = [[k, "all-default", "-", "-", self.info.get("levels", "-"), v, "-"]
               for k, v in getattr(self, "main_verdicts", [])] + vt
@@ -680,17 +721,20 @@ class Report:
         self.w()
         reg = self.regularity_rows(fv)
         if reg:
-            self.write_tsv("regularity.tsv", ["family", "domain", "kind", "obtuse", "slope_full_median",
+            self.write_tsv("regularity.tsv", ["family", "domain", "kind", "obtuse", "par_dev", "slope_full_median",
                                               "mean_over_full_minus_1_median"],
-                           [[f, d, k, "%.6f" % x, "%.6f" % s, "%.6f" % r] for f, d, k, x, s, r in reg])
+                           [[f, d, k, "%.6f" % x, "%.6f" % pd, "%.6f" % s, "%.6f" % r] for f, d, k, x, pd, s, r in reg])
             self.w("![rate and mean/full against mesh regularity](plots/regularity.png)")
             self.w()
-            self.w("Per family (`results/regularity.tsv`, `plots/regularity.gp`): the obtuse-triangle fraction of the "
-                   "finest mesh against the median `full` slope and the median `mean/full - 1` at the finest level "
-                   "over the family's Fig. 7 cases.")
+            self.w("Per family (`results/regularity.tsv`, `plots/regularity.gp`): the regularity of the finest mesh, "
+                   "`par_dev` (mean deviation of edge-adjacent triangle pairs from a parallelogram, "
+                   "[meshgen/README.md](meshgen/README.md); 0 on a uniform lattice), against the median `full` slope and "
+                   "the median `mean/full - 1` at the finest level over the family's Fig. 7 cases; the obtuse-triangle "
+                   "fraction is listed next to it. Slopes well above 1 (superconvergence) go with small `par_dev`.")
             self.w()
-            self.table(["family", "kind", "obtuse", "median slope full", "median mean/full - 1"],
-                       [[f, k, "%.3f" % x, "%.3f" % s, pct(r)] for f, d, k, x, s, r in reg], ["l", "l", "r", "r", "r"])
+            self.table(["family", "kind", "par_dev", "obtuse", "median slope full", "median mean/full - 1"],
+                       [[f, k, "%.3f" % pd if math.isfinite(pd) else "-", "%.3f" % x, "%.3f" % s, pct(r)]
+                        for f, d, k, x, pd, s, r in reg], ["l", "l", "r", "r", "r", "r"])
 
     def combine_claim2(self, vs):
         """Claim-2 verdicts of several families of one kind: the weakest decisive one wins."""
@@ -778,10 +822,21 @@ class Report:
             if c == "seconds":
                 return "%.2f" % x
             return v
-        self.table(heads, [[short(c, r.get(c, "-")) for c in cols] for r in self.meshes], ["l"] + ["r"] * 14)
+        if self.no_timings:   # meshing seconds are a timing
+            cols, heads = cols[:-1], heads[:-1]
+        self.table(heads, [[short(c, r.get(c, "-")) for c in cols] for r in self.meshes], ["l"] + ["r"] * (len(cols) - 1))
 
     def timing_section(self):
         if not self.rows:
+            return
+        if self.no_timings:
+            self.w("## Timings")
+            self.w()
+            self.w("Not in this report, so that a rerun of unchanged code leaves it unchanged: this run's harness "
+                   "stage times, run wall times, peak RSS and benchmark are in `results/timings/` (not committed); "
+                   "the last `--full` run's timings and benchmark are in [full/REPORT.md](full/REPORT.md) "
+                   "(committed from `--full` only).")
+            self.w()
             return
         self.w("## Timings")
         self.w()
@@ -809,7 +864,7 @@ class Report:
                     "run max", "grown"], t, ["l"] + ["r"] * 10)
 
     def bench_section(self):
-        rows = read_tsv(os.path.join(self.res, "timings", "bench.tsv"))
+        rows = [] if self.no_timings else read_tsv(os.path.join(self.res, "timings", "bench.tsv"))
         if not rows:
             return
         self.w("## Benchmark: stages of the covariant-derivative operator")
@@ -932,6 +987,7 @@ class Report:
         self.claims()
         self.slopes()
         self.matrix_section()
+        self.full_section()
         self.md_section("regions.md")
         self.md_section("growth.md")
         self.domain_tables()
@@ -960,6 +1016,10 @@ def main(argv=None):
     ap.add_argument("--timing", default="", help="stage=seconds,... measured by run_all.sh")
     ap.add_argument("--jobs", type=int)
     ap.add_argument("--levels", type=int)
+    ap.add_argument("--no-timings", action="store_true",
+                    help="no timing in the report (the default run's REPORT.md: byte-stable on reruns)")
+    ap.add_argument("--full-report", default="",
+                    help="quote the claim x family matrix of this report (full/REPORT.md of --full)")
     a = ap.parse_args(argv)
     ip = os.path.join(a.results, "timings", "run_info.json")
     if a.timing:

@@ -14,7 +14,10 @@ fail() { echo "stable.test.sh: FAIL: $*"; exit 1; }
 T=$(mktemp -d)
 trap 'rm -rf "$T"' EXIT
 CASES="disk-blue concave-pink sphere-pink fig1-pink fig2-sphere" tree_copy "$T/tree" || fail "cannot copy the tree"
-sums() { tree_sums "$T/tree"; (cd "$T/tree" && find plots -type f | LC_ALL=C sort | xargs md5sum); }
+# REPORT.md too: it carries no timing (they are in results/timings/), so only its commit and date
+# rows may differ between runs
+sums() { tree_sums "$T/tree"; (cd "$T/tree" && find plots -type f | LC_ALL=C sort | xargs md5sum
+    grep -v -E '^\| (commit|date) \|' REPORT.md | md5sum | sed 's/-$/REPORT.md (without commit, date)/'); }
 for i in 1 2; do
     (cd "$T/tree" && ./run_all.sh --no-build --levels 2 --no-bench) > "$T/out$i" 2>&1 ||
         { tail -20 "$T/out$i"; fail "run $i failed"; }

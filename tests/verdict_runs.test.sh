@@ -15,8 +15,11 @@ trap 'rm -rf "$T"' EXIT INT TERM
 fail() { echo "verdict_runs.test.sh: FAIL: $*"; exit 1; }
 
 # ---- 1. default window vs full window on the committed results
+# the full sweep's committed tables (full/results, ./run_all.sh --full); before the first --full
+# of a tree, the top-level results/
+SRC=results; [ -f full/results/summary.json ] && SRC=full/results
 mkdir -p "$T/full" "$T/def"
-cp -r results/. "$T/full/"; rm -rf "$T/full/tmp"
+cp -r "$SRC/." "$T/full/"; rm -rf "$T/full/tmp"; rm -f "$T/full/baseline.tsv"
 cp -r "$T/full/." "$T/def/"
 find "$T/def" -name '*.tsv' | while read -r f; do
     awk -F'\t' 'NR == 1 || $3 !~ /^[0-9]+$/ || $3 < 4' "$f" > "$f.x" && mv "$f.x" "$f"
@@ -46,6 +49,22 @@ decided = sum(1 for k in common if d[k] in V.DECISIVE)
 assert decided >= 5, "the default run decides too little (%d cells)" % decided
 sys.exit(1 if bad else 0)
 PYEOF
+# and the two committed result sets themselves (results/ of ./run_all.sh, full/results/ of --full)
+if [ "$SRC" = full/results ] && [ -f results/verdicts.tsv ]; then
+    "$PY" - results/verdicts.tsv full/results/verdicts.tsv <<'PYEOF' || fail "the committed default and --full verdicts contradict"
+import csv, sys
+sys.path.insert(0, "scripts")
+import verdicts as V
+rd = lambda p: {(r["claim"], r["family"]): r["verdict"] for r in csv.DictReader(open(p), delimiter="\t")}
+d, f = rd(sys.argv[1]), rd(sys.argv[2])
+common = sorted(k for k in set(d) & set(f) if k[1] != "all-default")
+assert len(common) >= 10, "too few common (claim, family) cells: %d" % len(common)
+bad = [(k, d[k], f[k]) for k in common if V.contradicts(d[k], f[k])]
+for k, a, b in bad:
+    print("contradiction: claim %s on %s: ./run_all.sh %s, --full %s" % (k[0], k[1], a, b))
+sys.exit(1 if bad else 0)
+PYEOF
+fi
 # where the default cannot decide claim 1, it names the command that decides
 if grep '^| 1\. linear convergence' "$T/def.md" | grep -q inconclusive; then
     grep '^| 1\. linear convergence' "$T/def.md" | grep -qF 'decided by `./run_all.sh --full`' ||
