@@ -18,7 +18,8 @@
 #          --no-apps (skip scripts/apps.sh, the applications of issue 6)
 #          --no-ablation (skip the --full rerun with boundary patches grown by edges; the Lloyd and
 #          icosahedral families are ordinary families of cases/families.tsv now)
-#          --no-bench (skip the stage benchmark build/bin/bench-cov; --full runs its 600k-edge mesh)
+#          --no-bench (skip the stage benchmark build/bin/bench-cov, which only --full runs, with
+#          its 600k-edge mesh; `make bench` runs it alone)
 #          --no-figures (skip scripts/figures.sh, the pictures of Figs. 1, 2, 3, 5)
 #          --no-wait (refuse, exit 2, instead of waiting when another run_all.sh holds the lock)
 #          --engine local|parallel|slurm (who runs the sweep's jobs: a thread pool here, GNU parallel,
@@ -381,11 +382,13 @@ full_sweep() {
     fi
     T_FIGURES=$(since "$t0")
     t0=$(now)
-    if [ "$NO_BENCH" = 0 ]; then
+    # The benchmark is all timings: --full runs it (full/REPORT.md shows it); the default run's
+    # REPORT.md has no timings, so there it would only cost time (make bench runs it alone).
+    if [ "$NO_BENCH" = 0 ] && [ "$FULL" = 1 ]; then
         say "benchmark: build/bin/bench-cov"
         # shellcheck disable=SC2046
         # a benchmark is all timings: results/timings/bench.tsv (not committed)
-        bg env -u OMP_NUM_THREADS -u OPENBLAS_NUM_THREADS build/bin/bench-cov --tsv $([ "$FULL" = 1 ] && echo "--runs 5" || echo "--quick --runs 3") \
+        bg env -u OMP_NUM_THREADS -u OPENBLAS_NUM_THREADS build/bin/bench-cov --tsv --runs 5 \
             > results/tmp/bench.tsv.new 2> results/tmp/bench.log && mv results/tmp/bench.tsv.new results/timings/bench.tsv ||
             { cat results/tmp/bench.log >&2; echo "run_all.sh: bench-cov failed" >&2; rc=1; }
     fi

@@ -195,8 +195,9 @@ def external(cmd, jobs, progress, log):
     th = threading.Thread(target=watch_results, args=(jobs, progress, stop), daemon=True)
     th.start()
     with open(log, "w") as lf:
-        p = subprocess.Popen(cmd, stdout=lf, stderr=subprocess.STDOUT, stdin=subprocess.DEVNULL)
-        runtools.track(p)
+        p = runtools.spawn(cmd, stdout=lf, stderr=subprocess.STDOUT, stdin=subprocess.DEVNULL)
+        if p is None:   # the run is being interrupted
+            return 143
         rc = p.wait()
         runtools.untrack(p)
     stop.set()

@@ -7,15 +7,21 @@
                                registered temp files, run cleanup, print ONE line and exit 130 / 143
                                (no traceback). Under run_all.sh (DT2_SIGNAL_QUIET=1) the line is
                                left to run_all.sh, which prints its own.
+  spawn(cmd, **popen_kw)       subprocess.Popen, tracked, and refused (None) once a signal is being
+                               handled: a worker thread cannot start a child the handler misses
+                               (such a child would inherit the handler's SIG_IGN and outlive the run)
   track(proc) / untrack(proc)  child processes to kill on a signal
 """
 import contextlib
 import os
 import signal
+import subprocess
 import sys
 import threading
 
-_lock = threading.Lock()
+# re-entrant: the signal handler runs in the main thread, which may hold the lock (atomic_open)
+_lock = threading.RLock()
+_stopping = False
 _procs = set()
 _temps = set()
 _cleanup = []
@@ -51,6 +57,17 @@ def atomic_write(path, text):
         f.write(text)
 
 
+def spawn(cmd, **kw):
+    """Popen(cmd, **kw), tracked; None once a signal is being handled. The lock is held across the
+    fork, so the handler either sees the child (and kills it) or the child is never started."""
+    with _lock:
+        if _stopping:
+            return None
+        p = subprocess.Popen(cmd, **kw)
+        _procs.add(p)
+        return p
+
+
 def track(proc):
     with _lock:
         _procs.add(proc)
@@ -66,10 +83,12 @@ def add_cleanup(fn):
 
 
 def _handler(signum, frame):
+    global _stopping
+    with _lock:   # from here on spawn() starts nothing; then ignore further signals
+        _stopping = True
+        procs, temps = list(_procs), list(_temps)
     signal.signal(signal.SIGINT, signal.SIG_IGN)
     signal.signal(signal.SIGTERM, signal.SIG_IGN)
-    with _lock:
-        procs, temps = list(_procs), list(_temps)
     for p in procs:
         with contextlib.suppress(Exception):
             p.kill()

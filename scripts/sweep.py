@@ -145,10 +145,11 @@ def run_cmd(cmd, timeout):
     gives its own peak RSS (ru_maxrss of that child alone)."""
     with tempfile.TemporaryFile() as fo, tempfile.TemporaryFile() as fe:
         try:
-            p = subprocess.Popen(cmd, stdout=fo, stderr=fe)
+            p = runtools.spawn(cmd, stdout=fo, stderr=fe)
         except OSError as ex:
             return 127, "", str(ex), None
-        runtools.track(p)
+        if p is None:   # the run is being interrupted
+            return 143, "", "interrupted", None
         timer, timed_out = None, []
         if timeout:
             def kill():
