@@ -36,6 +36,31 @@ int dt2h_run_cov(const dt2h_case *c, const dt2_mesh *m, dt2_cov **covp, const ch
     return dt2h_run_cov_opts(c, m, covp, mesh_path, family, level, t_load, mask, NULL, rows, nrows);
 }
 
+/* omega_h of variant v into w. The full and mean variants share one first pass: the tensor of
+ * alpha is built once (full when the mask asks for it) and the mean one is its view
+ * (dt2_tensor_mean_view, bitwise equal to building it). */
+static int run_variant(dt2_cov *cov, const dt2_mesh *m, int v, int mask, const dt2h_opts *o,
+                       const double *alpha, const double *beta, const dt2_oracle *orc,
+                       dt2_tensor **tensor, double *w, double *t_patches)
+{
+    dt2_tensor_opts to = DT2_TENSOR_OPTS_INIT;
+    dt2_tensor view;
+    int st = DT2_OK;
+    to.variant = v;
+    to.growth = o->growth;
+    *t_patches = 0.0;
+    if (v == DT2_VARIANT_ORACLE) return dt2_cov_derivative(cov, alpha, beta, &to, orc, w);
+    if (!*tensor) {
+        to.variant = (mask & (1 << DT2_VARIANT_FULL)) ? DT2_VARIANT_FULL : DT2_VARIANT_MEAN;
+        st = dt2_tensor_new(m, alpha, &to, tensor);
+        if (st < 0) return st;
+        *t_patches = (*tensor)->seconds;
+    }
+    view = v == DT2_VARIANT_MEAN ? dt2_tensor_mean_view(*tensor) : **tensor;
+    int sa = dt2_cov_apply(cov, &view, beta, w);
+    return sa < 0 ? sa : (st > 0 ? st : sa);
+}
+
 int dt2h_run_cov_opts(const dt2h_case *c, const dt2_mesh *m, dt2_cov **covp, const char *mesh_path,
                       const char *family, int level, double t_load, int mask,
                       const dt2h_opts *o, dt2h_row *rows, int *nrows)
@@ -47,6 +72,7 @@ int dt2h_run_cov_opts(const dt2h_case *c, const dt2_mesh *m, dt2_cov **covp, con
     const double *sol[3];
     dt2h_errors err[3];
     dt2_cov *cov = covp ? *covp : NULL;
+    dt2_tensor *tensor = NULL;   /* of alpha: built once for the full and mean variants */
     int status = DT2_OK, nr = 0;
     if (!c || !m || !covp || !rows || !nrows)
         return DT2_ERROR(DT2_ERR_ARG, "dt2h_run: NULL argument");
@@ -97,10 +123,8 @@ int dt2h_run_cov_opts(const dt2h_case *c, const dt2_mesh *m, dt2_cov **covp, con
         const dt2_timings *T = dt2_cov_timings(cov);
         dt2_timings before = *T;
         double *w = wh + (size_t)nr * ne;
-        dt2_tensor_opts to = DT2_TENSOR_OPTS_INIT;
-        to.variant = v;
-        to.growth = o->growth;
-        status = dt2_cov_derivative(cov, alpha, beta, &to, v == DT2_VARIANT_ORACLE ? &orc : NULL, w);
+        double tp = 0.0;
+        status = run_variant(cov, m, v, mask, o, alpha, beta, &orc, &tensor, w, &tp);
         if (status < 0) {
             fail(status, "", c, mesh_path, vname);
             break;
@@ -115,7 +139,7 @@ int dt2h_run_cov_opts(const dt2h_case *c, const dt2_mesh *m, dt2_cov **covp, con
         r->nv = m->nv, r->ne = m->ne, r->nf = m->nf;
         r->h_mean = m->ne > 0 ? hsum / m->ne : 0.0;
         r->t_load = t_load;
-        r->t_patches = T->t_patches - before.t_patches;
+        r->t_patches = T->t_patches - before.t_patches + tp;
         r->t_assembly = T->t_assembly - before.t_assembly;
         r->t_factor = T->t_factor;
         r->t_solve = T->t_solve - before.t_solve;
@@ -133,6 +157,7 @@ int dt2h_run_cov_opts(const dt2h_case *c, const dt2_mesh *m, dt2_cov **covp, con
         if (status != DT2_OK) fail(status, "", c, mesh_path, NULL);
     }
     for (int k = 0; status == DT2_OK && k < nr; k++) rows[k].err = err[k];
+    dt2_tensor_free(&tensor);
     free(alpha);
     free(beta);
     free(we);

@@ -399,6 +399,11 @@ typedef struct {
  * caller's thread). */
 int dt2_tensor_new(const dt2_mesh *m, const double *alpha, const dt2_tensor_opts *o,
                    dt2_tensor **out);
+/* The mean tensor of the same 1-form as a view of a full one T (shares T's arrays, no profiles;
+ * do not free it, and keep T alive while it is used). The fits do not depend on the variant,
+ * so the view equals dt2_tensor_new(..DT2_VARIANT_MEAN..) bit for bit and saves a first pass
+ * (pinned by test_covariant: test_mean_view). A mean T is returned as it is. */
+dt2_tensor dt2_tensor_mean_view(const dt2_tensor *T);
 /* The oracle variant's tensor (oracle.c): 7-point degree-5 quadrature of
  * int_f W_c^t G W_d on every face with G from orc.  Output: *out. */
 int dt2_tensor_oracle(const dt2_mesh *m, const dt2_oracle *orc, dt2_tensor **out);

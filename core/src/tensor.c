@@ -24,6 +24,16 @@ int dt2_tensor_opts_check(const dt2_tensor_opts *o)
     return DT2_OK;
 }
 
+dt2_tensor dt2_tensor_mean_view(const dt2_tensor *T)
+{
+    dt2_tensor v = *T;
+    if (v.variant == DT2_VARIANT_FULL) {
+        v.variant = DT2_VARIANT_MEAN;
+        v.eprof = v.fprof = NULL;
+    }
+    return v;
+}
+
 void dt2_tensor_free(dt2_tensor **T)
 {
     if (!T || !*T) return;

@@ -226,6 +226,37 @@ static void test_lie(void **state)
     dt2_cov_free(&c); dt2_mesh_free(&m);
 }
 
+/* The mean view of a full tensor gives the operator of the mean tensor bit for bit (the fits do
+ * not depend on the variant), and differs from the full operator (the Dirac terms are gone). */
+static void test_mean_view(void **state)
+{
+    dt2_mesh *m = tu_mesh_disk(16, 0.25, 0, 3);
+    dt2_cov *c = NULL;
+    dt2_tensor *Tf = NULL, *Tm = NULL, v;
+    dt2_csr *Rf = NULL, *Rm = NULL, *Rv = NULL;
+    double *a = malloc(sizeof(double) * m->ne), dfull = 0;
+    int k;
+    (void)state;
+    edge_integrals(m, a_pink, a);
+    assert_true(dt2_cov_new(m, &c) >= 0);
+    assert_true(dt2_tensor_new(m, a, tu_opts(DT2_VARIANT_FULL), &Tf) >= 0);
+    assert_true(dt2_tensor_new(m, a, tu_opts(DT2_VARIANT_MEAN), &Tm) >= 0);
+    v = dt2_tensor_mean_view(Tf);
+    assert_int_equal(v.variant, DT2_VARIANT_MEAN);
+    assert_null(v.eprof);
+    assert_true(dt2_cov_operator(c, Tf, &Rf) >= 0);
+    assert_true(dt2_cov_operator(c, Tm, &Rm) >= 0);
+    assert_true(dt2_cov_operator(c, &v, &Rv) >= 0);
+    assert_int_equal(Rm->p[Rm->nrow], Rv->p[Rv->nrow]);
+    assert_memory_equal(Rm->x, Rv->x, sizeof(double) * (size_t)Rm->p[Rm->nrow]);
+    for (k = 0; k < Rf->p[Rf->nrow]; k++) dfull = fmax(dfull, fabs(Rf->x[k] - Rm->x[k]));
+    assert_true(dfull > 1e-8);                                  /* the view is not the full tensor */
+    v = dt2_tensor_mean_view(Tm);                               /* a mean tensor: returned as is */
+    assert_ptr_equal(v.efit, Tm->efit);
+    free(a); dt2_csr_free(&Rf); dt2_csr_free(&Rm); dt2_csr_free(&Rv);
+    dt2_tensor_free(&Tf); dt2_tensor_free(&Tm); dt2_cov_free(&c); dt2_mesh_free(&m);
+}
+
 /* Curved mesh: the operator runs from edge lengths; full and oracle agree for a tangent linear
  * field on a gently curved paraboloid to within the curvature error (sanity, not a sign test). */
 static void test_curved_runs(void **state)
@@ -252,6 +283,7 @@ int main(void)
         cmocka_unit_test(test_index_convention),
         cmocka_unit_test(test_convergence),
         cmocka_unit_test(test_lie),
+        cmocka_unit_test(test_mean_view),
         cmocka_unit_test(test_curved_runs),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
