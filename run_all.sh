@@ -416,14 +416,21 @@ full_sweep() {
     T_TABLES=$(since "$t0")
     t0=$(now)
     say "plots"
-    gnuplot plots/fig7.gp || rc=1
-    rm -f plots/case-*.png
-    for c in $("$PY" scripts/sweep.py cases | awk -F'\t' '$6 == "" {print $1}'); do
-        gnuplot -e "case='$c'" plots/case.gp || rc=1
-    done
-    if [ -f results/fig1.tsv ]; then
-        gnuplot -e "case='fig1-pink'; family='fig1'; out='plots/case-fig1-pink-fig1'" plots/case.gp || rc=1
-    fi
+    # one gnuplot per picture, JOBS at a time (each is single-threaded and short), into
+    # results/tmp/plots/, then renamed into plots/: an interrupt never leaves a half-written PNG
+    local P=results/tmp/plots
+    rm -rf "$P"; mkdir -p "$P"
+    {
+        printf '%s\n' "-e \"out='$P/fig7'\" plots/fig7.gp"   # xargs strips the double quotes
+        for c in $("$PY" scripts/sweep.py cases | awk -F'\t' '$6 == "" {print $1}'); do
+            printf '%s\n' "-e \"case='$c';out='$P/case-$c'\" plots/case.gp"
+        done
+        [ -f results/fig1.tsv ] && printf '%s\n' "-e \"case='fig1-pink';family='fig1';out='$P/case-fig1-pink-fig1'\" plots/case.gp"
+    } > results/tmp/plots.list
+    if bg xargs -a results/tmp/plots.list -P "$JOBS" -L 1 gnuplot; then   # -a: a background job has no stdin
+        rm -f plots/case-*.png
+        mv "$P"/* plots/ || rc=1
+    else rc=1; fi
     T_PLOTS=$(since "$t0")
     say "REPORT.md"
     t0=$(now)
@@ -434,7 +441,9 @@ full_sweep() {
         --timing "$(stage_list ,)" --jobs "$JOBS" --levels "$LEVELS" \
         $([ -z "${DT2_FULL_TREE:-}" ] && echo --no-timings --full-report full/REPORT.md) || rc=1
     T_REPORT=$(since "$t0")
-    if [ -f results/regularity.tsv ]; then gnuplot plots/regularity.gp || rc=1; fi
+    if [ -f results/regularity.tsv ]; then
+        gnuplot -e "out='results/tmp/regularity'" plots/regularity.gp && mv results/tmp/regularity.png plots/regularity.png || rc=1
+    fi
     return $rc
 }
 
@@ -521,7 +530,7 @@ case "$MODE" in
         if bg "$PY" scripts/rates.py history --summary results/summary.json --out results/tmp/history.tsv.new; then
             mv results/tmp/history.tsv.new results/history.tsv || rc=1
         else rc=1; fi
-        gnuplot plots/history.gp || rc=1
+        gnuplot -e "out='results/tmp/history'" plots/history.gp && mv results/tmp/history.png plots/history.png || rc=1
         T_HISTORY=$(since "$t0")
         # the fuzzers' long pass (issue 10): 10^6 runs per target, when the tree has them
         if grep -q '^fuzz-nightly:' Makefile 2>/dev/null; then
