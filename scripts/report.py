@@ -863,6 +863,30 @@ class Report:
         self.table(["family", "level", "|V|", "load", "patches", "assembly", "factor", "solve", "run median",
                     "run max", "grown"], t, ["l"] + ["r"] * 10)
 
+    def scale_section(self):
+        """results/scale.tsv (scripts/scale.py, docs/nightly.md): wall time and peak RSS per level of a
+        run beyond the sweep's levels, measured once by the command the table's note names."""
+        rows = [] if self.no_timings else read_tsv(os.path.join(self.res, "scale.tsv"))
+        if not rows:
+            return
+        self.w("## Scale: levels to a million vertices (`results/scale.tsv`)")
+        self.w()
+        self.w("Measured once, not by every `--full` (docs/nightly.md has the command): `./run_all.sh --levels 8 "
+               "--families disk --jobs 1` (levels 0..7) and `scripts/scale.py`. Per level: meshgen's time, and the one "
+               "harness process that ran every disk case with all variants on that mesh (M^Id factorized once): "
+               "its wall time and peak RSS (`wait4`). The machine was shared while it ran (other jobs on its 2 "
+               "cores), so the wall times are upper bounds; the peak RSS does not depend on the load.")
+        self.w()
+        t = []
+        for r in rows:
+            nv = rates.to_float(r.get("nv"))
+            rss = rates.to_float(r.get("peak_rss_mb"))
+            t.append([r["family"], r["level"], r["nv"], r["ne"], r["cases"], r["mesh_seconds"], r["run_seconds"],
+                      r["peak_rss_mb"], "%.2f" % (1024.0 * rss / nv) if nv > 0 and math.isfinite(rss) else "-",
+                      r["status"]])
+        self.table(["family", "level", "|V|", "|E|", "cases", "meshgen (s)", "harness (s)", "peak RSS (MB)",
+                    "kB per vertex", "status"], t, ["l"] + ["r"] * 8 + ["l"])
+
     def bench_section(self):
         rows = [] if self.no_timings else read_tsv(os.path.join(self.res, "timings", "bench.tsv"))
         if not rows:
@@ -995,6 +1019,7 @@ class Report:
         self.mesh_section()
         self.timing_section()
         self.bench_section()
+        self.scale_section()
         self.ablation_section()
         self.md_section("peer_fenicsx.md")
         self.failure_section()
