@@ -22,6 +22,7 @@
 #          its 600k-edge mesh; `make bench` runs it alone)
 #          --no-figures (skip scripts/figures.sh, the pictures of Figs. 1, 2, 3, 5)
 #          --no-wait (refuse, exit 2, instead of waiting when another run_all.sh holds the lock)
+#          --mesh-only (build and mesh the families of the run, nothing else: fills the mesh cache)
 #          --engine local|parallel|slurm (who runs the sweep's jobs: a thread pool here, GNU parallel,
 #          a Slurm job array; docs/nightly.md)   --sshloginfile FILE (parallel: several machines)
 #          --domains LIST (only the cases of these domains, e.g. disk; only their mesh families)
@@ -66,6 +67,7 @@ while [ $# -gt 0 ]; do
         --no-bench) NO_BENCH=1 ;;
         --no-figures) NO_FIGURES=1 ;;
         --no-wait) LOCK_WAIT=0 ;;
+        --mesh-only) MODE=mesh ;;
         --engine) need "$@"; ENGINE=$2; shift ;;
         --engine=*) ENGINE=${1#*=} ;;
         --sshloginfile) need "$@"; SSHLOGIN=$2; shift ;;
@@ -483,7 +485,7 @@ if [ "$FULL" = 1 ] && [ -z "${DT2_FULL_TREE:-}" ]; then
     say "--full runs in full/: full/REPORT.md, full/results/, full/plots/"
     bg env DT2_FULL_TREE=1 DT2_T_BUILD="$T_BUILD" DT2_T_START="$T_START" ./full/run_all.sh "${ARGS[@]}" --no-build --jobs "$JOBS"
     rc=$?
-    if [ -f results/summary.json ]; then
+    if [ "$MODE" != mesh ] && [ -f results/summary.json ]; then
         bg "$PY" scripts/report.py --results results --finest "$FINEST" --out REPORT.md --no-timings --full-report full/REPORT.md ||
             { echo "run_all.sh: scripts/report.py (top-level REPORT.md) failed" >&2; rc=1; }
     fi
@@ -494,6 +496,9 @@ rc=0
 case "$MODE" in
     sweep)
         full_sweep || rc=1
+        ;;
+    mesh)
+        build; meshes "$LEVELS" "$FAMILIES"
         ;;
     gate)
         run_gate; rc=$?
@@ -544,7 +549,7 @@ case "$MODE" in
 esac
 T_TOTAL=$(since "$T_START")
 case "$MODE" in
-    sweep|nightly) what=" (levels 0..$((LEVELS - 1)))" ;;
+    sweep|nightly|mesh) what=" (levels 0..$((LEVELS - 1)))" ;;
     *) what=" (gate levels 0..$((GATE_LEVELS - 1)))" ;;
 esac
 if [ "$QUIET" = 0 ] || [ "$rc" -ne 0 ]; then
