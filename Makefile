@@ -176,25 +176,33 @@ FUZZ_FL   = -g -O1 -fsanitize=address,undefined -fno-sanitize-recover=undefined 
 FUZZ_CFL  = $(FUZZ_FL) -fsanitize=fuzzer-no-link -std=c11 -Wall -Wno-unknown-pragmas -Icore/include \
             -I/usr/include/suitesparse -D_POSIX_C_SOURCE=200809L
 FUZZ_RUNS ?= 200000
-FUZZ_BINS := $(FUZZ)/fuzz_off $(FUZZ)/fuzz_obj $(FUZZ)/fuzz_case $(FUZZ)/fuzz_poly
+FUZZ_BINS := $(FUZZ)/fuzz_off $(FUZZ)/fuzz_obj $(FUZZ)/fuzz_msh $(FUZZ)/fuzz_ply $(FUZZ)/fuzz_case $(FUZZ)/fuzz_poly
 FZ_LIB    := $(LIB_SRC:core/src/%.c=$(FUZZ)/obj/core/%.o)
 FZ_H      := $(H_SRC:harness/%.c=$(FUZZ)/obj/harness/%.o)
-.PHONY: fuzz fuzz-build
+.PHONY: fuzz fuzz-build fuzz-nightly
 fuzz-build: $(FUZZ_BINS)
 fuzz: fuzz-build
 	@BUILD=$(BUILD) ./fuzz/run.sh --runs $(FUZZ_RUNS)
+# the nightly's long pass (run_all.sh --nightly): 10^6 runs per target, crashing inputs kept
+# in fuzz/regress/<target>/ so that make test replays them
+fuzz-nightly: fuzz-build
+	@BUILD=$(BUILD) ./fuzz/run.sh --runs 1000000 --keep
 $(FUZZ)/obj/core/%.o: core/src/%.c core/include/dt2.h $(wildcard core/src/*.h)
 	@mkdir -p $(@D)
 	$(FUZZ_CC) $(FUZZ_CFL) -c $< -o $@
 $(FUZZ)/obj/harness/%.o: harness/%.c core/include/dt2.h $(wildcard harness/*.h)
 	@mkdir -p $(@D)
 	$(FUZZ_CC) $(FUZZ_CFL) -Iharness -c $< -o $@
-$(FUZZ)/fuzz_off: fuzz/fuzz_mesh.c $(FZ_LIB)
-	$(FUZZ_CC) $(FUZZ_CFL) -fsanitize=fuzzer '-DFUZZ_EXT=".off"' $^ -o $@ $(LDLIBS)
-$(FUZZ)/fuzz_obj: fuzz/fuzz_mesh.c $(FZ_LIB)
-	$(FUZZ_CC) $(FUZZ_CFL) -fsanitize=fuzzer '-DFUZZ_EXT=".obj"' $^ -o $@ $(LDLIBS)
-$(FUZZ)/fuzz_case: fuzz/fuzz_case.c $(FZ_H) $(FZ_LIB)
-	$(FUZZ_CC) $(FUZZ_CFL) -fsanitize=fuzzer -Iharness $^ -o $@ $(HLIBS) $(LDLIBS)
+$(FUZZ)/fuzz_off: fuzz/fuzz_mesh.c fuzz/fuzz_util.h $(FZ_LIB)
+	$(FUZZ_CC) $(FUZZ_CFL) -fsanitize=fuzzer '-DFUZZ_EXT=".off"' $(filter-out %.h,$^) -o $@ $(LDLIBS)
+$(FUZZ)/fuzz_obj: fuzz/fuzz_mesh.c fuzz/fuzz_util.h $(FZ_LIB)
+	$(FUZZ_CC) $(FUZZ_CFL) -fsanitize=fuzzer '-DFUZZ_EXT=".obj"' $(filter-out %.h,$^) -o $@ $(LDLIBS)
+$(FUZZ)/fuzz_msh: fuzz/fuzz_mesh.c fuzz/fuzz_util.h $(FZ_LIB)
+	$(FUZZ_CC) $(FUZZ_CFL) -fsanitize=fuzzer '-DFUZZ_EXT=".msh"' $(filter-out %.h,$^) -o $@ $(LDLIBS)
+$(FUZZ)/fuzz_ply: fuzz/fuzz_mesh.c fuzz/fuzz_util.h $(FZ_LIB)
+	$(FUZZ_CC) $(FUZZ_CFL) -fsanitize=fuzzer '-DFUZZ_EXT=".ply"' $(filter-out %.h,$^) -o $@ $(LDLIBS)
+$(FUZZ)/fuzz_case: fuzz/fuzz_case.c fuzz/fuzz_util.h $(FZ_H) $(FZ_LIB)
+	$(FUZZ_CC) $(FUZZ_CFL) -fsanitize=fuzzer -Iharness $(filter-out %.h,$^) -o $@ $(HLIBS) $(LDLIBS)
 $(FUZZ)/obj/meshgen/%.o: meshgen/%.cpp $(wildcard meshgen/*.hpp)
 	@mkdir -p $(@D)
 	$(FUZZ_CXX) $(FUZZ_FL) -fsanitize=fuzzer-no-link -std=c++17 -DCGAL_NDEBUG -c $< -o $@

@@ -1,34 +1,24 @@
 /* fuzz_case.c: libFuzzer target for the case (INI + libmatheval) reader: dt2h_case_parse, then
  * the fields and nabla_beta alpha evaluated at the small sample set (the full omega check,
  * 5k points, is too slow per input; the check's code path is the same evaluations). */
-#include <stdint.h>
-#include <stdio.h>
-#include <stdlib.h>
-#include <unistd.h>
 #include "dt2h.h"
-
-static char path[256];
+#include "fuzz_util.h"
 
 int LLVMFuzzerInitialize(int *argc, char ***argv);
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size);
 
 int LLVMFuzzerInitialize(int *argc, char ***argv)
 {
-    const char *dir = getenv("TMPDIR");
     (void)argc; (void)argv;
-    snprintf(path, sizeof path, "%s/dt2_fuzz_case.%d.ini", dir && *dir ? dir : "/tmp", (int)getpid());
+    dt2fz_init("case", ".ini");
     return 0;
 }
 
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
 {
-    FILE *fp = fopen(path, "wb");
+    const char *path = dt2fz_write(data, size);
     dt2h_case *c = NULL;
-    int st;
-    if (!fp) abort();
-    if (size && fwrite(data, 1, size, fp) != size) abort();
-    if (fclose(fp) != 0) abort();
-    st = dt2h_case_parse(path, &c);
+    int st = dt2h_case_parse(path, &c);
     if (st != DT2_OK && c) abort();
     if (st == DT2_OK) {
         double pts[2 * DT2H_MAX_SAMPLES], v[2], w[2], D[4];

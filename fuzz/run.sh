@@ -30,12 +30,14 @@ seeds() {   # target -> its read-only seed directories
     case $1 in
         off) echo fuzz/corpus/off tests/data/good tests/data/bad harness/tests/data ;;
         obj) echo fuzz/corpus/obj tests/data/good tests/data/bad ;;
+        msh) echo fuzz/corpus/msh tests/data/good tests/data/bad ;;
+        ply) echo fuzz/corpus/ply tests/data/good tests/data/bad ;;
         case) echo fuzz/corpus/case cases harness/tests/data ;;
         poly) echo fuzz/corpus/poly ;;
     esac
 }
 fail=0
-for t in off obj case poly; do
+for t in off obj msh ply case poly; do
     bin=$F/fuzz_$t
     [ -x "$bin" ] || { echo "fuzz $t: missing $bin (make fuzz-build)"; fail=1; continue; }
     mkdir -p "$T/$t" "$T/art_$t"
