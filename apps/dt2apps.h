@@ -28,12 +28,17 @@
 #define DA_MAX_SEGMENTS 2000000L
 /* --exact sphere / bracket: vertices on the surface within this relative distance */
 #define DA_SPHERE_TOL 1e-6
+/* heat --ratio R1,R2,... --tscale T1,T2,...: at most this many values each */
+#define DA_LIST_MAX 64
 
 typedef struct {
     const char *cmd, *mesh, *variant, *bc, *exact, *peer, *dist_out, *contour_out, *vtk, *pcase;
     int header, source, nsrc, have_xyz, have_sigma, iso, have_level;
     double ratio, angle, tensor[3], curvature, tscale, xyz[3], level, cstep, wscale, R, r, zamp;
     int sigma_kind;        /* 0 iso, 1 constant, 2 curvature */
+    /* heat: one run per (ratio, tscale) pair, ratio outer; ratio/tscale hold the first */
+    double ratios[DA_LIST_MAX], tscales[DA_LIST_MAX];
+    int nratio, ntscale;   /* 0 until given */
 } opts;
 
 void da_usage(void);                                  /* usage on stderr, exit 2 */

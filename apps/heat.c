@@ -248,38 +248,20 @@ static void write_vtk(const opts *o, const dt2_mesh *m, double **fields, const c
     if (fclose(fp) != 0) { fprintf(stderr, "dt2-apps: %s: write failed\n", o->vtk); exit(1); }
 }
 
-int da_cmd_heat(const opts *o)
+/* The rows of one heat run (one ratio and tscale in o); last[v] is the latest heat
+ * object of step-2 variant v on this mesh, whose equal factors the new ones share. */
+static void heat_run(const opts *o, const dt2_mesh *m, const dt2_mesh_stats *ms, const int *variants, int nvar,
+                     int bc, int src, const double *s0, int header, dt2_heat *last[2])
 {
-    dt2_mesh *m = da_load(o);
-    dt2_mesh_stats ms;
-    double *S = NULL, *ex, *s0, *dvar[3] = {NULL, NULL, NULL}, *peer = NULL, tps = NAN, tpl = NAN;
+    double *S = NULL, *ex, *dvar[3] = {NULL, NULL, NULL}, *peer = NULL, tps = NAN, tpl = NAN;
     double lev = 0, aspect_ex = NAN;
     dt2_sym_field fld;
-    int variants[2], nvar = 0, k, src, bc, have_ex, v;
+    int k, have_ex, v;
     char lab[64];
     static const char *vname[2] = {"paper", "metric"};
-    if (!o->variant || !strcmp(o->variant, "both")) { variants[nvar++] = DT2_HEAT_PAPER; variants[nvar++] = DT2_HEAT_METRIC; }
-    else if ((variants[0] = dt2_heat_variant_from_name(o->variant)) >= 0) nvar = 1;
-    else { fprintf(stderr, "dt2-apps: unknown --variant '%s'\n", o->variant); da_usage(); }
-    bc = dt2_heat_bc_from_name(o->bc ? o->bc : "robin");
-    if (bc < 0) { fprintf(stderr, "dt2-apps: unknown --bc '%s'\n", o->bc); da_usage(); }
-    dt2_mesh_get_stats(m, &ms);
     fld = da_make_field(o, m, &S);
     da_sigma_label(o, lab, sizeof lab);
-    if (o->source >= 0) {
-        if (o->source >= m->nv) { fprintf(stderr, "dt2-apps: %s: --source %d out of range [0,%d)\n", o->mesh, o->source, m->nv); exit(1); }
-        src = o->source;
-    } else {
-        double c[3] = {0, 0, 0};
-        src = nearest_vertex(m, o->have_xyz ? o->xyz : c);
-    }
-    if (o->nsrc > m->nv) {
-        fprintf(stderr, "dt2-apps: %s: --nsrc %d is more than the %d vertices\n", o->mesh, o->nsrc, m->nv);
-        exit(1);
-    }
     ex = da_xcalloc((size_t)m->nv, sizeof(double));
-    s0 = da_xcalloc((size_t)m->nv, sizeof(double));
-    dt2_star0(m, s0);
     have_ex = exact_distance(o, m, src, ex);
     if (have_ex && o->sigma_kind == 1 && !strcmp(o->exact, "plane")) {
         double t[3], l0, l1, mean, dif, rad;
@@ -295,17 +277,20 @@ int da_cmd_heat(const opts *o)
         lev = isfinite(bmin) ? 0.6 * bmin : 0.0;
     }
     if (o->peer) peer = read_peer(o, m->nv, &tps, &tpl);
-    if (o->header)
+    if (header)
         printf("mesh\tnv\th\tsigma\tvariant\tbc\ttscale\teps\tsource\trel_l2\trel_max\taspect_fit\taspect_exact\tlevel\tnpts\tdpeer\tzneg\tt_setup\tt_solve\n");
     for (k = 0; k < nvar; k++) {
         dt2_heat *h = NULL;
+        const dt2_heat *prev[2] = {last[0], last[1]};
         dt2_heat_opts ho;
         const dt2_heat_stats *st;
         double l2 = NAN, mx = NAN, asp = NAN, dp = NAN, tsolve;
         int npts = 0, j;
         dt2_heat_opts_default(&ho);
         ho.step2 = variants[k]; ho.bc = bc; ho.tscale = o->tscale;
-        if (dt2_heat_new(m, &fld, NULL, &ho, &h) < 0) da_fail(o, "heat method");
+        if (dt2_heat_new_from(m, &fld, NULL, &ho, prev, 2, &h) < 0) da_fail(o, "heat method");
+        dt2_heat_free(&last[variants[k]]);
+        last[variants[k]] = h;
         dvar[variants[k]] = da_xcalloc((size_t)m->nv, sizeof(double));
         /* timing over nsrc sources (factorization reused); the reported field is the first */
         for (j = o->nsrc - 1; j >= 0; j--) {
@@ -340,9 +325,8 @@ int da_cmd_heat(const opts *o)
             dp = dmax > 0 ? emax / dmax : NAN;
         }
         printf("%s\t%d\t%.6e\t%s\t%s\t%s\t%.6e\t%.6e\t%d\t%.6e\t%.6e\t%.6e\t%.6e\t%.6e\t%d\t%.6e\t%.6e\t%.6e\t%.6e\n",
-               da_base(o->mesh), m->nv, ms.hmean, lab, vname[variants[k]], o->bc ? o->bc : "robin", o->tscale,
+               da_base(o->mesh), m->nv, ms->hmean, lab, vname[variants[k]], o->bc ? o->bc : "robin", o->tscale,
                st->eps, src, l2, mx, asp, aspect_ex, lev, npts, dp, (double)st->nzneg / m->nv, st->t_setup, tsolve);
-        dt2_heat_free(&h);
     }
     if (peer) {
         double l2 = NAN, mx = NAN, asp = NAN;
@@ -352,7 +336,7 @@ int da_cmd_heat(const opts *o)
             if (lev > 0 && !strcmp(o->exact, "plane")) asp = levelset_aspect(m, peer, src, lev, &npts);
         }
         printf("%s\t%d\t%.6e\t%s\t%s\t%s\t%.6e\t%.6e\t%d\t%.6e\t%.6e\t%.6e\t%.6e\t%.6e\t%d\t%.6e\t%.6e\t%.6e\t%.6e\n",
-               da_base(o->mesh), m->nv, ms.hmean, lab, "cgal", "neumann", 1.0, ms.hmean * ms.hmean, src, l2, mx, asp,
+               da_base(o->mesh), m->nv, ms->hmean, lab, "cgal", "neumann", 1.0, ms->hmean * ms->hmean, src, l2, mx, asp,
                aspect_ex, lev, npts, 0.0, NAN, tps, tpl);
     }
     if (o->dist_out) {
@@ -370,7 +354,45 @@ int da_cmd_heat(const opts *o)
         const char *nm[4] = {"distance_paper", "distance_metric", "distance_exact", "distance_peer"};
         write_vtk(o, m, fl, nm, 4);
     }
-    free(S); free(ex); free(s0); free(dvar[0]); free(dvar[1]); free(peer);
+    fflush(stdout);
+    free(S); free(ex); free(dvar[0]); free(dvar[1]); free(peer);
+}
+
+int da_cmd_heat(const opts *o)
+{
+    dt2_mesh *m = da_load(o);
+    dt2_mesh_stats ms;
+    dt2_heat *last[2] = {NULL, NULL};
+    double *s0;
+    int variants[2], nvar = 0, src, bc, i, j, nr = o->nratio > 0 ? o->nratio : 1, nt = o->ntscale > 0 ? o->ntscale : 1;
+    if (!o->variant || !strcmp(o->variant, "both")) { variants[nvar++] = DT2_HEAT_PAPER; variants[nvar++] = DT2_HEAT_METRIC; }
+    else if ((variants[0] = dt2_heat_variant_from_name(o->variant)) >= 0) nvar = 1;
+    else { fprintf(stderr, "dt2-apps: unknown --variant '%s'\n", o->variant); da_usage(); }
+    bc = dt2_heat_bc_from_name(o->bc ? o->bc : "robin");
+    if (bc < 0) { fprintf(stderr, "dt2-apps: unknown --bc '%s'\n", o->bc); da_usage(); }
+    dt2_mesh_get_stats(m, &ms);
+    if (o->source >= 0) {
+        if (o->source >= m->nv) { fprintf(stderr, "dt2-apps: %s: --source %d out of range [0,%d)\n", o->mesh, o->source, m->nv); exit(1); }
+        src = o->source;
+    } else {
+        double c[3] = {0, 0, 0};
+        src = nearest_vertex(m, o->have_xyz ? o->xyz : c);
+    }
+    if (o->nsrc > m->nv) {
+        fprintf(stderr, "dt2-apps: %s: --nsrc %d is more than the %d vertices\n", o->mesh, o->nsrc, m->nv);
+        exit(1);
+    }
+    s0 = da_xcalloc((size_t)m->nv, sizeof(double));
+    dt2_star0(m, s0);
+    for (i = 0; i < nr; i++)
+        for (j = 0; j < nt; j++) {
+            opts oc = *o;
+            if (o->nratio > 0) oc.ratio = o->ratios[i];
+            if (o->ntscale > 0) oc.tscale = o->tscales[j];
+            heat_run(&oc, m, &ms, variants, nvar, bc, src, s0, o->header && i == 0 && j == 0, last);
+        }
+    dt2_heat_free(&last[0]); dt2_heat_free(&last[1]);
+    free(s0);
     dt2_mesh_free(&m);
     return 0;
 }

@@ -2,19 +2,23 @@
 #include <errno.h>
 #include <limits.h>
 #include "dt2apps.h"
+#define DA_STR_(x) #x
+#define DA_STR(x) DA_STR_(x)
 /* Print the usage to stderr and exit 2 (bad arguments), or to stdout and exit 0 (--help). */
 static void da_usage_exit(int code)
 {
     fprintf(code ? stderr : stdout,
         "usage: dt2-apps heat        --mesh F.off [sigma] [--variant paper|metric|both] [--bc robin|neumann|dirichlet]\n"
-        "                            [--tscale T] [--source V | --source-xyz X,Y,Z] [--exact none|plane|sphere]\n"
+        "                            [--tscale T[,T2..]] [--source V | --source-xyz X,Y,Z] [--exact none|plane|sphere]\n"
         "                            [--level C] [--nsrc N] [--peer FILE] [--dist-out FILE] [--contour-out FILE]\n"
         "                            [--contour-step S] [--vtk FILE] [--no-header]\n"
         "       dt2-apps poisson     --mesh F.off --case const|kbar|face [--tensor A,B,C] [--wscale S] [--no-header]\n"
         "       dt2-apps ellipticity --mesh F.off [sigma] [--case const|kbar|face] [--wscale S] [--no-header]\n"
         "       dt2-apps bracket     --mesh TORUS.off [--R 1] [--r 0.4] [--zamp 0.5] [--variant full|mean] [--vtk FILE] [--no-header]\n"
         "  sigma: --iso | --ratio R [--angle DEG] (sigma = Rot diag(1,R) Rot^t) | --tensor SXX,SXY,SYY |\n"
-        "         --curvature K (sigma_e = (I + K Lambda_e^2)^-1, Fig. 6)\n");
+        "         --curvature K (sigma_e = (I + K Lambda_e^2)^-1, Fig. 6)\n"
+        "  heat --ratio R1,R2,.. / --tscale T1,T2,..: the rows of every (ratio, tscale) pair in turn\n"
+        "         (ratio outer), as separate runs print them, sharing the factorizations of equal matrices\n");
     exit(code);
 }
 void da_usage(void) { da_usage_exit(2); }
@@ -64,6 +68,22 @@ static int int_in(const char *opt, const char *s, long lo, long hi)
     return (int)x;
 }
 
+/* A comma-separated list of 1 .. DA_LIST_MAX numbers, each checked as num_in does; returns the count. */
+static int num_list_in(const char *opt, const char *s, double lo, double hi, int lo_open, double *out)
+{
+    char buf[1024], *p, *q;
+    int n = 0;
+    if (!s) da_usage();
+    if (strlen(s) >= sizeof buf) bad_value(opt, "...", "too long");
+    strcpy(buf, s);
+    for (p = buf;; p = q + 1) {
+        if ((q = strchr(p, ','))) *q = '\0';
+        if (n == DA_LIST_MAX) bad_value(opt, s, "too many values (at most " DA_STR(DA_LIST_MAX) ")");
+        out[n++] = num_in(opt, p, lo, hi, lo_open);
+        if (!q) return n;
+    }
+}
+
 /* Three comma-separated numbers, each in [lo, hi]. */
 static void num3_in(const char *opt, const char *s, double v[3], double lo, double hi)
 {
@@ -77,6 +97,29 @@ static void num3_in(const char *opt, const char *s, double v[3], double lo, doub
     *a++ = '\0';
     *b++ = '\0';
     v[0] = num_in(opt, buf, lo, hi, 0); v[1] = num_in(opt, a, lo, hi, 0); v[2] = num_in(opt, b, lo, hi, 0);
+}
+
+/* Lists of ratios / time steps: heat only, and only where every run's output is a row
+ * (a file option would be overwritten by each run); a later --iso/--tensor/--curvature
+ * would make the ratios meaningless. */
+static void da_check_lists(const opts *o)
+{
+    int many = o->nratio > 1 || o->ntscale > 1;
+    if (!many) return;
+    if (strcmp(o->cmd, "heat")) {
+        fprintf(stderr, "dt2-apps: %s: --ratio and --tscale take one value (lists are for heat)\n", o->cmd);
+        exit(2);
+    }
+    if (o->dist_out || o->contour_out || o->vtk || o->peer) {
+        fprintf(stderr, "dt2-apps: heat: several --ratio/--tscale values do not go with --dist-out, --contour-out, "
+                "--vtk or --peer (one file per run)\n");
+        exit(2);
+    }
+    if (o->nratio > 1 && (o->sigma_kind != 1 || o->have_sigma != 1)) {
+        fprintf(stderr, "dt2-apps: heat: several --ratio values need sigma from --ratio (not --iso, --tensor "
+                "or --curvature)\n");
+        exit(2);
+    }
 }
 
 void da_parse(int argc, char **argv, opts *o)
@@ -99,14 +142,14 @@ void da_parse(int argc, char **argv, opts *o)
         if (!strcmp(k, "--mesh")) o->mesh = ARG;
         else if (!strcmp(k, "--no-header")) o->header = 0;
         else if (!strcmp(k, "--iso")) { o->sigma_kind = 0; o->have_sigma = 1; }
-        else if (!strcmp(k, "--ratio")) { o->ratio = num_in(k, ARG, DA_RATIO_MIN, DA_RATIO_MAX, 0); o->sigma_kind = 1; o->have_sigma = 1;
-                                          o->tensor[0] = -1; }
+        else if (!strcmp(k, "--ratio")) { o->nratio = num_list_in(k, ARG, DA_RATIO_MIN, DA_RATIO_MAX, 0, o->ratios);
+                                          o->ratio = o->ratios[0]; o->sigma_kind = 1; o->have_sigma = 1; o->tensor[0] = -1; }
         else if (!strcmp(k, "--angle")) o->angle = num_in(k, ARG, -360, 360, 0);
         else if (!strcmp(k, "--tensor")) { num3_in(k, ARG, o->tensor, -DA_BIG, DA_BIG); o->sigma_kind = 1; o->have_sigma = 2; }
         else if (!strcmp(k, "--curvature")) { o->curvature = num_in(k, ARG, -DA_BIG, DA_BIG, 0); o->sigma_kind = 2; o->have_sigma = 1; }
         else if (!strcmp(k, "--variant")) o->variant = ARG;
         else if (!strcmp(k, "--bc")) o->bc = ARG;
-        else if (!strcmp(k, "--tscale")) o->tscale = num_in(k, ARG, 0, DA_BIG, 1);
+        else if (!strcmp(k, "--tscale")) { o->ntscale = num_list_in(k, ARG, 0, DA_BIG, 1, o->tscales); o->tscale = o->tscales[0]; }
         else if (!strcmp(k, "--source")) o->source = int_in(k, ARG, 0, INT_MAX);
         else if (!strcmp(k, "--source-xyz")) { num3_in(k, ARG, o->xyz, -DA_BIG, DA_BIG); o->have_xyz = 1; }
         else if (!strcmp(k, "--exact")) o->exact = ARG;
@@ -126,6 +169,7 @@ void da_parse(int argc, char **argv, opts *o)
 #undef ARG
     }
     if (!o->mesh) { fprintf(stderr, "dt2-apps: --mesh is required\n"); da_usage(); }
+    da_check_lists(o);
     if (!(o->r < o->R)) {
         fprintf(stderr, "dt2-apps: --r %g must be below --R %g (a torus with a hole)\n", o->r, o->R);
         exit(2);

@@ -4,7 +4,8 @@
 #   scripts/apps.sh [--full] [--jobs N] [--no-build]
 #
 # Meshes go to meshes/apps/ (meshgen disk/sphere; tools/param-mesh torus, icosphere,
-# ellipsoid), rows to results/apps/*.tsv (one dt2-apps call per row), the Markdown
+# ellipsoid), rows to results/apps/*.tsv (the heat rows of one disk level come from three
+# dt2-apps calls sharing factorizations, split back into one file per run), the Markdown
 # section to results/apps/section.md and the plots to plots/apps/ (plots/apps_*.gp).
 #   poisson.tsv      -div(sigma grad u) = f on the disk, Dirichlet: constant sigma, sigma =
 #                    I + Kbar(d0 w) (tensor core's H^Kbar) and the per-face analytic sigma
@@ -88,15 +89,22 @@ SPHS=$(seq 0 $((NSPH - 1)))
 J=$R/tmp/jobs.txt; : > "$J"
 job() { local out=$1; shift; printf '%s > %s 2>%s.err\n' "$*" "$R/tmp/$out" "$R/tmp/$out" >> "$J"; }
 # note: "J=FILE job ..." appends to FILE instead
-for l in $DISKS; do
+# group GROUP "RUN..." CMD...: CMD prints the two rows (paper, metric) of each run in turn;
+# after the batch they are split into the files RUN... (as one job per run would write them)
+SPLIT=$R/tmp/splits.txt; : > "$SPLIT"
+group() { local g=$1 runs=$2; shift 2; job "grp.$g" "$@"; echo "grp.$g $runs" >> "$SPLIT"; }
+# finest level first: the longest jobs start first and the batch ends sooner.  Per level:
+# ratios 1, 0.5, 0.2 in one call, 0.3 and 0.1 with all four time-step factors in one call each
+# (one Delta^sigma factor per ratio, one cotan factor per call, step 1 shared by both variants)
+for l in $(echo "$DISKS" | sort -rn); do
     d=$M/disk$l.off
     for c in const kbar face; do job "poisson.$c.$l" "$APPS" poisson --mesh "$d" --case "$c" --no-header; done
-    for r in 1 0.5 0.3 0.2 0.1; do
-        job "aniso.$r.$l" "$APPS" heat --mesh "$d" --ratio "$r" --exact plane --no-header
+    group "aniso.$l" "aniso.1.$l aniso.0.5.$l aniso.0.2.$l" \
+        "$APPS" heat --mesh "$d" --ratio 1,0.5,0.2 --exact plane --no-header
+    for r in 0.3 0.1; do
+        group "tscale.$r.$l" "aniso.$r.$l tscale.$r.4.$l tscale.$r.16.$l tscale.$r.64.$l" \
+            "$APPS" heat --mesh "$d" --ratio "$r" --tscale 1,4,16,64 --exact plane --no-header
     done
-    for t in 4 16 64; do for r in 0.3 0.1; do
-        job "tscale.$r.$t.$l" "$APPS" heat --mesh "$d" --ratio "$r" --tscale "$t" --exact plane --no-header
-    done; done
 done
 for n in $TORI; do
     for v in full mean; do job "bracket.$v.$n" "$APPS" bracket --mesh "$M/torus$n.off" --R 1 --r 0.4 --variant "$v" --no-header; done
@@ -127,19 +135,14 @@ iso_job() {   # name mesh exact xyz
     local name=$1 mesh=$2 ex=$3 xyz=$4 src peer=""
     # the vertex nearest to xyz, as dt2-apps --source-xyz picks it (first minimum of the
     # squared distance, vertices in file order), without a heat solve just to learn it
-    src=$("$PY" -c '
-import sys
-x = [float(t) for t in sys.argv[2].split(",")]
-w = [ln.split("#")[0].split() for ln in open(sys.argv[1])]
-w = [t for t in w if t]
-if w[0][0] == "OFF": w[0] = w[0][1:]
-if not w[0]: w = w[1:]
-nv, best, bd = int(w[0][0]), 0, float("inf")
-for v in range(nv):
-    p = [float(t) for t in w[1 + v][:3]]
-    d = (p[0] - x[0]) * (p[0] - x[0]) + (p[1] - x[1]) * (p[1] - x[1]) + (p[2] - x[2]) * (p[2] - x[2])
-    if d < bd: bd, best = d, v
-print(best)' "$mesh" "$xyz") || die "$mesh: cannot find the source vertex"
+    # (awk: a Python start per mesh cost more than the search)
+    src=$(awk -v xyz="$xyz" 'BEGIN { split(xyz, x, ","); nv = -1 }
+        { sub(/#.*/, "") } NF == 0 { next }
+        nv < 0 { if ($1 != "OFF") nv = $1 + 0; else if (NF > 1) nv = $2 + 0; v = 0; next }
+        { d = ($1 - x[1]) * ($1 - x[1]) + ($2 - x[2]) * ($2 - x[2]) + ($3 - x[3]) * ($3 - x[3])
+          if (v == 0 || d < bd) { bd = d; best = v }
+          if (++v == nv) { print best; found = 1; exit } }
+        END { if (!found) exit 1 }' "$mesh") || die "$mesh: cannot find the source vertex"
     if [ "$HAVE_CGAL" = 1 ]; then
         "$CGAL" "$mesh" "$src" > "$R/tmp/$name.cgal" || die "cgal-heat $mesh"
         peer="--peer $R/tmp/$name.cgal"
@@ -154,6 +157,12 @@ for l in $ICO; do iso_job "ico$l" "$M/ico$l.off" sphere 0,0,1; done
 
 say "$(wc -l < "$J") runs on $JOBS jobs"
 xargs -P "$JOBS" -I{} sh -c '{}' < "$J" & XPID=$!; wait "$XPID"; XPID=""
+while read -r g runs; do
+    awk -v dir="$R/tmp" -v runs="$runs" 'BEGIN { n = split(runs, f, " ") }
+        { k = int((NR - 1) / 2) + 1; if (k <= n) print > (dir "/" f[k]) }
+        END { if (NR != 2 * n) { printf "%d rows for %d runs (2 each)\n", NR, n > "/dev/stderr"; exit 1 } }' \
+        "$R/tmp/$g" 2>> "$R/tmp/$g.err"
+done < "$SPLIT"
 say "$(wc -l < "$JS") timed runs, one at a time"
 xargs -P 1 -I{} sh -c '{}' < "$JS" & XPID=$!; wait "$XPID"; XPID=""
 bad=0
@@ -193,8 +202,9 @@ cat_rows fig46.tsv 'fig*' heat --mesh "$D0" --iso
 # ---- report and plots -------------------------------------------------------
 say "report"
 "$PY" scripts/apps_report.py "$R" "$P" || die "apps_report.py failed"
-if command -v gnuplot >/dev/null 2>&1; then
-    for g in plots/apps_*.gp; do gnuplot -e "resdir='$R'; outdir='$P'" "$g" || { echo "apps.sh: $g failed" >&2; bad=1; }; done
+if command -v gnuplot >/dev/null 2>&1; then   # the scripts at once: Fig. 6 alone takes most of the time
+    ls plots/apps_*.gp | xargs -P "$JOBS" -I{} sh -c 'gnuplot -e "$1" {} || { echo "apps.sh: {} failed" >&2; exit 1; }' \
+        sh "resdir='$R'; outdir='$P'" & XPID=$!; wait "$XPID" || bad=1; XPID=""
 else
     echo "apps.sh: gnuplot not found; plots skipped" >&2
 fi

@@ -160,6 +160,14 @@ typedef struct dt2_chol dt2_chol;
 int dt2_chol_factor(const dt2_csr *A, dt2_chol **out);
 /* Solve A x = b for nrhs right-hand sides stored column by column (n each). */
 int dt2_chol_solve(dt2_chol *C, int nrhs, const double *b, double *x);
+/* dt2_chol_factor, reusing the symbolic analysis (ordering, elimination tree) of the
+ * first of like[0..nlike-1] (entries may be NULL) made by dt2_chol_factor_like from a
+ * matrix with exactly A's pattern; the factor is bit for bit dt2_chol_factor's.  The
+ * result keeps its analysis and A's pattern (about nnz(A) ints) to serve as a later like. */
+int dt2_chol_factor_like(const dt2_csr *A, const dt2_chol *const *like, int nlike, dt2_chol **out);
+/* Another reference to C (each dt2_chol_free drops one; the last one frees C).
+ * Not thread-safe: share a factor between objects of one thread. */
+dt2_chol *dt2_chol_share(dt2_chol *C);
 void dt2_chol_free(dt2_chol **C);
 
 /* ---------------------------------------------------------------------- */
@@ -678,6 +686,14 @@ int dt2_heat_bc_from_name(const char *s);       /* "robin"/"neumann"/"dirichlet"
  * = defaults).  Output: *out.  DT2_ERR_NOT_PSD if a system is not PD. */
 int dt2_heat_new(const dt2_mesh *m, const dt2_sym_field *s, const double *H,
                  const dt2_heat_opts *o, dt2_heat **out);
+/* dt2_heat_new, sharing with prev[0..nprev-1] (entries may be NULL; objects on
+ * another mesh are ignored; any may be freed afterwards) every factor of the same
+ * matrix: step 1 for the same H^sigma and eps, step 2 for the same variant (the
+ * cotan one for any sigma, Delta^sigma for the same H^sigma); a factor of another
+ * matrix with the same pattern reuses its analysis.  The distances are bit for bit
+ * dt2_heat_new's; t_setup counts a shared factor at the time it took first. */
+int dt2_heat_new_from(const dt2_mesh *m, const dt2_sym_field *s, const double *H,
+                      const dt2_heat_opts *o, const dt2_heat *const *prev, int nprev, dt2_heat **out);
 /* Distance to the source set src (nsrc vertex ids).  Output: dist size nv. */
 int dt2_heat_distance(dt2_heat *h, int nsrc, const int *src, double *dist);
 const dt2_heat_stats *dt2_heat_get_stats(const dt2_heat *h);

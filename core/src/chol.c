@@ -1,4 +1,5 @@
-/* chol.c: A = L L^t by CHOLMOD (AMD ordering, 32-bit index routines, no copy of A); factor once, solve many b. */
+/* chol.c: A = L L^t by CHOLMOD (AMD ordering, 32-bit index routines, no copy of A); factor once, solve many b;
+ * a factor of another matrix with the same pattern reuses the symbolic analysis (dt2_chol_factor_like). */
 #include <stdlib.h>
 #include <string.h>
 #include <cholmod.h>
@@ -12,22 +13,47 @@
 struct dt2_chol {
     cholmod_common cm;   /* CHOLMOD workspace and settings */
     cholmod_factor *L;   /* the factor */
+    cholmod_factor *Ls;  /* its symbolic analysis (dt2_chol_factor_like only; else NULL) */
+    int *pat;            /* A's pattern, p (n + 1) then j (nnz), with Ls; else NULL */
     int n;               /* order of A */
+    int refs;            /* references (dt2_chol_share); the last dt2_chol_free frees */
 };
 
 void dt2_chol_free(dt2_chol **C)
 {
     if (!C || !*C) return;
+    if (--(*C)->refs > 0) { *C = NULL; return; }
     if ((*C)->L) cholmod_free_factor(&(*C)->L, &(*C)->cm);
+    if ((*C)->Ls) cholmod_free_factor(&(*C)->Ls, &(*C)->cm);
     cholmod_finish(&(*C)->cm);
+    free((*C)->pat);
     free(*C); *C = NULL;
 }
 
-int dt2_chol_factor(const dt2_csr *A, dt2_chol **out)
+dt2_chol *dt2_chol_share(dt2_chol *C)
+{
+    if (C) C->refs++;
+    return C;
+}
+
+/* 1 if A has exactly the pattern kept in like (same p and j arrays). */
+static int dt2_chol_same_pattern(const dt2_chol *like, const dt2_csr *A)
+{
+    size_t n1 = (size_t)A->nrow + 1;
+    if (!like || !like->pat || like->n != A->nrow || like->pat[A->nrow] != A->p[A->nrow]) return 0;
+    return !memcmp(like->pat, A->p, n1 * sizeof(int)) &&
+           !memcmp(like->pat + n1, A->j, (size_t)A->p[A->nrow] * sizeof(int));
+}
+
+/* The analysis is a function of the pattern and the settings only (AMD, postorder, the
+ * size rule below), so a copy of a kept analysis factorizes to the same bits. */
+static int dt2_chol_factor_impl(const dt2_csr *A, const dt2_chol *const *like, int nlike, int keep,
+                                dt2_chol **out)
 {
     dt2_chol *C = NULL;
+    const dt2_chol *src = NULL;
     cholmod_sparse Sv, *S = NULL;
-    int status = DT2_OK;
+    int status = DT2_OK, k;
     /* check inputs */
     if (!out) return DT2_ERROR(DT2_ERR_ARG, "chol_factor: NULL output");
     *out = NULL;
@@ -37,6 +63,7 @@ int dt2_chol_factor(const dt2_csr *A, dt2_chol **out)
     if (!C) return DT2_ERROR(DT2_ERR_NOMEM, "chol_factor: out of memory");
     cholmod_start(&C->cm);
     C->n = A->nrow;
+    C->refs = 1;
     C->cm.print = 0;                 /* failures are reported through dt2_error */
     C->cm.nmethods = 1;              /* AMD only: fast and deterministic */
     C->cm.method[0].ordering = CHOLMOD_AMD;
@@ -52,7 +79,16 @@ int dt2_chol_factor(const dt2_csr *A, dt2_chol **out)
     S->p = A->p, S->i = A->j, S->x = A->x;
     S->stype = 1, S->itype = CHOLMOD_INT, S->xtype = CHOLMOD_REAL, S->dtype = CHOLMOD_DOUBLE;
     S->sorted = 1, S->packed = 1;
-    C->L = cholmod_analyze(S, &C->cm);
+    for (k = 0; k < nlike && !src; k++) if (dt2_chol_same_pattern(like[k], A)) src = like[k];
+    if (keep) {
+        size_t np = (size_t)A->nrow + 1 + (size_t)A->p[A->nrow];
+        C->pat = malloc(np * sizeof(int));
+        if (!C->pat) { status = DT2_ERROR(DT2_ERR_NOMEM, "chol_factor: out of memory"); goto done; }
+        memcpy(C->pat, A->p, ((size_t)A->nrow + 1) * sizeof(int));
+        memcpy(C->pat + A->nrow + 1, A->j, (size_t)A->p[A->nrow] * sizeof(int));
+        C->Ls = src ? cholmod_copy_factor(src->Ls, &C->cm) : cholmod_analyze(S, &C->cm);
+        C->L = C->Ls ? cholmod_copy_factor(C->Ls, &C->cm) : NULL;
+    } else C->L = cholmod_analyze(S, &C->cm);
     if (!C->L) {
         status = DT2_ERROR(C->cm.status == CHOLMOD_OUT_OF_MEMORY ? DT2_ERR_NOMEM : DT2_ERR_NUMERIC,
                            "chol_factor: analysis failed (CHOLMOD status %d)", C->cm.status);
@@ -77,6 +113,20 @@ done:
     if (status < 0) dt2_chol_free(&C);
     *out = C;
     return status;
+}
+
+int dt2_chol_factor(const dt2_csr *A, dt2_chol **out)
+{
+    return dt2_chol_factor_impl(A, NULL, 0, 0, out);
+}
+
+int dt2_chol_factor_like(const dt2_csr *A, const dt2_chol *const *like, int nlike, dt2_chol **out)
+{
+    if (nlike < 0 || (nlike > 0 && !like)) {
+        if (out) *out = NULL;
+        return DT2_ERROR(DT2_ERR_ARG, "chol_factor_like: bad candidate list");
+    }
+    return dt2_chol_factor_impl(A, like, nlike, 1, out);
 }
 
 int dt2_chol_solve(dt2_chol *C, int nrhs, const double *b, double *x)

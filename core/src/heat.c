@@ -1,4 +1,5 @@
-/* heat.c: (star0 + eps d0^t H^sigma d0) z = star0 z0, X = -grad z/|grad z|, L phi = div X (Sec. 6.3). */
+/* heat.c: (star0 + eps d0^t H^sigma d0) z = star0 z0, X = -grad z/|grad z|, L phi = div X (Sec. 6.3);
+ * dt2_heat_new_from shares the factors of equal matrices between heat objects on one mesh. */
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
@@ -20,6 +21,9 @@ struct dt2_heat {
     int *pmap;           /* vertex -> row of P, -1 if pinned */
     int np;              /* rows of P */
     double *wv;          /* workspace, size 4*nv */
+    double *H;           /* H^sigma, size ne: with eps it fixes the step-1 matrix */
+    double t_AN, t_AD, t_P;  /* seconds each factor took when first computed */
+    double t_shared;     /* sum of t_* of the factors shared from earlier objects */
     dt2_heat_stats st;   /* timings */
 };
 
@@ -53,18 +57,41 @@ void dt2_heat_free(dt2_heat **h)
     if (!h || !*h) return;
     dt2_chol_free(&(*h)->AN); dt2_chol_free(&(*h)->AD); dt2_chol_free(&(*h)->P);
     free((*h)->s0); free((*h)->S2); free((*h)->F); free((*h)->dmap); free((*h)->pmap); free((*h)->wv);
+    free((*h)->H);
     free(*h); *h = NULL;
 }
 
-/* Factor the symmetric submatrix of A on the rows with map >= 0; a failure means
- * that the operator is not positive definite. */
-static int dt2_factor_sub(const dt2_csr *A, const int *map, int n, const char *what, dt2_chol **C)
+/* The earlier objects a factor may come from: prev on the same mesh (others NULL). */
+typedef struct {
+    const dt2_heat *const *h;
+    int n;
+} dt2_heat_prev;
+
+/* Which factor of a heat object: step 1 Neumann / Dirichlet, step 2. */
+enum { DT2_HF_AN, DT2_HF_AD, DT2_HF_P };
+
+static dt2_chol *dt2_heat_factor(const dt2_heat *h, int which)
 {
-    dt2_csr *B = dt2_csr_submatrix(A, map, n);
-    int status;
-    if (!B) return DT2_ERR_NOMEM;
-    status = dt2_chol_factor(B, C);
+    return which == DT2_HF_AN ? h->AN : which == DT2_HF_AD ? h->AD : h->P;
+}
+
+/* Factor the symmetric submatrix of A on the rows with map >= 0 (in t, the seconds
+ * it took), reusing the analysis of factor `which` of an earlier object with the
+ * same pattern; a failure means that the operator is not positive definite. */
+static int dt2_factor_sub(const dt2_csr *A, const int *map, int n, const char *what, const dt2_heat_prev *pv,
+                          int which, dt2_chol **C, double *t)
+{
+    const dt2_chol **like = NULL;
+    dt2_csr *B;
+    double t0 = dt2_now();
+    int status, k;
+    if (pv->n > 0 && !(like = malloc((size_t)pv->n * sizeof *like))) return DT2_ERROR(DT2_ERR_NOMEM, "heat_new: out of memory");
+    for (k = 0; k < pv->n; k++) like[k] = pv->h[k] ? dt2_heat_factor(pv->h[k], which) : NULL;
+    if (!(B = dt2_csr_submatrix(A, map, n))) { free(like); return DT2_ERR_NOMEM; }
+    status = dt2_chol_factor_like(B, like, pv->n, C);
     dt2_csr_free(&B);
+    free(like);
+    *t = dt2_now() - t0;
     if (status == DT2_ERR_NOMEM) return status;
     if (status < 0)
         return DT2_ERROR(DT2_ERR_NOT_PSD, "heat: %s is not positive definite (n = %d); "
@@ -89,31 +116,51 @@ static void dt2_heat_faces(dt2_heat *h, const dt2_sym_field *s)
     }
 }
 
+/* Share factor `which` of an earlier object p (same matrix, checked by the caller). */
+static void dt2_heat_take(dt2_heat *h, const dt2_heat *p, int which)
+{
+    if (which == DT2_HF_AN) { h->AN = dt2_chol_share(p->AN); h->t_AN = p->t_AN; h->t_shared += p->t_AN; }
+    else if (which == DT2_HF_AD) { h->AD = dt2_chol_share(p->AD); h->t_AD = p->t_AD; h->t_shared += p->t_AD; }
+    else { h->P = dt2_chol_share(p->P); h->t_P = p->t_P; h->t_shared += p->t_P; }
+}
+
 /* Step 1: eps = tscale (mean edge length in sigma^-1)^2 and the factors of
- * star0 + eps Delta^sigma (Neumann and/or Dirichlet). */
-static int dt2_heat_step1(dt2_heat *h, const dt2_sym_field *s, const double *H)
+ * star0 + eps Delta^sigma (Neumann and/or Dirichlet); an earlier object with the
+ * same H^sigma and eps has the same matrix (star0 is the mesh's). */
+static int dt2_heat_step1(dt2_heat *h, const dt2_sym_field *s, const dt2_heat_prev *pv)
 {
     const dt2_mesh *m = h->m;
     dt2_csr *L = NULL, *A = NULL, *D = NULL;
     double *lsig = malloc((size_t)m->ne * sizeof(double));
-    int v, e, status;
+    int v, e, k, status, needN, needD;
     if (!lsig) return DT2_ERROR(DT2_ERR_NOMEM, "heat_new: out of memory");
     if ((status = dt2_aniso_edge_lengths(m, s, lsig)) < 0) goto done;
     h->hsig = 0.0;
     for (e = 0; e < m->ne; e++) h->hsig += lsig[e] / m->ne;
     h->eps = h->o.tscale * h->hsig * h->hsig;
-    if (!(L = dt2_delta_sigma(m, H, 0))) { status = DT2_ERR_NOMEM; goto done; }
-    if (!(D = dt2_csr_diag(m->nv, h->s0))) { status = DT2_ERR_NOMEM; goto done; }
-    if (!(A = dt2_csr_add(1.0, D, h->eps, L))) { status = DT2_ERR_NOMEM; goto done; }
     h->nd = 0;
     for (v = 0; v < m->nv; v++) h->dmap[v] = m->vbnd[v] ? -1 : h->nd++;
-    if (m->nbloops == 0 || h->o.bc != DT2_BC_DIRICHLET) {
+    needN = m->nbloops == 0 || h->o.bc != DT2_BC_DIRICHLET;
+    needD = m->nbloops > 0 && h->o.bc != DT2_BC_NEUMANN && h->nd > 0;
+    for (k = 0; k < pv->n; k++) {
+        const dt2_heat *p = pv->h[k];
+        if (!p || p->eps != h->eps || memcmp(p->H, h->H, (size_t)m->ne * sizeof(double))) continue;
+        if (needN && !h->AN && p->AN) dt2_heat_take(h, p, DT2_HF_AN);
+        if (needD && !h->AD && p->AD) dt2_heat_take(h, p, DT2_HF_AD);
+    }
+    if ((!needN || h->AN) && (!needD || h->AD)) goto done;
+    if (!(L = dt2_delta_sigma(m, h->H, 0))) { status = DT2_ERR_NOMEM; goto done; }
+    if (!(D = dt2_csr_diag(m->nv, h->s0))) { status = DT2_ERR_NOMEM; goto done; }
+    if (!(A = dt2_csr_add(1.0, D, h->eps, L))) { status = DT2_ERR_NOMEM; goto done; }
+    if (needN && !h->AN) {
         for (v = 0; v < m->nv; v++) h->pmap[v] = v;           /* identity map */
-        if ((status = dt2_factor_sub(A, h->pmap, m->nv, "step 1 (star0 + eps Delta^sigma, Neumann)", &h->AN)) < 0)
+        if ((status = dt2_factor_sub(A, h->pmap, m->nv, "step 1 (star0 + eps Delta^sigma, Neumann)", pv,
+                                     DT2_HF_AN, &h->AN, &h->t_AN)) < 0)
             goto done;
     }
-    if (m->nbloops > 0 && h->o.bc != DT2_BC_NEUMANN && h->nd > 0)
-        status = dt2_factor_sub(A, h->dmap, h->nd, "step 1 (star0 + eps Delta^sigma, Dirichlet)", &h->AD);
+    if (needD && !h->AD)
+        status = dt2_factor_sub(A, h->dmap, h->nd, "step 1 (star0 + eps Delta^sigma, Dirichlet)", pv,
+                                DT2_HF_AD, &h->AD, &h->t_AD);
 done:
     dt2_csr_free(&L); dt2_csr_free(&A); dt2_csr_free(&D);
     free(lsig);
@@ -121,12 +168,13 @@ done:
 }
 
 /* Step 2: the factor of L (cotan or Delta^sigma), one vertex per connected
- * component pinned (natural Neumann). */
-static int dt2_heat_step2(dt2_heat *h, const double *H)
+ * component pinned (natural Neumann); the cotan one is the mesh's, Delta^sigma
+ * that of H^sigma. */
+static int dt2_heat_step2(dt2_heat *h, const dt2_heat_prev *pv)
 {
     const dt2_mesh *m = h->m;
     dt2_csr *L2 = NULL;
-    int *comp = malloc((size_t)m->nv * sizeof(int)), nc, v, status = DT2_OK;
+    int *comp = malloc((size_t)m->nv * sizeof(int)), nc, v, k, status = DT2_OK;
     char *pinned = NULL;
     if (!comp) return DT2_ERROR(DT2_ERR_NOMEM, "heat_new: out of memory");
     if ((nc = dt2_mesh_components(m, comp)) < 0) { status = nc; goto done; }
@@ -137,12 +185,20 @@ static int dt2_heat_step2(dt2_heat *h, const double *H)
         if (!pinned[comp[v]]) { pinned[comp[v]] = 1; h->pmap[v] = -1; }
         else h->pmap[v] = h->np++;
     }
+    if (h->np == 0) goto done;
+    for (k = 0; k < pv->n && !h->P; k++) {
+        const dt2_heat *p = pv->h[k];
+        if (p && p->P && p->o.step2 == h->o.step2 &&
+            (h->o.step2 == DT2_HEAT_PAPER || !memcmp(p->H, h->H, (size_t)m->ne * sizeof(double))))
+            dt2_heat_take(h, p, DT2_HF_P);
+    }
+    if (h->P) goto done;
     if (h->o.step2 == DT2_HEAT_PAPER) L2 = dt2_cotan_laplacian(m);
-    else L2 = dt2_delta_sigma(m, H, 0);
+    else L2 = dt2_delta_sigma(m, h->H, 0);
     if (!L2) { status = DT2_ERR_NOMEM; goto done; }
-    if (h->np > 0)
-        status = dt2_factor_sub(L2, h->pmap, h->np, h->o.step2 == DT2_HEAT_PAPER ?
-                                "step 2 (cotan Laplacian, pinned)" : "step 2 (Delta^sigma, pinned)", &h->P);
+    status = dt2_factor_sub(L2, h->pmap, h->np, h->o.step2 == DT2_HEAT_PAPER ?
+                            "step 2 (cotan Laplacian, pinned)" : "step 2 (Delta^sigma, pinned)", pv,
+                            DT2_HF_P, &h->P, &h->t_P);
 done:
     dt2_csr_free(&L2);
     free(comp); free(pinned);
@@ -152,13 +208,22 @@ done:
 int dt2_heat_new(const dt2_mesh *m, const dt2_sym_field *s, const double *Hin,
                  const dt2_heat_opts *o, dt2_heat **out)
 {
+    return dt2_heat_new_from(m, s, Hin, o, NULL, 0, out);
+}
+
+int dt2_heat_new_from(const dt2_mesh *m, const dt2_sym_field *s, const double *Hin,
+                      const dt2_heat_opts *o, const dt2_heat *const *prev, int nprev, dt2_heat **out)
+{
     dt2_heat *h = NULL;
-    double *H = NULL, t0 = dt2_now();
-    int status = DT2_OK;
+    const dt2_heat **same = NULL;
+    dt2_heat_prev pv = {NULL, 0};
+    double *H, t0 = dt2_now();
+    int status = DT2_OK, k;
     /* check inputs */
     if (!out) return DT2_ERROR(DT2_ERR_ARG, "heat_new: NULL output");
     *out = NULL;
     if (!m) return DT2_ERROR(DT2_ERR_ARG, "heat_new: NULL mesh");
+    if (nprev < 0 || (nprev > 0 && !prev)) return DT2_ERROR(DT2_ERR_ARG, "heat_new_from: bad list of earlier objects");
     if (o && (o->step2 < DT2_HEAT_PAPER || o->step2 > DT2_HEAT_METRIC || o->bc < DT2_BC_ROBIN ||
               o->bc > DT2_BC_DIRICHLET || !(o->tscale > 0)))
         return DT2_ERROR(DT2_ERR_ARG, "heat_new: bad options (step2 %d, bc %d, tscale %g)",
@@ -173,8 +238,9 @@ int dt2_heat_new(const dt2_mesh *m, const dt2_sym_field *s, const double *Hin,
     h->dmap = malloc((size_t)m->nv * sizeof(int));
     h->pmap = malloc((size_t)m->nv * sizeof(int));
     h->wv = malloc((size_t)4 * m->nv * sizeof(double));
-    H = malloc((size_t)m->ne * sizeof(double));
-    if (!h->s0 || !h->S2 || !h->F || !h->dmap || !h->pmap || !h->wv || !H) {
+    H = h->H = malloc((size_t)(m->ne > 0 ? m->ne : 1) * sizeof(double));
+    if (nprev > 0) same = malloc((size_t)nprev * sizeof *same);
+    if (!h->s0 || !h->S2 || !h->F || !h->dmap || !h->pmap || !h->wv || !H || (nprev > 0 && !same)) {
         status = DT2_ERROR(DT2_ERR_NOMEM, "heat_new: out of memory"); goto done;
     }
     dt2_star0(m, h->s0);
@@ -187,12 +253,14 @@ int dt2_heat_new(const dt2_mesh *m, const dt2_sym_field *s, const double *Hin,
     if (Hin) memcpy(H, Hin, (size_t)m->ne * sizeof(double));
     else if ((status = dt2_aniso_weights(m, s, H)) < 0) goto done;
     dt2_heat_faces(h, s);
-    if ((status = dt2_heat_step1(h, s, H)) < 0 || (status = dt2_heat_step2(h, H)) < 0) goto done;
+    for (k = 0; k < nprev; k++) same[k] = prev[k] && prev[k]->m == m ? prev[k] : NULL;
+    pv.h = same; pv.n = nprev;
+    if ((status = dt2_heat_step1(h, s, &pv)) < 0 || (status = dt2_heat_step2(h, &pv)) < 0) goto done;
     h->st.eps = h->eps;
     h->st.hsig = h->hsig;
-    h->st.t_setup = dt2_now() - t0;
+    h->st.t_setup = dt2_now() - t0 + h->t_shared;
 done:
-    free(H);
+    free(same);
     if (status < 0) { dt2_heat_free(&h); return status; }
     *out = h;
     return DT2_OK;
