@@ -33,5 +33,28 @@ n=$("$A" ellipticity --mesh "$G" --ratio 0.5 | wc -l); [ "$n" -eq 2 ] || bad "el
 n=$("$A" bracket --mesh "$T.torus.off" | wc -l); [ "$n" -eq 2 ] || bad "bracket rows: $n"
 "$A" heat --mesh "$T.ell.off" --curvature 0.1 --vtk "$T.vtk" >/dev/null || bad "heat --curvature --vtk"
 grep -q "SCALARS distance_metric" "$T.vtk" || bad "vtk without distance field"
+
+# heat --ratio/--tscale lists: the rows of separate runs, byte for byte but for the timings
+# (t_setup, t_solve), ratio outer; the factors they share must not change a digit
+D=harness/tests/data/disk_h0.3.off
+"$A" heat --mesh "$D" --ratio 1,0.3 --tscale 1,4,16 --exact plane > "$T.multi" || bad "heat with lists"
+{ for r in 1 0.3; do for t in 1 4 16; do
+    if [ "$r$t" = 11 ]; then h=; else h=--no-header; fi
+    "$A" heat --mesh "$D" --ratio "$r" --tscale "$t" --exact plane $h
+done; done; } > "$T.single" || bad "heat single runs"
+[ "$(wc -l < "$T.multi")" -eq 13 ] || bad "heat lists: $(wc -l < "$T.multi") lines, want a header and 12 rows"
+cut -f1-17 "$T.multi" > "$T.m17"; cut -f1-17 "$T.single" > "$T.s17"
+cmp -s "$T.m17" "$T.s17" || bad "heat lists differ from single runs: $(diff "$T.m17" "$T.s17" | head -3)"
+"$A" heat --mesh "$D" --iso --tscale 1,2 --variant metric --bc neumann --exact plane --no-header > "$T.multi" || bad "heat --iso lists"
+{ "$A" heat --mesh "$D" --iso --tscale 1 --variant metric --bc neumann --exact plane --no-header
+  "$A" heat --mesh "$D" --iso --tscale 2 --variant metric --bc neumann --exact plane --no-header; } > "$T.single"
+cut -f1-17 "$T.multi" > "$T.m17"; cut -f1-17 "$T.single" > "$T.s17"
+cmp -s "$T.m17" "$T.s17" && [ "$(wc -l < "$T.m17")" -eq 2 ] || bad "heat --iso --tscale list differs from single runs"
+for x in "heat --ratio 1,0.5 --vtk $T.l.vtk" "heat --tscale 1,2 --contour-out $T.l.seg" "heat --ratio 1,0.5 --iso" \
+         "ellipticity --ratio 1,0.5" "heat --ratio 1,,2" "heat --ratio 1,x"; do
+    "$A" $x --mesh "$D" >/dev/null 2>"$T.err"; rc=$?
+    [ $rc -eq 2 ] && [ "$(wc -l < "$T.err")" -eq 1 ] || bad "dt2-apps $x: want one line, exit 2 (rc $rc)"
+done
+[ -e "$T.l.vtk" ] || [ -e "$T.l.seg" ] && bad "a refused list wrote its file"
 [ $fail -eq 0 ] && echo "apps_cli: ok"
 exit $fail

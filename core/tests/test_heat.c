@@ -1,5 +1,6 @@
 /* test_heat.c: anisotropic heat method: isotropic accuracy (disk, sphere), the metric variant
- * on a constant tensor, factor reuse, eps, refusal of indefinite tensors, boundary sources. */
+ * on a constant tensor, factor reuse, eps, factors shared between objects (dt2_heat_new_from),
+ * refusal of indefinite tensors, boundary sources. */
 #include <math.h>
 #include <setjmp.h>
 #include <stdarg.h>
@@ -122,6 +123,49 @@ static void test_reuse_and_eps(void **state)
     free(S); free(d1); free(d2); free(d3); dt2_mesh_free(&m);
 }
 
+/* dt2_heat_new_from: a sequence of (sigma, tscale, variant, bc) objects, each built from the
+ * latest one of each variant (the one it replaces is freed right after), gives bit for bit
+ * the distances of fresh objects; sharing a factor of another matrix (another eps, sigma,
+ * variant or bc) would not. */
+static void test_new_from(void **state)
+{
+    static const struct { int field, step2, bc; double tscale; } run[] = {
+        {1, DT2_HEAT_PAPER, DT2_BC_ROBIN, 1}, {1, DT2_HEAT_METRIC, DT2_BC_ROBIN, 1},
+        {1, DT2_HEAT_PAPER, DT2_BC_ROBIN, 4}, {1, DT2_HEAT_METRIC, DT2_BC_ROBIN, 4},
+        {2, DT2_HEAT_PAPER, DT2_BC_ROBIN, 4}, {2, DT2_HEAT_METRIC, DT2_BC_ROBIN, 4},
+        {2, DT2_HEAT_METRIC, DT2_BC_NEUMANN, 4}, {2, DT2_HEAT_PAPER, DT2_BC_DIRICHLET, 4},
+        {0, DT2_HEAT_METRIC, DT2_BC_ROBIN, 1}, {0, DT2_HEAT_PAPER, DT2_BC_ROBIN, 1},
+        {0, DT2_HEAT_PAPER, DT2_BC_NEUMANN, 1}, {1, DT2_HEAT_METRIC, DT2_BC_DIRICHLET, 1},
+    };
+    dt2_mesh *m = tu_mesh_disk(14, 0.25, 0, 11);
+    double *S1 = const_field(m, 1.0, 0.0, 0.3), *S2 = const_field(m, 0.8, 0.2, 0.5);
+    double *d1 = malloc((size_t)m->nv * sizeof(double)), *d2 = malloc((size_t)m->nv * sizeof(double));
+    dt2_sym_field f[3] = {{DT2_TENSOR_FACE3, NULL}, {DT2_TENSOR_FACE3, S1}, {DT2_TENSOR_FACE3, S2}};
+    dt2_heat *last[2] = {NULL, NULL};
+    int k, src = center_vertex(m);
+    (void)state;
+    for (k = 0; k < (int)(sizeof run / sizeof run[0]); k++) {
+        dt2_heat_opts o;
+        dt2_heat *h = NULL, *g = NULL;
+        const dt2_heat *prev[3] = {last[0], NULL, last[1]};
+        dt2_heat_opts_default(&o);
+        o.step2 = run[k].step2; o.bc = run[k].bc; o.tscale = run[k].tscale;
+        assert_int_equal(dt2_heat_new(m, &f[run[k].field], NULL, &o, &h), DT2_OK);
+        assert_int_equal(dt2_heat_new_from(m, &f[run[k].field], NULL, &o, prev, 3, &g), DT2_OK);
+        dt2_heat_free(&last[o.step2]);                  /* g must not depend on it */
+        last[o.step2] = g;
+        assert_int_equal(dt2_heat_distance(h, 1, &src, d1), DT2_OK);
+        assert_int_equal(dt2_heat_distance(g, 1, &src, d2), DT2_OK);
+        assert_memory_equal(d1, d2, (size_t)m->nv * sizeof(double));
+        assert_true(dt2_heat_get_stats(g)->eps == dt2_heat_get_stats(h)->eps);
+        assert_true(dt2_heat_get_stats(g)->t_setup >= 0);
+        dt2_heat_free(&h);
+    }
+    assert_int_equal(dt2_heat_new_from(m, NULL, NULL, NULL, NULL, 1, &last[0]), DT2_ERR_ARG);
+    dt2_heat_free(&last[0]); dt2_heat_free(&last[1]);
+    free(S1); free(S2); free(d1); free(d2); dt2_mesh_free(&m);
+}
+
 static void test_refusals(void **state)
 {
     dt2_mesh *m = tu_mesh_disk(8, 0.1, 0, 3);
@@ -158,6 +202,7 @@ int main(void)
         cmocka_unit_test(test_anisotropic_variants),
         cmocka_unit_test(test_sphere_great_circle),
         cmocka_unit_test(test_reuse_and_eps),
+        cmocka_unit_test(test_new_from),
         cmocka_unit_test(test_refusals),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
