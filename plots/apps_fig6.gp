@@ -13,14 +13,9 @@ set view equal xyz
 set pm3d depthorder noborder
 set palette rgb 33,13,10 maxcolors 16
 unset colorbox
+load pd."fig6_ranges.gp"   # dmax_<shape>: the largest distance of its three .tri files
 do for [shape in "torus ellipsoid"] {
-    stats pd."fig6_".shape."_paper.tri" using 4 nooutput
-    dmax = STATS_max
-    stats pd."fig6_".shape."_iso.tri" using 4 nooutput
-    dmax = (STATS_max > dmax) ? STATS_max : dmax
-    stats pd."fig6_".shape."_metric.tri" using 4 nooutput
-    dmax = (STATS_max > dmax) ? STATS_max : dmax
-    set cbrange [0:dmax]
+    set cbrange [0:value("dmax_".shape)]
     if (shape eq "torus") {
         set view 50, 20, 1.5
     } else {

@@ -128,11 +128,12 @@ job "fig6.torus.iso" "$APPS" heat --mesh "$M/fig6_torus.off" --iso --source 0 --
 job "fig6.ell" "$APPS" heat --mesh "$M/fig6_ellipsoid.off" --curvature 0.1 --source-xyz 1,0,0 --vtk "$R/fig6_ellipsoid.vtk" --no-header
 job "fig6.ell.iso" "$APPS" heat --mesh "$M/fig6_ellipsoid.off" --iso --source-xyz 1,0,0 --vtk "$R/fig6_ellipsoid_iso.vtk" --no-header
 
-# isotropic: disk and sphere with the CGAL peer (same mesh, same source vertex); these
-# rows carry timings, so they run one at a time after the parallel batch
-JS=$R/tmp/jobs_serial.txt; : > "$JS"
+# isotropic: disk and sphere with the CGAL peer (same mesh, same source vertex).  These rows
+# carry timings (ours and CGAL's), so they run in a batch of their own after the main one, the
+# CGAL runs in it too: both sides are timed under the same load (--jobs 1: one at a time).
+JS=$R/tmp/jobs_timed.txt; : > "$JS"
 iso_job() {   # name mesh exact xyz
-    local name=$1 mesh=$2 ex=$3 xyz=$4 src peer=""
+    local name=$1 mesh=$2 ex=$3 xyz=$4 src peer="" peer_opt=""
     # the vertex nearest to xyz, as dt2-apps --source-xyz picks it (first minimum of the
     # squared distance, vertices in file order), without a heat solve just to learn it
     # (awk: a Python start per mesh cost more than the search)
@@ -143,17 +144,20 @@ iso_job() {   # name mesh exact xyz
           if (v == 0 || d < bd) { bd = d; best = v }
           if (++v == nv) { print best; found = 1; exit } }
         END { if (!found) exit 1 }' "$mesh") || die "$mesh: cannot find the source vertex"
-    if [ "$HAVE_CGAL" = 1 ]; then
-        "$CGAL" "$mesh" "$src" > "$R/tmp/$name.cgal" || die "cgal-heat $mesh"
-        peer="--peer $R/tmp/$name.cgal"
+    if [ "$HAVE_CGAL" = 1 ]; then   # one job: the peer distances, then the row reading them
+        peer="$CGAL $mesh $src > $R/tmp/$name.cgal 2> $R/tmp/$name.cgal.err &&"
+        peer_opt="--peer $R/tmp/$name.cgal"
     fi
-    J=$JS job "iso.$name.robin" "$APPS" heat --mesh "$mesh" --iso --variant paper --exact "$ex" --source "$src" --nsrc 3 $peer --no-header
+    J=$JS job "iso.$name.robin" $peer "$APPS" heat --mesh "$mesh" --iso --variant paper --exact "$ex" --source "$src" --nsrc 3 $peer_opt --no-header
     J=$JS job "iso.$name.neumann" "$APPS" heat --mesh "$mesh" --iso --variant paper --bc neumann --exact "$ex" --source "$src" --nsrc 3 --no-header
 }
-say "CGAL peer runs"
-for l in $DISKS; do iso_job "disk$l" "$M/disk$l.off" plane 0,0,0; done
-for l in $SPHS; do iso_job "sphere$l" "$M/sphere$l.off" sphere 0,0,1; done
-for l in $ICO; do iso_job "ico$l" "$M/ico$l.off" sphere 0,0,1; done
+say "source vertices"
+# largest mesh first (the batch ends sooner); the tables are collected by name
+for f in $(ls -S $(for l in $DISKS; do echo "$M/disk$l.off"; done; for l in $SPHS; do echo "$M/sphere$l.off"; done
+                   for l in $ICO; do echo "$M/ico$l.off"; done)); do
+    b=$(basename "$f" .off)
+    case $b in disk*) iso_job "$b" "$f" plane 0,0,0 ;; *) iso_job "$b" "$f" sphere 0,0,1 ;; esac
+done
 
 say "$(wc -l < "$J") runs on $JOBS jobs"
 xargs -P "$JOBS" -I{} sh -c '{}' < "$J" & XPID=$!; wait "$XPID"; XPID=""
@@ -163,8 +167,8 @@ while read -r g runs; do
         END { if (NR != 2 * n) { printf "%d rows for %d runs (2 each)\n", NR, n > "/dev/stderr"; exit 1 } }' \
         "$R/tmp/$g" 2>> "$R/tmp/$g.err"
 done < "$SPLIT"
-say "$(wc -l < "$JS") timed runs, one at a time"
-xargs -P 1 -I{} sh -c '{}' < "$JS" & XPID=$!; wait "$XPID"; XPID=""
+say "$(wc -l < "$JS") timed runs (CGAL's included) on $JOBS jobs"
+xargs -P "$JOBS" -I{} sh -c '{}' < "$JS" & XPID=$!; wait "$XPID"; XPID=""
 bad=0
 for e in "$R"/tmp/*.err; do
     if [ -s "$e" ]; then echo "apps.sh: $(basename "$e" .err): $(head -1 "$e")" >&2; bad=1; fi

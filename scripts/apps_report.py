@@ -53,39 +53,52 @@ def write_series(pd, name, pts):
             fp.write("\t".join("%.6e" % x for x in p) + "\n")
 
 
+_VTK = {}
+
+
+def read_vtk(src):
+    """(points, triangles, {scalar name: values}) of a dt2-apps VTK file, parsed once per path."""
+    if src not in _VTK:
+        with open(src) as fp:
+            tok = fp.read().split("\n")
+        i = 0
+        pts, tris, vals = [], [], {}
+        while i < len(tok):
+            line = tok[i].split()
+            if line and line[0] == "POINTS":
+                n = int(line[1])
+                pts = [list(map(float, tok[i + 1 + k].split())) for k in range(n)]
+                i += n
+            elif line and line[0] == "POLYGONS":
+                n = int(line[1])
+                tris = [list(map(int, tok[i + 1 + k].split()[1:])) for k in range(n)]
+                i += n
+            elif line and line[0] == "SCALARS":
+                name = line[1]
+                n = len(pts)
+                vals[name] = [float(tok[i + 2 + k]) for k in range(n)]
+                i += n + 1
+            i += 1
+        _VTK[src] = (pts, tris, vals)
+    return _VTK[src]
+
+
 def vtk_to_tri(src, dst, field):
-    """dt2-apps VTK -> gnuplot pm3d blocks (one triangle = two scans of two points)."""
+    """dt2-apps VTK -> gnuplot pm3d blocks (one triangle = two scans of two points); the
+    largest value as gnuplot reads it back (None if there is no such file or field)."""
     if not os.path.exists(src):
-        return False
-    with open(src) as fp:
-        tok = fp.read().split("\n")
-    i = 0
-    pts, tris, vals = [], [], {}
-    while i < len(tok):
-        line = tok[i].split()
-        if line and line[0] == "POINTS":
-            n = int(line[1])
-            pts = [list(map(float, tok[i + 1 + k].split())) for k in range(n)]
-            i += n
-        elif line and line[0] == "POLYGONS":
-            n = int(line[1])
-            tris = [list(map(int, tok[i + 1 + k].split()[1:])) for k in range(n)]
-            i += n
-        elif line and line[0] == "SCALARS":
-            name = line[1]
-            n = len(pts)
-            vals[name] = [float(tok[i + 2 + k]) for k in range(n)]
-            i += n + 1
-        i += 1
+        return None
+    pts, tris, vals = read_vtk(src)
     if field not in vals:
-        return False
+        return None
     d = vals[field]
     with open(dst, "w") as fp:
         for t in tris:
             a, b, c = (pts[t[0]], pts[t[1]], pts[t[2]])
             fp.write("%g %g %g %g\n%g %g %g %g\n\n" % (*a, d[t[0]], *b, d[t[1]]))
             fp.write("%g %g %g %g\n%g %g %g %g\n\n\n" % (*c, d[t[2]], *c, d[t[2]]))
-    return True
+    # "%g" rounding keeps the order: the largest printed value is the printed largest value
+    return float("%g" % max(d[v] for t in tris for v in t)) if tris else None
 
 
 def poisson_section(R, pd):
@@ -362,11 +375,18 @@ def fig6_section(R, pd):
     """Curvature-driven distance pictures (VTK -> gnuplot data)."""
     md = []
     ok = []
+    ranges = []   # one colour scale per shape: plots/apps_fig6.gp loads it (no pass over the data)
     for name in ("torus", "ellipsoid"):
         a = vtk_to_tri(os.path.join(R, "fig6_%s_iso.vtk" % name), os.path.join(pd, "fig6_%s_iso.tri" % name), "distance_paper")
         b = vtk_to_tri(os.path.join(R, "fig6_%s.vtk" % name), os.path.join(pd, "fig6_%s_paper.tri" % name), "distance_paper")
         c = vtk_to_tri(os.path.join(R, "fig6_%s.vtk" % name), os.path.join(pd, "fig6_%s_metric.tri" % name), "distance_metric")
-        ok.append(a and b and c)
+        ok.append(a is not None and b is not None and c is not None)
+        if ok[-1]:
+            ranges.append("dmax_%s = %r\n" % (name, max(a, b, c)))
+    tmp = os.path.join(pd, "fig6_ranges.gp.tmp")
+    with open(tmp, "w") as fp:
+        fp.write("# the largest distance of each shape's three .tri files (apps_report.py)\n" + "".join(ranges))
+    os.replace(tmp, os.path.join(pd, "fig6_ranges.gp"))
     if any(ok):
         md += ["### Curvature-driven distance (Fig. 6)", "",
                "sigma_e = (I + 0.1 Lambda_e^2)^-1 per edge, Lambda_e the Cohen-Steiner-Morvan shape operator "

@@ -1,4 +1,5 @@
-/* test_sparse.c: triplet/CSR algebra against dense references, CHOLMOD wrapper, error funnel. */
+/* test_sparse.c: triplet/CSR algebra against dense references, CHOLMOD wrapper (analysis reuse,
+ * shared factors), error funnel. */
 #include <math.h>
 #include <stdarg.h>
 #include <stddef.h>
@@ -158,6 +159,61 @@ static void test_chol_solve(void **state)
     free(ones); free(x); free(b); free(y);
 }
 
+/* Solve A x = b with a fresh factor and with one made like cands; the two bit for bit. */
+static void chol_like_check(const dt2_csr *A, const dt2_chol *const *cands, int nc, dt2_chol **made)
+{
+    int n = A->nrow, k;
+    dt2_chol *F = NULL;
+    double *b = malloc((size_t)n * sizeof(double)), *y1 = malloc((size_t)n * sizeof(double));
+    double *y2 = malloc((size_t)n * sizeof(double));
+    for (k = 0; k < n; k++) b[k] = sin(0.37 * k) + 0.5;
+    assert_int_equal(dt2_chol_factor(A, &F), DT2_OK);
+    assert_int_equal(dt2_chol_factor_like(A, cands, nc, made), DT2_OK);
+    assert_int_equal(dt2_chol_solve(F, 1, b, y1), DT2_OK);
+    assert_int_equal(dt2_chol_solve(*made, 1, b, y2), DT2_OK);
+    assert_memory_equal(y1, y2, (size_t)n * sizeof(double));
+    dt2_chol_free(&F);
+    free(b); free(y1); free(y2);
+}
+
+/* dt2_chol_factor_like: the analysis of a same-pattern factor is reused (simplicial and,
+ * above the size rule, supernodal) with dt2_chol_factor's bits; another pattern is analysed
+ * afresh; dt2_chol_share keeps a factor alive until its last free. */
+static void test_chol_like(void **state)
+{
+    int sizes[2] = {30, 205}, t, k;                         /* 961 and 42436 unknowns */
+    (void)state;
+    for (t = 0; t < 2; t++) {
+        dt2_mesh *m = tu_mesh_square(sizes[t], 0.2, 0, 5);
+        dt2_csr *L = dt2_cotan_laplacian(m), *D, *A1, *A2, *A3;
+        double *s0 = malloc((size_t)m->nv * sizeof(double));
+        dt2_chol *C1 = NULL, *C2 = NULL, *C3 = NULL, *S;
+        const dt2_chol *c[3] = {NULL, NULL, NULL};
+        int *map = malloc((size_t)m->nv * sizeof(int));
+        dt2_star0(m, s0);
+        D = dt2_csr_diag(m->nv, s0);
+        A1 = dt2_csr_add(1.0, D, 0.01, L);
+        A2 = dt2_csr_add(1.0, D, 0.5, L);                   /* same pattern, other values */
+        for (k = 0; k < m->nv; k++) map[k] = k - 1;          /* drop row 0: another pattern */
+        A3 = dt2_csr_submatrix(A2, map, m->nv - 1);
+        chol_like_check(A1, c, 0, &C1);
+        c[1] = C1;
+        chol_like_check(A2, c, 3, &C2);
+        chol_like_check(A3, c, 3, &C3);
+        S = dt2_chol_share(C2);
+        dt2_chol_free(&C2);
+        assert_null(C2);
+        assert_int_equal(dt2_chol_solve(S, 1, s0, s0), DT2_OK);   /* still alive */
+        assert_true(isfinite(s0[0]));
+        dt2_chol_free(&S);
+        assert_int_equal(dt2_chol_factor_like(A1, NULL, 1, &C2), DT2_ERR_ARG);
+        assert_null(C2);
+        dt2_chol_free(&C1); dt2_chol_free(&C3);
+        dt2_csr_free(&L); dt2_csr_free(&D); dt2_csr_free(&A1); dt2_csr_free(&A2); dt2_csr_free(&A3);
+        free(s0); free(map); dt2_mesh_free(&m);
+    }
+}
+
 static void test_chol_not_spd(void **state)
 {
     double d[4] = {2.0, 1.0, -1.0, 3.0};
@@ -190,6 +246,7 @@ int main(void)
         cmocka_unit_test(test_triplet_to_csr),
         cmocka_unit_test(test_ops_vs_dense),
         cmocka_unit_test(test_chol_solve),
+        cmocka_unit_test(test_chol_like),
         cmocka_unit_test(test_chol_not_spd),
         cmocka_unit_test(test_error_funnel),
     };

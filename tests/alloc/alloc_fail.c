@@ -93,6 +93,29 @@ static int sc_heat(void)
     return st < 0 ? st : 0;
 }
 
+/* Two variants and two time steps on one mesh, each object built from the previous ones
+ * (shared factors, reused analyses; the earlier objects freed in between). */
+static int sc_heat_from(void)
+{
+    dt2_heat *h[3] = {NULL, NULL, NULL};
+    double *d = __real_malloc(sizeof(double) * M->nv);
+    int src = 3, k, st = DT2_OK;
+    for (k = 0; k < 3 && st >= 0; k++) {
+        dt2_heat_opts o;
+        const dt2_heat *prev[2] = {k > 0 ? h[k - 1] : NULL, k > 1 ? h[k - 2] : NULL};
+        dt2_heat_opts_default(&o);
+        o.step2 = k % 2 ? DT2_HEAT_METRIC : DT2_HEAT_PAPER;
+        o.tscale = k < 2 ? 1.0 : 4.0;
+        st = dt2_heat_new_from(M, NULL, NULL, &o, prev, 2, &h[k]);
+        if (st < 0 && h[k]) { fprintf(stderr, "heat_new_from failed (%d) but left a solver\n", st); st = 99; }
+        if (k == 1) dt2_heat_free(&h[0]);
+    }
+    if (st >= 0) st = dt2_heat_distance(h[2], 1, &src, d);
+    for (k = 0; k < 3; k++) dt2_heat_free(&h[k]);
+    free(d);
+    return st < 0 ? st : 0;
+}
+
 static int run(const char *name, int (*sc)(void))
 {
     long n, total, bad = 0, absorbed = 0;
@@ -136,6 +159,7 @@ int main(void)
     bad |= run("mesh build", sc_mesh);
     bad |= run("covariant operator", sc_cov);
     bad |= run("heat setup", sc_heat);
+    bad |= run("heat setup, shared factors", sc_heat_from);
     dt2_mesh_free(&m);
     return bad;
 }
