@@ -17,7 +17,8 @@
 #   bracket.tsv      the torus Lie bracket example, full and mean tensors
 #   fig4_*.seg, fig6_*.vtk  iso-contours (Fig. 4) and curvature-driven distances (Fig. 6)
 # --full: 5 disk levels instead of 3 and one more sphere, torus and icosphere level.  --jobs N runs N dt2-apps calls at once
-# (default: nproc).  Environment: BUILD (default build), PYTHON (default python3).
+# (default: nproc).  Environment: BUILD (default build), PYTHON (default python3),
+# OPENBLAS_NUM_THREADS (default 1).
 set -u
 cd "$(dirname "$0")/.." || exit 2
 FULL=0 JOBS="" NO_BUILD=0
@@ -33,6 +34,9 @@ while [ $# -gt 0 ]; do
     shift
 done
 [ -z "$JOBS" ] && JOBS=$(nproc 2>/dev/null || echo 2)
+# JOBS processes at once: one BLAS thread each (CHOLMOD's supernodal factor calls OpenBLAS, whose
+# idle threads spin; same bits, measured on the finest disk: 38 -> 27 s CPU for one heat call)
+export OPENBLAS_NUM_THREADS=${OPENBLAS_NUM_THREADS:-1}
 case "$JOBS" in ''|*[!0-9]*|0) echo "apps.sh: --jobs must be a positive integer" >&2; exit 2 ;; esac
 BUILD=${BUILD:-build}
 PY=${PYTHON:-python3}
