@@ -12,3 +12,6 @@ unset ytics
 unset border
 set palette defined (0 '#2c7bb6', 0.35 '#abd9e9', 0.5 '#ffffbf', 0.7 '#fdae61', 1 '#d7191c')
 set cbtics font ',8'
+# Faces: in PNG a border in the face's own colour hides the antialiasing seams between
+# neighbours; SVG polygons are drawn with crisp edges (no seams), so no border: half the size.
+fill_border = (term eq 'svg') ? 'noborder' : "border lc rgb '#a8a8a8'"

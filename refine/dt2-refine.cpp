@@ -9,6 +9,15 @@
 //   dt2-refine simplify --faces N IN.off OUT.off    edge-collapse simplification (CGAL
 //                                                   Surface_mesh_simplification, Lindstrom-Turk) to
 //                                                   about N faces (3N/2 edges).
+//   dt2-refine remesh --faces N IN.off OUT.off      a well-shaped mesh of about N faces: shortest-edge
+//                                                   collapse (Edge_length_cost, Midpoint_placement)
+//                                                   to 2N faces if IN has more, then CGAL's
+//                                                   isotropic_remeshing (Polygon_mesh_processing) to
+//                                                   the edge length of N equilateral triangles of
+//                                                   IN's area.  Lindstrom-Turk's volume-preserving
+//                                                   collapse (simplify) leaves slivers (angles below
+//                                                   1 degree on the bunny); this does not.
+// simplify and remesh print "dt2-refine: OUT: F faces, min angle A deg" on stderr.
 // Input: a closed or open triangle mesh (OFF).  Output written to FILE.tmp and renamed.
 // Bad usage: exit 2; unreadable / non-triangle / invalid mesh or a failed write: one line, exit 1.
 // One translation unit on purpose: CGAL compiles slowly.
@@ -17,6 +26,12 @@
 #include <CGAL/subdivision_method_3.h>
 #include <CGAL/Surface_mesh_simplification/edge_collapse.h>
 #include <CGAL/Surface_mesh_simplification/Policies/Edge_collapse/Count_stop_predicate.h>
+#include <CGAL/Surface_mesh_simplification/Policies/Edge_collapse/Edge_length_cost.h>
+#include <CGAL/Surface_mesh_simplification/Policies/Edge_collapse/Midpoint_placement.h>
+#include <CGAL/Polygon_mesh_processing/remesh.h>
+#include <CGAL/Polygon_mesh_processing/measure.h>
+#include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
@@ -27,10 +42,14 @@
 typedef CGAL::Simple_cartesian<double> K;
 typedef CGAL::Surface_mesh<K::Point_3> Mesh;
 
+namespace SMS = CGAL::Surface_mesh_simplification;
+namespace PMP = CGAL::Polygon_mesh_processing;
+
 static int usage()
 {
     std::fprintf(stderr, "usage: dt2-refine loop --levels L IN.off OUTPREFIX\n"
-                         "       dt2-refine simplify --faces N IN.off OUT.off\n");
+                         "       dt2-refine simplify --faces N IN.off OUT.off\n"
+                         "       dt2-refine remesh --faces N IN.off OUT.off\n");
     return 2;
 }
 
@@ -70,6 +89,47 @@ static bool write_mesh(const std::string &path, Mesh &m)
     return true;
 }
 
+// Smallest interior angle over all faces, in degrees (the quality the figures care about).
+static double min_angle(const Mesh &m)
+{
+    double best = 180;
+    for (Mesh::Face_index f : m.faces()) {
+        K::Point_3 p[3];
+        int k = 0;
+        for (Mesh::Vertex_index v : CGAL::vertices_around_face(m.halfedge(f), m)) p[k++] = m.point(v);
+        for (int a = 0; a < 3; a++) {
+            K::Vector_3 u = p[(a + 1) % 3] - p[a], w = p[(a + 2) % 3] - p[a];
+            double c = u * w / std::sqrt(u.squared_length() * w.squared_length());
+            best = std::min(best, std::acos(std::max(-1.0, std::min(1.0, c))) * 180 / M_PI);
+        }
+    }
+    return best;
+}
+
+static int finish(const char *path, Mesh &m)
+{
+    if (!write_mesh(path, m)) return 1;
+    std::fprintf(stderr, "dt2-refine: %s: %u faces, min angle %.2f deg\n", path, (unsigned)m.number_of_faces(), min_angle(m));
+    return 0;
+}
+
+static void remesh(Mesh &m, long N)
+{
+    if ((long)m.number_of_faces() > 2 * N) {   // cheap coarsening first: remeshing 75k faces is slow
+        SMS::Count_stop_predicate<Mesh> stop((std::size_t)(3 * N));
+        SMS::edge_collapse(m, stop, CGAL::parameters::get_cost(SMS::Edge_length_cost<Mesh>())
+                                        .get_placement(SMS::Midpoint_placement<Mesh>()));
+        m.collect_garbage();
+    }
+    double L = std::sqrt(4 * PMP::area(m) / (std::sqrt(3.0) * (double)N));
+    PMP::isotropic_remeshing(faces(m), L, m, CGAL::parameters::number_of_iterations(3));
+    m.collect_garbage();
+    // the remesher's edges end up shorter than its target: rescale once to land near N faces
+    L *= std::sqrt((double)m.number_of_faces() / (double)N);
+    PMP::isotropic_remeshing(faces(m), L, m, CGAL::parameters::number_of_iterations(3));
+    m.collect_garbage();
+}
+
 static long num(const char *s, long lo, long hi)
 {
     char *end;
@@ -96,9 +156,16 @@ int main(int argc, char **argv)
         if (N < 0) return usage();
         if (!read_mesh(argv[4], m)) return 1;
         // stop below 3N/2 edges, i.e. N faces on a closed mesh (E = 3F/2)
-        CGAL::Surface_mesh_simplification::Count_stop_predicate<Mesh> stop((std::size_t)(3 * N / 2));
-        CGAL::Surface_mesh_simplification::edge_collapse(m, stop);
-        return write_mesh(argv[5], m) ? 0 : 1;
+        SMS::Count_stop_predicate<Mesh> stop((std::size_t)(3 * N / 2));
+        SMS::edge_collapse(m, stop);
+        return finish(argv[5], m);
+    }
+    if (!std::strcmp(argv[1], "remesh") && !std::strcmp(argv[2], "--faces")) {
+        long N = num(argv[3], 4, 100000000);
+        if (N < 0) return usage();
+        if (!read_mesh(argv[4], m)) return 1;
+        remesh(m, N);
+        return finish(argv[5], m);
     }
     return usage();
 }

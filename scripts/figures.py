@@ -16,6 +16,8 @@ ray to the viewer hits no other face, thinned to about one per --spacing mean ed
 import argparse
 import math
 import os
+import re
+import shlex
 import subprocess
 import sys
 
@@ -25,6 +27,14 @@ import numpy as np
 def die(msg):
     print("figures.py: %s" % msg, file=sys.stderr)
     sys.exit(1)
+
+
+def floats(words):
+    """float array of a list of number strings (map(float) is several times faster than
+    numpy's own conversion of strings)."""
+    if len(words) == 0:
+        return np.zeros(0)
+    return np.array(list(map(float, words)), float)
 
 
 def read_vtk(path):
@@ -46,11 +56,11 @@ def read_vtk(path):
                 i += 2 + int(words[i + 1])
             elif w == "POINTS":
                 nv = int(words[i + 1])
-                out["pts"] = np.array(words[i + 3:i + 3 + 3 * nv], float).reshape(nv, 3)
+                out["pts"] = floats(words[i + 3:i + 3 + 3 * nv]).reshape(nv, 3)
                 i += 3 + 3 * nv
             elif w in ("POLYGONS", "CELLS"):
                 nf, tot = int(words[i + 1]), int(words[i + 2])
-                a = np.array(words[i + 3:i + 3 + tot], int).reshape(nf, 4)
+                a = np.array(list(map(int, words[i + 3:i + 3 + tot])), int).reshape(nf, 4)
                 if (a[:, 0] != 3).any():
                     die("%s: only triangles are supported" % path)
                 out["tris"] = a[:, 1:]
@@ -61,11 +71,11 @@ def read_vtk(path):
             elif w == "SCALARS":
                 name = words[i + 1]
                 i += 4 + (2 if words[i + 4] == "LOOKUP_TABLE" else 0)
-                out[where][name] = np.array(words[i:i + n], float)
+                out[where][name] = floats(words[i:i + n])
                 i += n
             elif w == "VECTORS":
                 name = words[i + 1]
-                out[where][name] = np.array(words[i + 3:i + 3 + 3 * n], float).reshape(n, 3)
+                out[where][name] = floats(words[i + 3:i + 3 + 3 * n]).reshape(n, 3)
                 i += 3 + 3 * n
             else:
                 die("%s: unexpected token '%s'" % (path, w))
@@ -97,23 +107,27 @@ def mean_edge(pts, tris):
     return float(np.linalg.norm(e, axis=1).mean())
 
 
-def visible(pts, tris, q, d, h):
-    """Boolean per point q (k,3): the ray q + t d (t > 0) meets no triangle (Moller-Trumbore)."""
+def visible(pts, tris, q, d, h, chunk=128):
+    """Boolean per point q (k,3): the ray q + t d (t > 0) meets no triangle (Moller-Trumbore,
+    vectorised over chunks of points x all triangles)."""
     a, b, c = pts[tris[:, 0]], pts[tris[:, 1]], pts[tris[:, 2]]
     e1, e2 = b - a, c - a
     p = np.cross(d, e2)
     det = (e1 * p).sum(1)
     ok = np.abs(det) > 1e-14
     inv = np.where(ok, 1.0 / np.where(ok, det, 1.0), 0.0)
+    # per triangle: u = (q - a).p inv, v = ((q - a) x e1).d inv = (q - a).(e1 x d) inv,
+    # t = ((q - a) x e1).e2 inv = (q - a).(e1 x e2) inv: all linear in q
+    e1d, n = np.cross(e1, d), np.cross(e1, e2)
+    pa, e1da, na = (p * a).sum(1), (e1d * a).sum(1), (n * a).sum(1)
     res = np.ones(len(q), bool)
-    for k in range(len(q)):
-        s = q[k] - a
-        u = (s * p).sum(1) * inv
-        qq = np.cross(s, e1)
-        v = (qq @ d) * inv
-        t = (qq * e2).sum(1) * inv
+    for k0 in range(0, len(q), chunk):
+        Q = q[k0:k0 + chunk]
+        u = (Q @ p.T - pa) * inv
+        v = (Q @ e1d.T - e1da) * inv
+        t = (Q @ n.T - na) * inv
         hit = ok & (u >= 0) & (v >= 0) & (u + v <= 1) & (t > 1e-6 * h)
-        res[k] = not hit.any()
+        res[k0:k0 + chunk] = ~hit.any(1)
     return res
 
 
@@ -121,20 +135,61 @@ def thin(q, spacing):
     """Greedy deterministic subset of points at mutual distance >= spacing (index order)."""
     keep = []
     cell = {}
-    for k, x in enumerate(q):
-        key = tuple(np.floor(x / spacing).astype(int))
+    s2 = spacing * spacing
+    keys = np.floor(q / spacing).astype(int).tolist()
+    pts = q.tolist()
+    for k, (x, key) in enumerate(zip(pts, keys)):
         near = False
         for dx in (-1, 0, 1):
             for dy in (-1, 0, 1):
                 for dz in (-1, 0, 1):
                     for j in cell.get((key[0] + dx, key[1] + dy, key[2] + dz), ()):
-                        if np.linalg.norm(q[j] - x) < spacing:
+                        y = pts[j]
+                        if (x[0] - y[0]) ** 2 + (x[1] - y[1]) ** 2 + (x[2] - y[2]) ** 2 < s2:
                             near = True
                             break
         if not near:
             keep.append(k)
-            cell.setdefault(key, []).append(k)
+            cell.setdefault(tuple(key), []).append(k)
     return np.array(keep, int)
+
+
+def fmt_rows(a, fmt, sep=""):
+    """Rows of the 2-d array a formatted with fmt (one row), each followed by sep: one C-level
+    % on the whole array (no per-row Python loop)."""
+    a = np.asarray(a, float)
+    if a.size == 0:
+        return ""
+    return ((fmt + sep) * len(a)) % tuple(a.ravel().tolist())
+
+
+def boundary_loops(tris):
+    """The boundary edges of a triangle mesh chained into closed vertex loops, or None if they
+    do not form simple loops (a vertex on more than one boundary edge pair)."""
+    e = np.concatenate([tris[:, [0, 1]], tris[:, [1, 2]], tris[:, [2, 0]]])
+    key = np.sort(e, axis=1)
+    _, inv, cnt = np.unique(key, axis=0, return_inverse=True, return_counts=True)
+    b = e[cnt[inv.ravel()] == 1]          # oriented boundary edges
+    nxt = {}
+    for u, w in b.tolist():
+        if u in nxt:
+            return None
+        nxt[u] = w
+    loops, seen = [], set()
+    for s0 in nxt:
+        if s0 in seen:
+            continue
+        loop, u = [], s0
+        while u not in seen:
+            seen.add(u)
+            loop.append(u)
+            u = nxt.get(u)
+            if u is None:
+                return None
+        if u != s0:
+            return None
+        loops.append(loop)
+    return loops
 
 
 def closed(tris):
@@ -159,6 +214,8 @@ class Scene:
             self.order = np.arange(len(tris))
             self.shade = np.full(len(tris), 0.97)
             self.sites = np.arange(len(tris)) if spacing <= 0 else thin(self.bary, spacing * self.h)
+            loops = boundary_loops(tris)
+            self.outline = loops[0] if loops is not None and len(loops) == 1 else None
         else:
             self.R = view_matrix(*view)
             d = self.R[2]
@@ -166,35 +223,45 @@ class Scene:
             front = n @ d
             order = np.argsort(depth, kind="stable")
             # closed surface: back faces are always hidden, drop them (smaller SVG)
-            self.order = order[front[order] > 0] if closed(tris) else order
+            is_closed = closed(tris)
+            self.order = order[front[order] > 0] if is_closed else order
             light = np.clip(0.35 + 0.6 * np.abs(n @ (d + 0.4 * self.R[1]) / np.linalg.norm(d + 0.4 * self.R[1])), 0, 1)
             self.shade = 0.55 + 0.4 * light
             cand = np.nonzero(front > 0.05)[0]
-            cand = cand[visible(pts, tris, self.bary[cand] + 1e-4 * self.h * n[cand], d, self.h)]
+            # a ray leaving a closed surface towards the viewer first meets a back face
+            occ = tris[front < 0] if is_closed else tris
+            cand = cand[visible(pts, occ, self.bary[cand] + 1e-4 * self.h * n[cand], d, self.h)]
             sub = thin(self.bary[cand], spacing * self.h) if spacing > 0 else np.arange(len(cand))
             self.sites = cand[sub]
+            self.outline = None
         self.xy = pts @ self.R[:2].T
 
     def write_faces(self, path, values=None):
-        """Polygons back to front: x y value (grey level, or the scalar for a colour scale)."""
+        """Polygons back to front: x y value (grey level, or the scalar for a colour scale).
+        A planar mesh in its one constant grey with a single boundary loop is written as that
+        outline (the same picture, one polygon instead of one per face)."""
         tris = self.v["tris"]
+        if values is None and self.outline is not None:
+            xy = self.xy[self.outline]
+            txt = fmt_rows(np.column_stack([xy, np.full(len(xy), self.shade[0])]), "%.6g %.6g %.6g\n") + "\n"
+        else:
+            val = self.shade if values is None else np.asarray(values, float)
+            o = self.order
+            xy = self.xy[tris[o]]                                   # (k, 3, 2)
+            a = np.concatenate([xy, np.repeat(val[o], 3).reshape(-1, 3, 1)], axis=2).reshape(len(o), 9)
+            txt = fmt_rows(a, "%.6g %.6g %.6g\n" * 3, "\n")
         with open(path, "w") as f:
-            for k in self.order:
-                val = self.shade[k] if values is None else values[k]
-                for c in tris[k]:
-                    f.write("%.6g %.6g %.6g\n" % (self.xy[c, 0], self.xy[c, 1], val))
-                f.write("\n")
+            f.write(txt)
 
     def write_arrows(self, path, vec, scale):
         """x y dx dy |v| at the arrow sites; length = scale * |v| / max|v| * h, centred."""
         mag = np.linalg.norm(vec, axis=1)
         vmax = float(mag.max()) if len(mag) and mag.max() > 0 else 1.0
+        k = self.sites
+        p = self.bary[k] @ self.R[:2].T
+        dv = (vec[k] / vmax * scale * self.h) @ self.R[:2].T
         with open(path, "w") as f:
-            for k in self.sites:
-                s = vec[k] / vmax * scale * self.h
-                p = self.bary[k] @ self.R[:2].T
-                dv = s @ self.R[:2].T
-                f.write("%.6g %.6g %.6g %.6g %.6g\n" % (p[0] - dv[0] / 2, p[1] - dv[1] / 2, dv[0], dv[1], mag[k]))
+            f.write(fmt_rows(np.column_stack([p - dv / 2, dv, mag[k]]), "%.6g %.6g %.6g %.6g %.6g\n"))
         return vmax
 
 
@@ -202,14 +269,71 @@ def gp_str(s):
     return '"%s"' % s.replace("\\", "\\\\").replace('"', '\\"')
 
 
+class Gnuplot:
+    """gnuplot runs in the background (at most FIGURES_JOBS, default 2, at a time) so that the
+    next figure's data are prepared meanwhile; wait() checks them all and renames each
+    output from its temp name."""
+
+    def __init__(self):
+        self.jobs = []
+        self.max = max(1, int(os.environ.get("FIGURES_JOBS", "2")))
+
+    def start(self, script, out):
+        for term in ("png", "svg"):
+            while sum(j[0].poll() is None for j in self.jobs) >= self.max:
+                self.jobs[[j[0].poll() is None for j in self.jobs].index(True)][0].wait()
+            tmp, dst = "%s.tmp.%s" % (out, term), "%s.%s" % (out, term)
+            e = open(tmp + ".err", "w+")
+            pr = subprocess.Popen(["gnuplot", "-e", "term='%s'; out='%s'" % (term, tmp), script],
+                                  stdout=subprocess.DEVNULL, stderr=e)
+            self.jobs.append((pr, script, tmp, dst, e))
+
+    def wait(self):
+        bad = None
+        for pr, script, tmp, dst, e in self.jobs:
+            rc = pr.wait()
+            e.seek(0)
+            err = e.read().strip()
+            e.close()
+            os.remove(tmp + ".err")
+            if rc != 0 or not os.path.exists(tmp):
+                bad = bad or "gnuplot %s failed: %s" % (script, err.splitlines()[-1] if err else "?")
+                if os.path.exists(tmp):
+                    os.remove(tmp)
+            else:
+                if tmp.endswith(".svg"):
+                    svg_compact(tmp)
+                os.replace(tmp, dst)
+        self.jobs = []
+        if bad:
+            die(bad)
+
+
+GNUPLOT = Gnuplot()
+
+
+def svg_compact(path):
+    """Lossless rewrite of gnuplot's verbose SVG attributes (the bulk of a figure's many
+    polygons): fill = 'rgb(247, 247, 247)' -> fill='#f7f7f7', points = '... ' -> points='...'."""
+    with open(path) as f:
+        s = f.read()
+    memo = {}
+
+    def hexrgb(m):
+        k = m.group(0)
+        if k not in memo:
+            memo[k] = "'#%02x%02x%02x'" % tuple(int(x) for x in m.groups())
+        return memo[k]
+    s = re.sub(r"'rgb\( *(\d+), *(\d+), *(\d+)\)'", hexrgb, s)
+    for a, b in (("fill = '", "fill='"), ("points = '", "points='"), ("'  d='", "' d='"), ("  '/>", "'/>"), (" '/>", "'/>")):
+        s = s.replace(a, b)
+    with open(path, "w") as f:
+        f.write(s)
+
+
 def render(script, out, tmp):
-    """Run the script for PNG and SVG (variable 'term')."""
-    for term in ("png", "svg"):
-        r = subprocess.run(["gnuplot", "-e", "term='%s'; out='%s.%s'" % (term, out + ".tmp", term), script],
-                           stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
-        if r.returncode != 0:
-            die("gnuplot %s failed: %s" % (script, r.stderr.strip().splitlines()[-1] if r.stderr.strip() else "?"))
-        os.replace("%s.tmp.%s" % (out, term), "%s.%s" % (out, term))
+    """Queue the script for PNG and SVG (variable 'term'); GNUPLOT.wait() finishes them."""
+    GNUPLOT.start(script, out)
 
 
 def cmd_fields(a, planar):
@@ -244,7 +368,7 @@ def cmd_fields(a, planar):
                 sc.write_faces(stem + ".tri", arr)
                 hi = float(np.max(arr)) if len(arr) else 1.0
                 L.append("set cbrange [0:%.6g]; set cblabel %s" % (hi if hi > 0 else 1.0, gp_str(a.scalar_label)))
-                L.append("set style fill solid 1.0 border lc rgb '#b0b0b0'")
+                L.append("set style fill solid 1.0 @fill_border")
                 L.append("plot %s using 1:2:3 with polygons fc palette z notitle"
                          % gp_str(stem + ".tri"))
             else:
@@ -253,7 +377,7 @@ def cmd_fields(a, planar):
                 sc.write_faces(stem + ".tri")
                 vmax = sc.write_arrows(stem + ".arr", arr, a.scale)
                 L.append("set cbrange [0:%.6g]; set cblabel '|v|'" % vmax)
-                L.append("set style fill solid 1.0 border lc rgb '#a8a8a8'")
+                L.append("set style fill solid 1.0 @fill_border")
                 L.append(("plot %s using 1:2:(rgb($3)) with polygons fc rgb variable notitle, "
                           "%s using 1:2:3:4:5 with vectors head filled size screen 0.006,20 lc palette lw 1.2 notitle")
                          % (gp_str(stem + ".tri"), gp_str(stem + ".arr")))
@@ -267,19 +391,27 @@ def cmd_fields(a, planar):
 def read_curves(path):
     """-> {field: [(pts (k,3), faces (k,))]} from dt2-eigen --curves."""
     out, cur, name = {}, [], None
+
+    def flush():
+        if name is not None and cur:
+            a = floats(" ".join(cur).split())
+            if len(a) % 4:
+                raise ValueError("a curve line without 4 numbers")
+            a = a.reshape(-1, 4)
+            out.setdefault(name, []).append((a[:, :3], a[:, 3].astype(int)))
     try:
         with open(path) as f:
             for line in f:
                 if line.startswith("#"):
+                    flush()
                     name = line.split()[1]
                     cur = []
                 elif not line.strip():
-                    if name is not None and cur:
-                        a = np.array(cur, float)
-                        out.setdefault(name, []).append((a[:, :3], a[:, 3].astype(int)))
+                    flush()
                     cur = []
                 else:
-                    cur.append([float(x) for x in line.split()])
+                    cur.append(line)
+        flush()
     except (OSError, ValueError, IndexError) as e:
         die("%s: %s" % (path, e))
     return out
@@ -296,28 +428,75 @@ def zbuffer(pts, tris, R, box, res):
     L = d + 0.4 * R[1]
     L /= np.linalg.norm(L)
     shade = 0.5 + 0.45 * np.clip(n[front] @ L, 0, 1)
-    w = []
-    k = 7
-    for i in range(k + 1):
-        for j in range(k + 1 - i):
-            w.append((i / k, j / k, 1 - (i + j) / k))
-    w = np.array(w)
-    P = np.einsum("sk,fkc->fsc", w, pts[T])          # (faces, samples, 3)
-    sx = P @ R[0]; sy = P @ R[1]; dz = P @ R[2]
     x0, x1, y0, y1 = box
-    ix = np.clip(((sx - x0) / (x1 - x0) * (res - 1)).round().astype(int), 0, res - 1)
-    iy = np.clip(((sy - y0) / (y1 - y0) * (res - 1)).round().astype(int), 0, res - 1)
-    # each sample covers a 2 x 2 pixel block: no holes between the samples
-    flat = np.concatenate([(np.minimum(iy + oy, res - 1) * res + np.minimum(ix + ox, res - 1)).ravel()
-                           for oy in (0, 1) for ox in (0, 1)])
-    dep = np.tile(dz.ravel(), 4)
-    sh = np.tile(np.repeat(shade, w.shape[0]), 4)
+    px = np.array([(res - 1) / (x1 - x0), (res - 1) / (y1 - y0)])
+    # samples per edge: enough that neighbouring samples are at most ~1.2 pixels apart on
+    # every face (a 2 x 2 splat then leaves no holes), grouped by that count
+    sxy = pts[T] @ R[:2].T * px                      # (faces, 3, 2) in pixels
+    edge = np.max(np.linalg.norm(sxy - np.roll(sxy, 1, axis=1), axis=2), axis=1)
+    kf = np.maximum(2, np.ceil(edge / 1.2)).astype(int)
+    flat, dep, sh = [], [], []
+    for k in np.unique(kf):
+        sel = np.nonzero(kf == k)[0]
+        w = np.array([(i / k, j / k, 1 - (i + j) / k) for i in range(k + 1) for j in range(k + 1 - i)])
+        P = np.einsum("sk,fkc->fsc", w, pts[T[sel]])     # (faces, samples, 3)
+        sx = P @ R[0]; sy = P @ R[1]; dz = P @ R[2]
+        ix = np.clip(((sx - x0) / (x1 - x0) * (res - 1)).round().astype(int), 0, res - 1)
+        iy = np.clip(((sy - y0) / (y1 - y0) * (res - 1)).round().astype(int), 0, res - 1)
+        # each sample covers a 2 x 2 pixel block: no holes between the samples
+        flat += [(np.minimum(iy + oy, res - 1) * res + np.minimum(ix + ox, res - 1)).ravel()
+                 for oy in (0, 1) for ox in (0, 1)]
+        dep += [dz.ravel()] * 4
+        sh += [np.repeat(shade[sel], w.shape[0])] * 4
+    flat, dep, sh = np.concatenate(flat), np.concatenate(dep), np.concatenate(sh)
     order = np.argsort(dep, kind="stable")           # nearest last: it wins the assignment
     zb = np.full(res * res, -np.inf)
     img = np.full(res * res, 1.0)
     zb[flat[order]] = dep[order]
     img[flat[order]] = sh[order]
     return zb, img
+
+
+CURVE_LEVELS = 32
+
+
+def visible_runs(vis):
+    """Index ranges (as aranges) of the maximal runs of True in vis with at least 2 points."""
+    v = np.concatenate([[False], vis, [False]]).astype(int)
+    d = np.diff(v)
+    return [np.arange(s0, e0) for s0, e0 in zip(np.nonzero(d == 1)[0], np.nonzero(d == -1)[0]) if e0 - s0 >= 2]
+
+
+def simplify_polyline(x, y, q, tol):
+    """Indices of the points kept: the ends, every colour change, and a point wherever the
+    chord from the last kept point would pass more than tol from a skipped one (greedy, so
+    the drawn line stays within tol of the traced one)."""
+    n = len(x)
+    keep = [0]
+    x, y, q = x.tolist(), y.tolist(), q.tolist()
+    k0 = 0
+    for k in range(2, n):
+        if q[k - 1] != q[k0] or q[k] != q[k0]:
+            if keep[-1] != k - 1:
+                keep.append(k - 1)
+            k0 = k - 1
+            continue
+        if k - k0 > 64:              # bounds the work per point (and the SVG path pieces)
+            keep.append(k - 1)
+            k0 = k - 1
+            continue
+        dx, dy = x[k] - x[k0], y[k] - y[k0]
+        L = math.hypot(dx, dy)
+        for j in range(k0 + 1, k):
+            ex, ey = x[j] - x[k0], y[j] - y[k0]
+            dist = abs(ex * dy - ey * dx) / L if L > 0 else math.hypot(ex, ey)
+            if dist > tol:
+                keep.append(k - 1)
+                k0 = k - 1
+                break
+    if keep[-1] != n - 1:
+        keep.append(n - 1)
+    return np.array(keep, int)
 
 
 def cmd_curves(a):
@@ -340,13 +519,7 @@ def cmd_curves(a):
     zb, img = zbuffer(pts, tris, R, box, res)
     h = mean_edge(pts, tris)
     imgf = base + ".img"
-    with open(imgf, "w") as f:
-        for iy in range(res):
-            for ix in range(res):
-                g = int(255 * img[iy * res + ix])
-                f.write("%.5g %.5g %d\n" % (box[0] + ix * (box[1] - box[0]) / (res - 1),
-                                             box[2] + iy * (box[3] - box[2]) / (res - 1), g))
-            f.write("\n")
+    (255 * img).astype(np.uint8).tofile(imgf)       # rows of x, y upwards: gnuplot's array order
     ratio = (box[3] - box[2]) / (box[1] - box[0])
     L = ["load 'plots/figures_style.gp'",
          "eval set_term(%d, %d)" % (a.panel * len(fields), int(a.panel * ratio) + 40),
@@ -360,24 +533,29 @@ def cmd_curves(a):
         # colour scale to the 98th percentile: a few spikes on poor triangles would wash it out
         vmax = float(np.percentile(mag, 98)) if mag.max() > 0 else 1.0
         cf = "%s_c%d.dat" % (base, c)
+        # tolerance of the polyline simplification: a tenth of a pixel of the depth buffer
+        tol = 0.1 * (box[1] - box[0]) / (res - 1)
+        out = []
+        for P, F in cv[fld]:
+            sx, sy, dz = P @ R[0], P @ R[1], P @ R[2]
+            ix = np.clip(((sx - box[0]) / (box[1] - box[0]) * (res - 1)).round().astype(int), 0, res - 1)
+            iy = np.clip(((sy - box[2]) / (box[3] - box[2]) * (res - 1)).round().astype(int), 0, res - 1)
+            vis = dz >= zb[iy * res + ix] - 0.75 * h
+            # colour in CURVE_LEVELS steps of the scale: gnuplot then joins equal-coloured
+            # segments into one SVG path (above vmax the colour is the top one anyway)
+            q = np.minimum(np.round(mag[F] / vmax * CURVE_LEVELS), CURVE_LEVELS) * (vmax / CURVE_LEVELS)
+            for run in visible_runs(vis):
+                keep = simplify_polyline(sx[run], sy[run], q[run], tol)
+                out.append(fmt_rows(np.column_stack([sx[run][keep], sy[run][keep], q[run][keep]]), "%.5g %.5g %.4g\n") + "\n")
         with open(cf, "w") as f:
-            for P, F in cv[fld]:
-                sx, sy, dz = P @ R[0], P @ R[1], P @ R[2]
-                ix = np.clip(((sx - box[0]) / (box[1] - box[0]) * (res - 1)).round().astype(int), 0, res - 1)
-                iy = np.clip(((sy - box[2]) / (box[3] - box[2]) * (res - 1)).round().astype(int), 0, res - 1)
-                vis = dz >= zb[iy * res + ix] - 0.75 * h
-                prev = False
-                for k in range(len(P)):
-                    if vis[k]:
-                        f.write("%.5g %.5g %.4g\n" % (sx[k], sy[k], mag[F[k]]))
-                    elif prev:
-                        f.write("\n")
-                    prev = vis[k]
-                f.write("\n")
+            f.write("".join(out))
         L.append("set title %s" % gp_str(titles[c]))
         L.append("set cbrange [0:%.6g]; set cblabel '|v|'" % vmax)
-        L.append("plot %s using 1:2:3:3:3 with rgbimage notitle, "
-                 "%s using 1:2:3 with lines lc palette lw 0.9 notitle" % (gp_str(imgf), gp_str(cf)))
+        L.append("plot %s binary array=(%d,%d) dx=%.9g dy=%.9g origin=(%.9g,%.9g) format='%%uchar' "
+                 "using 1:1:1 with rgbimage notitle, "
+                 "%s using 1:2:3 with lines lc palette lw 0.9 notitle"
+                 % (gp_str(imgf), res, res, (box[1] - box[0]) / (res - 1), (box[3] - box[2]) / (res - 1),
+                    box[0], box[2], gp_str(cf)))
     L.append("unset multiplot")
     script = base + ".gp"
     with open(script, "w") as f:
@@ -486,9 +664,26 @@ def selfconv_section(tables):
                   "alpha and %s for the eigenvalue." % (name, last["rate_omega"], last["rate_alpha"], last["rate_lambda"]), ""]
     return L
 
-def main(argv=None):
-    ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+def cmd_batch(a):
+    """One figures.py command per line of a.jobs (shell words; '#' lines skipped) in this
+    process: numpy is imported once and gnuplot runs overlap with the next figure's data."""
+    try:
+        with open(a.jobs) as f:
+            lines = [l for l in f if l.strip() and not l.lstrip().startswith("#")]
+    except OSError as e:
+        die("%s: %s" % (a.jobs, e.strerror))
+    for k, line in enumerate(lines):
+        argv = shlex.split(line)
+        if not argv or argv[0] == "batch":
+            die("%s:%d: not a figures.py command" % (a.jobs, k + 1))
+        run(argv)
+    return 0
+
+
+def run(argv):
+    ap = argparse.ArgumentParser(prog="figures.py", description=__doc__.split("\n")[0])
     sub = ap.add_subparsers(dest="cmd", required=True)
+    sub.add_parser("batch").add_argument("jobs")
     for name in ("planar", "surface"):
         p = sub.add_parser(name)
         p.add_argument("--vtk", action="append", required=True)
@@ -520,6 +715,8 @@ def main(argv=None):
     p.add_argument("--rows", required=True)
     p.add_argument("--out", required=True)
     a = ap.parse_args(argv)
+    if a.cmd == "batch":
+        return cmd_batch(a)
     if a.cmd == "section":
         return cmd_section(a)
     if a.cmd == "curves":
@@ -527,6 +724,12 @@ def main(argv=None):
         return 0
     cmd_fields(a, a.cmd == "planar")
     return 0
+
+
+def main(argv=None):
+    rc = run(argv)
+    GNUPLOT.wait()
+    return rc
 
 
 if __name__ == "__main__":

@@ -8,12 +8,16 @@
 # Fig. 2  harness run --vtk on an irregular and a uniform sphere mesh (meshgen, ~650 vertices)
 # Fig. 5  dt2-apps bracket --vtk on the torus (param-mesh, 48 x 19)
 # Fig. 3  dt2-eigen (smoothest eigenfields alpha, beta of the Hodge Laplacian, omega = nabla_beta
-#         alpha, integral curves) on the bunny (libcgal-demo's bunny00.off, simplified by dt2-refine
-#         to 6000 faces; --full: the 37.7k-vertex original too) and a twisted torus (param-mesh
-#         --twist 1); --full adds knot1 (genus 1) and elephant (genus 3).
+#         alpha, integral curves) on the bunny (libcgal-demo's bunny00.off, isotropically remeshed
+#         by dt2-refine remesh to about 3000 faces; --full: 6000 faces and the 37.7k-vertex
+#         original too) and a twisted torus (param-mesh --twist 1, 64 x 22; --full 96 x 32);
+#         --full adds knot1 (genus 1) and elephant (genus 3).
 # Self-convergence: Fig. 3's fields under Loop subdivision (dt2-refine loop; 2 levels, --full 3) of
-#         eight.off (genus 2, harmonic alpha, beta) and of the bunny simplified to 1000 faces
-#         (genus 0), scripts/selfconv.py -> results/figures/selfconv_{eight,bunny}.tsv.
+#         eight.off (genus 2, harmonic alpha, beta) and of the bunny remeshed to 500 faces
+#         (--full 1000; genus 0), scripts/selfconv.py -> results/figures/selfconv_{eight,bunny}.tsv.
+# Derived meshes are cached in meshes/figures/ (emptied when the recipe in this script changes).
+# The runs of dt2-eigen / selfconv.py and of gnuplot go FIGURES_JOBS (default 2) at a time.
+# Step times (wall and CPU seconds): results/timings/figures.tsv.
 # Real meshes are extracted at run time into meshes/real/ by scripts/realmeshes.sh (never committed).
 # Each: VTK files in results/figures/vtk/ (gitignored; open them in ParaView), one numbers row
 # per run in results/figures/figures.tsv (errors only: byte-stable), the pictures
@@ -29,7 +33,7 @@ while [ $# -gt 0 ]; do
         --full) FULL=1 ;;
         --no-build) NO_BUILD=1 ;;
         --vtk-only) VTK_ONLY=1 ;;
-        -h|--help) sed -n '2,24p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
+        -h|--help) sed -n '2,27p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
         *) echo "figures.sh: unknown argument '$1' (see --help)" >&2; exit 2 ;;
     esac
     shift
@@ -48,9 +52,30 @@ if [ "$NO_BUILD" = 0 ]; then
 fi
 for x in harness dt2-apps param-mesh meshgen dt2-eigen dt2-refine; do [ -x "$B/$x" ] || die "missing $B/$x (make all)"; done
 rm -rf "$T"
-mkdir -p "$M" "$R" "$V" "$P" "$T"
+mkdir -p "$M" "$R" "$V" "$P" "$T" results/timings
+JOBS=${FIGURES_JOBS:-2}
+export FIGURES_JOBS=$JOBS
+# step timings (wall seconds) -> results/timings/figures.tsv (not committed)
+TIMES=$T/times.tsv
+printf 'step\twall_s\tcpu_s\n' > "$TIMES"
+now() { date +%s.%N; }
+cpu() {  # user + system seconds of this shell's finished children (the builtin times, run in
+          # this shell: a subshell would not see them)
+    times > "$T/times.now"
+    awk 'NR == 2 { s = 0; for (i = 1; i <= 2; i++) { split($i, a, /[ms]/); s += 60 * a[1] + a[2] } printf "%.2f", s }' "$T/times.now"
+}
+t0=$(now); cpu > "$T/cpu.now"; c0=$(cat "$T/cpu.now")
+lap() {  # step name: wall and CPU time since the previous lap (CPU: the machine may be shared)
+    local t1 c1; t1=$(now); cpu > "$T/cpu.now"; c1=$(cat "$T/cpu.now")
+    awk -v s="$1" -v a="$t0" -v b="$t1" -v c="$c0" -v d="$c1" 'BEGIN { printf "%s\t%.2f\t%.2f\n", s, b - a, d - c }' >> "$TIMES"
+    t0=$t1 c0=$c1
+}
 
 # ---- meshes ---------------------------------------------------------------
+# meshes/figures/ caches every derived mesh; RECIPE names how they are made, and a different
+# recipe (this script changed them) empties the cache rather than mixing old and new meshes.
+RECIPE="2: bunny remesh 3000 / 6000, 500 / 1000 from them; sphere irregular h0 0.4 + regular h0 0.3 level 1; twisted torus 64x22 / 96x32; torus 48x19"
+[ "$(cat "$M/recipe" 2>/dev/null)" = "$RECIPE" ] || { rm -rf "$M"; mkdir -p "$M" && printf '%s\n' "$RECIPE" > "$M/recipe"; } || die "$M"
 for n in 173 609; do
     f=meshes/fig1/v$n.off
     if [ ! -s "$f" ]; then
@@ -67,15 +92,26 @@ if [ ! -s "$M/sphere_uniform.off" ]; then
 fi
 REAL=meshes/real
 ./scripts/realmeshes.sh "$REAL" bunny00 eight $([ "$FULL" = 1 ] && echo knot1 elephant) || die "real meshes"
-[ -s "$M/bunny6k.off" ] || "$B/dt2-refine" simplify --faces 6000 "$REAL/bunny00.off" "$M/bunny6k.off" || die "dt2-refine simplify"
-[ -s "$M/twisted_torus.off" ] || "$B/param-mesh" torus --nu 96 --nv 32 --R 1 --r 0.35 --twist 1 -o "$M/twisted_torus.off" || die "param-mesh twisted torus"
+lap "meshes: extract real meshes, meshgen"
+# Sizes: the default run uses the smaller meshes (it has a time budget), --full the larger
+# ones (as in the committed tables).  Fig. 3's bunny: BF faces; the self-convergence bunny: SF
+# faces remeshed from it (cheap); the twisted torus: TU x TV.
+if [ "$FULL" = 1 ]; then BF=6000 BN=bunny6k SF=1000 SN=bunny1k TU=96 TV=32 TN=twisted_torus
+else BF=3000 BN=bunny3k SF=500 SN=bunny500 TU=64 TV=22 TN=twisted_torus64; fi
+# The bunny: isotropic remeshing (dt2-refine remesh), not Lindstrom-Turk's collapse (simplify),
+# whose 6000-face bunny had 0.8-degree slivers.
+[ -s "$M/$BN.off" ] || "$B/dt2-refine" remesh --faces "$BF" "$REAL/bunny00.off" "$M/$BN.off" 2>> "$T/refine.log" || die "dt2-refine remesh"
+[ -s "$M/$SN.off" ] || "$B/dt2-refine" remesh --faces "$SF" "$M/$BN.off" "$M/$SN.off" 2>> "$T/refine.log" || die "dt2-refine remesh"
+lap "meshes: dt2-refine remesh (bunny)"
+[ -s "$M/$TN.off" ] || "$B/param-mesh" torus --nu "$TU" --nv "$TV" --R 1 --r 0.35 --twist 1 -o "$M/$TN.off" || die "param-mesh twisted torus"
 NLOOP=2; [ "$FULL" = 1 ] && NLOOP=3
-[ -s "$M/bunny1k.off" ] || "$B/dt2-refine" simplify --faces 1000 "$REAL/bunny00.off" "$M/bunny1k.off" || die "dt2-refine simplify"
-cp "$REAL/eight.off" "$M/eight_loop0.off" && cp "$M/bunny1k.off" "$M/bunny_loop0.off" || die "cp"
 for sc in eight bunny; do
+    src=$REAL/eight.off; [ "$sc" = bunny ] && src=$M/$SN.off
+    cmp -s "$src" "$M/${sc}_loop0.off" || { cp "$src" "$M/${sc}_loop0.off" && rm -f "$M/${sc}"_loop[1-9].off; } || die "cp"
     [ -s "$M/${sc}_loop$NLOOP.off" ] || "$B/dt2-refine" loop --levels "$NLOOP" "$M/${sc}_loop0.off" "$M/${sc}_loop" || die "dt2-refine loop"
 done
 [ -s "$M/torus48.off" ] || "$B/param-mesh" torus --nu 48 --nv 19 --R 1 --r 0.4 -o "$M/torus48.off" || die "param-mesh torus"
+lap "meshes: dt2-refine loop, param-mesh"
 
 # ---- runs: VTK files and numbers ------------------------------------------
 rows=$T/rows.tsv
@@ -96,44 +132,78 @@ out=$("$B/dt2-apps" bracket --mesh "$M/torus48.off" --vtk "$V/bracket_torus48.vt
 printf '%s\n' "$out" | awk -F'\t' 'NR == 1 { for (i = 1; i <= NF; i++) c[$i] = i; next }
     { print "fig5\t" $c["mesh"] "\t" $c["nv"] "\t" $c["variant"] "\t" $c["rel_err_M"] "\t" $c["rel_err_vec"] }' >> "$rows"
 mv "$rows" "$R/figures.tsv"
-# Fig. 3: eigenfields, omega and integral curves
-F3="$M/bunny6k.off $M/twisted_torus.off"
+lap "runs: harness --vtk, dt2-apps bracket (Figs. 1, 2, 5)"
+# Fig. 3 (dt2-eigen: eigenfields, omega, integral curves) and the self-convergence study
+# (selfconv.py: dt2-eigen on every Loop level) are independent: up to JOBS at a time.
+F3="$M/$BN.off $M/$TN.off"
 [ "$FULL" = 1 ] && F3="$F3 $REAL/bunny00.off $REAL/knot1.off $REAL/elephant.off"
-f3=$T/fig3.tsv hdr=--header
-: > "$f3"
-for f in $F3; do
-    n=$(basename "$f" .off)
-    "$B/dt2-eigen" --mesh "$f" --nev 8 --seeds 160 --vtk "$V/fig3_$n.vtk" --curves "$T/fig3_$n.curves" $([ -n "$hdr" ] || echo --no-header) \
-        >> "$f3" 2> "$T/fig3_$n.log" || { cat "$T/fig3_$n.log" >&2; die "dt2-eigen on $f failed"; }
-    hdr=""
-done
-mv "$f3" "$R/fig3.tsv"
-# self-convergence under Loop subdivision
-rm -f "$R/selfconv.tsv"
+pids="" names=""
+spawn() {  # name command...: in the background, at most JOBS running; log in $T/name.log
+    local n=$1; shift
+    while [ "$(jobs -pr | wc -l)" -ge "$JOBS" ]; do wait -n 2>/dev/null || sleep 0.05; done
+    "$@" > "$T/$n.out" 2> "$T/$n.log" &
+    pids="$pids $!" names="$names $n"
+}
+reap() {  # wait for every spawned job; die naming the first that failed
+    local p n bad=""
+    set -- $names
+    for p in $pids; do
+        n=$1; shift
+        wait "$p" || { [ -n "$bad" ] || bad=$n; }
+    done
+    pids="" names=""
+    [ -z "$bad" ] || { cat "$T/$bad.log" >&2; die "$bad failed"; }
+}
 for sc in eight bunny; do
     lv=""
     for l in $(seq 0 "$NLOOP"); do lv="$lv $M/${sc}_loop$l.off"; done
     # shellcheck disable=SC2086
-    "$PY" scripts/selfconv.py --levels $lv --eigen "$B/dt2-eigen" --nev 8 --tmp "$T/selfconv_$sc" --out "$R/selfconv_$sc.tsv" ||
-        die "self-convergence ($sc) failed"
+    spawn "selfconv_$sc" "$PY" scripts/selfconv.py --levels $lv --eigen "$B/dt2-eigen" --nev 8 --tmp "$T/selfconv_$sc" --out "$R/selfconv_$sc.tsv"
 done
-[ "$VTK_ONLY" = 1 ] && exit 0
-
-# ---- pictures -------------------------------------------------------------
-"$PY" scripts/figures.py planar --vtk "$V/fig1-pink_v173.vtk" --vtk "$V/fig1-pink_v609.vtk" \
-    --fields alpha,beta,omega_full,omega_analytic,%err_full --titles "α;β = dx;ω_h = ∇_β α;ω exact;|ω_h - ω| / max|ω|" \
-    --row-titles "|V| = 173;|V| = 609" --spacing 1.0 --out "$P/fig1" --tmp "$T" || die "Fig. 1 failed"
-"$PY" scripts/figures.py surface --vtk "$V/fig2-sphere_sphere_irregular.vtk" --vtk "$V/fig2-sphere_sphere_uniform.vtk" \
-    --fields alpha,beta,omega_full,omega_analytic,%err_full --titles "α = sin θ dθ;β = sin θ dφ;ω_h;ω exact;|ω_h - ω| / max|ω|" \
-    --row-titles "irregular;uniform" --spacing 1.6 --out "$P/fig2" --tmp "$T" || die "Fig. 2 failed"
-"$PY" scripts/figures.py surface --vtk "$V/bracket_torus48.vtk" --fields alpha,z_beta,bracket,bracket_exact \
-    --titles "α = (∂_u)^♭;z β, z = 1 + sin(u)/2;[α, z β]_h;[α, z β] exact" --view=-60,40 --spacing 1.5 --aspect 0.7 \
-    --out "$P/fig5" --tmp "$T" || die "Fig. 5 failed"
+hdr=""
 for f in $F3; do
     n=$(basename "$f" .off)
-    view=-60,25; [ "$n" = twisted_torus ] && view=-60,50
-    up=z; case $n in bunny*) view=0,15; up=y ;; elephant) view=30,15; up=y ;; esac
-    "$PY" scripts/figures.py curves --vtk "$V/fig3_$n.vtk" --curves "$T/fig3_$n.curves" --fields alpha,beta,omega \
-        --titles "α (smoothest);β (next);ω = ∇_β α" --view="$view" --up "$up" --out "$P/fig3_$n" --tmp "$T" || die "Fig. 3 ($n) failed"
+    # shellcheck disable=SC2046
+    spawn "fig3_$n" "$B/dt2-eigen" --mesh "$f" --nev 8 --seeds 160 --vtk "$V/fig3_$n.vtk" --curves "$T/fig3_$n.curves" $([ -z "$hdr" ] || echo --no-header)
+    hdr=no
 done
-"$PY" scripts/figures.py section --rows "$R/figures.tsv" --fig3 "$R/fig3.tsv" --selfconv "$R/selfconv_eight.tsv" --selfconv "$R/selfconv_bunny.tsv" --out "$R/section.md" || die "section failed"
+reap
+rm -f "$R/selfconv.tsv"
+f3=$T/fig3.tsv
+: > "$f3"
+for f in $F3; do cat "$T/fig3_$(basename "$f" .off).out" >> "$f3"; done
+mv "$f3" "$R/fig3.tsv"
+lap "runs: dt2-eigen (Fig. 3) + selfconv.py (Loop levels)"
+[ "$VTK_ONLY" = 1 ] && { mv "$TIMES" results/timings/figures.tsv; exit 0; }
+
+# ---- pictures -------------------------------------------------------------
+# One figures.py process for every picture (numpy imported once; gnuplot runs overlap with
+# the next figure's data, FIGURES_JOBS at a time).
+jobsf=$T/pictures.jobs
+{
+    printf '%s\n' "planar --vtk $V/fig1-pink_v173.vtk --vtk $V/fig1-pink_v609.vtk \
+--fields alpha,beta,omega_full,omega_analytic,%err_full --titles 'α;β = dx;ω_h = ∇_β α;ω exact;|ω_h - ω| / max|ω|' \
+--row-titles '|V| = 173;|V| = 609' --spacing 1.0 --out $P/fig1 --tmp $T"
+    printf '%s\n' "surface --vtk $V/fig2-sphere_sphere_irregular.vtk --vtk $V/fig2-sphere_sphere_uniform.vtk \
+--fields alpha,beta,omega_full,omega_analytic,%err_full --titles 'α = sin θ dθ;β = sin θ dφ;ω_h;ω exact;|ω_h - ω| / max|ω|' \
+--row-titles 'irregular;uniform' --spacing 1.6 --out $P/fig2 --tmp $T"
+    printf '%s\n' "surface --vtk $V/bracket_torus48.vtk --fields alpha,z_beta,bracket,bracket_exact \
+--titles 'α = (∂_u)^♭;z β, z = 1 + sin(u)/2;[α, z β]_h;[α, z β] exact' --view=-60,40 --spacing 1.5 --aspect 0.7 \
+--out $P/fig5 --tmp $T"
+    for f in $F3; do
+        n=$(basename "$f" .off)
+        view=-60,25; case $n in twisted_torus*) view=-60,50 ;; esac
+        up=z; case $n in bunny*) view=0,15; up=y ;; elephant) view=30,15; up=y ;; esac
+        printf '%s\n' "curves --vtk $V/fig3_$n.vtk --curves $T/fig3_$n.curves --fields alpha,beta,omega \
+--titles 'α (smoothest);β (next);ω = ∇_β α' --view=$view --up $up --out $P/fig3_$n --tmp $T"
+    done
+    echo "section --rows $R/figures.tsv --fig3 $R/fig3.tsv --selfconv $R/selfconv_eight.tsv --selfconv $R/selfconv_bunny.tsv --out $R/section.md"
+} > "$jobsf"
+"$PY" scripts/figures.py batch "$jobsf" || die "pictures failed (jobs: $jobsf)"
+for f in "$P"/fig3_*.png "$P"/fig3_*.svg; do   # Fig. 3 pictures of meshes not in this run
+    [ -e "$f" ] || continue
+    n=${f##*/fig3_} n=${n%.*}
+    case " $F3 " in *"/$n.off "*) ;; *) rm -f "$f" ;; esac
+done
+lap "pictures: figures.py + gnuplot (PNG + SVG), section"
+mv "$TIMES" results/timings/figures.tsv
