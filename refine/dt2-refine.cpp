@@ -17,6 +17,11 @@
 //                                                   IN's area.  Lindstrom-Turk's volume-preserving
 //                                                   collapse (simplify) leaves slivers (angles below
 //                                                   1 degree on the bunny); this does not.
+//   dt2-refine triangulate IN.off OUT.off           split every polygon into triangles (CGAL
+//                                                   Polygon_mesh_processing::triangulate_faces), for
+//                                                   meshes with quads such as libcgal-demo's
+//                                                   double-torus-example.off, which dt2's strict
+//                                                   reader refuses.
 // simplify and remesh print "dt2-refine: OUT: F faces, min angle A deg" on stderr.
 // Input: a closed or open triangle mesh (OFF).  Output written to FILE.tmp and renamed.
 // Bad usage: exit 2; unreadable / non-triangle / invalid mesh or a failed write: one line, exit 1.
@@ -30,6 +35,7 @@
 #include <CGAL/Surface_mesh_simplification/Policies/Edge_collapse/Midpoint_placement.h>
 #include <CGAL/Polygon_mesh_processing/remesh.h>
 #include <CGAL/Polygon_mesh_processing/measure.h>
+#include <CGAL/Polygon_mesh_processing/triangulate_faces.h>
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -49,11 +55,12 @@ static int usage()
 {
     std::fprintf(stderr, "usage: dt2-refine loop --levels L IN.off OUTPREFIX\n"
                          "       dt2-refine simplify --faces N IN.off OUT.off\n"
-                         "       dt2-refine remesh --faces N IN.off OUT.off\n");
+                         "       dt2-refine remesh --faces N IN.off OUT.off\n"
+                         "       dt2-refine triangulate IN.off OUT.off\n");
     return 2;
 }
 
-static bool read_mesh(const char *path, Mesh &m)
+static bool read_mesh(const char *path, Mesh &m, bool polygons = false)
 {
     std::ifstream in(path);
     if (!in) { std::fprintf(stderr, "dt2-refine: %s: cannot open\n", path); return false; }
@@ -62,7 +69,7 @@ static bool read_mesh(const char *path, Mesh &m)
         return false;
     }
     for (Mesh::Face_index f : m.faces())
-        if (m.degree(f) != 3) { std::fprintf(stderr, "dt2-refine: %s: non-triangular face %u\n", path, (unsigned)f); return false; }
+        if (!polygons && m.degree(f) != 3) { std::fprintf(stderr, "dt2-refine: %s: non-triangular face %u\n", path, (unsigned)f); return false; }
     if (!CGAL::is_valid_polygon_mesh(m)) { std::fprintf(stderr, "dt2-refine: %s: invalid polygon mesh\n", path); return false; }
     return true;
 }
@@ -139,8 +146,13 @@ static long num(const char *s, long lo, long hi)
 
 int main(int argc, char **argv)
 {
-    if (argc != 6) return usage();
     Mesh m;
+    if (argc == 4 && !std::strcmp(argv[1], "triangulate")) {
+        if (!read_mesh(argv[2], m, true)) return 1;
+        if (!PMP::triangulate_faces(m)) { std::fprintf(stderr, "dt2-refine: %s: a face could not be triangulated\n", argv[2]); return 1; }
+        return finish(argv[3], m);
+    }
+    if (argc != 6) return usage();
     if (!std::strcmp(argv[1], "loop") && !std::strcmp(argv[2], "--levels")) {
         long L = num(argv[3], 1, 8);
         if (L < 0) return usage();

@@ -11,7 +11,8 @@
 #         alpha, integral curves) on the bunny (libcgal-demo's bunny00.off, isotropically remeshed
 #         by dt2-refine remesh to about 3000 faces; --full: 6000 faces and the 37.7k-vertex
 #         original too) and a twisted torus (param-mesh --twist 1, 64 x 22; --full 96 x 32);
-#         --full adds knot1 (genus 1) and elephant (genus 3).
+#         --full adds knot1 (genus 1), elephant (genus 3) and libcgal-demo's double torus
+#         (genus 2; dt2-refine triangulate, then remesh to about 2000 faces).
 # Self-convergence: Fig. 3's fields under Loop subdivision (dt2-refine loop; 2 levels, --full 3) of
 #         eight.off (genus 2, harmonic alpha, beta) and of the bunny remeshed to 500 faces
 #         (--full 1000; genus 0), scripts/selfconv.py -> results/figures/selfconv_{eight,bunny}.tsv.
@@ -74,7 +75,7 @@ lap() {  # step name: wall and CPU time since the previous lap (CPU: the machine
 # ---- meshes ---------------------------------------------------------------
 # meshes/figures/ caches every derived mesh; RECIPE names how they are made, and a different
 # recipe (this script changed them) empties the cache rather than mixing old and new meshes.
-RECIPE="2: bunny remesh 3000 / 6000, 500 / 1000 from them; sphere irregular h0 0.4 + regular h0 0.3 level 1; twisted torus 64x22 / 96x32; torus 48x19"
+RECIPE="3: double torus triangulate + remesh 2000; bunny remesh 3000 / 6000, 500 / 1000 from them; sphere irregular h0 0.4 + regular h0 0.3 level 1; twisted torus 64x22 / 96x32; torus 48x19"
 [ "$(cat "$M/recipe" 2>/dev/null)" = "$RECIPE" ] || { rm -rf "$M"; mkdir -p "$M" && printf '%s\n' "$RECIPE" > "$M/recipe"; } || die "$M"
 for n in 173 609; do
     f=meshes/fig1/v$n.off
@@ -91,7 +92,7 @@ if [ ! -s "$M/sphere_uniform.off" ]; then
     cp "$M/sph-irr/level1.off" "$M/sphere_irregular.off" && cp "$M/sph-reg/level1.off" "$M/sphere_uniform.off" || die "cp"
 fi
 REAL=meshes/real
-./scripts/realmeshes.sh "$REAL" bunny00 eight $([ "$FULL" = 1 ] && echo knot1 elephant) || die "real meshes"
+./scripts/realmeshes.sh "$REAL" bunny00 eight $([ "$FULL" = 1 ] && echo knot1 elephant double-torus-example) || die "real meshes"
 lap "meshes: extract real meshes, meshgen"
 # Sizes: the default run uses the smaller meshes (it has a time budget), --full the larger
 # ones (as in the committed tables).  Fig. 3's bunny: BF faces; the self-convergence bunny: SF
@@ -102,6 +103,13 @@ else BF=3000 BN=bunny3k SF=500 SN=bunny500 TU=64 TV=22 TN=twisted_torus64; fi
 # whose 6000-face bunny had 0.8-degree slivers.
 [ -s "$M/$BN.off" ] || "$B/dt2-refine" remesh --faces "$BF" "$REAL/bunny00.off" "$M/$BN.off" 2>> "$T/refine.log" || die "dt2-refine remesh"
 [ -s "$M/$SN.off" ] || "$B/dt2-refine" remesh --faces "$SF" "$M/$BN.off" "$M/$SN.off" 2>> "$T/refine.log" || die "dt2-refine remesh"
+# --full: a real double torus (genus 2).  libcgal-demo's has quads and pentagons, which dt2's
+# reader refuses: dt2-refine triangulate, then remesh (the split quads have 0.8-degree angles).
+if [ "$FULL" = 1 ] && [ ! -s "$M/double_torus.off" ]; then
+    "$B/dt2-refine" triangulate "$REAL/double-torus-example.off" "$M/double_torus_tri.off" 2>> "$T/refine.log" &&
+        "$B/dt2-refine" remesh --faces 2000 "$M/double_torus_tri.off" "$M/double_torus.off" 2>> "$T/refine.log" ||
+        die "dt2-refine triangulate / remesh (double torus): $(tail -1 "$T/refine.log")"
+fi
 lap "meshes: dt2-refine remesh (bunny)"
 [ -s "$M/$TN.off" ] || "$B/param-mesh" torus --nu "$TU" --nv "$TV" --R 1 --r 0.35 --twist 1 -o "$M/$TN.off" || die "param-mesh twisted torus"
 NLOOP=2; [ "$FULL" = 1 ] && NLOOP=3
@@ -114,30 +122,13 @@ done
 lap "meshes: dt2-refine loop, param-mesh"
 
 # ---- runs: VTK files and numbers ------------------------------------------
-rows=$T/rows.tsv
-printf 'figure\tmesh\tnv\tvariant\terr_mass\terr_l2\n' > "$rows"
-harness_vtk() {  # figure case mesh
-    local out
-    out=$("$B/harness" run --case "$2" --mesh "$3" --variant full --header --vtk "$V") || die "harness on $3 failed"
-    # columns by name (the harness's table may gain columns)
-    printf '%s\n' "$out" | awk -F'\t' -v fig="$1" -v mesh="${3##*/}" '
-        NR == 1 { for (i = 1; i <= NF; i++) c[$i] = i; next }
-        { print fig "\t" mesh "\t" $c["nv"] "\t" $c["variant"] "\t" $c["err_mass"] "\t" $c["err_l2"] }' >> "$rows"
-}
-harness_vtk fig1 cases/fig1-pink.ini meshes/fig1/v173.off
-harness_vtk fig1 cases/fig1-pink.ini meshes/fig1/v609.off
-harness_vtk fig2 cases/fig2-sphere.ini "$M/sphere_irregular.off"
-harness_vtk fig2 cases/fig2-sphere.ini "$M/sphere_uniform.off"
-out=$("$B/dt2-apps" bracket --mesh "$M/torus48.off" --vtk "$V/bracket_torus48.vtk") || die "dt2-apps bracket failed"
-printf '%s\n' "$out" | awk -F'\t' 'NR == 1 { for (i = 1; i <= NF; i++) c[$i] = i; next }
-    { print "fig5\t" $c["mesh"] "\t" $c["nv"] "\t" $c["variant"] "\t" $c["rel_err_M"] "\t" $c["rel_err_vec"] }' >> "$rows"
-mv "$rows" "$R/figures.tsv"
-lap "runs: harness --vtk, dt2-apps bracket (Figs. 1, 2, 5)"
 # Fig. 3 (dt2-eigen: eigenfields, omega, integral curves) and the self-convergence study
-# (selfconv.py: dt2-eigen on every Loop level) are independent: up to JOBS at a time.
+# (selfconv.py: dt2-eigen on every Loop level) are independent: up to JOBS at a time in the
+# background, started first (the longest jobs), while the harness runs of Figs. 1, 2, 5 go on.
 F3="$M/$BN.off $M/$TN.off"
-[ "$FULL" = 1 ] && F3="$F3 $REAL/bunny00.off $REAL/knot1.off $REAL/elephant.off"
+[ "$FULL" = 1 ] && F3="$F3 $REAL/bunny00.off $REAL/knot1.off $REAL/elephant.off $M/double_torus.off"
 pids="" names=""
+trap '[ -z "$pids" ] || kill $pids 2>/dev/null' EXIT   # a failure here stops the spawned jobs
 spawn() {  # name command...: in the background, at most JOBS running; log in $T/name.log
     local n=$1; shift
     while [ "$(jobs -pr | wc -l)" -ge "$JOBS" ]; do wait -n 2>/dev/null || sleep 0.05; done
@@ -167,13 +158,31 @@ for f in $F3; do
     spawn "fig3_$n" "$B/dt2-eigen" --mesh "$f" --nev 8 --seeds 160 --vtk "$V/fig3_$n.vtk" --curves "$T/fig3_$n.curves" $([ -z "$hdr" ] || echo --no-header)
     hdr=no
 done
+rows=$T/rows.tsv
+printf 'figure\tmesh\tnv\tvariant\terr_mass\terr_l2\n' > "$rows"
+harness_vtk() {  # figure case mesh
+    local out
+    out=$("$B/harness" run --case "$2" --mesh "$3" --variant full --header --vtk "$V") || die "harness on $3 failed"
+    # columns by name (the harness's table may gain columns)
+    printf '%s\n' "$out" | awk -F'\t' -v fig="$1" -v mesh="${3##*/}" '
+        NR == 1 { for (i = 1; i <= NF; i++) c[$i] = i; next }
+        { print fig "\t" mesh "\t" $c["nv"] "\t" $c["variant"] "\t" $c["err_mass"] "\t" $c["err_l2"] }' >> "$rows"
+}
+harness_vtk fig1 cases/fig1-pink.ini meshes/fig1/v173.off
+harness_vtk fig1 cases/fig1-pink.ini meshes/fig1/v609.off
+harness_vtk fig2 cases/fig2-sphere.ini "$M/sphere_irregular.off"
+harness_vtk fig2 cases/fig2-sphere.ini "$M/sphere_uniform.off"
+out=$("$B/dt2-apps" bracket --mesh "$M/torus48.off" --vtk "$V/bracket_torus48.vtk") || die "dt2-apps bracket failed"
+printf '%s\n' "$out" | awk -F'\t' 'NR == 1 { for (i = 1; i <= NF; i++) c[$i] = i; next }
+    { print "fig5\t" $c["mesh"] "\t" $c["nv"] "\t" $c["variant"] "\t" $c["rel_err_M"] "\t" $c["rel_err_vec"] }' >> "$rows"
+mv "$rows" "$R/figures.tsv"
 reap
 rm -f "$R/selfconv.tsv"
 f3=$T/fig3.tsv
 : > "$f3"
 for f in $F3; do cat "$T/fig3_$(basename "$f" .off).out" >> "$f3"; done
 mv "$f3" "$R/fig3.tsv"
-lap "runs: dt2-eigen (Fig. 3) + selfconv.py (Loop levels)"
+lap "runs: harness --vtk, dt2-apps bracket (Figs. 1, 2, 5) || dt2-eigen (Fig. 3), selfconv.py (Loop levels)"
 [ "$VTK_ONLY" = 1 ] && { mv "$TIMES" results/timings/figures.tsv; exit 0; }
 
 # ---- pictures -------------------------------------------------------------

@@ -1,8 +1,8 @@
 #!/bin/sh
 # figures.test.sh: harness run --vtk and dt2-apps bracket --vtk files opened by readers we did not
 # write (VTK's vtkUnstructuredGridReader from python3-vtk9, and meshio), arrays checked against the
-# harness's own numbers; scripts/figures.py renders PNG + SVG from them; bad --vtk targets fail
-# with one line.
+# harness's own numbers; scripts/figures.py renders PNG + SVG from them (one command or a batch
+# of them; SVGs well-formed); bad --vtk targets fail with one line.
 set -u
 cd "$(dirname "$0")/.." || exit 1
 B=${BUILD:-build}/bin
@@ -95,6 +95,18 @@ PYEOF
 "$PY" scripts/figures.py curves --vtk "$T/e.vtk" --curves "$T/e.curves" --fields alpha,omega --titles "a;w" --out "$T/c" \
     --tmp "$T/tmp" --res 80 || fail "figures.py curves"
 [ -s "$T/c.png" ] && [ -s "$T/c.svg" ] || fail "no curves PNG/SVG"
+# batch: several commands in one process; the SVGs are well-formed XML, no temp file is left
+printf '%s\n' "# a comment" "planar --vtk $F --fields alpha --titles 'a' --out $T/b1 --tmp $T/tmp" \
+    "curves --vtk $T/e.vtk --curves $T/e.curves --fields beta --titles 'b' --out $T/b2 --tmp $T/tmp --res 60" > "$T/jobs"
+"$PY" scripts/figures.py batch "$T/jobs" || fail "figures.py batch"
+for f in b1.png b1.svg b2.png b2.svg; do [ -s "$T/$f" ] || fail "batch: no $f"; done
+"$PY" -c 'import sys, xml.etree.ElementTree as E; [E.parse(f) for f in sys.argv[1:]]' "$T"/*.svg || fail "an SVG is not well-formed XML"
+ls "$T" | grep -q '\.tmp\.' && fail "figures.py left a temp file"
+printf '%s\n' "planar --vtk $T/nosuch.vtk --fields alpha --titles a --out $T/b3 --tmp $T/tmp" > "$T/jobs"
+"$PY" scripts/figures.py batch "$T/jobs" 2> "$T/err" && fail "batch with a missing VTK succeeded"
+[ "$(wc -l < "$T/err")" -eq 1 ] && grep -q nosuch.vtk "$T/err" || fail "batch missing VTK message: $(cat "$T/err")"
+"$PY" scripts/figures.py batch "$T/nosuch.jobs" 2> "$T/err" && fail "missing batch file accepted"
+grep -q nosuch.jobs "$T/err" || fail "missing batch file message: $(cat "$T/err")"
 # bad --vtk targets: one line, exit 1
 : > "$T/file"
 "$B/harness" run --case cases/fig1-pink.ini --mesh "$M" --variant full --vtk "$T/file/sub" > /dev/null 2> "$T/err"

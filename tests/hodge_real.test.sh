@@ -34,6 +34,27 @@ awk -F'\t' 'NR == 2 { a = $5; w = $7 } NR == 3 { exit !($5 < 0.7 * a && $7 < 0.7
 "$PY" scripts/selfconv.py --levels "$T/eight.off" "$T/L2.off" "$T/L1.off" --eigen "$B/dt2-eigen" --tmp "$T/sc" \
     --out "$T/bad.tsv" 2> "$T/err" && fail "wrong level order accepted"
 grep -q "not a Loop level" "$T/err" || fail "level order message: $(cat "$T/err")"
+# dt2-refine remesh: well-shaped triangles (Lindstrom-Turk simplify may leave slivers), about
+# the asked face count, the genus kept (eight.off stays genus 2 with 4 harmonic forms)
+"$B/dt2-refine" remesh --faces 400 "$T/eight.off" "$T/r.off" 2> "$T/err" || fail "dt2-refine remesh: $(cat "$T/err")"
+ang=$(sed -n 's/.*min angle \([0-9.]*\) deg/\1/p' "$T/err")
+awk -v a="$ang" 'BEGIN { exit !(a > 15) }' || fail "remeshed eight.off: min angle '$ang' deg: $(cat "$T/err")"
+nf=$(sed -n 2p "$T/r.off" | cut -d' ' -f2)
+[ "$nf" -gt 300 ] && [ "$nf" -lt 560 ] || fail "remesh --faces 400 gave $nf faces"
+row=$("$B/dt2-eigen" --mesh "$T/r.off" --nev 8 --no-header 2>/dev/null) || fail "dt2-eigen on the remeshed eight.off"
+[ "$(printf '%s\n' "$row" | cut -f6,7)" = "$(printf '2\t4')" ] || fail "remeshed eight.off: genus / zero eigenvalues: $row"
+ls "$T" | grep -q '\.tmp$' && fail "dt2-refine left a temp file"
+"$B/dt2-refine" remesh --faces 400 "$T/nosuch.off" "$T/x.off" 2> "$T/err"; [ $? -eq 1 ] && [ "$(wc -l < "$T/err")" -eq 1 ] &&
+    grep -q nosuch "$T/err" || fail "dt2-refine remesh missing input: $(cat "$T/err")"
+"$B/dt2-refine" remesh --faces 2 "$T/eight.off" "$T/x.off" 2> /dev/null; [ $? -eq 2 ] || fail "dt2-refine remesh --faces 2 accepted"
+# dt2-refine triangulate: libcgal-demo's double torus (quads, pentagons, ...) becomes a
+# triangle mesh dt2 reads, of genus 2 with 4 harmonic forms
+./scripts/realmeshes.sh "$T" double-torus-example || fail "realmeshes.sh double-torus-example"
+"$B/dt2-eigen" --mesh "$T/double-torus-example.off" > /dev/null 2>&1 && fail "the quad mesh was read as triangles"
+"$B/dt2-refine" triangulate "$T/double-torus-example.off" "$T/dt.off" 2> "$T/err" || fail "dt2-refine triangulate: $(cat "$T/err")"
+row=$("$B/dt2-eigen" --mesh "$T/dt.off" --nev 8 --no-header 2>/dev/null) || fail "dt2-eigen on the triangulated double torus"
+[ "$(printf '%s\n' "$row" | cut -f6,7)" = "$(printf '2\t4')" ] || fail "triangulated double torus: genus / zero eigenvalues: $row"
+"$B/dt2-refine" triangulate "$T/nosuch.off" "$T/x.off" 2> "$T/err"; [ $? -eq 1 ] && grep -q nosuch "$T/err" || fail "triangulate missing input"
 # bad inputs
 "$B/param-mesh" torus --nu 12 --nv 6 -o "$T/t.off" || fail param-mesh
 printf 'OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n' > "$T/tri.off"
