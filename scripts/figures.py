@@ -618,9 +618,10 @@ def fig3_section(rows):
          "normalized in M^Id; omega = nabla_beta alpha (variant full). Drawn as integral curves traced across "
          "the triangles (`dt2_trace`, 160 deterministic seeds, both directions, length <= 12 % of the bounding "
          "box; colour = magnitude, scale clipped at its 98th percentile) over the shaded surface, hidden parts removed by a depth buffer. "
-         "Meshes: libcgal-demo's `bunny00.off` simplified to 6000 faces by `dt2-refine simplify` (CGAL edge "
-         "collapse), a twisted torus (`param-mesh torus --twist 1`); `--full` adds the 37.7k-vertex bunny, "
-         "`knot1.off` and `elephant.off`. *zero eigenvalues* counts those below 1e-8 of the largest computed: "
+         "Meshes: libcgal-demo's `bunny00.off` isotropically remeshed by `dt2-refine remesh` (CGAL "
+         "`isotropic_remeshing`; 3000 faces, `--full` 6000), a twisted torus (`param-mesh torus --twist 1`; "
+         "64 x 22, `--full` 96 x 32); `--full` adds the 37.7k-vertex bunny, `knot1.off`, `elephant.off` and "
+         "libcgal-demo's double torus (triangulated and remeshed, genus 2). *zero eigenvalues* counts those below 1e-8 of the largest computed: "
          "the harmonic 1-forms, 2g of them (g from the Euler characteristic).", "",
          "| mesh | \\|V\\| | genus | zero eigenvalues | smallest eigenvalues | \\|omega\\|_M |", "|:--|--:|--:|--:|:--|--:|"]
     for r in rows:
@@ -638,7 +639,7 @@ def selfconv_section(tables):
     L = ["### Self-convergence under Loop subdivision (no analytic answer)", "",
          "Fig. 3's construction on real meshes and their Loop subdivisions (CGAL `Subdivision_method_3` via "
          "`dt2-refine loop`): libcgal-demo's `eight.off` (genus 2: alpha, beta harmonic) and the bunny "
-         "simplified to 1000 faces (genus 0: alpha, beta in the first eigen-cluster). alpha, beta = the "
+         "remeshed to 500 faces (`--full` 1000; genus 0: alpha, beta in the first eigen-cluster). alpha, beta = the "
          "M^Id-projections of two fixed reference 1-forms onto the eigen-cluster of the smallest eigenvalue "
          "(a projection does not depend on the basis or the signs ARPACK returns in a degenerate or "
          "nearly degenerate eigenspace), omega = nabla_beta alpha. Samples: the barycenters of the coarse "

@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # figures.sh: the paper's vector-field figures as pictures (Figs. 1, 2, 3, 5), PNG + SVG.
 #
-#   scripts/figures.sh [--full] [--no-build] [--vtk-only]
+#   scripts/figures.sh [--full] [--no-build] [--vtk-only] [--force]
 #
 # Fig. 1  harness run --vtk on the concave meshes at |V| = 173 and 609 (meshes/fig1/, made by
 #         run_all.sh's Fig. 1 step; remade here from results/fig1_meshes.tsv's h if missing)
@@ -19,6 +19,9 @@
 # Derived meshes are cached in meshes/figures/ (emptied when the recipe in this script changes).
 # The runs of dt2-eigen / selfconv.py and of gnuplot go FIGURES_JOBS (default 2) at a time.
 # Step times (wall and CPU seconds): results/timings/figures.tsv.
+# Up to date: the outputs are a function of the programs, scripts, cases, meshes and flags; when
+# none of them changed since the last complete run (a checksum in meshes/figures/stamp) and
+# every output is there, they are kept (like make).  --force: recompute anyway.
 # Real meshes are extracted at run time into meshes/real/ by scripts/realmeshes.sh (never committed).
 # Each: VTK files in results/figures/vtk/ (gitignored; open them in ParaView), one numbers row
 # per run in results/figures/figures.tsv (errors only: byte-stable), the pictures
@@ -28,13 +31,14 @@
 # python3, /usr/bin/python3 that imports numpy).
 set -u
 cd "$(dirname "$0")/.." || exit 2
-FULL=0 NO_BUILD=0 VTK_ONLY=0
+FULL=0 NO_BUILD=0 VTK_ONLY=0 FORCE=0
 while [ $# -gt 0 ]; do
     case "$1" in
         --full) FULL=1 ;;
         --no-build) NO_BUILD=1 ;;
         --vtk-only) VTK_ONLY=1 ;;
-        -h|--help) sed -n '2,27p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
+        --force) FORCE=1 ;;
+        -h|--help) awk 'NR > 1 { if (!/^#/) exit; sub(/^# ?/, ""); print }' "$0"; exit 0 ;;
         *) echo "figures.sh: unknown argument '$1' (see --help)" >&2; exit 2 ;;
     esac
     shift
@@ -120,13 +124,34 @@ for sc in eight bunny; do
 done
 [ -s "$M/torus48.off" ] || "$B/param-mesh" torus --nu 48 --nv 19 --R 1 --r 0.4 -o "$M/torus48.off" || die "param-mesh torus"
 lap "meshes: dt2-refine loop, param-mesh"
+F3="$M/$BN.off $M/$TN.off"
+[ "$FULL" = 1 ] && F3="$F3 $REAL/bunny00.off $REAL/knot1.off $REAL/elephant.off $M/double_torus.off"
+OUTS="$R/figures.tsv $R/fig3.tsv $R/selfconv_eight.tsv $R/selfconv_bunny.tsv $V/fig1-pink_v173.vtk $V/fig1-pink_v609.vtk
+ $V/fig2-sphere_sphere_irregular.vtk $V/fig2-sphere_sphere_uniform.vtk $V/bracket_torus48.vtk"
+for f in $F3; do OUTS="$OUTS $V/fig3_$(basename "$f" .off).vtk"; done
+if [ "$VTK_ONLY" = 0 ]; then
+    OUTS="$OUTS $R/section.md"
+    for n in fig1 fig2 fig5 $(for f in $F3; do echo "fig3_$(basename "$f" .off)"; done); do OUTS="$OUTS $P/$n.png $P/$n.svg"; done
+fi
+# shellcheck disable=SC2086
+STAMP=$({ echo "$FULL $VTK_ONLY $OUTS"; cat "$B/harness" "$B/dt2-apps" "$B/dt2-eigen" scripts/figures.sh scripts/figures.py \
+    scripts/selfconv.py plots/figures_style.gp cases/fig1-pink.ini cases/fig2-sphere.ini meshes/fig1/v173.off meshes/fig1/v609.off \
+    "$M"/*.off $F3; } | sha256sum | cut -d' ' -f1) || die "checksum"
+uptodate=1
+[ "$FORCE" = 0 ] && [ "$(cat "$M/stamp" 2>/dev/null)" = "$STAMP" ] || uptodate=0
+for f in $OUTS; do [ -s "$f" ] || uptodate=0; done
+if [ "$uptodate" = 1 ]; then
+    echo "figures.sh: up to date (programs, scripts, meshes unchanged since the last run; --force to redo)" >&2
+    lap "up to date: nothing to do"
+    mv "$TIMES" results/timings/figures.tsv
+    exit 0
+fi
+rm -f "$M/stamp"
 
 # ---- runs: VTK files and numbers ------------------------------------------
 # Fig. 3 (dt2-eigen: eigenfields, omega, integral curves) and the self-convergence study
 # (selfconv.py: dt2-eigen on every Loop level) are independent: up to JOBS at a time in the
 # background, started first (the longest jobs), while the harness runs of Figs. 1, 2, 5 go on.
-F3="$M/$BN.off $M/$TN.off"
-[ "$FULL" = 1 ] && F3="$F3 $REAL/bunny00.off $REAL/knot1.off $REAL/elephant.off $M/double_torus.off"
 pids="" names=""
 trap '[ -z "$pids" ] || kill $pids 2>/dev/null' EXIT   # a failure here stops the spawned jobs
 spawn() {  # name command...: in the background, at most JOBS running; log in $T/name.log
@@ -183,7 +208,7 @@ f3=$T/fig3.tsv
 for f in $F3; do cat "$T/fig3_$(basename "$f" .off).out" >> "$f3"; done
 mv "$f3" "$R/fig3.tsv"
 lap "runs: harness --vtk, dt2-apps bracket (Figs. 1, 2, 5) || dt2-eigen (Fig. 3), selfconv.py (Loop levels)"
-[ "$VTK_ONLY" = 1 ] && { mv "$TIMES" results/timings/figures.tsv; exit 0; }
+[ "$VTK_ONLY" = 1 ] && { printf '%s\n' "$STAMP" > "$M/stamp"; mv "$TIMES" results/timings/figures.tsv; exit 0; }
 
 # ---- pictures -------------------------------------------------------------
 # One figures.py process for every picture (numpy imported once; gnuplot runs overlap with
@@ -216,3 +241,4 @@ for f in "$P"/fig3_*.png "$P"/fig3_*.svg; do   # Fig. 3 pictures of meshes not i
 done
 lap "pictures: figures.py + gnuplot (PNG + SVG), section"
 mv "$TIMES" results/timings/figures.tsv
+printf '%s\n' "$STAMP" > "$M/stamp"
