@@ -20,8 +20,8 @@
 # The runs of dt2-eigen / selfconv.py and of gnuplot go FIGURES_JOBS (default 2) at a time.
 # Step times (wall and CPU seconds): results/timings/figures.tsv.
 # Up to date: the outputs are a function of the programs, scripts, cases, meshes and flags; when
-# none of them changed since the last complete run (a checksum in meshes/figures/stamp) and
-# every output is there, they are kept (like make).  --force: recompute anyway.
+# none of them changed since the last complete run and the outputs are those it wrote (both
+# checksums in meshes/figures/stamp), they are kept (like make).  --force: recompute anyway.
 # Real meshes are extracted at run time into meshes/real/ by scripts/realmeshes.sh (never committed).
 # Each: VTK files in results/figures/vtk/ (gitignored; open them in ParaView), one numbers row
 # per run in results/figures/figures.tsv (errors only: byte-stable), the pictures
@@ -137,9 +137,13 @@ fi
 STAMP=$({ echo "$FULL $VTK_ONLY $OUTS"; cat "$B/harness" "$B/dt2-apps" "$B/dt2-eigen" scripts/figures.sh scripts/figures.py \
     scripts/selfconv.py plots/figures_style.gp cases/fig1-pink.ini cases/fig2-sphere.ini meshes/fig1/v173.off meshes/fig1/v609.off \
     "$M"/*.off $F3; } | sha256sum | cut -d' ' -f1) || die "checksum"
+outsum() {  # checksum of the outputs (an output changed by hand or by git is not up to date)
+    # shellcheck disable=SC2086
+    cat $OUTS 2>/dev/null | sha256sum | cut -d' ' -f1
+}
 uptodate=1
-[ "$FORCE" = 0 ] && [ "$(cat "$M/stamp" 2>/dev/null)" = "$STAMP" ] || uptodate=0
 for f in $OUTS; do [ -s "$f" ] || uptodate=0; done
+[ "$uptodate" = 1 ] && [ "$FORCE" = 0 ] && [ "$(cat "$M/stamp" 2>/dev/null)" = "$STAMP $(outsum)" ] || uptodate=0
 if [ "$uptodate" = 1 ]; then
     echo "figures.sh: up to date (programs, scripts, meshes unchanged since the last run; --force to redo)" >&2
     lap "up to date: nothing to do"
@@ -208,7 +212,7 @@ f3=$T/fig3.tsv
 for f in $F3; do cat "$T/fig3_$(basename "$f" .off).out" >> "$f3"; done
 mv "$f3" "$R/fig3.tsv"
 lap "runs: harness --vtk, dt2-apps bracket (Figs. 1, 2, 5) || dt2-eigen (Fig. 3), selfconv.py (Loop levels)"
-[ "$VTK_ONLY" = 1 ] && { printf '%s\n' "$STAMP" > "$M/stamp"; mv "$TIMES" results/timings/figures.tsv; exit 0; }
+[ "$VTK_ONLY" = 1 ] && { printf '%s\n' "$STAMP $(outsum)" > "$M/stamp"; mv "$TIMES" results/timings/figures.tsv; exit 0; }
 
 # ---- pictures -------------------------------------------------------------
 # One figures.py process for every picture (numpy imported once; gnuplot runs overlap with
@@ -241,4 +245,4 @@ for f in "$P"/fig3_*.png "$P"/fig3_*.svg; do   # Fig. 3 pictures of meshes not i
 done
 lap "pictures: figures.py + gnuplot (PNG + SVG), section"
 mv "$TIMES" results/timings/figures.tsv
-printf '%s\n' "$STAMP" > "$M/stamp"
+printf '%s\n' "$STAMP $(outsum)" > "$M/stamp"
