@@ -4,10 +4,13 @@
   figures.py planar --vtk F.vtk [--vtk G.vtk ...] --fields a,b,... --titles 'T1;T2;...' --out BASE
   figures.py surface --vtk F.vtk ... --fields ... --titles ... --out BASE [--view AZ,EL] [--spacing S]
   figures.py curves --vtk F.vtk --curves C.tsv ... (see scripts/figures.sh)
+  figures.py lic --vtk F.vtk --fields a,b,... --titles ... --out BASE [--view AZ,EL] [--up AXIS]
+  figures.py batch JOBS        (one of the commands above per line, all in this process)
 
 Reads the legacy ASCII VTK files that dt2_vtk_write produces (harness run --vtk, dt2-apps
 --vtk, dt2-eigen --vtk), writes gnuplot data and a gnuplot script under --tmp, and runs gnuplot
-twice: BASE.png (pngcairo) and BASE.svg.  One row per VTK file, one panel per field.
+twice (in the background, FIGURES_JOBS at a time): BASE.png (pngcairo) and BASE.svg, each
+written to a temp name and renamed.  One row per VTK file, one panel per field.
 A field is a cell vector array (arrows, coloured by magnitude) or, with prefix '%', a cell
 scalar (faces filled with a colour scale, e.g. the per-face error).  Surfaces are shown in a
 fixed orthographic view: faces drawn back to front (painter), arrows only at barycenters whose
@@ -417,9 +420,10 @@ def read_curves(path):
     return out
 
 
-def zbuffer(pts, tris, R, box, res):
+def zbuffer(pts, tris, R, box, res, faces=False):
     """Per-pixel depth and grey shade of the nearest front face, by splatting points of every
-    face (vectorized); box = (x0, x1, y0, y1) of the projected mesh."""
+    face (vectorized); box = (x0, x1, y0, y1) of the projected mesh.  faces: also that face's
+    index per pixel (-1 off the surface)."""
     n = np.cross(pts[tris[:, 1]] - pts[tris[:, 0]], pts[tris[:, 2]] - pts[tris[:, 0]])
     n /= np.linalg.norm(n, axis=1)[:, None]
     d = R[2]
@@ -435,7 +439,8 @@ def zbuffer(pts, tris, R, box, res):
     sxy = pts[T] @ R[:2].T * px                      # (faces, 3, 2) in pixels
     edge = np.max(np.linalg.norm(sxy - np.roll(sxy, 1, axis=1), axis=2), axis=1)
     kf = np.maximum(2, np.ceil(edge / 1.2)).astype(int)
-    flat, dep, sh = [], [], []
+    flat, dep, sh, fid = [], [], [], []
+    fidx = np.nonzero(front)[0]
     for k in np.unique(kf):
         sel = np.nonzero(kf == k)[0]
         w = np.array([(i / k, j / k, 1 - (i + j) / k) for i in range(k + 1) for j in range(k + 1 - i)])
@@ -448,12 +453,17 @@ def zbuffer(pts, tris, R, box, res):
                  for oy in (0, 1) for ox in (0, 1)]
         dep += [dz.ravel()] * 4
         sh += [np.repeat(shade[sel], w.shape[0])] * 4
-    flat, dep, sh = np.concatenate(flat), np.concatenate(dep), np.concatenate(sh)
+        fid += [np.repeat(fidx[sel], w.shape[0])] * 4
+    flat, dep, sh, fid = np.concatenate(flat), np.concatenate(dep), np.concatenate(sh), np.concatenate(fid)
     order = np.argsort(dep, kind="stable")           # nearest last: it wins the assignment
     zb = np.full(res * res, -np.inf)
     img = np.full(res * res, 1.0)
     zb[flat[order]] = dep[order]
     img[flat[order]] = sh[order]
+    if faces:
+        fb = np.full(res * res, -1)
+        fb[flat[order]] = fid[order]
+        return zb, img, fb
     return zb, img
 
 
@@ -563,6 +573,84 @@ def cmd_curves(a):
     render(script, a.out, a.tmp)
 
 
+def lic(field, mask, res, length, seed=1):
+    """Line integral convolution (Cabral-Leedom) of a white-noise image along the unit screen
+    field (res*res, 2) in pixels; box filter over `length` unit steps each way, streamlines
+    stop where mask is False.  Vectorised over all pixels at once; deterministic noise."""
+    rng = np.random.default_rng(seed)
+    noise = rng.random(res * res)
+    acc = noise.copy()
+    cnt = np.ones(res * res)
+    iy0, ix0 = np.divmod(np.arange(res * res), res)
+    for sign in (1.0, -1.0):
+        x, y = ix0.astype(float), iy0.astype(float)
+        live = mask.copy()
+        for _ in range(length):
+            k = np.clip(y.round().astype(int), 0, res - 1) * res + np.clip(x.round().astype(int), 0, res - 1)
+            x = x + sign * field[k, 0]
+            y = y + sign * field[k, 1]
+            inside = (x >= 0) & (x <= res - 1) & (y >= 0) & (y <= res - 1)
+            k = np.clip(y.round().astype(int), 0, res - 1) * res + np.clip(x.round().astype(int), 0, res - 1)
+            live &= inside & mask[k]
+            acc += np.where(live, noise[k], 0.0)
+            cnt += live
+    return acc / cnt
+
+
+def cmd_lic(a):
+    """The surface shaded and textured by the line integral convolution of each field's
+    projection on the screen (image-space LIC over the depth buffer's front face per pixel);
+    the texture shows the field's direction, the caption says LIC (no colour scale)."""
+    fields = a.fields.split(",")
+    titles = a.titles.split(";")
+    if len(titles) != len(fields):
+        die("--titles needs one title per field")
+    os.makedirs(a.tmp, exist_ok=True)
+    base = os.path.join(a.tmp, os.path.basename(a.out))
+    view = tuple(float(x) for x in a.view.split(","))
+    v = read_vtk(a.vtk[0])
+    pts, tris = v["pts"], v["tris"]
+    R = view_matrix(view[0], view[1], "xyz".index(a.up))
+    xy = pts @ R[:2].T
+    lo, hi = xy.min(0), xy.max(0)
+    pad = 0.03 * float((hi - lo).max())
+    box = (lo[0] - pad, hi[0] + pad, lo[1] - pad, hi[1] + pad)
+    res = a.res
+    zb, img, fb = zbuffer(pts, tris, R, box, res, faces=True)
+    mask = fb >= 0
+    ratio = (box[3] - box[2]) / (box[1] - box[0])
+    L = ["load 'plots/figures_style.gp'",
+         "eval set_term(%d, %d)" % (a.panel * len(fields), int(a.panel * ratio) + 40),
+         "set multiplot layout 1,%d" % len(fields),
+         "set xrange [%.6g:%.6g]; set yrange [%.6g:%.6g]" % box, "unset colorbox"]
+    px = np.array([(res - 1) / (box[1] - box[0]), (res - 1) / (box[3] - box[2])])
+    for c, fld in enumerate(fields):
+        vec = v["cell"].get(fld)
+        if vec is None or vec.ndim != 2:
+            die("%s: no cell vector array '%s'" % (a.vtk[0], fld))
+        sv = (vec @ R[:2].T) * px                      # screen vector per face, pixels
+        n = np.linalg.norm(sv, axis=1)
+        unit = np.where(n[:, None] > 1e-12 * max(n.max(), 1e-300), sv / np.maximum(n, 1e-300)[:, None], 0.0)
+        field = np.zeros((res * res, 2))
+        field[mask] = unit[fb[mask]]
+        t = lic(field, mask, res, a.length)
+        # contrast stretch of the LIC texture (its mean is 1/2, its spread shrinks with length)
+        on = t[mask]
+        t = np.clip(0.5 + (t - on.mean()) / (4 * on.std() + 1e-12), 0, 1) if len(on) else t
+        g = np.where(mask, img * (0.35 + 0.65 * t), 1.0)
+        imgf = "%s_c%d.img" % (base, c)
+        (255 * g).astype(np.uint8).tofile(imgf)
+        L.append("set title %s" % gp_str(titles[c]))
+        L.append("plot %s binary array=(%d,%d) dx=%.9g dy=%.9g origin=(%.9g,%.9g) format='%%uchar' "
+                 "using 1:1:1 with rgbimage notitle"
+                 % (gp_str(imgf), res, res, (box[1] - box[0]) / (res - 1), (box[3] - box[2]) / (res - 1), box[0], box[2]))
+    L.append("unset multiplot")
+    script = base + ".gp"
+    with open(script, "w") as f:
+        f.write("\n".join(L) + "\n")
+    render(script, a.out, a.tmp)
+
+
 def read_rows(path):
     with open(path) as f:
         lines = [l.rstrip("\n").split("\t") for l in f if l.strip()]
@@ -600,7 +688,7 @@ def cmd_section(a):
             L.append("| %s | %s | %s | %s | %s |" % (r["mesh"], r["nv"], r["variant"], pct(r["err_mass"]), pct(r["err_l2"])))
         L += ["", "![%s](../../plots/figures/%s.png) ([SVG](../../plots/figures/%s.svg))" % (fig, fig, fig), ""]
     if a.fig3 and os.path.exists(a.fig3):
-        L += fig3_section(read_rows(a.fig3))
+        L += fig3_section(read_rows(a.fig3), a.lic)
     sc = [(p, read_rows(p)) for p in a.selfconv if os.path.exists(p)]
     if sc:
         L += selfconv_section(sc)
@@ -611,7 +699,7 @@ def cmd_section(a):
     return 0
 
 
-def fig3_section(rows):
+def fig3_section(rows, lic=()):
     L = ["### Fig. 3: covariant derivative of the smoothest eigenfields on real meshes", "",
          "alpha and beta are the eigenvectors of the two smallest eigenvalues of the Hodge Laplacian on "
          "1-forms (`dt2_hodge1_eigs`, ARPACK-NG shift-invert with a CHOLMOD factor; docs/hodge.md), "
@@ -632,6 +720,12 @@ def fig3_section(rows):
     for r in rows:
         n = r["mesh"][:-4] if r["mesh"].endswith(".off") else r["mesh"]
         L += ["![Fig. 3 %s](../../plots/figures/fig3_%s.png) ([SVG](../../plots/figures/fig3_%s.svg))" % (n, n, n), ""]
+        if n in lic:
+            L += ["The same fields of %s as line integral convolution (`figures.py lic`: white noise "
+                  "convolved along each field's projection on the screen, 12 pixel steps each way, over the "
+                  "depth buffer's front faces; the texture shows direction, not magnitude):" % n, "",
+                  "![Fig. 3 %s LIC](../../plots/figures/fig3_%s_lic.png) ([SVG](../../plots/figures/fig3_%s_lic.svg))"
+                  % (n, n, n), ""]
     return L
 
 
@@ -710,9 +804,21 @@ def run(argv):
     p.add_argument("--panel", type=int, default=420)
     p.add_argument("--res", type=int, default=360)
     p.add_argument("--up", default="z", choices=["x", "y", "z"])
+    p = sub.add_parser("lic")
+    p.add_argument("--vtk", action="append", required=True)
+    p.add_argument("--fields", required=True)
+    p.add_argument("--titles", required=True)
+    p.add_argument("--out", required=True)
+    p.add_argument("--tmp", default="results/tmp/figures")
+    p.add_argument("--view", default="-60,25")
+    p.add_argument("--panel", type=int, default=420)
+    p.add_argument("--res", type=int, default=400)
+    p.add_argument("--length", type=int, default=12)
+    p.add_argument("--up", default="z", choices=["x", "y", "z"])
     p = sub.add_parser("section")
     p.add_argument("--fig3")
     p.add_argument("--selfconv", action="append", default=[])
+    p.add_argument("--lic", action="append", default=[], help="a Fig. 3 mesh with a LIC picture too")
     p.add_argument("--rows", required=True)
     p.add_argument("--out", required=True)
     a = ap.parse_args(argv)
@@ -722,6 +828,9 @@ def run(argv):
         return cmd_section(a)
     if a.cmd == "curves":
         cmd_curves(a)
+        return 0
+    if a.cmd == "lic":
+        cmd_lic(a)
         return 0
     cmd_fields(a, a.cmd == "planar")
     return 0

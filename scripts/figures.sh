@@ -12,7 +12,8 @@
 #         by dt2-refine remesh to about 3000 faces; --full: 6000 faces and the 37.7k-vertex
 #         original too) and a twisted torus (param-mesh --twist 1, 64 x 22; --full 96 x 32);
 #         --full adds knot1 (genus 1), elephant (genus 3) and libcgal-demo's double torus
-#         (genus 2; dt2-refine triangulate, then remesh to about 2000 faces).
+#         (genus 2; dt2-refine triangulate, then remesh to about 2000 faces), and the twisted
+#         torus's fields as line integral convolution (figures.py lic: fig3_twisted_torus_lic).
 # Self-convergence: Fig. 3's fields under Loop subdivision (dt2-refine loop; 2 levels, --full 3) of
 #         eight.off (genus 2, harmonic alpha, beta) and of the bunny remeshed to 500 faces
 #         (--full 1000; genus 0), scripts/selfconv.py -> results/figures/selfconv_{eight,bunny}.tsv.
@@ -129,9 +130,10 @@ F3="$M/$BN.off $M/$TN.off"
 OUTS="$R/figures.tsv $R/fig3.tsv $R/selfconv_eight.tsv $R/selfconv_bunny.tsv $V/fig1-pink_v173.vtk $V/fig1-pink_v609.vtk
  $V/fig2-sphere_sphere_irregular.vtk $V/fig2-sphere_sphere_uniform.vtk $V/bracket_torus48.vtk"
 for f in $F3; do OUTS="$OUTS $V/fig3_$(basename "$f" .off).vtk"; done
+LIC=""; [ "$FULL" = 1 ] && LIC=fig3_${TN}_lic
 if [ "$VTK_ONLY" = 0 ]; then
     OUTS="$OUTS $R/section.md"
-    for n in fig1 fig2 fig5 $(for f in $F3; do echo "fig3_$(basename "$f" .off)"; done); do OUTS="$OUTS $P/$n.png $P/$n.svg"; done
+    for n in fig1 fig2 fig5 $(for f in $F3; do echo "fig3_$(basename "$f" .off)"; done) $LIC; do OUTS="$OUTS $P/$n.png $P/$n.svg"; done
 fi
 # shellcheck disable=SC2086
 STAMP=$({ echo "$FULL $VTK_ONLY $OUTS"; cat "$B/harness" "$B/dt2-apps" "$B/dt2-eigen" scripts/figures.sh scripts/figures.py \
@@ -235,12 +237,16 @@ jobsf=$T/pictures.jobs
         printf '%s\n' "curves --vtk $V/fig3_$n.vtk --curves $T/fig3_$n.curves --fields alpha,beta,omega \
 --titles 'α (smoothest);β (next);ω = ∇_β α' --view=$view --up $up --out $P/fig3_$n --tmp $T"
     done
-    echo "section --rows $R/figures.tsv --fig3 $R/fig3.tsv --selfconv $R/selfconv_eight.tsv --selfconv $R/selfconv_bunny.tsv --out $R/section.md"
+    # --full: the twisted torus's fields also as line integral convolution (issue 11)
+    [ -z "$LIC" ] || printf '%s\n' "lic --vtk $V/fig3_$TN.vtk --fields alpha,beta,omega \
+--titles 'α (LIC);β (LIC);ω = ∇_β α (LIC)' --view=-60,50 --out $P/$LIC --tmp $T"
+    echo "section --rows $R/figures.tsv --fig3 $R/fig3.tsv --selfconv $R/selfconv_eight.tsv --selfconv $R/selfconv_bunny.tsv --out $R/section.md $([ -z "$LIC" ] || echo "--lic $TN")"
 } > "$jobsf"
 "$PY" scripts/figures.py batch "$jobsf" || die "pictures failed (jobs: $jobsf)"
 for f in "$P"/fig3_*.png "$P"/fig3_*.svg; do   # Fig. 3 pictures of meshes not in this run
     [ -e "$f" ] || continue
     n=${f##*/fig3_} n=${n%.*}
+    [ "fig3_$n" = "$LIC" ] && continue
     case " $F3 " in *"/$n.off "*) ;; *) rm -f "$f" ;; esac
 done
 lap "pictures: figures.py + gnuplot (PNG + SVG), section"

@@ -95,6 +95,22 @@ PYEOF
 "$PY" scripts/figures.py curves --vtk "$T/e.vtk" --curves "$T/e.curves" --fields alpha,omega --titles "a;w" --out "$T/c" \
     --tmp "$T/tmp" --res 80 || fail "figures.py curves"
 [ -s "$T/c.png" ] && [ -s "$T/c.svg" ] || fail "no curves PNG/SVG"
+# line integral convolution: along a constant horizontal field the texture is smooth along x,
+# white noise along y; the picture of a surface
+"$PY" - <<'PYEOF' || fail "LIC of a constant field"
+import sys
+sys.path.insert(0, "scripts")
+import numpy as np
+import figures
+res = 64
+f = np.zeros((res * res, 2)); f[:, 0] = 1.0
+t = figures.lic(f, np.ones(res * res, bool), res, 8).reshape(res, res)
+dx, dy = np.abs(np.diff(t, axis=1)).mean(), np.abs(np.diff(t, axis=0)).mean()
+assert dx < 0.35 * dy, (dx, dy)
+PYEOF
+"$PY" scripts/figures.py lic --vtk "$T/e.vtk" --fields alpha,omega --titles "a;w" --out "$T/l" --tmp "$T/tmp" --res 60 ||
+    fail "figures.py lic"
+[ -s "$T/l.png" ] && [ -s "$T/l.svg" ] || fail "no LIC PNG/SVG"
 # batch: several commands in one process; the SVGs are well-formed XML, no temp file is left
 printf '%s\n' "# a comment" "planar --vtk $F --fields alpha --titles 'a' --out $T/b1 --tmp $T/tmp" \
     "curves --vtk $T/e.vtk --curves $T/e.curves --fields beta --titles 'b' --out $T/b2 --tmp $T/tmp --res 60" > "$T/jobs"
