@@ -61,6 +61,9 @@ rm -rf "$T"
 mkdir -p "$M" "$R" "$V" "$P" "$T" results/timings
 JOBS=${FIGURES_JOBS:-2}
 export FIGURES_JOBS=$JOBS
+# one OpenBLAS thread per process: the jobs already run in parallel, and ARPACK's vector
+# operations are too small for threads (same results, less CPU)
+export OPENBLAS_NUM_THREADS=${OPENBLAS_NUM_THREADS:-1}
 # step timings (wall seconds) -> results/timings/figures.tsv (not committed)
 TIMES=$T/times.tsv
 printf 'step\twall_s\tcpu_s\n' > "$TIMES"
