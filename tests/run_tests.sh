@@ -12,14 +12,23 @@ for t in "$BUILD"/tests/test_*; do
     [ "$f" -gt 0 ] && { printf '%s\n' "$out" | grep -E 'FAILED|ERROR|Failure|error' | head -20; failed="$failed $(basename "$t")"; }
     pass=$((pass + n)); fail=$((fail + f))
 done
+# the shell tests, TEST_JOBS at a time (default: nproc; each works in its own temp dir or tree
+# copy), reported in name order; the longest ones first so that the pool drains evenly
+R=$(mktemp -d "${TMPDIR:-/tmp}/dt2_tests.XXXXXX") || exit 2
+trap 'rm -rf "$R"' EXIT
+export BUILD R
+ls tests/*.test.sh 2>/dev/null | awk '{ w = 1 } /stable|interrupt|lock|progress|verdict_runs|sanitize|fuzz|figures|alloc/ { w = 0 } { print w "\t" $0 }' |
+    sort -k1,1n -k2 | cut -f2 |
+    xargs -P "${TEST_JOBS:-$(nproc 2>/dev/null || echo 2)}" -I{} sh -c 'n=$(basename "$1"); sh "$1" > "$R/$n.out" 2>&1; echo $? > "$R/$n.rc"' _ {}
 for s in tests/*.test.sh; do
     [ -f "$s" ] || continue
-    if out=$(BUILD="$BUILD" sh "$s" 2>&1); then
-        pass=$((pass + 1)); echo "$(basename "$s"): ok"
+    n=$(basename "$s")
+    if [ "$(cat "$R/$n.rc" 2>/dev/null)" = 0 ]; then
+        pass=$((pass + 1)); echo "$n: ok"
     else
-        fail=$((fail + 1)); failed="$failed $(basename "$s")"
-        printf '%s\n' "$out" | tail -20
-        echo "$(basename "$s"): FAILED"
+        fail=$((fail + 1)); failed="$failed $n"
+        tail -20 "$R/$n.out" 2>/dev/null
+        echo "$n: FAILED"
     fi
 done
 [ -n "$failed" ] && echo "failed:$failed"
