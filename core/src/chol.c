@@ -5,19 +5,52 @@
 #include <cholmod.h>
 #include "dt2.h"
 
-/* Supernodal beats simplicial only on larger systems (M^Id measured here:
- * 0.023 vs 0.032 s at 30k unknowns, 1.71 vs 0.58 s at 300k, 2.28 vs 0.90 s at
- * 600k), so the choice is made by size rather than by CHOLMOD's flop heuristic. */
-#define DT2_CHOL_SUPERNODAL_MIN 40000
+/* Supernodal beats simplicial only on larger systems (M^Id of meshgen disks,
+ * tools/bench-floor, CPU s: simplicial 2.2x faster at 59k unknowns, even at
+ * 121k, supernodal 1.1x faster at 181k, 1.8x at 300k, 2.4x at 600k;
+ * docs/performance.md), so the choice is made by size rather than by CHOLMOD's
+ * flop heuristic.  Simplicial L D L^t is no faster than L L^t on M^Id (within
+ * +-10 %); L L^t is kept, so an indefinite A fails. */
+#define DT2_CHOL_SUPERNODAL_MIN 120000
+
+/* OpenBLAS runs the supernodal dense kernels.  Its thread count changes their
+ * round-off (2.4e-16 relative on M^Id) and an idle OpenBLAS thread spins in
+ * sched_yield next to the caller's OpenMP threads, so CHOLMOD always runs on
+ * DT2_CHOL_BLAS_THREADS, whatever OPENBLAS_NUM_THREADS says, and the caller's
+ * setting is restored after.  Weak: absent when another BLAS is linked. */
+#define DT2_CHOL_BLAS_THREADS 1
+extern void openblas_set_num_threads(int n) __attribute__((weak));
+extern int openblas_get_num_threads(void) __attribute__((weak));
+
+static int dt2_blas_enter(void)
+{
+    int n = 0;
+    if (openblas_get_num_threads && openblas_set_num_threads) {
+        n = openblas_get_num_threads();
+        if (n != DT2_CHOL_BLAS_THREADS) openblas_set_num_threads(DT2_CHOL_BLAS_THREADS);
+    }
+    return n;
+}
+
+static void dt2_blas_leave(int n)
+{
+    if (n > 0 && n != DT2_CHOL_BLAS_THREADS) openblas_set_num_threads(n);
+}
 
 struct dt2_chol {
     cholmod_common cm;   /* CHOLMOD workspace and settings */
     cholmod_factor *L;   /* the factor */
     cholmod_factor *Ls;  /* its symbolic analysis (dt2_chol_factor_like only; else NULL) */
     int *pat;            /* A's pattern, p (n + 1) then j (nnz), with Ls; else NULL */
+    cholmod_dense *X, *Y, *E;   /* cholmod_solve2's solution and workspace, kept across solves */
     int n;               /* order of A */
     int refs;            /* references (dt2_chol_share); the last dt2_chol_free frees */
 };
+
+int dt2_chol_variant(int n)
+{
+    return n >= DT2_CHOL_SUPERNODAL_MIN ? DT2_CHOL_SUPERNODAL : DT2_CHOL_LL;
+}
 
 void dt2_chol_free(dt2_chol **C)
 {
@@ -25,6 +58,9 @@ void dt2_chol_free(dt2_chol **C)
     if (--(*C)->refs > 0) { *C = NULL; return; }
     if ((*C)->L) cholmod_free_factor(&(*C)->L, &(*C)->cm);
     if ((*C)->Ls) cholmod_free_factor(&(*C)->Ls, &(*C)->cm);
+    cholmod_free_dense(&(*C)->X, &(*C)->cm);
+    cholmod_free_dense(&(*C)->Y, &(*C)->cm);
+    cholmod_free_dense(&(*C)->E, &(*C)->cm);
     cholmod_finish(&(*C)->cm);
     free((*C)->pat);
     free(*C); *C = NULL;
@@ -53,7 +89,7 @@ static int dt2_chol_factor_impl(const dt2_csr *A, const dt2_chol *const *like, i
     dt2_chol *C = NULL;
     const dt2_chol *src = NULL;
     cholmod_sparse Sv, *S = NULL;
-    int status = DT2_OK, k;
+    int status = DT2_OK, k, blas;
     /* check inputs */
     if (!out) return DT2_ERROR(DT2_ERR_ARG, "chol_factor: NULL output");
     *out = NULL;
@@ -69,7 +105,7 @@ static int dt2_chol_factor_impl(const dt2_csr *A, const dt2_chol *const *like, i
     C->cm.method[0].ordering = CHOLMOD_AMD;
     C->cm.postorder = 1;
     C->cm.final_ll = 1;              /* simplicial LL^t too: an indefinite A must fail */
-    C->cm.supernodal = A->nrow >= DT2_CHOL_SUPERNODAL_MIN ? CHOLMOD_SUPERNODAL : CHOLMOD_SIMPLICIAL;
+    C->cm.supernodal = dt2_chol_variant(A->nrow) == DT2_CHOL_SUPERNODAL ? CHOLMOD_SUPERNODAL : CHOLMOD_SIMPLICIAL;
     /* CSR of a symmetric A is its CSC: CHOLMOD reads A's arrays in place (int
      * indices, as dt2_csr), told to use the upper triangle only (stype 1). */
     S = &Sv;
@@ -94,7 +130,9 @@ static int dt2_chol_factor_impl(const dt2_csr *A, const dt2_chol *const *like, i
                            "chol_factor: analysis failed (CHOLMOD status %d)", C->cm.status);
         goto done;
     }
+    blas = dt2_blas_enter();
     cholmod_factorize(S, C->L, &C->cm);
+    dt2_blas_leave(blas);
     if (C->cm.status == CHOLMOD_OUT_OF_MEMORY) {   /* also leaves minor < n: not an indefinite A */
         status = DT2_ERROR(DT2_ERR_NOMEM, "chol_factor: out of memory in CHOLMOD (n = %d)", C->n);
         goto done;
@@ -131,26 +169,24 @@ int dt2_chol_factor_like(const dt2_csr *A, const dt2_chol *const *like, int nlik
 
 int dt2_chol_solve(dt2_chol *C, int nrhs, const double *b, double *x)
 {
-    cholmod_dense *B = NULL, *X = NULL;
-    int status = DT2_OK;
+    cholmod_dense B;
+    int ok, blas;
     size_t n;
     /* check inputs */
     if (!C || !C->L || nrhs < 0 || (nrhs > 0 && (!b || !x)))
         return DT2_ERROR(DT2_ERR_ARG, "chol_solve: bad arguments");
     if (nrhs == 0) return DT2_OK;
     n = (size_t)C->n;
-    B = cholmod_allocate_dense(n, (size_t)nrhs, n, CHOLMOD_REAL, &C->cm);
-    if (!B) { status = DT2_ERROR(DT2_ERR_NOMEM, "chol_solve: out of memory"); goto done; }
-    memcpy(B->x, b, n * (size_t)nrhs * sizeof(double));
-    X = cholmod_solve(CHOLMOD_A, C->L, B, &C->cm);
-    if (!X) {
-        status = DT2_ERROR(C->cm.status == CHOLMOD_OUT_OF_MEMORY ? DT2_ERR_NOMEM : DT2_ERR_NUMERIC,
-                           "chol_solve: CHOLMOD status %d", C->cm.status);
-        goto done;
-    }
-    memcpy(x, X->x, n * (size_t)nrhs * sizeof(double));
-done:
-    if (B) cholmod_free_dense(&B, &C->cm);
-    if (X) cholmod_free_dense(&X, &C->cm);
-    return status;
+    /* b read in place (CHOLMOD does not write B); X, Y, E reused from the last solve */
+    memset(&B, 0, sizeof B);
+    B.nrow = n, B.ncol = (size_t)nrhs, B.nzmax = n * (size_t)nrhs, B.d = n;
+    B.x = (void *)b, B.xtype = CHOLMOD_REAL, B.dtype = CHOLMOD_DOUBLE;
+    blas = dt2_blas_enter();
+    ok = cholmod_solve2(CHOLMOD_A, C->L, &B, NULL, &C->X, NULL, &C->Y, &C->E, &C->cm);
+    dt2_blas_leave(blas);
+    if (!ok || !C->X)
+        return DT2_ERROR(C->cm.status == CHOLMOD_OUT_OF_MEMORY ? DT2_ERR_NOMEM : DT2_ERR_NUMERIC,
+                         "chol_solve: CHOLMOD status %d", C->cm.status);
+    memcpy(x, C->X->x, n * (size_t)nrhs * sizeof(double));
+    return DT2_OK;
 }

@@ -50,45 +50,43 @@ void dt2_hodge1_diag(const dt2_mesh *m, double *h)
     }
 }
 
-/* A grad(phi_a).grad(phi_b) of a face from its cotangents. */
-static double dt2_gg(const double *ct, int a, int b)
-{
-    if (a == b) return 0.5 * (ct[(a + 1) % 3] + ct[(a + 2) % 3]);
-    return -0.5 * ct[3 - a - b];
-}
-
 /* Local Whitney mass matrix of face f: Ml[3c+d] = int Phi_c . Phi_d, where
  * Phi_c = fsgn_c (phi_p grad phi_q - phi_q grad phi_p), p,q = c+1,c+2; uses
- * int phi_a phi_b = A (1 + delta_ab) / 12, so A cancels. */
+ * int phi_a phi_b = A (1 + delta_ab) / 12 and G = A grad phi_a . grad phi_b
+ * from the cotangents, so A cancels. */
 static void dt2_mass1_local(const dt2_mesh *m, int f, double Ml[9])
 {
     const double *ct = m->cot + 3 * f;
-    int c, d;
-    for (c = 0; c < 3; c++)
-        for (d = c; d < 3; d++) {                /* upper half, mirrored: exactly symmetric */
+    double G[9];
+    for (int c = 0; c < 3; c++) {
+        G[4 * c] = 0.5 * (ct[(c + 1) % 3] + ct[(c + 2) % 3]);
+        G[3 * c + (c + 1) % 3] = G[3 * ((c + 1) % 3) + c] = -0.5 * ct[(c + 2) % 3];
+    }
+    for (int c = 0; c < 3; c++)
+        for (int d = c; d < 3; d++) {                /* upper half, mirrored: exactly symmetric */
             int p = (c + 1) % 3, q = (c + 2) % 3, r = (d + 1) % 3, s = (d + 2) % 3;
 #define DT2_I(a, b) ((a) == (b) ? 2.0 / 12.0 : 1.0 / 12.0)
-            double v = DT2_I(p, r) * dt2_gg(ct, q, s) - DT2_I(p, s) * dt2_gg(ct, q, r)
-                     - DT2_I(q, r) * dt2_gg(ct, p, s) + DT2_I(q, s) * dt2_gg(ct, p, r);
+            double v = DT2_I(p, r) * G[3 * q + s] - DT2_I(p, s) * G[3 * q + r]
+                     - DT2_I(q, r) * G[3 * p + s] + DT2_I(q, s) * G[3 * p + r];
 #undef DT2_I
             Ml[3 * c + d] = Ml[3 * d + c] = v * m->fsgn[3 * f + c] * m->fsgn[3 * f + d];
         }
 }
 
-/* The columns of row e of M^Id: e and the other edges of its faces, sorted, no
- * repeats (at most 5 on a manifold mesh).  Returns how many. */
-static int dt2_mass1_row(const dt2_mesh *m, int e, int col[5])
+/* The columns of row e of M^Id into col: e and the other edges of its faces,
+ * sorted, no repeats (at most 5).  Returns how many. */
+static int dt2_mass1_row(const dt2_mesh *m, int e, int *col)
 {
-    int n = 0;
-    col[n++] = e;
+    int n = 1;
+    col[0] = e;
     for (int s = 0; s < 2; s++) {
         int f = m->ef[2 * e + s];
         if (f < 0) continue;
         for (int c = 0; c < 3; c++) {
-            int g = m->fe[3 * f + c], k = n;
-            for (int t = 0; t < n; t++) if (col[t] == g) k = -1;
-            if (k < 0) continue;
-            while (k > 0 && col[k - 1] > g) { col[k] = col[k - 1]; k--; } /* insertion sort */
+            int g = m->fe[3 * f + c], k = n, t = 0;
+            while (t < n && col[t] != g) t++;
+            if (t < n) continue;                                           /* e, or a repeat */
+            while (k > 0 && col[k - 1] > g) { col[k] = col[k - 1]; k--; }   /* insertion sort */
             col[k] = g, n++;
         }
     }
@@ -96,14 +94,14 @@ static int dt2_mass1_row(const dt2_mesh *m, int e, int col[5])
 }
 
 /* The pattern is known from the mesh, so the CSR arrays are filled directly
- * (no triplets).  Values are summed face by face in increasing face order, the
- * first contribution assigned: bitwise what the triplet assembly gave. */
+ * (no triplets): the columns row by row, then the values face by face in
+ * increasing face order.  x starts at -0.0, the additive identity that keeps
+ * a signed zero, so x += v is bitwise the former triplet sum (first
+ * contribution assigned, core/tests/test_mass_direct.c). */
 dt2_csr *dt2_mass1(const dt2_mesh *m)
 {
     dt2_csr *M = NULL;
-    unsigned char *set = NULL;
     double Ml[9];
-    int col[5];
     if (!m) { DT2_ERROR(DT2_ERR_ARG, "mass1: NULL mesh"); return NULL; }
     size_t ne = (size_t)(m->ne > 0 ? m->ne : 1);
     M = calloc(1, sizeof *M);
@@ -112,31 +110,24 @@ dt2_csr *dt2_mass1(const dt2_mesh *m)
     if (!M || !M->p || !M->j) goto nomem;
     M->nrow = M->ncol = m->ne;
     M->p[0] = 0;
-    for (int e = 0; e < m->ne; e++) {
-        int n = dt2_mass1_row(m, e, col);
-        memcpy(M->j + M->p[e], col, (size_t)n * sizeof(int));
-        M->p[e + 1] = M->p[e] + n;
-    }
+    for (int e = 0; e < m->ne; e++) M->p[e + 1] = M->p[e] + dt2_mass1_row(m, e, M->j + M->p[e]);
     size_t nz = (size_t)M->p[m->ne];
     M->x = malloc((nz > 0 ? nz : 1) * sizeof(double));
-    set = calloc(nz > 0 ? nz : 1, 1);
-    if (!M->x || !set) goto nomem;
+    if (!M->x) goto nomem;
+    for (size_t q = 0; q < nz; q++) M->x[q] = -0.0;
     for (int f = 0; f < m->nf; f++) {
         dt2_mass1_local(m, f, Ml);
         for (int c = 0; c < 3; c++) {
             int r = m->fe[3 * f + c], q0 = M->p[r], q1 = M->p[r + 1];
             for (int d = 0; d < 3; d++) {
                 int g = m->fe[3 * f + d], q = q0;
-                while (q < q1 && M->j[q] != g) q++;  /* <= 5 columns */
-                if (set[q]) M->x[q] += Ml[3 * c + d];
-                else M->x[q] = Ml[3 * c + d], set[q] = 1;
+                while (q < q1 - 1 && M->j[q] != g) q++;   /* <= 5 columns, g among them */
+                M->x[q] += Ml[3 * c + d];
             }
         }
     }
-    free(set);
     return M;
 nomem:
-    free(set);
     dt2_csr_free(&M);
     DT2_ERROR(DT2_ERR_NOMEM, "mass1: out of memory (|E| = %d)", m->ne);
     return NULL;

@@ -1,5 +1,6 @@
 /* test_threads.c: the covariant operator R = M^K(alpha) - 1/2 M^(d1 alpha) is bitwise the same for 1 and 2 threads;
- * an error raised inside the parallel pass reaches the caller's thread with its status and message. */
+ * the supernodal CHOLMOD solve is bitwise the same whatever the caller's OpenBLAS thread count (and that count is
+ * restored); an error raised inside the parallel pass reaches the caller's thread with its status and message. */
 #include <setjmp.h>
 #include <stdarg.h>
 #include <stddef.h>
@@ -53,6 +54,43 @@ static void test_thread_count_invariance(void **state)
         free(alpha);
         dt2_mesh_free(&m);
     }
+}
+
+extern void openblas_set_num_threads(int n) __attribute__((weak));
+extern int openblas_get_num_threads(void) __attribute__((weak));
+
+static void test_chol_blas_thread_invariance(void **state)
+{
+    dt2_mesh *m = tu_mesh_square(120, 0.2, 0, 5);
+    dt2_csr *M;
+    double *b, *x[3];
+    tu_rng r;
+    int k;
+    (void)state;
+    if (!openblas_set_num_threads || !openblas_get_num_threads) skip();
+    assert_non_null(m);
+    assert_int_equal(dt2_chol_variant(m->ne), DT2_CHOL_SUPERNODAL);   /* the BLAS path */
+    M = dt2_mass1(m);
+    assert_non_null(M);
+    tu_rng_seed(&r, 11);
+    b = tu_rng_vector(&r, m->ne);
+    for (k = 0; k < 3; k++) {
+        dt2_chol *C = NULL;
+        openblas_set_num_threads(k + 1);
+        x[k] = malloc(sizeof(double) * (size_t)m->ne);
+        assert_non_null(x[k]);
+        assert_int_equal(dt2_chol_factor(M, &C), DT2_OK);
+        assert_int_equal(openblas_get_num_threads(), k + 1);   /* the caller's setting restored */
+        assert_int_equal(dt2_chol_solve(C, 1, b, x[k]), DT2_OK);
+        assert_int_equal(openblas_get_num_threads(), k + 1);
+        dt2_chol_free(&C);
+        if (k > 0) assert_memory_equal(x[0], x[k], sizeof(double) * (size_t)m->ne);
+    }
+    openblas_set_num_threads(1);
+    for (k = 0; k < 3; k++) free(x[k]);
+    free(b);
+    dt2_csr_free(&M);
+    dt2_mesh_free(&m);
 }
 
 /* What the handler saw: calls, last status and message, and whether every call
@@ -137,6 +175,7 @@ int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_thread_count_invariance),
+        cmocka_unit_test(test_chol_blas_thread_invariance),
         cmocka_unit_test(test_error_in_parallel_pass),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);

@@ -1,0 +1,36 @@
+#!/bin/sh
+# bench_floor.test.sh: `make bench`'s table (scripts/bench.sh -> build/bin/bench-floor) on a tiny mesh:
+# every stage present with a positive library and floor time and a finite ratio, TSV and markdown
+# written (no temp file left), bad input refused with one line naming the file.
+BUILD=${BUILD:-build}
+T=$(mktemp -d); trap 'rm -rf "$T"' EXIT
+fail() { echo "bench_floor.test.sh: FAIL: $*"; exit 1; }
+[ -x "$BUILD/bin/bench-floor" ] && [ -x "$BUILD/bin/meshgen" ] || fail "bench-floor / meshgen not built"
+M=harness/tests/data/disk_h0.3.off
+OMP_NUM_THREADS=2 BUILD="$BUILD" sh scripts/bench.sh --runs 1 --out "$T/out" "$M" > "$T/stdout" 2> "$T/err" ||
+    { cat "$T/stdout" "$T/err"; fail "bench.sh exit status"; }
+[ -s "$T/out/bench_floor.tsv" ] && [ -s "$T/out/bench_floor.md" ] || fail "bench_floor.{tsv,md} not written"
+ls "$T/out" | grep -q tmp && fail "a temp file was left in the output directory"
+cmp -s "$T/stdout" "$T/out/bench_floor.md" || fail "printed table differs from bench_floor.md"
+for s in "M^Id assembly" "factor (analyze + factorize)" "solve" "factor vs LL^T supernodal, OpenBLAS 1 thread" \
+         "factor vs LL^T supernodal, OpenBLAS 2 threads" "factor vs LL^T simplicial" "factor vs LDL^T simplicial" \
+         "fit kernel (sampled patches)" "fit pass" "operator (first 1-form)"; do
+    n=$(awk -F'\t' -v s="$s" 'NR > 1 && $3 == s' "$T/out/bench_floor.tsv" | wc -l)
+    [ "$n" -eq 1 ] || { cat "$T/out/bench_floor.tsv"; fail "stage '$s': $n rows, 1 expected"; }
+    grep -qF "| $s |" "$T/out/bench_floor.md" || fail "stage '$s' missing from the markdown"
+done
+# columns by name; every time positive, every ratio finite and positive
+awk -F'\t' 'NR == 1 { for (i = 1; i <= NF; i++) c[$i] = i; next }
+    { for (k = split("lib_s floor_s ratio lib_cpu_s floor_cpu_s cpu_ratio", n, " "); k > 0; k--) {
+          v = $(c[n[k]]); if (v !~ /^[0-9]+(\.[0-9]+)?([eE][-+]?[0-9]+)?$/ || !(v + 0 > 0) || v + 0 > 1e6) {
+              print "row " NR ": " n[k] " = " v; bad = 1 } } }
+    END { exit bad }' "$T/out/bench_floor.tsv" || fail "a time or ratio is not finite and positive"
+[ "$(awk -F'\t' 'NR > 1 { print $1 }' "$T/out/bench_floor.tsv" | sort -u)" = "disk_h0.3.off" ] || fail "mesh column"
+# the library's solve equals the bare solve of its own variant bitwise (same CHOLMOD calls)
+grep -F "factor vs LL^T simplicial" "$T/out/bench_floor.tsv" | grep -q "bitwise" || fail "LL^T simplicial not bitwise"
+# bad input: one line naming the file, exit 1
+printf 'junk\n' > "$T/junk.off"
+"$BUILD/bin/bench-floor" --runs 1 "$T/junk.off" > /dev/null 2> "$T/e"; rc=$?
+[ "$rc" -eq 1 ] && [ "$(wc -l < "$T/e")" -eq 1 ] && grep -q junk.off "$T/e" || { cat "$T/e"; fail "bad mesh: exit $rc"; }
+"$BUILD/bin/bench-floor" --runs 0 "$M" > /dev/null 2>&1 && fail "--runs 0 accepted"
+echo "bench_floor.test.sh: ok"

@@ -1,0 +1,527 @@
+/* bench-floor.c: each stage of the covariant-derivative pipeline next to the bare-library floor measured in
+ * the same run (issue 13): M^Id assembly, CHOLMOD analyze+factor+solve, the 6-coefficient fits, the operator. */
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+#include <cholmod.h>
+#include <lapacke.h>
+#include <omp.h>
+#include "dt2.h"
+
+/* OpenBLAS's thread control (linked by the Makefile's -lopenblas; weak: absent with another BLAS) */
+extern void openblas_set_num_threads(int n) __attribute__((weak));
+extern int openblas_get_num_threads(void) __attribute__((weak));
+
+#define NSAMPLE 2048   /* patches whose fit is timed alone (the floor of the fit pass) */
+#define MAXROWS 64
+
+/* a time: wall and process CPU seconds */
+typedef struct { double w, c; } tm;
+
+static tm tnow(void)
+{
+    struct timespec t;
+    tm r;
+    clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
+    r.w = dt2_now();
+    r.c = (double)t.tv_sec + 1e-9 * (double)t.tv_nsec;
+    return r;
+}
+static const tm TINF = {1e30, 1e30};
+/* best = min(best, now - t0), wall and CPU separately; returns the elapsed time */
+static tm tmin(tm *best, tm t0)
+{
+    tm t = tnow();
+    t.w -= t0.w; t.c -= t0.c;
+    if (t.w < best->w) best->w = t.w;
+    if (t.c < best->c) best->c = t.c;
+    return t;
+}
+static tm tadd(tm a, tm b) { a.w += b.w; a.c += b.c; return a; }
+static tm tscale(tm a, double s) { a.w *= s; a.c *= s; return a; }
+
+typedef struct {
+    const char *mesh;
+    int ne;
+    char stage[64];
+    tm lib, floor;       /* seconds, min over runs */
+    char target[24];
+    char note[160];
+} row;
+
+typedef struct { row *r; int n, cap; } table;
+
+static void die(const char *what)
+{
+    dt2_error_print(stderr, "bench-floor");
+    if (what) fprintf(stderr, "bench-floor: %s\n", what);
+    exit(1);
+}
+
+static row *add_row(table *t, const char *mesh, int ne, const char *stage, tm lib, tm fl,
+                    const char *target, const char *note)
+{
+    row *r;
+    if (t->n == t->cap) {
+        t->cap = t->cap ? 2 * t->cap : 32;
+        t->r = realloc(t->r, (size_t)t->cap * sizeof *t->r);
+        if (!t->r) { fprintf(stderr, "bench-floor: out of memory\n"); exit(1); }
+    }
+    r = t->r + t->n++;
+    r->mesh = mesh; r->ne = ne; r->lib = lib; r->floor = fl;
+    snprintf(r->stage, sizeof r->stage, "%s", stage);
+    snprintf(r->target, sizeof r->target, "%s", target);
+    snprintf(r->note, sizeof r->note, "%s", note);
+    return r;
+}
+
+
+/* ---- (a) the bare M^Id assembly: CSR filled from the mesh arrays, no library helper ---- */
+
+typedef struct { int n, *p, *j; double *x; } bare_csr;
+
+static void bare_free(bare_csr *A) { free(A->p); free(A->j); free(A->x); memset(A, 0, sizeof *A); }
+
+/* Whitney mass matrix: row e = e and the other edges of its faces (sorted); the local matrix of face f
+ * is int W_c . W_d = sum over the 4 products I(a,b) G(c,d), I = int phi phi / A, G = A grad phi . grad phi. */
+static void bare_mass(const dt2_mesh *m, bare_csr *A)
+{
+    int ne = m->ne, nf = m->nf, e, f;
+    A->n = ne;
+    A->p = malloc((size_t)(ne + 1) * sizeof(int));
+    A->j = malloc((size_t)5 * ne * sizeof(int));
+    if (!A->p || !A->j) { fprintf(stderr, "bench-floor: out of memory\n"); exit(1); }
+    A->p[0] = 0;
+    for (e = 0; e < ne; e++) {
+        int *c = A->j + A->p[e], n = 1, s, k, q;
+        c[0] = e;
+        for (s = 0; s < 2; s++) {
+            int g = m->ef[2 * e + s];
+            if (g < 0) continue;
+            for (k = 0; k < 3; k++) {
+                int E = m->fe[3 * g + k];
+                if (E == e) continue;
+                for (q = n; q > 0 && c[q - 1] > E; q--) c[q] = c[q - 1];
+                c[q] = E; n++;
+            }
+        }
+        A->p[e + 1] = A->p[e] + n;
+    }
+    A->x = calloc((size_t)A->p[ne], sizeof(double));
+    if (!A->x) { fprintf(stderr, "bench-floor: out of memory\n"); exit(1); }
+    for (f = 0; f < nf; f++) {
+        const double *ct = m->cot + 3 * f;
+        double G[9], M[9];
+        int c, d;
+        for (c = 0; c < 3; c++) {
+            G[4 * c] = 0.5 * (ct[(c + 1) % 3] + ct[(c + 2) % 3]);
+            G[3 * c + (c + 1) % 3] = G[3 * ((c + 1) % 3) + c] = -0.5 * ct[(c + 2) % 3];
+        }
+        for (c = 0; c < 3; c++)
+            for (d = c; d < 3; d++) {
+                int p = (c + 1) % 3, q = (c + 2) % 3, r = (d + 1) % 3, s = (d + 2) % 3;
+                double ipr = p == r ? 2.0 / 12 : 1.0 / 12, ips = p == s ? 2.0 / 12 : 1.0 / 12;
+                double iqr = q == r ? 2.0 / 12 : 1.0 / 12, iqs = q == s ? 2.0 / 12 : 1.0 / 12;
+                double v = ipr * G[3 * q + s] - ips * G[3 * q + r] - iqr * G[3 * p + s] + iqs * G[3 * p + r];
+                M[3 * c + d] = M[3 * d + c] = v * m->fsgn[3 * f + c] * m->fsgn[3 * f + d];
+            }
+        for (c = 0; c < 3; c++) {
+            int r = m->fe[3 * f + c], q0 = A->p[r];
+            for (d = 0; d < 3; d++) {
+                int g = m->fe[3 * f + d], q = q0;
+                while (A->j[q] != g) q++;
+                A->x[q] += M[3 * c + d];
+            }
+        }
+    }
+}
+
+/* max |A - B| / max |B| over the entries, or -1 if the patterns differ */
+static double csr_diff(const bare_csr *A, const dt2_csr *B)
+{
+    double d = 0, s = 0;
+    int k, n = B->nrow;
+    if (A->n != n || memcmp(A->p, B->p, (size_t)(n + 1) * sizeof(int))
+        || memcmp(A->j, B->j, (size_t)B->p[n] * sizeof(int))) return -1;
+    for (k = 0; k < B->p[n]; k++) { d = fmax(d, fabs(A->x[k] - B->x[k])); s = fmax(s, fabs(B->x[k])); }
+    return s > 0 ? d / s : d;
+}
+
+/* ---- (b) CHOLMOD called directly on the same matrix (a symmetric CSR is a CSC) ---- */
+
+enum { V_SUPER_B1, V_SUPER_B2, V_LL_SIMP, V_LDL_SIMP, NVAR };
+static const char *vname[NVAR] = {"LL^T supernodal, OpenBLAS 1 thread", "LL^T supernodal, OpenBLAS 2 threads",
+                                  "LL^T simplicial", "LDL^T simplicial"};
+
+typedef struct { tm an, fa, so; double *x; } chol_run;   /* one run: elapsed times */
+
+static void blas_threads(int n) { if (openblas_set_num_threads) openblas_set_num_threads(n); }
+
+static void bare_chol(const dt2_csr *A, int v, const double *b, chol_run *out)
+{
+    cholmod_common cm;
+    cholmod_sparse S;
+    cholmod_dense B, *X;
+    cholmod_factor *L;
+    tm t0, junk = TINF;
+    size_t n = (size_t)A->nrow;
+    cholmod_start(&cm);
+    cm.print = 0;
+    cm.nmethods = 1; cm.method[0].ordering = CHOLMOD_AMD; cm.postorder = 1;
+    cm.supernodal = v <= V_SUPER_B2 ? CHOLMOD_SUPERNODAL : CHOLMOD_SIMPLICIAL;
+    cm.final_ll = v != V_LDL_SIMP;
+    blas_threads(v == V_SUPER_B2 ? 2 : 1);
+    memset(&S, 0, sizeof S);
+    S.nrow = S.ncol = n; S.nzmax = (size_t)A->p[n];
+    S.p = A->p; S.i = A->j; S.x = A->x;
+    S.stype = 1; S.itype = CHOLMOD_INT; S.xtype = CHOLMOD_REAL; S.dtype = CHOLMOD_DOUBLE;
+    S.sorted = 1; S.packed = 1;
+    memset(&B, 0, sizeof B);
+    B.nrow = n; B.ncol = 1; B.nzmax = n; B.d = n; B.x = (void *)b;
+    B.xtype = CHOLMOD_REAL; B.dtype = CHOLMOD_DOUBLE;
+    t0 = tnow();
+    L = cholmod_analyze(&S, &cm);
+    out->an = tmin(&junk, t0);
+    t0 = tnow();
+    if (!L || !cholmod_factorize(&S, L, &cm) || cm.status != CHOLMOD_OK) die("CHOLMOD factorization failed");
+    out->fa = tmin(&junk, t0);
+    t0 = tnow();
+    X = cholmod_solve(CHOLMOD_A, L, &B, &cm);
+    out->so = tmin(&junk, t0);
+    if (!X) die("cholmod_solve failed");
+    memcpy(out->x, X->x, n * sizeof(double));
+    cholmod_free_dense(&X, &cm);
+    cholmod_free_factor(&L, &cm);
+    cholmod_finish(&cm);
+    blas_threads(1);
+}
+
+static double vec_diff(const double *x, const double *y, int n)
+{
+    double d = 0, s = 0;
+    int i;
+    for (i = 0; i < n; i++) { d = fmax(d, fabs(x[i] - y[i])); s = fmax(s, fabs(y[i])); }
+    return s > 0 ? d / s : d;
+}
+
+/* ---- (c) the 6-coefficient fit of one patch by LAPACKE dgels ---- */
+
+/* The design matrix of the fit (docs/tensors.md: the six linear 1-forms integrated along the patch's
+ * unfolded edges, frame scaled by 1/h) and dgels on it; returns LAPACK's info. */
+static int bare_fit(const dt2_patch *p, const double *alpha, double w[6])
+{
+    double A[6 * DT2_PATCH_MAXE], b[DT2_PATCH_MAXE + 6], work[64 * 6 + 64], s = 1.0 / p->h;
+    int n = p->ne, k, info;
+    for (k = 0; k < n; k++) {
+        const double *g = p->seg + 4 * k;
+        double mx = 0.5 * (g[0] + g[2]) * s, my = 0.5 * (g[1] + g[3]) * s;
+        double dx = (g[2] - g[0]) * s, dy = (g[3] - g[1]) * s;
+        A[k] = dx; A[k + n] = dy;
+        A[k + 2 * n] = mx * dx + my * dy; A[k + 3 * n] = my * dx + mx * dy;
+        A[k + 4 * n] = mx * dx - my * dy; A[k + 5 * n] = my * dx - mx * dy;
+        b[k] = alpha[p->e[k]];
+    }
+    info = (int)LAPACKE_dgels_work(LAPACK_COL_MAJOR, 'N', n, 6, 1, A, n, b, n, work,
+                                   (lapack_int)(sizeof work / sizeof work[0]));
+    memcpy(w, b, 6 * sizeof(double));
+    return info;
+}
+
+/* The same fit by the normal equations: A^t A w = A^t b by LAPACKE dposv (6 x 6 Cholesky). */
+static int bare_fit_normal(const dt2_patch *p, const double *alpha, double w[6])
+{
+    double N[36] = {0}, s = 1.0 / p->h;
+    int n = p->ne, k, i, j;
+    memset(w, 0, 6 * sizeof(double));
+    for (k = 0; k < n; k++) {
+        const double *g = p->seg + 4 * k;
+        double mx = 0.5 * (g[0] + g[2]) * s, my = 0.5 * (g[1] + g[3]) * s;
+        double dx = (g[2] - g[0]) * s, dy = (g[3] - g[1]) * s, bk = alpha[p->e[k]];
+        double a[6] = {dx, dy, mx * dx + my * dy, my * dx + mx * dy, mx * dx - my * dy, my * dx - mx * dy};
+        for (j = 0; j < 6; j++) {
+            for (i = 0; i <= j; i++) N[i + 6 * j] += a[i] * a[j];
+            w[j] += a[j] * bk;
+        }
+    }
+    return (int)LAPACKE_dposv_work(LAPACK_COL_MAJOR, 'U', 6, 1, N, 6, w, 6);
+}
+
+/* ---- the benchmark of one mesh ---- */
+
+typedef struct { int runs; } opts;
+
+static void alpha_of(const dt2_mesh *m, double *a, double *b)
+{
+    int e;
+    for (e = 0; e < m->ne; e++) {      /* alpha = -2xy dx - x^2 dy (midpoint rule), rhs b = sin(e) */
+        const double *p = m->pos + 3 * m->ev[2 * e], *q = m->pos + 3 * m->ev[2 * e + 1];
+        double x = 0.5 * (p[0] + q[0]), y = 0.5 * (p[1] + q[1]);
+        a[e] = -2 * x * y * (q[0] - p[0]) - x * x * (q[1] - p[1]);
+        b[e] = sin((double)e);
+    }
+}
+
+static void bench_assembly(const dt2_mesh *m, const char *name, const opts *o, table *t, dt2_csr **Mout)
+{
+    tm tl = TINF, tb = TINF, t0;
+    double diff;
+    bare_csr B = {0};
+    dt2_csr *M = NULL;
+    char note[160];
+    int r;
+    for (r = 0; r < 3 * o->runs; r++) {   /* cheap next to the factorization: more repetitions */
+        dt2_csr_free(&M); bare_free(&B);
+        t0 = tnow(); bare_mass(m, &B); tmin(&tb, t0);
+        t0 = tnow(); M = dt2_mass1(m); tmin(&tl, t0);
+        if (!M) die(NULL);
+    }
+    diff = csr_diff(&B, M);
+    if (diff < 0 || diff > 1e-13) die("the bare M^Id differs from dt2_mass1");
+    snprintf(note, sizeof note, "dt2_mass1 vs bare CSR fill; same pattern, values within %.1e", diff);
+    add_row(t, name, m->ne, "M^Id assembly", tl, tb, "<= 1.2", note);
+    bare_free(&B);
+    *Mout = M;
+}
+
+/* A variant much slower than the best so far is not a candidate: timed once. */
+static int slow_variant(tm vt[][3], int v)
+{
+    int u;
+    for (u = 0; u < NVAR; u++)
+        if (vt[u][0].w + vt[u][1].w < 0.5 * (vt[v][0].w + vt[v][1].w)) return 1;
+    return 0;
+}
+
+static void bench_chol(const char *name, const dt2_csr *M, const double *b, const opts *o, table *t)
+{
+    int n = M->nrow, r, v, best = -1, libv, nrun[NVAR] = {0};
+    tm tf = TINF, ts = TINF, t0, vt[NVAR][3];
+    double *xl = malloc((size_t)n * sizeof(double)), *xv[NVAR];
+    chol_run cr;
+    char note[160];
+    if (!xl) die("out of memory");
+    for (v = 0; v < NVAR; v++) {
+        xv[v] = malloc((size_t)n * sizeof(double));
+        if (!xv[v]) die("out of memory");
+        vt[v][0] = vt[v][1] = vt[v][2] = TINF;
+    }
+    int runs = n < 100000 ? 3 * o->runs : o->runs;   /* small systems: more repetitions against noise */
+    for (r = 0; r < runs; r++) {
+        dt2_chol *C = NULL;
+        blas_threads(2);                  /* the library must not depend on the caller's setting */
+        t0 = tnow();
+        if (dt2_chol_factor(M, &C) < 0) die(NULL);
+        tmin(&tf, t0);
+        t0 = tnow();
+        if (dt2_chol_solve(C, 1, b, xl) < 0) die(NULL);
+        tmin(&ts, t0);
+        dt2_chol_free(&C);
+        for (v = 0; v < NVAR; v++) {
+            if (r > 0 && slow_variant(vt, v)) continue;
+            cr.x = xv[v];
+            bare_chol(M, v, b, &cr);
+            nrun[v]++;
+            if (cr.an.w < vt[v][0].w) vt[v][0] = cr.an;
+            if (cr.fa.w < vt[v][1].w) vt[v][1] = cr.fa;
+            if (cr.so.w < vt[v][2].w) vt[v][2] = cr.so;
+        }
+    }
+    /* the floor: the fastest bare variant whose result does not depend on a thread count */
+    for (v = 0; v < NVAR; v++)
+        if (v != V_SUPER_B2 && (best < 0 || vt[v][0].w + vt[v][1].w < vt[best][0].w + vt[best][1].w)) best = v;
+    libv = dt2_chol_variant(n) == DT2_CHOL_SUPERNODAL ? V_SUPER_B1 : dt2_chol_variant(n) == DT2_CHOL_LDL ? V_LDL_SIMP : V_LL_SIMP;
+    snprintf(note, sizeof note, "dt2_chol_factor (%s) vs the fastest bare variant on 1 BLAS thread: %s", vname[libv], vname[best]);
+    add_row(t, name, n, "factor (analyze + factorize)", tf, tadd(vt[best][0], vt[best][1]), "<= 1.1", note);
+    snprintf(note, sizeof note, "dt2_chol_solve vs cholmod_solve, same variant (%s), 1 rhs", vname[libv]);
+    add_row(t, name, n, "solve", ts, vt[libv][2], "", note);
+    for (v = 0; v < NVAR; v++) {
+        char st[64];
+        snprintf(st, sizeof st, "factor vs %s", vname[v]);
+        snprintf(note, sizeof note, "bare (%d run%s): analyze %.4f + factorize %.4f s, solve %.4f s; x vs library: %s%.1e",
+                 nrun[v], nrun[v] > 1 ? "s" : "", vt[v][0].w, vt[v][1].w, vt[v][2].w,
+                 memcmp(xv[v], xl, (size_t)n * sizeof(double)) ? "max rel " : "bitwise, ", vec_diff(xv[v], xl, n));
+        add_row(t, name, n, st, tf, tadd(vt[v][0], vt[v][1]), "", note);
+    }
+    for (v = 0; v < NVAR; v++) free(xv[v]);
+    free(xl);
+}
+
+/* The fits: library pass (dt2_tensor_new, mean: patches + fits) against dgels on NSAMPLE patches times
+ * |patches|; the library's fit kernel (dt2_fit_patch) on the same sampled patches; the whole operator. */
+static void bench_fit(const dt2_mesh *m, const char *name, const double *a, const opts *o, table *t)
+{
+    dt2_tensor_opts to = DT2_TENSOR_OPTS_INIT, tmean = DT2_TENSOR_OPTS_INIT;
+    int np = m->ne + m->nf, ns = np < NSAMPLE ? np : NSAMPLE, r, k, rep, nrep = 1 + 20000 / ns, bad = 0;
+    dt2_patch *P = malloc((size_t)ns * sizeof *P);
+    tm tk = TINF, tb = TINF, tn = TINF, tp = TINF, top = TINF, t0, ff;
+    const char *fl;
+    dt2_cov *c = NULL;
+    char note[160];
+    if (!P) die("out of memory");
+    for (k = 0; k < ns; k++) {          /* every (np/ns)-th patch, as the library grew it: edges, then faces */
+        long id = (long)k * np / ns;
+        dt2_fit fit;
+        int st = id < m->ne ? dt2_fit_edge(m, (int)id, a, &to, P + k, &fit, NULL)
+                            : dt2_fit_face(m, (int)(id - m->ne), a, &to, P + k, &fit, NULL);
+        if (st < 0) die(NULL);
+    }
+    tmean.variant = DT2_VARIANT_MEAN;
+    if (dt2_cov_new_solver(m, DT2_SOLVER_PCG, 0, &c) < 0) die(NULL);   /* the operator's pattern, no factor */
+    for (r = 0; r < o->runs; r++) {
+        dt2_tensor *T = NULL;
+        dt2_csr *R = NULL;
+        t0 = tnow();
+        for (rep = 0; rep < nrep; rep++) {
+#pragma omp parallel for schedule(static) reduction(+:bad)
+            for (k = 0; k < ns; k++) {
+                double w[6];
+                bad += bare_fit(P + k, a, w) != 0;
+            }
+        }
+        tmin(&tb, t0);
+        t0 = tnow();
+        for (rep = 0; rep < nrep; rep++) {
+#pragma omp parallel for schedule(static) reduction(+:bad)
+            for (k = 0; k < ns; k++) {
+                double w[6];
+                bad += bare_fit_normal(P + k, a, w) != 0;
+            }
+        }
+        tmin(&tn, t0);
+        t0 = tnow();
+        for (rep = 0; rep < nrep; rep++) {
+#pragma omp parallel for schedule(static) reduction(+:bad)
+            for (k = 0; k < ns; k++) {
+                dt2_fit fit;
+                bad += dt2_fit_patch(P + k, a, &to, &fit, NULL) < 0;
+            }
+        }
+        tmin(&tk, t0);
+        t0 = tnow();
+        if (dt2_tensor_new(m, a, &tmean, &T) < 0) die(NULL);
+        tmin(&tp, t0);
+        dt2_tensor_free(&T);
+        t0 = tnow();
+        if (dt2_tensor_new(m, a, &to, &T) < 0 || dt2_cov_operator(c, T, &R) < 0) die(NULL);
+        tmin(&top, t0);
+        dt2_tensor_free(&T); dt2_csr_free(&R);
+    }
+    if (bad) die("a sampled fit failed");
+    /* the floor: the faster of dgels (QR) and the normal equations (dposv) */
+    tb = tscale(tb, 1.0 / nrep); tn = tscale(tn, 1.0 / nrep); tk = tscale(tk, 1.0 / nrep);
+    fl = tn.w < tb.w ? "normal equations (dposv)" : "dgels";
+    if (tn.w < tb.w) tb = tn;
+    snprintf(note, sizeof note, "dt2_fit_patch (Householder QR) vs LAPACKE %s, %d sampled patches", fl, ns);
+    add_row(t, name, m->ne, "fit kernel (sampled patches)", tk, tb, "", note);
+    ff = tscale(tb, (double)np / ns);
+    snprintf(note, sizeof note, "dt2_tensor_new (mean: unfold + fit) vs %s of one patch x %d patches", fl, np);
+    add_row(t, name, m->ne, "fit pass", tp, ff, "", note);
+    snprintf(note, sizeof note, "dt2_tensor_new (full) + dt2_cov_operator vs the fits alone; x 600k/|E| = %.3f s",
+             top.w * 600000.0 / m->ne);
+    add_row(t, name, m->ne, "operator (first 1-form)", top, ff, "0.35 s @600k", note);
+    dt2_cov_free(&c);
+    free(P);
+}
+
+static void bench_mesh(const char *path, const opts *o, table *t)
+{
+    dt2_mesh *m = NULL;
+    dt2_csr *M = NULL;
+    double *a, *b;
+    if (dt2_mesh_read(path, &m) < 0) die(NULL);
+    a = malloc((size_t)m->ne * sizeof(double));
+    b = malloc((size_t)m->ne * sizeof(double));
+    if (!a || !b) die("out of memory");
+    alpha_of(m, a, b);
+    bench_assembly(m, path, o, t, &M);
+    bench_chol(path, M, b, o, t);
+    bench_fit(m, path, a, o, t);
+    dt2_csr_free(&M);
+    free(a); free(b);
+    dt2_mesh_free(&m);
+}
+
+/* ---- output ---- */
+
+static const char *base(const char *p) { const char *s = strrchr(p, '/'); return s ? s + 1 : p; }
+
+static void write_tsv(FILE *fp, const table *t, int runs)
+{
+    int i;
+    fprintf(fp, "mesh\tne\tstage\tlib_s\tfloor_s\tratio\tlib_cpu_s\tfloor_cpu_s\tcpu_ratio\ttarget\truns\tthreads\tnote\n");
+    for (i = 0; i < t->n; i++) {
+        const row *r = t->r + i;
+        fprintf(fp, "%s\t%d\t%s\t%.5f\t%.5f\t%.3f\t%.5f\t%.5f\t%.3f\t%s\t%d\t%d\t%s\n", base(r->mesh), r->ne, r->stage,
+                r->lib.w, r->floor.w, r->lib.w / r->floor.w, r->lib.c, r->floor.c, r->lib.c / r->floor.c, r->target, runs,
+                omp_get_max_threads(), r->note);
+    }
+}
+
+static void write_md(FILE *fp, const table *t, int runs)
+{
+    int i;
+    fprintf(fp, "Each stage next to the bare-library floor measured in the same run (min of %d runs, %d OpenMP "
+                "threads; ratio = library / floor, wall and process CPU seconds).\n\n", runs, omp_get_max_threads());
+    fprintf(fp, "| mesh | \\|E\\| | stage | library s | floor s | ratio | CPU ratio | target | note |\n");
+    fprintf(fp, "|---|---:|---|---:|---:|---:|---:|---|---|\n");
+    for (i = 0; i < t->n; i++) {
+        const row *r = t->r + i;
+        fprintf(fp, "| %s | %d | %s | %.4f | %.4f | %.2f | %.2f | %s | %s |\n", base(r->mesh), r->ne, r->stage, r->lib.w,
+                r->floor.w, r->lib.w / r->floor.w, r->lib.c / r->floor.c, r->target, r->note);
+    }
+}
+
+/* write via a temp file and rename; returns 0 or prints one line and returns 1 */
+static int write_file(const char *path, void (*fn)(FILE *, const table *, int), const table *t, int runs)
+{
+    char tmp[4096];
+    FILE *fp;
+    snprintf(tmp, sizeof tmp, "%s.tmp", path);
+    fp = fopen(tmp, "w");
+    if (!fp) { fprintf(stderr, "bench-floor: %s: cannot write\n", tmp); return 1; }
+    fn(fp, t, runs);
+    if (fclose(fp) != 0 || rename(tmp, path) != 0) { fprintf(stderr, "bench-floor: %s: write failed\n", path); remove(tmp); return 1; }
+    return 0;
+}
+
+static void usage(FILE *fp)
+{
+    fprintf(fp, "usage: bench-floor [--runs N] [--tsv FILE] [--md FILE] mesh.off ...\n"
+                "  per mesh: M^Id assembly (dt2_mass1 vs a bare CSR fill), CHOLMOD (dt2_chol vs cholmod_analyze/\n"
+                "  factorize/solve called directly: LL^T supernodal with OpenBLAS 1 and 2 threads, LL^T and LDL^T\n"
+                "  simplicial), the fits (dt2_tensor_new vs LAPACKE dgels of one patch x |patches|), the operator.\n"
+                "  --runs N  repetitions, min reported (1..15, default 3)\n"
+                "  --tsv / --md FILE  also write the table there (temp file + rename); the markdown goes to stdout\n");
+}
+
+int main(int argc, char **argv)
+{
+    opts o = {3};
+    const char *tsv = NULL, *md = NULL;
+    table t = {0};
+    int i, rc = 0, nmesh = 0;
+    for (i = 1; i < argc; i++) {
+        if (!strcmp(argv[i], "-h") || !strcmp(argv[i], "--help")) { usage(stdout); return 0; }
+        else if (!strcmp(argv[i], "--runs") && i + 1 < argc) {
+            char *end;
+            long v = strtol(argv[++i], &end, 10);
+            if (*end || v < 1 || v > 15) { fprintf(stderr, "bench-floor: --runs must be 1..15\n"); return 2; }
+            o.runs = (int)v;
+        } else if (!strcmp(argv[i], "--tsv") && i + 1 < argc) tsv = argv[++i];
+        else if (!strcmp(argv[i], "--md") && i + 1 < argc) md = argv[++i];
+        else if (argv[i][0] == '-') { fprintf(stderr, "bench-floor: unknown option '%s'\n", argv[i]); usage(stderr); return 2; }
+        else nmesh++;
+    }
+    if (!nmesh) { usage(stderr); return 2; }
+    for (i = 1; i < argc; i++) {
+        if (!strcmp(argv[i], "--runs") || !strcmp(argv[i], "--tsv") || !strcmp(argv[i], "--md")) { i++; continue; }
+        bench_mesh(argv[i], &o, &t);
+    }
+    write_md(stdout, &t, o.runs);
+    if (tsv) rc |= write_file(tsv, write_tsv, &t, o.runs);
+    if (md) rc |= write_file(md, write_md, &t, o.runs);
+    free(t.r);
+    return rc;
+}
