@@ -908,6 +908,24 @@ class Report:
                    ["l"] + ["r"] * 10)
         self.w()
 
+    def bench_floor_section(self):
+        """`make bench`'s table (tools/bench-floor via scripts/bench.sh), when it has been run."""
+        rows = [] if self.no_timings else read_tsv(os.path.join(self.res, "timings", "bench_floor.tsv"))
+        if not rows:
+            return
+        self.w("## Benchmark: each stage against the bare-library floor")
+        self.w()
+        self.w("`make bench` (`results/timings/bench_floor.tsv`, not committed): every stage of the library next to a "
+               "bare program calling the same libraries in the same run (a CSR fill of M^Id, CHOLMOD's "
+               "analyze/factorize/solve called directly, LAPACKE fits of one patch x |patches|); min of %s runs, "
+               "%s OpenMP threads; ratio = library / floor (docs/performance.md)."
+               % (rows[0].get("runs", "?"), rows[0].get("threads", "?")))
+        self.w()
+        self.table(["mesh", "|E|", "stage", "library (s)", "floor (s)", "ratio", "CPU ratio", "target"],
+                   [[r["mesh"], r["ne"], r["stage"], r["lib_s"], r["floor_s"], r["ratio"], r["cpu_ratio"],
+                     r["target"] or "-"] for r in rows], ["l", "r", "l"] + ["r"] * 4 + ["l"])
+        self.w()
+
     def apps_section(self, sub="apps"):
         p = os.path.join(self.res, sub, "section.md")
         if not os.path.exists(p):
@@ -1019,6 +1037,7 @@ class Report:
         self.mesh_section()
         self.timing_section()
         self.bench_section()
+        self.bench_floor_section()
         self.scale_section()
         self.ablation_section()
         self.md_section("peer_fenicsx.md")

@@ -1,7 +1,7 @@
 #!/bin/sh
 # bench_floor.test.sh: `make bench`'s table (scripts/bench.sh -> build/bin/bench-floor) on a tiny mesh:
 # every stage present with a positive library and floor time and a finite ratio, TSV and markdown
-# written (no temp file left), bad input refused with one line naming the file.
+# written (no temp file left), rendered by report.py; bad input refused with one line naming the file.
 BUILD=${BUILD:-build}
 T=$(mktemp -d); trap 'rm -rf "$T"' EXIT
 fail() { echo "bench_floor.test.sh: FAIL: $*"; exit 1; }
@@ -28,6 +28,19 @@ awk -F'\t' 'NR == 1 { for (i = 1; i <= NF; i++) c[$i] = i; next }
 [ "$(awk -F'\t' 'NR > 1 { print $1 }' "$T/out/bench_floor.tsv" | sort -u)" = "disk_h0.3.off" ] || fail "mesh column"
 # the library's solve equals the bare solve of its own variant bitwise (same CHOLMOD calls)
 grep -F "factor vs LL^T simplicial" "$T/out/bench_floor.tsv" | grep -q "bitwise" || fail "LL^T simplicial not bitwise"
+# scripts/report.py renders the table as REPORT.md's section
+/usr/bin/python3 - "$T/out" > "$T/section" <<'EOF' || fail "report.py bench_floor_section"
+import os, sys
+sys.path.insert(0, "scripts")
+import report
+os.makedirs(os.path.join(sys.argv[1], "res", "timings"))
+os.rename(os.path.join(sys.argv[1], "bench_floor.tsv"), os.path.join(sys.argv[1], "res", "timings", "bench_floor.tsv"))
+r = report.Report.__new__(report.Report)
+r.res, r.lines, r.no_timings = os.path.join(sys.argv[1], "res"), [], False
+r.bench_floor_section()
+print("\n".join(r.lines))
+EOF
+[ "$(grep -c '^| disk_h0.3.off | 270 |' "$T/section")" -eq 10 ] || { cat "$T/section"; fail "report section: 10 rows expected"; }
 # bad input: one line naming the file, exit 1
 printf 'junk\n' > "$T/junk.off"
 "$BUILD/bin/bench-floor" --runs 1 "$T/junk.off" > /dev/null 2> "$T/e"; rc=$?

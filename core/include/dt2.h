@@ -156,7 +156,10 @@ dt2_csr *dt2_csr_submatrix(const dt2_csr *A, const int *map, int nsub);
 /* A factorization of a symmetric positive definite matrix (CHOLMOD). */
 typedef struct dt2_chol dt2_chol;
 /* Factorize A (AMD ordering; only the upper triangle is read, so A must be
- * symmetric).  Fails with DT2_ERR_NUMERIC if A is not positive definite. */
+ * symmetric).  Fails with DT2_ERR_NUMERIC if A is not positive definite.
+ * CHOLMOD's BLAS kernels run on one OpenBLAS thread (the caller's count is
+ * restored after), so factors and solutions do not depend on
+ * OPENBLAS_NUM_THREADS.  Not to be called concurrently with other BLAS use. */
 int dt2_chol_factor(const dt2_csr *A, dt2_chol **out);
 /* The factorization dt2_chol_factor uses for a matrix of order n, chosen by
  * size from tools/bench-floor's measurements (docs/performance.md). */
