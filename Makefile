@@ -228,8 +228,10 @@ test-slurm: all
 	@./scripts/deps.sh base test
 	@BUILD=$(BUILD) sh tests/slurm/slurm.test.sh
 
+# Each stage next to the bare-library floor of the same run (scripts/bench.sh; BENCH_ARGS=--quick,
+# --all-variants, --runs N): results/timings/bench_floor.{tsv,md}, printed.
 bench: all
-	@BUILD=$(BUILD) ./scripts/bench.sh
+	@BUILD=$(BUILD) ./scripts/bench.sh $(BENCH_ARGS)
 
 gate: all
 	@./run_all.sh --gate

@@ -3,14 +3,16 @@
 # floor measured in the same run (build/bin/bench-floor), on meshgen disks of ~30k, 300k and 600k
 # edges (cached in $BUILD/bench/, built once).  Writes results/timings/bench_floor.{tsv,md} (timings:
 # not committed) and prints the table.  Timings, not a test.
-#   scripts/bench.sh [--quick] [--runs N] [--out DIR] [mesh.off ...]
-#   --quick: the 30k and 300k disks only; --runs N: repetitions, min reported (default 3);
+#   scripts/bench.sh [--quick] [--all-variants] [--runs N] [--out DIR] [mesh.off ...]
+#   --quick: the 30k and 300k disks only; --all-variants: the simplicial CHOLMOD variants at 600k too
+#   (3x slower than supernodal, skipped by default); --runs N: repetitions, min reported (default 3);
 #   --out DIR: where the two tables go (default results/timings); meshes given: those instead.
 BUILD=${BUILD:-build}
-RUNS=3; OUT=results/timings; QUICK=0; MESHES=""
+RUNS=3; OUT=results/timings; QUICK=0; ALL=""; MESHES=""
 while [ $# -gt 0 ]; do
     case "$1" in
         --quick) QUICK=1 ;;
+        --all-variants) ALL=--all-variants ;;
         --runs) [ $# -ge 2 ] || { echo "bench.sh: --runs needs a value" >&2; exit 2; }; RUNS=$2; shift ;;
         --out) [ $# -ge 2 ] || { echo "bench.sh: --out needs a directory" >&2; exit 2; }; OUT=$2; shift ;;
         -h|--help) sed -n '2,9p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
@@ -40,4 +42,4 @@ fi
 mkdir -p "$OUT" || { echo "bench.sh: cannot create $OUT" >&2; exit 1; }
 # OpenMP threads as the caller has them (default: all cores); the library fixes CHOLMOD's BLAS threads
 # shellcheck disable=SC2086
-exec "$BUILD/bin/bench-floor" --runs "$RUNS" --tsv "$OUT/bench_floor.tsv" --md "$OUT/bench_floor.md" $MESHES
+exec "$BUILD/bin/bench-floor" --runs "$RUNS" $ALL --tsv "$OUT/bench_floor.tsv" --md "$OUT/bench_floor.md" $MESHES

@@ -250,7 +250,11 @@ static int bare_fit_normal(const dt2_patch *p, const double *alpha, double w[6])
 
 /* ---- the benchmark of one mesh ---- */
 
-typedef struct { int runs; } opts;
+typedef struct { int runs, all; } opts;   /* all: the simplicial variants at every size */
+
+/* simplicial factors above this order: 3x slower than supernodal at 300k (docs/performance.md), skipped
+ * by default to keep `make bench` short; --all-variants times them anyway */
+#define SIMPLICIAL_MAX 400000
 
 static void alpha_of(const dt2_mesh *m, double *a, double *b)
 {
@@ -319,7 +323,7 @@ static void bench_chol(const char *name, const dt2_csr *M, const double *b, cons
         tmin(&ts, t0);
         dt2_chol_free(&C);
         for (v = 0; v < NVAR; v++) {
-            if (r > 0 && slow_variant(vt, v)) continue;
+            if ((r > 0 && slow_variant(vt, v)) || (v >= V_LL_SIMP && n > SIMPLICIAL_MAX && !o->all)) continue;
             cr.x = xv[v];
             bare_chol(M, v, b, &cr);
             nrun[v]++;
@@ -330,7 +334,7 @@ static void bench_chol(const char *name, const dt2_csr *M, const double *b, cons
     }
     /* the floor: the fastest bare variant whose result does not depend on a thread count */
     for (v = 0; v < NVAR; v++)
-        if (v != V_SUPER_B2 && (best < 0 || vt[v][0].w + vt[v][1].w < vt[best][0].w + vt[best][1].w)) best = v;
+        if (v != V_SUPER_B2 && nrun[v] && (best < 0 || vt[v][0].w + vt[v][1].w < vt[best][0].w + vt[best][1].w)) best = v;
     libv = dt2_chol_variant(n) == DT2_CHOL_SUPERNODAL ? V_SUPER_B1 : dt2_chol_variant(n) == DT2_CHOL_LDL ? V_LDL_SIMP : V_LL_SIMP;
     snprintf(note, sizeof note, "dt2_chol_factor (%s) vs the fastest bare variant on 1 BLAS thread: %s", vname[libv], vname[best]);
     add_row(t, name, n, "factor (analyze + factorize)", tf, tadd(vt[best][0], vt[best][1]), "<= 1.1", note);
@@ -338,6 +342,7 @@ static void bench_chol(const char *name, const dt2_csr *M, const double *b, cons
     add_row(t, name, n, "solve", ts, vt[libv][2], "", note);
     for (v = 0; v < NVAR; v++) {
         char st[64];
+        if (!nrun[v]) continue;
         snprintf(st, sizeof st, "factor vs %s", vname[v]);
         snprintf(note, sizeof note, "bare (%d run%s): analyze %.4f + factorize %.4f s, solve %.4f s; x vs library: %s%.1e",
                  nrun[v], nrun[v] > 1 ? "s" : "", vt[v][0].w, vt[v][1].w, vt[v][2].w,
@@ -488,17 +493,18 @@ static int write_file(const char *path, void (*fn)(FILE *, const table *, int), 
 
 static void usage(FILE *fp)
 {
-    fprintf(fp, "usage: bench-floor [--runs N] [--tsv FILE] [--md FILE] mesh.off ...\n"
+    fprintf(fp, "usage: bench-floor [--runs N] [--all-variants] [--tsv FILE] [--md FILE] mesh.off ...\n"
                 "  per mesh: M^Id assembly (dt2_mass1 vs a bare CSR fill), CHOLMOD (dt2_chol vs cholmod_analyze/\n"
                 "  factorize/solve called directly: LL^T supernodal with OpenBLAS 1 and 2 threads, LL^T and LDL^T\n"
                 "  simplicial), the fits (dt2_tensor_new vs LAPACKE dgels of one patch x |patches|), the operator.\n"
                 "  --runs N  repetitions, min reported (1..15, default 3)\n"
+                "  --all-variants  the simplicial factorizations above 400k unknowns too (skipped by default)\n"
                 "  --tsv / --md FILE  also write the table there (temp file + rename); the markdown goes to stdout\n");
 }
 
 int main(int argc, char **argv)
 {
-    opts o = {3};
+    opts o = {3, 0};
     const char *tsv = NULL, *md = NULL;
     table t = {0};
     int i, rc = 0, nmesh = 0;
@@ -509,7 +515,8 @@ int main(int argc, char **argv)
             long v = strtol(argv[++i], &end, 10);
             if (*end || v < 1 || v > 15) { fprintf(stderr, "bench-floor: --runs must be 1..15\n"); return 2; }
             o.runs = (int)v;
-        } else if (!strcmp(argv[i], "--tsv") && i + 1 < argc) tsv = argv[++i];
+        } else if (!strcmp(argv[i], "--all-variants")) o.all = 1;
+        else if (!strcmp(argv[i], "--tsv") && i + 1 < argc) tsv = argv[++i];
         else if (!strcmp(argv[i], "--md") && i + 1 < argc) md = argv[++i];
         else if (argv[i][0] == '-') { fprintf(stderr, "bench-floor: unknown option '%s'\n", argv[i]); usage(stderr); return 2; }
         else nmesh++;
