@@ -25,7 +25,7 @@ for b in bench-floor meshgen; do
     [ -x "$BUILD/bin/$b" ] || { echo "bench.sh: $BUILD/bin/$b not built (make all)" >&2; exit 1; }
 done
 if [ -z "$MESHES" ]; then
-    # meshgen disk --h H: about 30k, 300k and 600k edges (|E| ~ 11.8 / H^2 on the unit disk)
+    # meshgen disk --h H: about 30k, 300k and 600k edges (|E| ~ 23.6 / H^2 on the unit disk)
     mkdir -p "$BUILD/bench"
     for spec in 30k:0.028 300k:0.0089 600k:0.0063; do
         name=${spec%%:*}; h=${spec#*:}

@@ -448,6 +448,23 @@ static void bench_mesh(const char *path, const opts *o, table *t)
     dt2_mesh_free(&m);
 }
 
+/* OpenBLAS allocates its buffers and threads at its first parallel call: done once before any timing */
+static void blas_warmup(void)
+{
+    enum { N = 400 };
+    double *A = malloc(sizeof(double) * N * N);
+    int i, j, t;
+    if (!A) die("out of memory");
+    for (t = 1; t <= 2; t++) {
+        blas_threads(t);
+        for (j = 0; j < N; j++)
+            for (i = 0; i < N; i++) A[i + N * j] = (i == j ? N : 0) + 1.0 / (1 + i + j);
+        if (LAPACKE_dpotrf(LAPACK_COL_MAJOR, 'U', N, A, N) != 0) die("warm-up dpotrf failed");
+    }
+    blas_threads(1);
+    free(A);
+}
+
 /* ---- output ---- */
 
 static const char *base(const char *p) { const char *s = strrchr(p, '/'); return s ? s + 1 : p; }
@@ -522,8 +539,10 @@ int main(int argc, char **argv)
         else nmesh++;
     }
     if (!nmesh) { usage(stderr); return 2; }
+    blas_warmup();
     for (i = 1; i < argc; i++) {
         if (!strcmp(argv[i], "--runs") || !strcmp(argv[i], "--tsv") || !strcmp(argv[i], "--md")) { i++; continue; }
+        if (argv[i][0] == '-') continue;
         bench_mesh(argv[i], &o, &t);
     }
     write_md(stdout, &t, o.runs);

@@ -61,7 +61,7 @@ extern int openblas_get_num_threads(void) __attribute__((weak));
 
 static void test_chol_blas_thread_invariance(void **state)
 {
-    dt2_mesh *m = tu_mesh_square(120, 0.2, 0, 5);
+    dt2_mesh *m = tu_mesh_square(205, 0.2, 0, 5);   /* 126k edges: supernodal */
     dt2_csr *M;
     double *b, *x[3];
     tu_rng r;
