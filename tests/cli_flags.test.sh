@@ -39,6 +39,12 @@ MUST=junk.off check 1 "mesh-info malformed mesh" "$B/mesh-info" "$T/junk.off"
 check 2 "bench-cov unknown flag" "$B/bench-cov" --bogus
 check 2 "bench-cov --runs 0" "$B/bench-cov" --runs 0
 MUST=junk.off check 1 "bench-cov malformed mesh" "$B/bench-cov" "$T/junk.off"
+check 2 "bench-floor unknown flag" "$B/bench-floor" --bogus "$T/tri.off"
+check 2 "bench-floor --runs 0" "$B/bench-floor" --runs 0 "$T/tri.off"
+check 2 "bench-floor no mesh" "$B/bench-floor"
+MUST=junk.off check 1 "bench-floor malformed mesh" "$B/bench-floor" "$T/junk.off"
+check 2 "bench.sh unknown flag" ./scripts/bench.sh --bogus
+MUST=none.off check 2 "bench.sh missing mesh" ./scripts/bench.sh "$T/none.off"
 check 2 "meshgen unknown shape" "$B/meshgen" torus --h 0.1 -o "$T/x.off"
 MUST="unknown command" check 2 "dt2-apps unknown command" "$B/dt2-apps" frobnicate
 echo "cli_flags: $n checks"
