@@ -277,8 +277,9 @@ static void bench_assembly(const dt2_mesh *m, const char *name, const opts *o, t
     int r;
     for (r = 0; r < 3 * o->runs; r++) {   /* cheap next to the factorization: more repetitions */
         dt2_csr_free(&M); bare_free(&B);
+        if (r % 2) { t0 = tnow(); M = dt2_mass1(m); tmin(&tl, t0); }   /* alternate the order */
         t0 = tnow(); bare_mass(m, &B); tmin(&tb, t0);
-        t0 = tnow(); M = dt2_mass1(m); tmin(&tl, t0);
+        if (!(r % 2)) { t0 = tnow(); M = dt2_mass1(m); tmin(&tl, t0); }
         if (!M) die(NULL);
     }
     diff = csr_diff(&B, M);
@@ -313,16 +314,20 @@ static void bench_chol(const char *name, const dt2_csr *M, const double *b, cons
     }
     int runs = n < 100000 ? 3 * o->runs : o->runs;   /* small systems: more repetitions against noise */
     for (r = 0; r < runs; r++) {
-        dt2_chol *C = NULL;
-        blas_threads(2);                  /* the library must not depend on the caller's setting */
-        t0 = tnow();
-        if (dt2_chol_factor(M, &C) < 0) die(NULL);
-        tmin(&tf, t0);
-        t0 = tnow();
-        if (dt2_chol_solve(C, 1, b, xl) < 0) die(NULL);
-        tmin(&ts, t0);
-        dt2_chol_free(&C);
-        for (v = 0; v < NVAR; v++) {
+        /* v = -1 or NVAR: the library, first on odd runs and last on even ones */
+        for (v = r % 2 ? -1 : 0; v < NVAR + (r % 2 ? 0 : 1); v++) {
+            if (v < 0 || v == NVAR) {
+                dt2_chol *C = NULL;
+                blas_threads(2);          /* the library must not depend on the caller's setting */
+                t0 = tnow();
+                if (dt2_chol_factor(M, &C) < 0) die(NULL);
+                tmin(&tf, t0);
+                t0 = tnow();
+                if (dt2_chol_solve(C, 1, b, xl) < 0) die(NULL);
+                tmin(&ts, t0);
+                dt2_chol_free(&C);
+                continue;
+            }
             if ((r > 0 && slow_variant(vt, v)) || (v >= V_LL_SIMP && n > SIMPLICIAL_MAX && !o->all)) continue;
             cr.x = xv[v];
             bare_chol(M, v, b, &cr);
