@@ -340,7 +340,7 @@ static void bench_chol(const char *name, const dt2_csr *M, const double *b, cons
     /* the floor: the fastest bare variant whose result does not depend on a thread count */
     for (v = 0; v < NVAR; v++)
         if (v != V_SUPER_B2 && nrun[v] && (best < 0 || vt[v][0].w + vt[v][1].w < vt[best][0].w + vt[best][1].w)) best = v;
-    libv = dt2_chol_variant(n) == DT2_CHOL_SUPERNODAL ? V_SUPER_B1 : dt2_chol_variant(n) == DT2_CHOL_LDL ? V_LDL_SIMP : V_LL_SIMP;
+    libv = dt2_chol_variant(n) == DT2_CHOL_SUPERNODAL ? V_SUPER_B1 : V_LL_SIMP;
     snprintf(note, sizeof note, "dt2_chol_factor (%s) vs the fastest bare variant on 1 BLAS thread: %s", vname[libv], vname[best]);
     add_row(t, name, n, "factor (analyze + factorize)", tf, tadd(vt[best][0], vt[best][1]), "<= 1.1", note);
     snprintf(note, sizeof note, "dt2_chol_solve vs cholmod_solve, same variant (%s), 1 rhs", vname[libv]);

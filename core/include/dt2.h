@@ -164,8 +164,7 @@ int dt2_chol_factor(const dt2_csr *A, dt2_chol **out);
 /* The factorization dt2_chol_factor uses for a matrix of order n, chosen by
  * size from tools/bench-floor's measurements (docs/performance.md). */
 enum { DT2_CHOL_LL = 0,          /* simplicial L L^t */
-       DT2_CHOL_LDL = 1,         /* simplicial L D L^t (D checked > 0) */
-       DT2_CHOL_SUPERNODAL = 2   /* supernodal L L^t (BLAS kernels) */ };
+       DT2_CHOL_SUPERNODAL = 1   /* supernodal L L^t (BLAS kernels) */ };
 int dt2_chol_variant(int n);
 /* Solve A x = b for nrhs right-hand sides stored column by column (n each). */
 int dt2_chol_solve(dt2_chol *C, int nrhs, const double *b, double *x);
