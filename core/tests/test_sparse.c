@@ -181,7 +181,7 @@ static void chol_like_check(const dt2_csr *A, const dt2_chol *const *cands, int 
  * afresh; dt2_chol_share keeps a factor alive until its last free. */
 static void test_chol_like(void **state)
 {
-    int sizes[2] = {30, 205}, t, k;                         /* 961 and 42436 unknowns */
+    int sizes[2] = {30, 347}, t, k;                         /* 961 and 121104 unknowns */
     (void)state;
     for (t = 0; t < 2; t++) {
         dt2_mesh *m = tu_mesh_square(sizes[t], 0.2, 0, 5);
@@ -190,6 +190,7 @@ static void test_chol_like(void **state)
         dt2_chol *C1 = NULL, *C2 = NULL, *C3 = NULL, *S;
         const dt2_chol *c[3] = {NULL, NULL, NULL};
         int *map = malloc((size_t)m->nv * sizeof(int));
+        assert_int_equal(dt2_chol_variant(m->nv), t ? DT2_CHOL_SUPERNODAL : DT2_CHOL_LL);
         dt2_star0(m, s0);
         D = dt2_csr_diag(m->nv, s0);
         A1 = dt2_csr_add(1.0, D, 0.01, L);
