@@ -443,7 +443,7 @@ full_sweep() {
         --timing "$(stage_list ,)" --jobs "$JOBS" --levels "$LEVELS" \
         $([ -z "${DT2_FULL_TREE:-}" ] && echo --no-timings --full-report full/REPORT.md) || rc=1
     T_REPORT=$(since "$t0")
-    if [ -f results/regularity.tsv ]; then
+    if [ -f results/regularity.tsv ] && head -n 1 results/regularity.tsv | grep -q par_dev; then
         gnuplot -e "out='results/tmp/regularity'" plots/regularity.gp && mv results/tmp/regularity.png plots/regularity.png || rc=1
     fi
     return $rc

@@ -720,6 +720,8 @@ class Report:
                                        " (no family has the data)", tail))
         self.w()
         reg = self.regularity_rows(fv)
+        if not reg and os.path.exists(os.path.join(self.res, "regularity.tsv")):
+            os.remove(os.path.join(self.res, "regularity.tsv"))   # no stale table for the plot
         if reg:
             self.write_tsv("regularity.tsv", ["family", "domain", "kind", "obtuse", "par_dev", "slope_full_median",
                                               "mean_over_full_minus_1_median"],
