@@ -402,7 +402,7 @@ class Report:
         m, K = self.metric, self.a.finest
         self.w("Criteria (`scripts/verdicts.py`, unit-tested in `tests/verdicts_test.py`). Two of them were revised "
                "on 2026-12-15 after earlier results had been seen, and are marked here for that reason: the slope "
-               "window grew from the finest 3 to the finest 4 levels (with 3 points the 95 %% Student-t factor is "
+               "window grew from the finest 3 to the finest 4 levels (with 3 points the 95 % Student-t factor is "
                "12.7 and almost every interval straddles the threshold), and claim 2 no longer counts a case whose "
                "Dirac residuals vanish identically (linear alpha: mean and full agree to 1e-6 at every level) "
                "against the claim; under the old rule such a case alone made claim 2 fail on every family. "
