@@ -16,8 +16,10 @@ Engines:
 Progress: one line per finished job (counts, elapsed, ETA from the mesh sizes done so far), read
 from WORK/out/ for the external engines.
 """
+import csv
 import json
 import os
+import re
 import shlex
 import shutil
 import subprocess
@@ -64,7 +66,19 @@ def job_timeout(timeout, nv, ncases):
 
 
 def mesh_nv(path):
-    """|V| from an OFF header (0 if unreadable): the job's size for requests and the ETA."""
+    """|V| of a mesh file (0 if unknown): the job's size for requests, timeout and ETA. From the
+    family's index.tsv (scripts/mkmeshes.sh: level, nv) when the file is meshes/<f>/level<l>.*,
+    else from an OFF header (MSH and PLY files of a family have their index)."""
+    d, b = os.path.split(path)
+    m = re.match(r"level(\d+)\.", b)
+    if m and os.path.exists(os.path.join(d, "index.tsv")):
+        try:
+            with open(os.path.join(d, "index.tsv")) as f:
+                for r in csv.DictReader(f, delimiter="\t"):
+                    if r.get("level") == m.group(1) and (r.get("nv") or "").isdigit():
+                        return int(r["nv"])
+        except (OSError, ValueError):
+            pass
     try:
         with open(path) as f:
             toks = []

@@ -324,9 +324,10 @@ class Report:
                "[cases/README.md](cases/README.md).")
         self.w()
         st = self.info.get("stage_seconds", {})
-        sweep_desc = "levels 0..%d of the default families (%s), %d cases, %d harness runs on %d jobs, %d failed" % (
-            self.info.get("levels", 0) - 1, ", ".join(self.families), len(self.cases), self.info.get("runs", 0),
-            self.info.get("jobs", 0), self.info.get("failures", 0))
+        fams = getattr(self, "fam_order", None) or self.families
+        sweep_desc = "levels 0..%d of %d mesh families (%s), %d cases, %d harness runs on %d jobs, %d failed" % (
+            self.info.get("levels", 0) - 1, len(fams), ", ".join(fams), len(self.cases), self.info.get("runs", 0),
+            self.info.get("jobs") or self.a.jobs or 0, self.info.get("failures", 0))
         self.table(["", ""], [
             ["commit", "`%s` %s" % (h["commit"], h["subject"])],
             ["date", self.info.get("date") or "%s (commit date)" % h["date"]],
@@ -940,8 +941,10 @@ class Report:
     def md_section(self, name):
         """A section written by another script into results/: regions.md (scripts/regions.py), growth.md
         (scripts/growth.py), peer_fenicsx.md
-        (scripts/peer_fenicsx.py, --full and --nightly only)."""
+        (scripts/peer_fenicsx.py, --full and --nightly only: the default report quotes the full sweep's)."""
         p = os.path.join(self.res, name)
+        if not os.path.exists(p) and name == "peer_fenicsx.md" and self.a.full_report:
+            p = os.path.join(os.path.dirname(self.a.full_report), "results", name)
         if os.path.exists(p):
             with open(p) as f:
                 self.w(f.read().rstrip("\n"))
