@@ -733,7 +733,12 @@ class Report:
                    "`par_dev` (mean deviation of edge-adjacent triangle pairs from a parallelogram, "
                    "[meshgen/README.md](meshgen/README.md); 0 on a uniform lattice), against the median `full` slope and "
                    "the median `mean/full - 1` at the finest level over the family's Fig. 7 cases; the obtuse-triangle "
-                   "fraction is listed next to it. Slopes well above 1 (superconvergence) go with small `par_dev`.")
+                   "fraction is listed next to it. On the planar domains, slopes well above 1 (superconvergence, ~1.5) "
+                   "go with small `par_dev` (the gmsh frontal meshes), and the mean/full gap of claim 2 is largest "
+                   "on the near-parallelogram meshes (gmsh frontal, lattice) and negative on the Delaunay-refinement "
+                   "meshes (`par_dev` ~0.2). On the sphere a small `par_dev` does not raise the median slope: the "
+                   "pink and yellow fields are not smooth at the poles, and that error dominates (the region "
+                   "section).")
             self.w()
             self.table(["family", "kind", "par_dev", "obtuse", "median slope full", "median mean/full - 1"],
                        [[f, k, "%.3f" % pd if math.isfinite(pd) else "-", "%.3f" % x, "%.3f" % s, pct(r)]
