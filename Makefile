@@ -1,6 +1,10 @@
 # dt2: discrete 2-tensor fields on triangulations.  `make test` installs deps, builds, tests.
 # ccache is used automatically when installed (scripts/deps.sh installs it); CCACHE= disables it.
 CCACHE   ?= $(shell command -v ccache 2>/dev/null)
+# One cache for every clone: paths relative to the clone, and the -g builds (sanitizers, fuzzers)
+# not keyed on the directory (their debug info then names the first clone's paths; harmless).
+export CCACHE_BASEDIR := $(CURDIR)
+export CCACHE_NOHASHDIR := 1
 ifeq ($(origin CC),default)
 CC        = $(CCACHE) gcc
 endif
