@@ -874,10 +874,13 @@ class Report:
     def scale_section(self):
         """results/scale.tsv (scripts/scale.py, docs/nightly.md): wall time and peak RSS per level of a
         run beyond the sweep's levels, measured once by the command the table's note names."""
-        rows = [] if self.no_timings else read_tsv(os.path.join(self.res, "scale.tsv"))
+        p = os.path.join(self.res, "scale.tsv")
+        if self.no_timings:   # measured once, committed in full/results: quoting it keeps this report stable
+            p = os.path.join(os.path.dirname(self.a.full_report), "results", "scale.tsv") if self.a.full_report else ""
+        rows = read_tsv(p) if p else []
         if not rows:
             return
-        self.w("## Scale: levels to a million vertices (`results/scale.tsv`)")
+        self.w("## Scale: levels to a million vertices (`%s`)" % p)
         self.w()
         self.w("Measured once, not by every `--full` (docs/nightly.md has the command): `./run_all.sh --levels 8 "
                "--families disk --jobs 1` (levels 0..7) and `scripts/scale.py`. Per level: meshgen's time, and the one "
@@ -916,18 +919,30 @@ class Report:
                    ["l"] + ["r"] * 10)
         self.w()
 
+    def full_timings(self, name):
+        """(path, rows) of a timing table: this run's results/timings/NAME, or in the default report (no
+        timings of its own) the committed one of the full tree (full/results/timings/NAME: it changes only
+        with --full or a deliberate measurement, so quoting it keeps the report byte-stable)."""
+        if not self.no_timings:
+            p = os.path.join(self.res, "timings", name)
+        elif self.a.full_report:
+            p = os.path.join(os.path.dirname(self.a.full_report), "results", "timings", name)
+        else:
+            return None, []
+        return p, read_tsv(p)
+
     def bench_floor_section(self):
         """`make bench`'s table (tools/bench-floor via scripts/bench.sh), when it has been run."""
-        rows = [] if self.no_timings else read_tsv(os.path.join(self.res, "timings", "bench_floor.tsv"))
+        p, rows = self.full_timings("bench_floor.tsv")
         if not rows:
             return
         self.w("## Benchmark: each stage against the bare-library floor")
         self.w()
-        self.w("`make bench` (`results/timings/bench_floor.tsv`, not committed): every stage of the library next to a "
+        self.w("`make bench` (`%s`; measured by `make bench` in `full/`, committed from there): every stage of the library next to a "
                "bare program calling the same libraries in the same run (a CSR fill of M^Id, CHOLMOD's "
                "analyze/factorize/solve called directly, LAPACKE fits of one patch x |patches|); min of %s runs, "
                "%s OpenMP threads; ratio = library / floor (docs/performance.md)."
-               % (rows[0].get("runs", "?"), rows[0].get("threads", "?")))
+               % (p, rows[0].get("runs", "?"), rows[0].get("threads", "?")))
         self.w()
         self.table(["mesh", "|E|", "stage", "library (s)", "floor (s)", "ratio", "CPU ratio", "target"],
                    [[r["mesh"], r["ne"], r["stage"], r["lib_s"], r["floor_s"], r["ratio"], r["cpu_ratio"],
