@@ -509,7 +509,9 @@ def simplify_polyline(x, y, q, tol):
     return np.array(keep, int)
 
 
-def cmd_curves(a):
+def surface_setup(a):
+    """What the curves and LIC pictures share: fields, titles, the temp base name, the VTK file,
+    the view rotation R and the padded screen box of the surface."""
     fields = a.fields.split(",")
     titles = a.titles.split(";")
     if len(titles) != len(fields):
@@ -518,13 +520,18 @@ def cmd_curves(a):
     base = os.path.join(a.tmp, os.path.basename(a.out))
     view = tuple(float(x) for x in a.view.split(","))
     v = read_vtk(a.vtk[0])
-    cv = read_curves(a.curves)
-    pts, tris = v["pts"], v["tris"]
     R = view_matrix(view[0], view[1], "xyz".index(a.up))
-    xy = pts @ R[:2].T
+    xy = v["pts"] @ R[:2].T
     lo, hi = xy.min(0), xy.max(0)
     pad = 0.03 * float((hi - lo).max())
     box = (lo[0] - pad, hi[0] + pad, lo[1] - pad, hi[1] + pad)
+    return fields, titles, base, v, R, box
+
+
+def cmd_curves(a):
+    fields, titles, base, v, R, box = surface_setup(a)
+    cv = read_curves(a.curves)
+    pts, tris = v["pts"], v["tris"]
     res = a.res
     zb, img = zbuffer(pts, tris, R, box, res)
     h = mean_edge(pts, tris)
@@ -601,20 +608,8 @@ def cmd_lic(a):
     """The surface shaded and textured by the line integral convolution of each field's
     projection on the screen (image-space LIC over the depth buffer's front face per pixel);
     the texture shows the field's direction, the caption says LIC (no colour scale)."""
-    fields = a.fields.split(",")
-    titles = a.titles.split(";")
-    if len(titles) != len(fields):
-        die("--titles needs one title per field")
-    os.makedirs(a.tmp, exist_ok=True)
-    base = os.path.join(a.tmp, os.path.basename(a.out))
-    view = tuple(float(x) for x in a.view.split(","))
-    v = read_vtk(a.vtk[0])
+    fields, titles, base, v, R, box = surface_setup(a)
     pts, tris = v["pts"], v["tris"]
-    R = view_matrix(view[0], view[1], "xyz".index(a.up))
-    xy = pts @ R[:2].T
-    lo, hi = xy.min(0), xy.max(0)
-    pad = 0.03 * float((hi - lo).max())
-    box = (lo[0] - pad, hi[0] + pad, lo[1] - pad, hi[1] + pad)
     res = a.res
     zb, img, fb = zbuffer(pts, tris, R, box, res, faces=True)
     mask = fb >= 0
