@@ -274,7 +274,7 @@ mesh_pool() {  # levels family...: the families JOBS at a time (the generators a
 meshes() {  # levels families
     local t0 fam todo=""
     t0=$(now)
-    MESH_KEY_BASE=$(mesh_key_base)   # once, before the subshells (each would hash the binaries again)
+    [ -n "$MESH_KEY_BASE" ] || MESH_KEY_BASE=$(mesh_key_base)   # once per run, before the subshells (each would hash the binaries again)
     for fam in $2; do mesh_family_fresh "$fam" "$1" || todo="$todo $fam"; done
     if [ -n "$todo" ]; then
         # shellcheck disable=SC2086

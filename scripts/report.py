@@ -874,10 +874,7 @@ class Report:
     def scale_section(self):
         """results/scale.tsv (scripts/scale.py, docs/nightly.md): wall time and peak RSS per level of a
         run beyond the sweep's levels, measured once by the command the table's note names."""
-        p = os.path.join(self.res, "scale.tsv")
-        if self.no_timings:   # measured once, committed in full/results: quoting it keeps this report stable
-            p = os.path.join(os.path.dirname(self.a.full_report), "results", "scale.tsv") if self.a.full_report else ""
-        rows = read_tsv(p) if p else []
+        p, rows = self.measured("scale.tsv")
         if not rows:
             return
         self.w("## Scale: levels to a million vertices (`%s`)" % p)
@@ -919,21 +916,20 @@ class Report:
                    ["l"] + ["r"] * 10)
         self.w()
 
-    def full_timings(self, name):
-        """(path, rows) of a timing table: this run's results/timings/NAME, or in the default report (no
-        timings of its own) the committed one of the full tree (full/results/timings/NAME: it changes only
-        with --full or a deliberate measurement, so quoting it keeps the report byte-stable)."""
-        if not self.no_timings:
-            p = os.path.join(self.res, "timings", name)
-        elif self.a.full_report:
-            p = os.path.join(os.path.dirname(self.a.full_report), "results", "timings", name)
-        else:
-            return None, []
-        return p, read_tsv(p)
+    def full_results(self, *parts):
+        """A file of the full tree's committed results (beside --full-report's REPORT.md), or None."""
+        return os.path.join(os.path.dirname(self.a.full_report), "results", *parts) if self.a.full_report else None
+
+    def measured(self, *parts):
+        """(path, rows) of a measured table: this run's results/PARTS, or in the default report (no
+        timings of its own) the full tree's committed one (it changes only with --full or a deliberate
+        measurement, so quoting it keeps the report byte-stable)."""
+        p = self.full_results(*parts) if self.no_timings else os.path.join(self.res, *parts)
+        return p, (read_tsv(p) if p else [])
 
     def bench_floor_section(self):
         """`make bench`'s table (tools/bench-floor via scripts/bench.sh), when it has been run."""
-        p, rows = self.full_timings("bench_floor.tsv")
+        p, rows = self.measured("timings", "bench_floor.tsv")
         if not rows:
             return
         self.w("## Benchmark: each stage against the bare-library floor")
@@ -964,7 +960,7 @@ class Report:
         (scripts/peer_fenicsx.py, --full and --nightly only: the default report quotes the full sweep's)."""
         p = os.path.join(self.res, name)
         if not os.path.exists(p) and name == "peer_fenicsx.md" and self.a.full_report:
-            p = os.path.join(os.path.dirname(self.a.full_report), "results", name)
+            p = self.full_results(name)
         if os.path.exists(p):
             with open(p) as f:
                 self.w(f.read().rstrip("\n"))
