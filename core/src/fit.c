@@ -4,11 +4,12 @@
 #include <string.h>
 #include <lapacke.h>
 #include "whitney.h"
+#include "fit.h"
 
 /* Design matrix (column-major, leading dimension n = p->ne) in the frame
  * scaled by 1/h: row k holds the integrals of the six basis 1-forms along
  * edge k, exact by the midpoint rule since each basis form is linear. */
-static void dt2_fit_design(const dt2_patch *p, double *A)
+void dt2_fit_design(const dt2_patch *p, double *A)
 {
     int n = p->ne, k;
     double s = 1.0 / p->h;
@@ -25,15 +26,33 @@ static void dt2_fit_design(const dt2_patch *p, double *A)
     }
 }
 
-/* Householder QR of A (n x 6, column-major, n >= 6) applied to b; solves the
- * least-squares problem into w (size 6).  Returns 1 / (||R||_F ||R^-1||_F),
- * 0 if R is singular. */
-static double dt2_fit_householder(int n, double *A, double *b, double w[6])
+/* 1 / (||R||_F ||R^-1||_F) of the 6 x 6 upper triangle R (column-major), 0 if R is singular. */
+static double dt2_fit_rcond(const double R[36])
 {
-    double R[36], Ri[36], nr = 0.0, ni = 0.0;
+    double Ri[36], nr = 0.0, ni = 0.0;
     int i, j, k;
+    for (j = 0; j < 36; j++) nr += R[j] * R[j];
+    for (j = 0; j < 6; j++) if (!(fabs(R[j + 6 * j]) > 1e-14 * sqrt(nr))) return 0.0;
+    memset(Ri, 0, sizeof Ri);                       /* R^-1, column by column */
+    for (j = 0; j < 6; j++) {
+        for (i = j; i >= 0; i--) {
+            double t = i == j ? 1.0 : 0.0;
+            for (k = i + 1; k <= j; k++) t -= R[i + 6 * k] * Ri[k + 6 * j];
+            Ri[i + 6 * j] = t / R[i + 6 * i];
+            ni += Ri[i + 6 * j] * Ri[i + 6 * j];
+        }
+    }
+    return 1.0 / sqrt(nr * ni);
+}
+
+/* Householder QR of q->A (n x 6, n >= 6) in place.  Returns its rcond (dt2_fit_rcond). */
+static double dt2_fit_qr_factor(dt2_fit_qr *q)
+{
+    double *A = q->A, R[36];
+    int n = q->n, i, j, k;
     for (j = 0; j < 6; j++) {
         double *a = A + (size_t)j * n, x0 = a[j], xn = 0.0, nrm, beta, tau, sc, t;
+        q->tau[j] = 0.0;
         for (i = j + 1; i < n; i++) xn += a[i] * a[i];
         if (xn == 0.0) continue;                    /* already triangular in this column */
         nrm = sqrt(x0 * x0 + xn);
@@ -50,51 +69,74 @@ static double dt2_fit_householder(int n, double *A, double *b, double w[6])
             c[j] -= t;
             for (i = j + 1; i < n; i++) c[i] -= t * a[i];
         }
-        t = b[j];
-        for (i = j + 1; i < n; i++) t += a[i] * b[i];
-        t *= tau;
-        b[j] -= t;
-        for (i = j + 1; i < n; i++) b[i] -= t * a[i];
+        q->tau[j] = tau;
     }
     for (j = 0; j < 6; j++)
-        for (i = 0; i < 6; i++) { R[i + 6 * j] = i <= j ? A[i + (size_t)j * n] : 0.0; nr += R[i + 6 * j] * R[i + 6 * j]; }
-    for (j = 0; j < 6; j++) if (!(fabs(R[j + 6 * j]) > 1e-14 * sqrt(nr))) return 0.0;
-    for (i = 5; i >= 0; i--) {                      /* back substitution */
-        double t = b[i];
-        for (k = i + 1; k < 6; k++) t -= R[i + 6 * k] * w[k];
-        w[i] = t / R[i + 6 * i];
-    }
-    memset(Ri, 0, sizeof Ri);                       /* R^-1, column by column */
-    for (j = 0; j < 6; j++) {
-        for (i = j; i >= 0; i--) {
-            double t = i == j ? 1.0 : 0.0;
-            for (k = i + 1; k <= j; k++) t -= R[i + 6 * k] * Ri[k + 6 * j];
-            Ri[i + 6 * j] = t / R[i + 6 * i];
-            ni += Ri[i + 6 * j] * Ri[i + 6 * j];
-        }
-    }
-    return 1.0 / sqrt(nr * ni);
+        for (i = 0; i < 6; i++) R[i + 6 * j] = i <= j ? A[i + (size_t)j * n] : 0.0;
+    return dt2_fit_rcond(R);
 }
 
-int dt2_fit_patch(const dt2_patch *p, const double *alpha, const dt2_tensor_opts *o,
-                  dt2_fit *fit, double *resid)
+/* x := H_j x, H_j = I - tau_j v_j v_j^t (reflector j of q). */
+static void dt2_fit_reflect(const dt2_fit_qr *q, int j, double *x)
 {
-    double A0[6 * DT2_PATCH_MAXE], A[6 * DT2_PATCH_MAXE], b[DT2_PATCH_MAXE + 6], w[6] = {0};
+    const double *a = q->A + (size_t)j * q->n;
+    double t = x[j];
+    int i, n = q->n;
+    if (q->tau[j] == 0.0) return;
+    for (i = j + 1; i < n; i++) t += a[i] * x[i];
+    t *= q->tau[j];
+    x[j] -= t;
+    for (i = j + 1; i < n; i++) x[i] -= t * a[i];
+}
+
+void dt2_fit_qr_solve(const dt2_fit_qr *q, double *b, double w[6])
+{
+    int i, j, k;
+    for (j = 0; j < 6; j++) dt2_fit_reflect(q, j, b);   /* Q^t b = H_5 .. H_0 b */
+    for (i = 5; i >= 0; i--) {                      /* back substitution */
+        double t = b[i];
+        for (k = i + 1; k < 6; k++) t -= q->A[i + (size_t)k * q->n] * w[k];
+        w[i] = t / q->A[i + (size_t)i * q->n];
+    }
+}
+
+void dt2_fit_qr_adjoint(const dt2_fit_qr *q, const double y[6], double *g)
+{
+    int i, j, k, n = q->n;
+    for (i = 0; i < 6; i++) {                       /* forward substitution with R^t */
+        double t = y[i];
+        for (k = 0; k < i; k++) t -= q->A[k + (size_t)i * n] * g[k];
+        g[i] = t / q->A[i + (size_t)i * n];
+    }
+    for (i = 6; i < n; i++) g[i] = 0.0;
+    for (j = 5; j >= 0; j--) dt2_fit_reflect(q, j, g);  /* Q = H_0 .. H_5 */
+}
+
+/* dt2_fit_patch, with the Householder QR it used in *qr (when qr != NULL; qr->ok 0 otherwise). */
+static int dt2_fit_patch_qr(const dt2_patch *p, const double *alpha, const dt2_tensor_opts *o,
+                            dt2_fit *fit, double *resid, dt2_fit_qr *qr)
+{
+    dt2_fit_qr local;
+    double A0[6 * DT2_PATCH_MAXE], *A, b[DT2_PATCH_MAXE + 6], w[6] = {0};
     double h2;
     int n, k, j, status = DT2_OK, drv = o ? o->driver : DT2_FIT_HOUSEHOLDER;
     if (!p || !alpha || !fit || p->ne < 1 || p->ne > DT2_PATCH_MAXE || !(p->h > 0))
         return DT2_ERROR(DT2_ERR_ARG, "fit_patch: bad argument");
     if (drv < DT2_FIT_HOUSEHOLDER || drv > DT2_FIT_DGELSS)
         return DT2_ERROR(DT2_ERR_ARG, "fit_patch: unknown driver %d", drv);
-    n = p->ne;
+    if (!qr) qr = &local;
+    n = qr->n = p->ne;
+    qr->ok = 0;
+    A = qr->A;
     dt2_fit_design(p, A0);
     memcpy(A, A0, sizeof(double) * 6 * (size_t)n);
     for (k = 0; k < n; k++) b[k] = alpha[p->e[k]];
     for (k = n; k < n + 6; k++) b[k] = 0.0;
     fit->rcond = 0.0;
     if (n >= 6 && drv == DT2_FIT_HOUSEHOLDER) {
-        fit->rcond = dt2_fit_householder(n, A, b, w);
+        fit->rcond = dt2_fit_qr_factor(qr);
         if (fit->rcond == 0.0) drv = DT2_FIT_DGELSS;
+        else { dt2_fit_qr_solve(qr, b, w); qr->ok = 1; }
     } else if (n >= 6 && drv == DT2_FIT_DGELS) {
         double work[64 * 6 + 64];
         lapack_int iw[6];
@@ -132,6 +174,12 @@ int dt2_fit_patch(const dt2_patch *p, const double *alpha, const dt2_tensor_opts
     return status;
 }
 
+int dt2_fit_patch(const dt2_patch *p, const double *alpha, const dt2_tensor_opts *o,
+                  dt2_fit *fit, double *resid)
+{
+    return dt2_fit_patch_qr(p, alpha, o, fit, resid, NULL);
+}
+
 /* One patch of the growth rule o->growth (DT2_GROW_*). */
 static int dt2_fit_grow(const dt2_mesh *m, int id, int is_face, int r, const dt2_tensor_opts *o,
                         dt2_patch *p)
@@ -145,8 +193,8 @@ static int dt2_fit_grow(const dt2_mesh *m, int id, int is_face, int r, const dt2
 }
 
 /* The boundary/ill-conditioning rule shared by edge and face fits. */
-static int dt2_fit_rule(const dt2_mesh *m, int id, int is_face, const double *alpha,
-                        const dt2_tensor_opts *o, dt2_patch *p, dt2_fit *fit, double *resid)
+int dt2_fit_rule_qr(const dt2_mesh *m, int id, int is_face, const double *alpha, const dt2_tensor_opts *o,
+                    dt2_patch *p, dt2_fit *fit, double *resid, dt2_fit_qr *qr)
 {
     dt2_tensor_opts def = DT2_TENSOR_OPTS_INIT;
     int r, st, ok = 0, status = DT2_OK;
@@ -157,7 +205,7 @@ static int dt2_fit_rule(const dt2_mesh *m, int id, int is_face, const double *al
         int sp = dt2_fit_grow(m, id, is_face, r, o, p);
         if (sp < 0) return sp;
         if (r > 1 && p->rings < r) break;          /* could not grow: capacity or whole mesh */
-        st = dt2_fit_patch(p, alpha, o, fit, resid);
+        st = dt2_fit_patch_qr(p, alpha, o, fit, resid, qr);
         if (st < 0) return st;
         ok = st == DT2_OK && p->ne >= 6 && fit->rcond >= o->rcond_min;
         if (ok) break;
@@ -171,7 +219,7 @@ int dt2_fit_edge(const dt2_mesh *m, int e, const double *alpha, const dt2_tensor
 {
     if (!m || !alpha || !p || !fit || e < 0 || e >= m->ne)
         return DT2_ERROR(DT2_ERR_ARG, "fit_edge: bad argument");
-    return dt2_fit_rule(m, e, 0, alpha, o, p, fit, resid);
+    return dt2_fit_rule_qr(m, e, 0, alpha, o, p, fit, resid, NULL);
 }
 
 int dt2_fit_face(const dt2_mesh *m, int f, const double *alpha, const dt2_tensor_opts *o,
@@ -179,6 +227,6 @@ int dt2_fit_face(const dt2_mesh *m, int f, const double *alpha, const dt2_tensor
 {
     if (!m || !alpha || !p || !fit || f < 0 || f >= m->nf)
         return DT2_ERROR(DT2_ERR_ARG, "fit_face: bad argument");
-    return dt2_fit_rule(m, f, 1, alpha, o, p, fit, resid);
+    return dt2_fit_rule_qr(m, f, 1, alpha, o, p, fit, resid, NULL);
 }
 

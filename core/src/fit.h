@@ -1,0 +1,27 @@
+/* fit.h: the least-squares fit's factored design, shared by fit.c and prepared.c (the operator as
+ * functionals of alpha reuses a patch's QR for every 1-form). */
+#ifndef DT2_FIT_H
+#define DT2_FIT_H
+#include "util.h"
+
+/* Householder QR of a patch's n x 6 design (column-major, leading dimension n). */
+typedef struct {
+    int n;                         /* rows = the patch's edges */
+    int ok;                        /* 1: the fit used this QR (Householder, R nonsingular) */
+    double A[6 * DT2_PATCH_MAXE];  /* R on and above the diagonal, reflector j below it: v_j = (1, A[j+1.., j]) */
+    double tau[6];                 /* reflector weights; 0 where column j was already reduced */
+} dt2_fit_qr;
+
+/* The design of p in the frame scaled by 1/p->h: A (n x 6) holds the integrals of the six
+ * basis 1-forms along the patch's edges. */
+void dt2_fit_design(const dt2_patch *p, double *A);
+/* w (size 6) = R^-1 Q^T b: the least-squares solution; b (size n) is overwritten by Q^T b. */
+void dt2_fit_qr_solve(const dt2_fit_qr *q, double *b, double w[6]);
+/* g (size n) = Q [R^-T y; 0]: the functional b -> y . w(b) of the least-squares solution. */
+void dt2_fit_qr_adjoint(const dt2_fit_qr *q, const double y[6], double *g);
+/* The fit rule of dt2_fit_edge (is_face 0) / dt2_fit_face (1), with the QR of the patch used in
+ * *qr (qr->ok 0 when that fit did not go through the Householder QR). */
+int dt2_fit_rule_qr(const dt2_mesh *m, int id, int is_face, const double *alpha, const dt2_tensor_opts *o,
+                    dt2_patch *p, dt2_fit *fit, double *resid, dt2_fit_qr *qr);
+
+#endif
