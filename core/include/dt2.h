@@ -555,6 +555,19 @@ int dt2_cov_derivative(dt2_cov *c, const double *alpha, const double *beta,
  * beta (full or mean; they hold alpha and beta).  Output gamma (size ne).
  * M^Id's factor is reused. */
 int dt2_lie_bracket(dt2_cov *c, const dt2_tensor *Ta, const dt2_tensor *Tb, double *gamma);
+/* The operator prepared for every 1-form on c's mesh (prepared.c).  With the options o fixed (o NULL:
+ * defaults; variant ignored) the patch choice and every fit's QR depend on the mesh only, so each
+ * entry of R(alpha) = M^K(alpha) - 1/2 M^(d1 alpha) is a linear functional of alpha over its patch's
+ * edges.  dt2_cov_prepare computes them once for the mean and the full variant (about the cost of one
+ * dt2_tensor_new; memory ~20 bytes per edge-patch edge + ~52 per face-patch edge, ~330 MB at 600k
+ * edges), timed as t_patches; returns DT2_WARN_ILL_PATCH when dt2_tensor_new would.
+ * dt2_cov_operator_prepared: R (output, on the pattern of M^Id) of alpha (size ne) for variant full or
+ * mean, equal to dt2_cov_operator(c, dt2_tensor_new(alpha, o)) up to round-off (the sums run in
+ * another order: ~1e-15 relative; test_covariant: test_prepared), timed as t_assembly.
+ * dt2_cov_apply_prepared: omega (size ne) = M^Id^-1 R(alpha) beta. */
+int dt2_cov_prepare(dt2_cov *c, const dt2_tensor_opts *o);
+int dt2_cov_operator_prepared(dt2_cov *c, const double *alpha, int variant, dt2_csr **R);
+int dt2_cov_apply_prepared(dt2_cov *c, const double *alpha, int variant, const double *beta, double *omega);
 const dt2_csr *dt2_cov_mass(const dt2_cov *c);      /* M^Id, |E| x |E| */
 const dt2_timings *dt2_cov_timings(const dt2_cov *c);
 void dt2_cov_free(dt2_cov **c);

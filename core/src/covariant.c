@@ -4,15 +4,7 @@
 #include <stdlib.h>
 #include <string.h>
 #include "whitney.h"
-
-struct dt2_cov {
-    const dt2_mesh *m;   /* not owned */
-    dt2_csr *M;          /* M^Id, |E| x |E| */
-    dt2_chol *L;         /* its factorization, computed once */
-    int *fpos;           /* 9*nf: index in M->x of entry (fe[3f+c], fe[3f+d]) */
-    int *dpos;           /* ne: index of the diagonal entry */
-    dt2_timings tm;      /* accumulated */
-};
+#include "cov.h"
 
 int dt2_variant_from_name(const char *name)
 {
@@ -38,6 +30,7 @@ void dt2_cov_free(dt2_cov **c)
     if (!c || !*c) return;
     dt2_csr_free(&(*c)->M);
     dt2_chol_free(&(*c)->L);
+    dt2_cov_prep_free(&(*c)->prep);
     free((*c)->fpos); free((*c)->dpos);
     free(*c); *c = NULL;
 }
@@ -55,7 +48,7 @@ int dt2_cov_new(const dt2_mesh *m, dt2_cov **out)
 }
 
 /* M^Id omega = y by the solver chosen at dt2_cov_new_solver (timed as t_solve). */
-static int dt2_cov_solve(dt2_cov *c, const double *y, double *omega)
+int dt2_cov_solve(dt2_cov *c, const double *y, double *omega)
 {
     double t0 = dt2_now();
     int st = c->L ? dt2_chol_solve(c->L, 1, y, omega)
@@ -121,7 +114,7 @@ static double dt2_cov_dirac_diag(const dt2_mesh *m, int F, int d, const double t
 }
 
 /* An empty R on the pattern of M^Id. */
-static int dt2_cov_pattern(const dt2_cov *c, dt2_csr **out)
+int dt2_cov_pattern(const dt2_cov *c, dt2_csr **out)
 {
     int ne = c->m->ne, nnz = c->M->p[ne];
     dt2_csr *R = calloc(1, sizeof *R);

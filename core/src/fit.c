@@ -112,7 +112,8 @@ void dt2_fit_qr_adjoint(const dt2_fit_qr *q, const double y[6], double *g)
     for (j = 5; j >= 0; j--) dt2_fit_reflect(q, j, g);  /* Q = H_0 .. H_5 */
 }
 
-/* dt2_fit_patch, with the Householder QR it used in *qr (when qr != NULL; qr->ok 0 otherwise). */
+/* dt2_fit_patch, with the Householder QR it used in *qr (when qr != NULL; qr->ok 0 otherwise).
+ * alpha NULL (with resid NULL): the patch's geometry only -- rcond and status, no solve. */
 static int dt2_fit_patch_qr(const dt2_patch *p, const double *alpha, const dt2_tensor_opts *o,
                             dt2_fit *fit, double *resid, dt2_fit_qr *qr)
 {
@@ -120,7 +121,7 @@ static int dt2_fit_patch_qr(const dt2_patch *p, const double *alpha, const dt2_t
     double A0[6 * DT2_PATCH_MAXE], *A, b[DT2_PATCH_MAXE + 6], w[6] = {0};
     double h2;
     int n, k, j, status = DT2_OK, drv = o ? o->driver : DT2_FIT_HOUSEHOLDER;
-    if (!p || !alpha || !fit || p->ne < 1 || p->ne > DT2_PATCH_MAXE || !(p->h > 0))
+    if (!p || !fit || (!alpha && resid) || p->ne < 1 || p->ne > DT2_PATCH_MAXE || !(p->h > 0))
         return DT2_ERROR(DT2_ERR_ARG, "fit_patch: bad argument");
     if (drv < DT2_FIT_HOUSEHOLDER || drv > DT2_FIT_DGELSS)
         return DT2_ERROR(DT2_ERR_ARG, "fit_patch: unknown driver %d", drv);
@@ -130,13 +131,16 @@ static int dt2_fit_patch_qr(const dt2_patch *p, const double *alpha, const dt2_t
     A = qr->A;
     dt2_fit_design(p, A0);
     memcpy(A, A0, sizeof(double) * 6 * (size_t)n);
-    for (k = 0; k < n; k++) b[k] = alpha[p->e[k]];
+    for (k = 0; k < n; k++) b[k] = alpha ? alpha[p->e[k]] : 0.0;
     for (k = n; k < n + 6; k++) b[k] = 0.0;
     fit->rcond = 0.0;
     if (n >= 6 && drv == DT2_FIT_HOUSEHOLDER) {
         fit->rcond = dt2_fit_qr_factor(qr);
         if (fit->rcond == 0.0) drv = DT2_FIT_DGELSS;
-        else { dt2_fit_qr_solve(qr, b, w); qr->ok = 1; }
+        else {
+            if (alpha) dt2_fit_qr_solve(qr, b, w);
+            qr->ok = 1;
+        }
     } else if (n >= 6 && drv == DT2_FIT_DGELS) {
         double work[64 * 6 + 64];
         lapack_int iw[6];
@@ -152,7 +156,7 @@ static int dt2_fit_patch_qr(const dt2_patch *p, const double *alpha, const dt2_t
         lapack_int rank = 0, ldb = n > 6 ? n : 6;
         int info;
         memcpy(A, A0, sizeof(double) * 6 * (size_t)n);
-        for (k = 0; k < n; k++) bb[k] = alpha[p->e[k]];
+        for (k = 0; k < n; k++) bb[k] = alpha ? alpha[p->e[k]] : 0.0;
         info = (int)LAPACKE_dgelss_work(LAPACK_COL_MAJOR, n, 6, 1, A, n, bb, ldb, s, 1e-10, &rank,
                                         work, (lapack_int)(sizeof work / sizeof work[0]));
         if (info != 0) return DT2_ERROR(DT2_ERR_NUMERIC, "fit_patch: dgelss failed (info %d)", info);
@@ -177,6 +181,7 @@ static int dt2_fit_patch_qr(const dt2_patch *p, const double *alpha, const dt2_t
 int dt2_fit_patch(const dt2_patch *p, const double *alpha, const dt2_tensor_opts *o,
                   dt2_fit *fit, double *resid)
 {
+    if (!alpha) return DT2_ERROR(DT2_ERR_ARG, "fit_patch: bad argument");
     return dt2_fit_patch_qr(p, alpha, o, fit, resid, NULL);
 }
 

@@ -275,6 +275,90 @@ static void test_curved_runs(void **state)
     free(a); free(w); dt2_cov_free(&c); dt2_mesh_free(&m);
 }
 
+/* max |A - B| / max |A| over the common pattern */
+static double csr_rel_diff(const dt2_csr *A, const dt2_csr *B)
+{
+    double mx = 0, md = 0;
+    int k;
+    assert_int_equal(A->p[A->nrow], B->p[B->nrow]);
+    assert_memory_equal(A->j, B->j, sizeof(int) * (size_t)A->p[A->nrow]);
+    for (k = 0; k < A->p[A->nrow]; k++) { mx = fmax(mx, fabs(A->x[k])); md = fmax(md, fabs(A->x[k] - B->x[k])); }
+    return md / mx;
+}
+
+/* One mesh and option set: the prepared operator of two 1-forms (one prepare) against the direct
+ * one, full and mean, to 1e-12 of max |R|, with the same status and grown-patch count. */
+static void check_prepared(const dt2_mesh *m, const dt2_tensor_opts *o)
+{
+    dt2_cov *c = NULL;
+    double *a[2];
+    int k, v, sp;
+    tu_rng r;
+    tu_rng_seed(&r, 11);
+    a[0] = malloc(sizeof(double) * m->ne);
+    edge_integrals(m, a_pink, a[0]);
+    a[1] = tu_rng_vector(&r, m->ne);                 /* not smooth: every functional weight counts */
+    assert_true(dt2_cov_new_solver(m, DT2_SOLVER_PCG, 0, &c) >= 0);
+    sp = dt2_cov_prepare(c, o);
+    assert_true(sp >= 0);
+    for (k = 0; k < 2; k++)
+        for (v = 0; v < 2; v++) {
+            dt2_tensor_opts ov = *o;
+            dt2_tensor *T = NULL;
+            dt2_csr *R = NULL, *P = NULL;
+            int st, sd;
+            ov.variant = v ? DT2_VARIANT_FULL : DT2_VARIANT_MEAN;
+            st = dt2_tensor_new(m, a[k], &ov, &T);
+            assert_true(st >= 0);
+            assert_int_equal(sp, st);
+            sd = dt2_cov_operator(c, T, &R);
+            assert_int_equal(dt2_cov_operator_prepared(c, a[k], ov.variant, &P), sd);
+            assert_int_equal(dt2_cov_timings(c)->ngrown, T->ngrown);
+            assert_true(csr_rel_diff(R, P) < 1e-12);
+            dt2_tensor_free(&T); dt2_csr_free(&R); dt2_csr_free(&P);
+        }
+    free(a[0]); free(a[1]); dt2_cov_free(&c);
+}
+
+/* The prepared operator equals the direct one on boundary, obtuse, curved and closed meshes, with
+ * both growth rules, every fit driver (the non-Householder ones through the unit responses) and a
+ * strict rcond_min that grows and leaves ill patches; misuse is refused. */
+static void test_prepared(void **state)
+{
+    dt2_mesh *ms[4] = {tu_mesh_disk(10, 0.25, 0, 3), tu_mesh_square(8, 0.2, 1, 5),
+                       tu_mesh_paraboloid(7, 0.15, 0, 0.3, 6), tu_mesh_icosphere(2, 0.1, 7)};
+    dt2_tensor_opts o = DT2_TENSOR_OPTS_INIT;
+    dt2_cov *c = NULL;
+    dt2_csr *R = NULL;
+    double *a;
+    int i;
+    (void)state;
+    for (i = 0; i < 4; i++) {
+        o = *tu_opts(DT2_VARIANT_FULL);
+        check_prepared(ms[i], &o);
+        o.growth = DT2_GROW_EDGES;
+        check_prepared(ms[i], &o);
+    }
+    o = *tu_opts(DT2_VARIANT_FULL);
+    o.driver = DT2_FIT_DGELSS;
+    check_prepared(ms[0], &o);
+    o.driver = DT2_FIT_DGELS;
+    check_prepared(ms[1], &o);
+    o = *tu_opts(DT2_VARIANT_FULL);
+    o.rcond_min = 0.3;                               /* DT2_WARN_ILL_PATCH from both paths */
+    check_prepared(ms[0], &o);
+    a = calloc((size_t)ms[0]->ne, sizeof(double));
+    assert_true(dt2_cov_new(ms[0], &c) >= 0);
+    assert_int_equal(dt2_cov_operator_prepared(c, a, DT2_VARIANT_FULL, &R), DT2_ERR_ARG);   /* not prepared */
+    assert_true(dt2_cov_prepare(c, NULL) >= 0);
+    assert_int_equal(dt2_cov_operator_prepared(c, a, DT2_VARIANT_ORACLE, &R), DT2_ERR_ARG);
+    assert_null(R);
+    o.max_rings = 0;
+    assert_int_equal(dt2_cov_prepare(c, &o), DT2_ERR_ARG);
+    free(a); dt2_cov_free(&c);
+    for (i = 0; i < 4; i++) dt2_mesh_free(&ms[i]);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -285,6 +369,7 @@ int main(void)
         cmocka_unit_test(test_lie),
         cmocka_unit_test(test_mean_view),
         cmocka_unit_test(test_curved_runs),
+        cmocka_unit_test(test_prepared),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

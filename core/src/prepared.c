@@ -1,0 +1,344 @@
+/* prepared.c: the covariant operator R(alpha) = M^K(alpha) - 1/2 M^(d1 alpha) (Eq. 21) prepared for
+ * every 1-form on one mesh.  For fixed tensor options the patch choice and each fit's QR depend on
+ * the mesh only, and every entry of R is linear in alpha: a diagonal entry is a dot product over
+ * its edge patch's edges, an off-diagonal one over its face patch's edges plus the curl term.
+ * dt2_cov_prepare stores those functionals once (the adjoint of the fit and of the Dirac profiles);
+ * R of any 1-form is then a few sparse dot products per entry. */
+#include <math.h>
+#include <string.h>
+#include "whitney.h"
+#include "fit.h"
+#include "cov.h"
+
+#define DT2_PREP_SEG 4096   /* patches per segment: built and stored independently of thread count */
+
+typedef struct {
+    int lo, n;           /* patches lo .. lo+n-1 (edges or faces) */
+    int *off;            /* n+1: entries of patch lo+i are off[i] .. off[i+1]-1 */
+    int *idx;            /* off[n]: global edge of each entry */
+    double *g[2];        /* mean, full: w*off[n] coefficients, g[w*entry + k] (w = 1 edges, 3 faces) */
+    int cap;             /* entries allocated */
+} dt2_prep_seg;
+
+struct dt2_cov_prep {
+    dt2_tensor_opts o;          /* the options it was prepared for */
+    int nseg[2];                /* [0] edge, [1] face segments */
+    dt2_prep_seg *seg[2];
+    int ngrown, nill;           /* as dt2_tensor_new counts them */
+};
+
+/* The functionals of one patch: w per entry (1 edge, 3 face), in the patch's edge order. */
+typedef struct {
+    int n, grown, ill;
+    int idx[DT2_PATCH_MAXE];
+    double g[2][3 * DT2_PATCH_MAXE];
+} dt2_prep_patch;
+
+void dt2_cov_prep_free(dt2_cov_prep **pp)
+{
+    int k, s;
+    if (!pp || !*pp) return;
+    for (k = 0; k < 2; k++) {
+        for (s = 0; (*pp)->seg[k] && s < (*pp)->nseg[k]; s++) {
+            dt2_prep_seg *g = (*pp)->seg[k] + s;
+            free(g->off); free(g->idx); free(g->g[0]); free(g->g[1]);
+        }
+        free((*pp)->seg[k]);
+    }
+    free(*pp); *pp = NULL;
+}
+
+/* d += the transpose of r -> k0 t[2c] + k1 t[2c+1], t the normal-jump profile of the residual r
+ * on local edge c of patch face kF (the map of tensor.c's dt2_tensor_profiles). */
+static void dt2_prep_profile_adj(const dt2_mesh *m, const dt2_patch *p, int kF, int c, double k0, double k1,
+                                 double *d)
+{
+    int F = p->f[kF], E = m->fe[3 * F + c], s, dd;
+    if (m->ef[2 * E] < 0 || m->ef[2 * E + 1] < 0) return;   /* Neumann: t = 0 */
+    for (s = 0; s < 2; s++) {
+        int X = m->ef[2 * E + s], cX = m->ec[2 * E + s], kX;
+        double N[6], a = X == F ? k0 : k1, b = X == F ? k1 : k0;   /* X runs E the other way */
+        if (X == F) kX = kF;
+        else for (kX = 0; kX < p->nring1 && p->f[kX] != X; kX++) ;
+        dt2_ti_normal_traces(m, X, cX, N);
+        for (dd = 0; dd < 3; dd++)
+            d[p->fle[3 * kX + dd]] += m->fsgn[3 * X + dd] * (a * N[2 * dd] + b * N[2 * dd + 1]);
+    }
+}
+
+/* d += the Dirac part of the entry (d, dd) of face kF's block (covariant.c / pairing.c), as a
+ * functional of the patch residual: sum_c 1/2 int t_c (W_d . n)(W_dd . n). */
+static void dt2_prep_dirac_adj(const dt2_mesh *m, const dt2_patch *p, int kF, int d0, int d1, double *d)
+{
+    int F = p->f[kF], c;
+    for (c = 0; c < 3; c++) {
+        double N[6], l = m->len[m->fe[3 * F + c]];
+        dt2_ti_normal_traces(m, F, c, N);
+        dt2_prep_profile_adj(m, p, kF, c,
+                             0.5 * dt2_ti_cubic(l, 1.0, 0.0, N[2 * d0], N[2 * d0 + 1], N[2 * d1], N[2 * d1 + 1]),
+                             0.5 * dt2_ti_cubic(l, 0.0, 1.0, N[2 * d0], N[2 * d0 + 1], N[2 * d1], N[2 * d1 + 1]), d);
+    }
+}
+
+/* Mean and full functionals of the entry x = y . w + d . r (w the fit's solution in the scaled
+ * frame, r = b - A0 w its residual): mean y . w; full d . b + (y - A0^t d) . w.  Without a QR
+ * (other drivers, rank-deficient patches) the fit's response to each unit vector is used. */
+static void dt2_prep_entry(const dt2_patch *p, const dt2_fit_qr *qr, const double *A0, const double y[6],
+                           const double *d, const double *U, const double *Ur, double *gm, double *gf, int w)
+{
+    int n = p->ne, k, j;
+    double z[6], g[DT2_PATCH_MAXE];
+    if (qr->ok) {
+        dt2_fit_qr_adjoint(qr, y, g);
+        for (k = 0; k < n; k++) gm[w * k] = g[k];
+        for (j = 0; j < 6; j++) {
+            double t = y[j];
+            for (k = 0; k < n; k++) t -= A0[k + (size_t)j * n] * d[k];
+            z[j] = t;
+        }
+        dt2_fit_qr_adjoint(qr, z, g);
+        for (k = 0; k < n; k++) gf[w * k] = d[k] + g[k];
+        return;
+    }
+    for (k = 0; k < n; k++) {                      /* U: w of unit vector k, Ur: its residual */
+        double t = 0.0, r = 0.0;
+        for (j = 0; j < 6; j++) t += y[j] * U[6 * k + j];
+        for (j = 0; j < n; j++) r += d[j] * Ur[(size_t)n * k + j];
+        gm[w * k] = t;
+        gf[w * k] = t + r;
+    }
+}
+
+/* The fit's solution w (scaled frame, U[6k..]) and residual (Ur[n k..]) for each unit vector. */
+static int dt2_prep_unit(const dt2_patch *p, const dt2_tensor_opts *o, double *U, double *Ur)
+{
+    static _Thread_local dt2_patch q;   /* ~9 kB: kept off the stack of the parallel loop */
+    double u[DT2_PATCH_MAXE], h2 = p->h * p->h;
+    dt2_fit fit;
+    int n = p->ne, k, j, st;
+    q = *p;
+    for (k = 0; k < n; k++) { q.e[k] = k; u[k] = 0.0; }
+    for (k = 0; k < n; k++) {
+        u[k] = 1.0;
+        st = dt2_fit_patch(&q, u, o, &fit, Ur + (size_t)n * k);
+        u[k] = 0.0;
+        if (st < 0) return st;
+        for (j = 0; j < 6; j++) U[6 * k + j] = fit.v[j] * (j < 2 ? p->h : h2);
+    }
+    return DT2_OK;
+}
+
+/* The patch of edge e (is_face 0) or face id (1) with its functionals. */
+static int dt2_prep_one(const dt2_mesh *m, int id, int is_face, const dt2_tensor_opts *o,
+                        dt2_prep_patch *out)
+{
+    static _Thread_local dt2_patch p;
+    static _Thread_local dt2_fit_qr qr;
+    static _Thread_local double U[6 * DT2_PATCH_MAXE], Ur[DT2_PATCH_MAXE * DT2_PATCH_MAXE];
+    double A0[6 * DT2_PATCH_MAXE], d[DT2_PATCH_MAXE], y[6] = {0}, h2;
+    dt2_fit fit;
+    int st = dt2_fit_rule_qr(m, id, is_face, NULL, o, &p, &fit, NULL, &qr), n, k, s;
+    if (st < 0) return st;
+    n = out->n = p.ne;
+    out->grown = fit.grown;
+    out->ill = st > 0;
+    memcpy(out->idx, p.e, (size_t)n * sizeof(int));
+    dt2_fit_design(&p, A0);
+    if (!qr.ok && (s = dt2_prep_unit(&p, o, U, Ur)) < 0) return s;
+    h2 = p.h * p.h;
+    if (!is_face) {
+        double mb, mc;
+        dt2_pair_bc_diag(m, id, &mb, &mc);
+        y[2] = dt2_pair_id_diag(m, id) / h2; y[3] = mb / h2; y[4] = mc / h2;
+        memset(d, 0, sizeof(double) * (size_t)n);
+        for (s = 0; s < 2; s++) {
+            int F = m->ef[2 * id + s], kF, dl = m->ec[2 * id + s];
+            if (F < 0) continue;
+            for (kF = 0; kF < p.nring1 && p.f[kF] != F; kF++) ;
+            dt2_prep_dirac_adj(m, &p, kF, dl, dl, d);
+        }
+        dt2_prep_entry(&p, &qr, A0, y, d, U, Ur, out->g[0], out->g[1], 1);
+        return st;
+    }
+    for (k = 0; k < 3; k++) {                      /* entry (k, k+1) of face id */
+        int k1 = (k + 1) % 3;
+        double c2, s2, mb, mc;
+        dt2_face_eta2(m, id, k, &c2, &s2);
+        dt2_pair_bc_off(m, id, k, c2, s2, &mb, &mc);
+        y[2] = dt2_pair_id_off(m, id, k) / h2; y[3] = mb / h2; y[4] = mc / h2;
+        memset(d, 0, sizeof(double) * (size_t)n);
+        dt2_prep_dirac_adj(m, &p, 0, k, k1, d);
+        dt2_prep_entry(&p, &qr, A0, y, d, U, Ur, out->g[0] + k, out->g[1] + k, 3);
+    }
+    return st;
+}
+
+/* Append patch pp to segment g (w coefficients per entry). */
+static int dt2_prep_append(dt2_prep_seg *g, int i, const dt2_prep_patch *pp, int w)
+{
+    int o = g->off[i], v;
+    if (o + pp->n > g->cap) {
+        int cap = o ? 2 * (o + pp->n) : 16 * g->n + pp->n;   /* ring-1 patches: ~9-13 edges */
+        int *ix = realloc(g->idx, (size_t)cap * sizeof(int));
+        if (ix) g->idx = ix;
+        for (v = 0; v < 2 && ix; v++) {
+            double *x = realloc(g->g[v], (size_t)w * cap * sizeof(double));
+            if (!x) ix = NULL;
+            else g->g[v] = x;
+        }
+        if (!ix) return DT2_ERROR(DT2_ERR_NOMEM, "cov_prepare: out of memory");
+        g->cap = cap;
+    }
+    memcpy(g->idx + o, pp->idx, (size_t)pp->n * sizeof(int));
+    for (v = 0; v < 2; v++) memcpy(g->g[v] + (size_t)w * o, pp->g[v], (size_t)w * pp->n * sizeof(double));
+    g->off[i + 1] = o + pp->n;
+    return DT2_OK;
+}
+
+/* Segment s of the edges (is_face 0) or faces (1): patches lo .. lo+n-1. */
+static int dt2_prep_segment(const dt2_mesh *m, int is_face, int s, const dt2_tensor_opts *o,
+                            dt2_prep_seg *g, int *ngrown, int *nill)
+{
+    static _Thread_local dt2_prep_patch pp;
+    int total = is_face ? m->nf : m->ne, i, st, w = is_face ? 3 : 1;
+    g->lo = s * DT2_PREP_SEG;
+    g->n = total - g->lo < DT2_PREP_SEG ? total - g->lo : DT2_PREP_SEG;
+    g->off = dt2_calloc((size_t)g->n + 1, sizeof(int));
+    if (!g->off) return DT2_ERROR(DT2_ERR_NOMEM, "cov_prepare: out of memory");
+    for (i = 0; i < g->n; i++) {
+        if ((st = dt2_prep_one(m, g->lo + i, is_face, o, &pp)) < 0) return st;
+        *ngrown += pp.grown; *nill += pp.ill;
+        if ((st = dt2_prep_append(g, i, &pp, w)) < 0) return st;
+    }
+    return DT2_OK;
+}
+
+static int dt2_prep_build(const dt2_mesh *m, const dt2_tensor_opts *o, dt2_cov_prep *P)
+{
+    dt2_par_err pe;
+    int k, s, ngrown = 0, nill = 0;
+    dt2_par_init(&pe);
+    for (k = 0; k < 2; k++) {
+        int total = k ? m->nf : m->ne, ns = (total + DT2_PREP_SEG - 1) / DT2_PREP_SEG;
+        P->seg[k] = dt2_calloc((size_t)ns, sizeof(dt2_prep_seg));
+        if (!P->seg[k]) return DT2_ERROR(DT2_ERR_NOMEM, "cov_prepare: out of memory");
+        P->nseg[k] = ns;
+        DT2_OMP("omp parallel for schedule(dynamic, 1) reduction(+:ngrown, nill)")
+        for (s = 0; s < ns; s++) {
+            int st;
+            dt2_par_begin();
+            st = dt2_prep_segment(m, k, s, o, P->seg[k] + s, &ngrown, &nill);
+            dt2_par_end(&pe, (long)k * m->ne + (long)s * DT2_PREP_SEG, st);
+        }
+    }
+    P->ngrown = ngrown; P->nill = nill;
+    return dt2_par_raise(&pe);
+}
+
+int dt2_cov_prepare(dt2_cov *c, const dt2_tensor_opts *o)
+{
+    dt2_tensor_opts def = DT2_TENSOR_OPTS_INIT;
+    dt2_cov_prep *P;
+    double t0 = dt2_now();
+    int status;
+    if (!c) return DT2_ERROR(DT2_ERR_ARG, "cov_prepare: NULL context");
+    if (!o) o = &def;
+    if ((status = dt2_tensor_opts_check(o)) < 0) return status;
+    dt2_cov_prep_free(&c->prep);
+    P = calloc(1, sizeof *P);
+    if (!P) return DT2_ERROR(DT2_ERR_NOMEM, "cov_prepare: out of memory");
+    P->o = *o;
+    status = dt2_prep_build(c->m, o, P);
+    if (status < 0) { dt2_cov_prep_free(&P); return status; }
+    c->prep = P;
+    c->tm.t_patches += dt2_now() - t0;
+    return P->nill > 0 ? DT2_WARN_ILL_PATCH : DT2_OK;
+}
+
+/* R's diagonal from the edge segments, variant v (0 mean, 1 full). */
+static void dt2_prep_apply_edges(const dt2_cov *c, const double *alpha, int v, dt2_csr *R)
+{
+    const dt2_cov_prep *P = c->prep;
+    int s;
+    DT2_OMP("omp parallel for schedule(static)")
+    for (s = 0; s < P->nseg[0]; s++) {
+        const dt2_prep_seg *g = P->seg[0] + s;
+        const double *x = g->g[v];
+        int i, q;
+        for (i = 0; i < g->n; i++) {
+            double t = 0.0;
+            for (q = g->off[i]; q < g->off[i + 1]; q++) t += x[q] * alpha[g->idx[q]];
+            R->x[c->dpos[g->lo + i]] = t;
+        }
+    }
+}
+
+/* R's off-diagonal entries from the face segments: sign * (x_k -+ mu/2), mu = (d1 alpha)_f / 6a. */
+static void dt2_prep_apply_faces(const dt2_cov *c, const double *alpha, int v, dt2_csr *R)
+{
+    const dt2_mesh *m = c->m;
+    const dt2_cov_prep *P = c->prep;
+    int s;
+    DT2_OMP("omp parallel for schedule(static)")
+    for (s = 0; s < P->nseg[1]; s++) {
+        const dt2_prep_seg *g = P->seg[1] + s;
+        const double *x = g->g[v];
+        int i, q, k;
+        for (i = 0; i < g->n; i++) {
+            int f = g->lo + i;
+            double t[3] = {0.0, 0.0, 0.0}, A[3], mu;
+            for (q = g->off[i]; q < g->off[i + 1]; q++) {
+                double a = alpha[g->idx[q]];
+                t[0] += x[3 * q] * a; t[1] += x[3 * q + 1] * a; t[2] += x[3 * q + 2] * a;
+            }
+            dt2_ti_local(m, alpha, f, A);
+            mu = (A[0] + A[1] + A[2]) / (6.0 * m->area[f]);
+            for (k = 0; k < 3; k++) {
+                int k1 = (k + 1) % 3;
+                double sg = m->fsgn[3 * f + k] * m->fsgn[3 * f + k1];
+                R->x[c->fpos[9 * f + 3 * k + k1]] = sg * (t[k] - 0.5 * mu);
+                R->x[c->fpos[9 * f + 3 * k1 + k]] = sg * (t[k] + 0.5 * mu);
+            }
+        }
+    }
+}
+
+int dt2_cov_operator_prepared(dt2_cov *c, const double *alpha, int variant, dt2_csr **Rout)
+{
+    dt2_csr *R = NULL;
+    double t0;
+    int status, v;
+    if (!Rout) return DT2_ERROR(DT2_ERR_ARG, "cov_operator_prepared: NULL output");
+    *Rout = NULL;
+    if (!c || !alpha) return DT2_ERROR(DT2_ERR_ARG, "cov_operator_prepared: NULL argument");
+    if (!c->prep) return DT2_ERROR(DT2_ERR_ARG, "cov_operator_prepared: dt2_cov_prepare was not called");
+    if (variant != DT2_VARIANT_FULL && variant != DT2_VARIANT_MEAN)
+        return DT2_ERROR(DT2_ERR_ARG, "cov_operator_prepared: variant must be full or mean (got %d)", variant);
+    v = variant == DT2_VARIANT_FULL;
+    t0 = dt2_now();
+    if ((status = dt2_cov_pattern(c, &R)) < 0) { dt2_csr_free(&R); return status; }
+    dt2_prep_apply_edges(c, alpha, v, R);
+    dt2_prep_apply_faces(c, alpha, v, R);
+    c->tm.t_assembly += dt2_now() - t0;
+    c->tm.ngrown = c->prep->ngrown;
+    *Rout = R;
+    return c->prep->nill > 0 ? DT2_WARN_ILL_PATCH : DT2_OK;
+}
+
+int dt2_cov_apply_prepared(dt2_cov *c, const double *alpha, int variant, const double *beta, double *omega)
+{
+    dt2_csr *R = NULL;
+    double *y = NULL;
+    int status, st;
+    if (!c || !alpha || !beta || !omega) return DT2_ERROR(DT2_ERR_ARG, "cov_apply_prepared: NULL argument");
+    status = dt2_cov_operator_prepared(c, alpha, variant, &R);
+    if (status < 0) return status;
+    y = dt2_malloc((size_t)c->m->ne, sizeof(double));
+    if (!y) { status = DT2_ERROR(DT2_ERR_NOMEM, "cov_apply_prepared: out of memory"); goto done; }
+    dt2_csr_spmv(R, beta, y);
+    st = dt2_cov_solve(c, y, omega);
+    if (st < 0) status = st;
+done:
+    free(y); dt2_csr_free(&R);
+    return status;
+}
