@@ -206,6 +206,8 @@ typedef struct {
     double layer;        /* planar: boundary layer width d */
     double cap;          /* sphere: polar cap radius, radians */
     int growth;          /* boundary patch growth rule, DT2_GROW_* (default DT2_GROW_RINGS) */
+    int prepared;        /* 1 (default): full/mean operators from dt2_cov_prepare, once per mesh and
+                            shared by its cases; 0: dt2_tensor_new + dt2_cov_operator per case */
 } dt2h_opts;
 void dt2h_opts_default(dt2h_opts *o);
 /* in[f] (size nf) = 1 for the faces of the "in" region at distance r (layer or cap, >= 0);

@@ -13,7 +13,7 @@ static const char usage_text[] =
     "usage: harness run --case FILE|DIR [--case ...] --mesh FILE.off --variant full|mean|oracle|all\n"
     "                   [--family NAME] [--level N] [--format tsv|json] [--header] [--summary]\n"
     "                   [--vtk DIR] [--layer D] [--cap R] [--growth ring|edge]\n"
-    "                   [--solver direct|pcg|auto]\n"
+    "                   [--solver direct|pcg|auto] [--operator prepared|direct]\n"
     "       harness check --case FILE\n"
     "       harness --help\n"
     "\n"
@@ -45,6 +45,10 @@ static const char usage_text[] =
     "       --growth: how a patch that cannot determine its 6 coefficients (fewer than\n"
     "       6 edges or rcond < 0.02) grows: ring (default, whole vertex rings) or edge\n"
     "       (only the faces across its edges); docs/tensors.md.\n"
+    "       --operator: prepared (default: every entry of the full and mean operators\n"
+    "       as a functional of alpha, built once per mesh and shared by its cases) or\n"
+    "       direct (the tensor of alpha fitted per case); equal to ~1e-14 relative in\n"
+    "       the operator, docs/performance.md.\n"
     "check  reads the case and checks its omega only.\n"
     "\n"
     "exit status: 0 ok, 1 bad case, mesh or failed run (one line on stderr), 2 bad usage.\n"
@@ -191,6 +195,12 @@ static int parse_run(int argc, char **argv, run_args *A)
         else if (is_opt(a, "--vtk")) A->vtk = value_of(argc, argv, &i, "--vtk");
         else if (is_opt(a, "--layer")) rc = parse_region("--layer", value_of(argc, argv, &i, "--layer"), &A->opts.layer);
         else if (is_opt(a, "--cap")) rc = parse_region("--cap", value_of(argc, argv, &i, "--cap"), &A->opts.cap);
+        else if (is_opt(a, "--operator")) {
+            cp = value_of(argc, argv, &i, "--operator");
+            if (!strcmp(cp, "prepared")) A->opts.prepared = 1;
+            else if (!strcmp(cp, "direct")) A->opts.prepared = 0;
+            else rc = usage("unknown operator (expected prepared, direct)", cp);
+        }
         else if (is_opt(a, "--growth")) {
             const char *g = value_of(argc, argv, &i, "--growth");
             if ((A->opts.growth = dt2_grow_from_name(g)) < 0) rc = usage("--growth needs ring or edge", g);

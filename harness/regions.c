@@ -9,6 +9,7 @@ void dt2h_opts_default(dt2h_opts *o)
     o->layer = DT2H_LAYER_D;
     o->cap = DT2H_POLE_CAP;
     o->growth = DT2_GROW_RINGS;
+    o->prepared = 1;
 }
 
 /* Squared distance from p (2-D) to the segment a-b. */

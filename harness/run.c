@@ -36,8 +36,9 @@ int dt2h_run_cov(const dt2h_case *c, const dt2_mesh *m, dt2_cov **covp, const ch
     return dt2h_run_cov_opts(c, m, covp, mesh_path, family, level, t_load, mask, NULL, rows, nrows);
 }
 
-/* omega_h of variant v into w. The full and mean variants share one first pass: the tensor of
- * alpha is built once (full when the mask asks for it) and the mean one is its view
+/* omega_h of variant v into w.  Prepared (default): the operator of alpha from the functionals
+ * that dt2_cov_prepare stores once per mesh.  Direct: the full and mean variants share one first
+ * pass, the tensor of alpha built once (full when the mask asks for it) and the mean one its view
  * (dt2_tensor_mean_view, bitwise equal to building it). */
 static int run_variant(dt2_cov *cov, const dt2_mesh *m, int v, int mask, const dt2h_opts *o,
                        const double *alpha, const double *beta, const dt2_oracle *orc,
@@ -50,6 +51,13 @@ static int run_variant(dt2_cov *cov, const dt2_mesh *m, int v, int mask, const d
     to.growth = o->growth;
     *t_patches = 0.0;
     if (v == DT2_VARIANT_ORACLE) return dt2_cov_derivative(cov, alpha, beta, &to, orc, w);
+    if (o->prepared) {                   /* once per mesh (cov is shared by the cases on it) */
+        const dt2_tensor_opts *po = dt2_cov_prepared_opts(cov);
+        if (!po || po->growth != to.growth) st = dt2_cov_prepare(cov, &to);
+        if (st < 0) return st;
+        int sa = dt2_cov_apply_prepared(cov, alpha, v, beta, w);
+        return sa < 0 ? sa : (st > 0 ? st : sa);
+    }
     if (!*tensor) {
         to.variant = (mask & (1 << DT2_VARIANT_FULL)) ? DT2_VARIANT_FULL : DT2_VARIANT_MEAN;
         st = dt2_tensor_new(m, alpha, &to, tensor);

@@ -1,6 +1,7 @@
 #!/bin/sh
 # multicase.test.sh: `harness run` with several cases on one mesh factorizes M^Id once and gives
-# byte-identical rows (error columns) to one run per case; a failing case does not stop the others.
+# byte-identical rows (error columns) to one run per case; a failing case does not stop the others;
+# the prepared (default) and direct operators agree.
 BUILD=${BUILD:-build}
 H=$BUILD/bin/harness
 T=$(mktemp -d); trap 'rm -rf "$T"' EXIT
@@ -51,4 +52,13 @@ grep -q "M^Id factorized 0 time(s) (0.000 s); solver pcg" "$T/pcg.err" || { cat 
 head -6 "$T/many.tsv" | paste - "$T/pcg.tsv" | awk -F'\t' '{ n = NF / 2; for (i = 9; i <= 12; i++) { d = $i - $(i + n); d = d < 0 ? -d : d;
     if (d > 1e-8 * $i) { print "row " NR " column " i ": " $i " vs " $(i + n); bad = 1 } } } END { exit bad }' || fail "pcg vs direct errors"
 "$H" run --case cases/disk-blue.ini --mesh "$M" --variant all --solver cg > /dev/null 2>&1; [ $? -eq 2 ] || fail "--solver cg should be a usage error"
+# 6. --operator direct (tensor fitted per case) against the default prepared operator: the same
+#    rows to the printed precision (7 digits: within 2e-6 relative, the operators agree to ~1e-14),
+#    the same grown-patch counts; a bad value is a usage error
+"$H" run --case cases/disk-blue.ini --case cases/disk-pink.ini --case cases/concave-green.ini --case cases/fig1-pink.ini \
+    --mesh "$M" --variant all --family disk --level 2 --operator direct > "$T/direct.tsv" || fail "--operator direct run"
+paste "$T/many.tsv" "$T/direct.tsv" | awk -F'\t' '{ n = NF / 2; if ($18 != $(18 + n)) { print "row " NR ": ngrown " $18 " vs " $(18 + n); bad = 1 }
+    for (i = 9; i <= 12; i++) { d = $i - $(i + n); d = d < 0 ? -d : d;
+    if (d > 2e-6 * $i) { print "row " NR " column " i ": " $i " vs " $(i + n); bad = 1 } } } END { exit bad }' || fail "prepared vs direct operator"
+"$H" run --case cases/disk-blue.ini --mesh "$M" --variant all --operator fast > /dev/null 2>&1; [ $? -eq 2 ] || fail "--operator fast should be a usage error"
 echo "multicase.test.sh: ok"

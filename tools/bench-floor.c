@@ -358,6 +358,41 @@ static void bench_chol(const char *name, const dt2_csr *M, const double *b, cons
     free(xl);
 }
 
+/* The prepared operator (dt2_cov_prepare once per mesh, then R of each further 1-form), against the
+ * same fit floor ff; the further 1-form's R is compared with the direct one. */
+static void bench_prepared(const dt2_mesh *m, dt2_cov *c, const double *a, const opts *o, tm ff,
+                           const char *name, table *t)
+{
+    dt2_tensor_opts to = DT2_TENSOR_OPTS_INIT;
+    double *a2 = malloc((size_t)m->ne * sizeof(double)), mx = 0.0, md = 0.0;
+    tm tpr = TINF, trep = TINF, t0;
+    dt2_tensor *T = NULL;
+    dt2_csr *R = NULL, *Q = NULL;
+    char note[200];
+    int r, k;
+    if (!a2) die("out of memory");
+    for (k = 0; k < m->ne; k++) a2[k] = a[k] * (1.0 + 0.5 * sin(0.001 * k));   /* another 1-form */
+    for (r = 0; r < o->runs; r++) {
+        t0 = tnow();
+        if (dt2_cov_prepare(c, &to) < 0) die(NULL);
+        tmin(&tpr, t0);
+        t0 = tnow();
+        if (dt2_cov_operator_prepared(c, a2, DT2_VARIANT_FULL, &Q) < 0) die(NULL);
+        tmin(&trep, t0);
+        if (r < o->runs - 1) dt2_csr_free(&Q);
+    }
+    if (dt2_tensor_new(m, a2, &to, &T) < 0 || dt2_cov_operator(c, T, &R) < 0) die(NULL);
+    for (k = 0; k < R->p[R->nrow]; k++) { mx = fmax(mx, fabs(R->x[k])); md = fmax(md, fabs(R->x[k] - Q->x[k])); }
+    snprintf(note, sizeof note, "dt2_cov_prepare (once per mesh: patches, QR, adjoints) vs the fits alone; x 600k/|E| = %.3f s",
+             tpr.w * 600000.0 / m->ne);
+    add_row(t, name, m->ne, "operator prepare (per mesh)", tpr, ff, "", note);
+    snprintf(note, sizeof note, "dt2_cov_operator_prepared (full) vs the fits alone; R vs direct: max rel %.1e; x 600k/|E| = %.3f s",
+             md / mx, trep.w * 600000.0 / m->ne);
+    add_row(t, name, m->ne, "operator (further 1-form, prepared)", trep, ff, "0.2 s @600k", note);
+    dt2_tensor_free(&T); dt2_csr_free(&R); dt2_csr_free(&Q);
+    free(a2);
+}
+
 /* The fits: library pass (dt2_tensor_new, mean: patches + fits) against dgels on NSAMPLE patches times
  * |patches|; the library's fit kernel (dt2_fit_patch) on the same sampled patches; the whole operator. */
 static void bench_fit(const dt2_mesh *m, const char *name, const double *a, const opts *o, table *t)
@@ -431,6 +466,7 @@ static void bench_fit(const dt2_mesh *m, const char *name, const double *a, cons
     snprintf(note, sizeof note, "dt2_tensor_new (full) + dt2_cov_operator vs the fits alone; x 600k/|E| = %.3f s",
              top.w * 600000.0 / m->ne);
     add_row(t, name, m->ne, "operator (first 1-form)", top, ff, "0.35 s @600k", note);
+    bench_prepared(m, c, a, o, ff, name, t);
     dt2_cov_free(&c);
     free(P);
 }

@@ -568,6 +568,8 @@ int dt2_lie_bracket(dt2_cov *c, const dt2_tensor *Ta, const dt2_tensor *Tb, doub
 int dt2_cov_prepare(dt2_cov *c, const dt2_tensor_opts *o);
 int dt2_cov_operator_prepared(dt2_cov *c, const double *alpha, int variant, dt2_csr **R);
 int dt2_cov_apply_prepared(dt2_cov *c, const double *alpha, int variant, const double *beta, double *omega);
+/* The options c was prepared with, NULL if dt2_cov_prepare has not succeeded on c. */
+const dt2_tensor_opts *dt2_cov_prepared_opts(const dt2_cov *c);
 const dt2_csr *dt2_cov_mass(const dt2_cov *c);      /* M^Id, |E| x |E| */
 const dt2_timings *dt2_cov_timings(const dt2_cov *c);
 void dt2_cov_free(dt2_cov **c);

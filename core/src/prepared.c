@@ -255,6 +255,8 @@ int dt2_cov_prepare(dt2_cov *c, const dt2_tensor_opts *o)
     return P->nill > 0 ? DT2_WARN_ILL_PATCH : DT2_OK;
 }
 
+const dt2_tensor_opts *dt2_cov_prepared_opts(const dt2_cov *c) { return c && c->prep ? &c->prep->o : NULL; }
+
 /* R's diagonal from the edge segments, variant v (0 mean, 1 full). */
 static void dt2_prep_apply_edges(const dt2_cov *c, const double *alpha, int v, dt2_csr *R)
 {
