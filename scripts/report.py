@@ -944,6 +944,12 @@ class Report:
                    [[r["mesh"], r["ne"], r["stage"], r["lib_s"], r["floor_s"], r["ratio"], r["cpu_ratio"],
                      r["target"] or "-"] for r in rows], ["l", "r", "l"] + ["r"] * 4 + ["l"])
         self.w()
+        big = max(rows, key=lambda r: int(r["ne"]))["mesh"]
+        for r in rows:   # the notes that carry a measurement of their own, on the largest mesh
+            if r["mesh"] == big and r["stage"] in ("fit kernel (sampled patches)", "operator (first 1-form)",
+                                                    "operator prepare (per mesh)", "operator (further 1-form, prepared)"):
+                self.w("- %s, %s: %s." % (r["stage"], big, r["note"]))
+        self.w()
 
     def apps_section(self, sub="apps"):
         p = os.path.join(self.res, sub, "section.md")

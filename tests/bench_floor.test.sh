@@ -14,7 +14,8 @@ ls "$T/out" | grep -q tmp && fail "a temp file was left in the output directory"
 cmp -s "$T/stdout" "$T/out/bench_floor.md" || fail "printed table differs from bench_floor.md"
 for s in "M^Id assembly" "factor (analyze + factorize)" "solve" "factor vs LL^T supernodal, OpenBLAS 1 thread" \
          "factor vs LL^T supernodal, OpenBLAS 2 threads" "factor vs LL^T simplicial" "factor vs LDL^T simplicial" \
-         "fit kernel (sampled patches)" "fit pass" "operator (first 1-form)"; do
+         "fit kernel (sampled patches)" "fit pass" "operator (first 1-form)" "operator prepare (per mesh)" \
+         "operator (further 1-form, prepared)"; do
     n=$(awk -F'\t' -v s="$s" 'NR > 1 && $3 == s' "$T/out/bench_floor.tsv" | wc -l)
     [ "$n" -eq 1 ] || { cat "$T/out/bench_floor.tsv"; fail "stage '$s': $n rows, 1 expected"; }
     grep -qF "| $s |" "$T/out/bench_floor.md" || fail "stage '$s' missing from the markdown"
@@ -40,7 +41,13 @@ r.res, r.lines, r.no_timings = os.path.join(sys.argv[1], "res"), [], False
 r.bench_floor_section()
 print("\n".join(r.lines))
 EOF
-[ "$(grep -c '^| disk_h0.3.off | 270 |' "$T/section")" -eq 10 ] || { cat "$T/section"; fail "report section: 10 rows expected"; }
+[ "$(grep -c '^| disk_h0.3.off | 270 |' "$T/section")" -eq 12 ] || { cat "$T/section"; fail "report section: 12 rows expected"; }
+grep -q '^- fit kernel (sampled patches), disk_h0.3.off: .* flop/patch .* of the scalar FMA peak' "$T/section" ||
+    { cat "$T/section"; fail "report section: the fit kernel's rate against the peak"; }
+# the prepared operator of a further 1-form equals the direct one (the note carries the comparison)
+awk -F'\t' '$3 == "operator (further 1-form, prepared)"' "$T/out/res/timings/bench_floor.tsv" |
+    sed -n 's/.*R vs direct: max rel \([0-9.e+-]*\);.*/\1/p' | awk '{ n++; ok = $1 + 0 < 1e-12 } END { exit !(n == 1 && ok) }' ||
+    fail "prepared R vs direct: one note with max rel < 1e-12 expected"
 # bad input: one line naming the file, exit 1
 printf 'junk\n' > "$T/junk.off"
 "$BUILD/bin/bench-floor" --runs 1 "$T/junk.off" > /dev/null 2> "$T/e"; rc=$?

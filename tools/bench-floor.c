@@ -48,7 +48,7 @@ typedef struct {
     char stage[64];
     tm lib, floor;       /* seconds, min over runs */
     char target[24];
-    char note[160];
+    char note[320];
 } row;
 
 typedef struct { row *r; int n, cap; } table;
@@ -358,6 +358,38 @@ static void bench_chol(const char *name, const dt2_csr *M, const double *b, cons
     free(xl);
 }
 
+/* Floating-point operations of dt2_fit_patch (Householder) on an n-edge patch, counted from the
+ * code: design 14n, QR sum_j [3(n-j-1) + 12 + (5-j)(4(n-j-1) + 2)], rcond 184 (norms, R^-1), solve
+ * sum_j [4(n-j-1) + 2] + 36 (back substitution), residual 12n. */
+static double fit_flops(int n)
+{
+    double f = 14.0 * n + 184.0 + 36.0 + 12.0 * n;
+    int j;
+    for (j = 0; j < 6; j++) f += 3.0 * (n - j - 1) + 12.0 + (5 - j) * (4.0 * (n - j - 1) + 2.0) + 4.0 * (n - j - 1) + 2.0;
+    return f;
+}
+
+/* This core's clock from /proc/cpuinfo ("cpu MHz"), GHz; 0 if unknown. */
+static double cpu_ghz(void)
+{
+    FILE *fp = fopen("/proc/cpuinfo", "r");
+    char line[256];
+    double mhz = 0.0;
+    if (!fp) return 0.0;
+    while (fgets(line, sizeof line, fp))
+        if (!strncmp(line, "cpu MHz", 7) && sscanf(strchr(line, ':') ? strchr(line, ':') + 1 : line, "%lf", &mhz) == 1) break;
+    fclose(fp);
+    return mhz / 1000.0;
+}
+
+static double patch_edges(const dt2_patch *P, int n)
+{
+    double s = 0.0;
+    int k;
+    for (k = 0; k < n; k++) s += P[k].ne;
+    return s / n;
+}
+
 /* The prepared operator (dt2_cov_prepare once per mesh, then R of each further 1-form), against the
  * same fit floor ff; the further 1-form's R is compared with the direct one. */
 static void bench_prepared(const dt2_mesh *m, dt2_cov *c, const double *a, const opts *o, tm ff,
@@ -368,7 +400,7 @@ static void bench_prepared(const dt2_mesh *m, dt2_cov *c, const double *a, const
     tm tpr = TINF, trep = TINF, t0;
     dt2_tensor *T = NULL;
     dt2_csr *R = NULL, *Q = NULL;
-    char note[200];
+    char note[320];
     int r, k;
     if (!a2) die("out of memory");
     for (k = 0; k < m->ne; k++) a2[k] = a[k] * (1.0 + 0.5 * sin(0.001 * k));   /* another 1-form */
@@ -403,7 +435,7 @@ static void bench_fit(const dt2_mesh *m, const char *name, const double *a, cons
     tm tk = TINF, tb = TINF, tn = TINF, tp = TINF, top = TINF, t0, ff;
     const char *fl;
     dt2_cov *c = NULL;
-    char note[160];
+    char note[320];
     if (!P) die("out of memory");
     for (k = 0; k < ns; k++) {          /* every (np/ns)-th patch, as the library grew it: edges, then faces */
         long id = (long)k * np / ns;
@@ -458,7 +490,16 @@ static void bench_fit(const dt2_mesh *m, const char *name, const double *a, cons
     tb = tscale(tb, 1.0 / nrep); tn = tscale(tn, 1.0 / nrep); tk = tscale(tk, 1.0 / nrep);
     fl = tn.w < tb.w ? "normal equations (dposv)" : "dgels";
     if (tn.w < tb.w) tb = tn;
-    snprintf(note, sizeof note, "dt2_fit_patch (Householder QR) vs LAPACKE %s, %d sampled patches", fl, ns);
+    {   /* the kernel's rate against the peak of the threads it ran on */
+        double nfl = 0.0, ghz = cpu_ghz(), rate;
+        int nt = omp_get_max_threads();
+        for (k = 0; k < ns; k++) nfl += fit_flops(P[k].ne);
+        rate = nfl / tk.w;
+        snprintf(note, sizeof note, "dt2_fit_patch (Householder QR) vs LAPACKE %s, %d sampled patches; %.0f flop/patch "
+                 "(mean %.1f edges): %.2f Gflop/s on %d threads = %.1f %% of the scalar FMA peak, %.2f %% of the AVX-512 "
+                 "peak (%.2f GHz x 4 / x 32 flop/cycle)", fl, ns, nfl / ns, patch_edges(P, ns), rate * 1e-9, nt,
+                 ghz > 0 ? 100.0 * rate / (nt * ghz * 4e9) : NAN, ghz > 0 ? 100.0 * rate / (nt * ghz * 32e9) : NAN, ghz);
+    }
     add_row(t, name, m->ne, "fit kernel (sampled patches)", tk, tb, "", note);
     ff = tscale(tb, (double)np / ns);
     snprintf(note, sizeof note, "dt2_tensor_new (mean: unfold + fit) vs %s of one patch x %d patches", fl, np);
