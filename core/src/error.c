@@ -76,9 +76,12 @@ int dt2_error_context(int status, const char *fmt, ...)
     dt2_common *cm = dt2_cur();
     char ctx[DT2_MSG_MAX], buf[2 * DT2_MSG_MAX + 4];
     va_list ap;
-    va_start(ap, fmt);
-    vsnprintf(ctx, sizeof ctx, fmt ? fmt : "", ap);
-    va_end(ap);
+    ctx[0] = '\0';
+    if (fmt) {
+        va_start(ap, fmt);
+        vsnprintf(ctx, sizeof ctx, fmt, ap);
+        va_end(ap);
+    }
     if (cm->msg[0]) snprintf(buf, sizeof buf, "%s: %s", ctx, cm->msg);
     else snprintf(buf, sizeof buf, "%s", ctx);
     dt2_msg_copy(cm->msg, buf);
