@@ -38,11 +38,55 @@ typedef K::Segment_2 Segment;
 typedef CGAL::Delaunay_mesh_vertex_base_2<K> Vb;
 typedef CGAL::Delaunay_mesh_face_base_2<K> Fb;
 typedef CGAL::Triangulation_data_structure_2<Vb, Fb> Tds;
-typedef CGAL::Constrained_Delaunay_triangulation_2<K, Tds> CDT;
+typedef CGAL::Constrained_Delaunay_triangulation_2<K, Tds> CDT_base;
+typedef CDT_base::Vertex_handle Vertex_handle;
+typedef CDT_base::Face_handle Face_handle;
+
+// CGAL 5.5's Lloyd optimizer (Mesh_global_optimizer_2::update_mesh) moves every vertex by
+// cdt.remove(v); cdt.insert(p); with no start face, so each insert walks O(sqrt n) faces from
+// a fixed face (most of the Lloyd time, superlinear in n).  It calls both through the
+// triangulation type it is given, so this type hides the two: remove remembers a finite face
+// next to v that survives the removal, and the insert right after it starts its walk there.
+// Nothing else changes: the locate finds the same face from any start for a point inside a
+// face, and remove/insert run in the same order, so the mesh and its OFF file are unchanged.
+class CDT : public CDT_base {
+public:
+    using CDT_base::insert;
+
+    void remove(Vertex_handle v)
+    {
+        hint_ = Face_handle();
+        if (dimension() == 2) {
+            // a finite face not incident to v: v's removal keeps dimension 2 and this face
+            const Face_circulator first = incident_faces(v);
+            Face_circulator f = first;
+            do {
+                const Face_handle n = f->neighbor(f->index(v));
+                if (!is_infinite(f) && !is_infinite(n) && !n->has_vertex(v)) {
+                    hint_ = n;
+                    break;
+                }
+            } while (++f != first);
+        }
+        CDT_base::remove(v);
+        hint_vertices_ = number_of_vertices();
+    }
+
+    // Without a start face: the face remembered by remove, if no vertex came or went since.
+    Vertex_handle insert(const Point &p, Face_handle start = Face_handle())
+    {
+        if (start == Face_handle() && number_of_vertices() == hint_vertices_) start = hint_;
+        hint_ = Face_handle();
+        return CDT_base::insert(p, start);
+    }
+
+private:
+    Face_handle hint_;
+    size_type hint_vertices_ = 0;
+};
+
 typedef CGAL::Delaunay_mesh_size_criteria_2<CDT> Criteria;
 typedef CGAL::Delaunay_mesher_2<CDT, Criteria> Mesher;
-typedef CDT::Vertex_handle Vertex_handle;
-typedef CDT::Face_handle Face_handle;
 
 std::string fmt_pt(const Pt2 &p)
 {
