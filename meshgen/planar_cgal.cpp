@@ -42,20 +42,35 @@ typedef CGAL::Constrained_Delaunay_triangulation_2<K, Tds> CDT_base;
 typedef CDT_base::Vertex_handle Vertex_handle;
 typedef CDT_base::Face_handle Face_handle;
 
-// CGAL 5.5's Lloyd optimizer (Mesh_global_optimizer_2::update_mesh) moves every vertex by
-// cdt.remove(v); cdt.insert(p); with no start face, so each insert walks O(sqrt n) faces from
-// a fixed face (most of the Lloyd time, superlinear in n).  It calls both through the
-// triangulation type it is given, so this type hides the two: remove remembers a finite face
-// next to v that survives the removal, and the insert right after it starts its walk there.
-// Nothing else changes: the locate finds the same face from any start for a point inside a
-// face, and remove/insert run in the same order, so the mesh and its OFF file are unchanged.
+// Location hints for CGAL 5.5's Lloyd optimizer, whose point locations walk O(sqrt n) faces
+// each from a far start (most of the Lloyd time, superlinear in n):
+// - Mesh_global_optimizer_2::update_mesh moves a vertex by cdt.remove(v); cdt.insert(p); with
+//   no start face, so the walk starts at a fixed face;
+// - Lloyd_move_2 evaluates the sizing field at points of v's Voronoi cell, and the field's
+//   locate starts at the face of its previous query: next to the previous vertex, which is
+//   anywhere (vertices are visited in address order).
+// Both call through the triangulation type they are given, so this type hides the calls:
+// remove remembers a finite face next to v that survives the removal, and the insert right
+// after it walks from there; Lloyd_move_2 first asks are_there_incident_constraints(v), and
+// the locate after that walks from a face of v.  A hint is used only when it finds a face that
+// holds p strictly inside, which is the same face from any start.  On an edge or a vertex
+// (cell centroids do land exactly on edges) the face found depends on the start, so then the
+// call walks from CGAL's own start as before.  Every call runs in the same order with the same
+// result, so the mesh and its OFF file are unchanged.
 class CDT : public CDT_base {
 public:
+    using CDT_base::are_there_incident_constraints;
     using CDT_base::insert;
+    using CDT_base::locate;
+
+    CDT() = default;
+    CDT(const CDT &) = delete;  // the hints are handles into this triangulation
+    CDT &operator=(const CDT &) = delete;
 
     void remove(Vertex_handle v)
     {
         hint_ = Face_handle();
+        asked_ = Vertex_handle();
         if (dimension() == 2) {
             // a finite face not incident to v: v's removal keeps dimension 2 and this face
             const Face_circulator first = incident_faces(v);
@@ -72,17 +87,46 @@ public:
         hint_vertices_ = number_of_vertices();
     }
 
-    // Without a start face: the face remembered by remove, if no vertex came or went since.
+    // Without a start face: from the face remembered by remove, if no vertex came or went since.
     Vertex_handle insert(const Point &p, Face_handle start = Face_handle())
     {
-        if (start == Face_handle() && number_of_vertices() == hint_vertices_) start = hint_;
+        const bool hinted = start == Face_handle() && hint_ != Face_handle() &&
+                            number_of_vertices() == hint_vertices_;
+        const Face_handle hint = hint_;
         hint_ = Face_handle();
+        if (hinted) {
+            Locate_type lt;
+            int li;
+            const Face_handle f = CDT_base::locate(p, lt, li, hint);
+            if (lt == FACE) return CDT_base::insert(p, lt, f, li);  // = insert(p, start)
+        }
         return CDT_base::insert(p, start);
+    }
+
+    bool are_there_incident_constraints(Vertex_handle v) const
+    {
+        asked_ = v;
+        return CDT_base::are_there_incident_constraints(v);
+    }
+
+    // The first locate after are_there_incident_constraints(v) walks from a face of v.
+    Face_handle locate(const Point &p, Face_handle start = Face_handle()) const
+    {
+        const Vertex_handle v = asked_;
+        asked_ = Vertex_handle();
+        if (v != Vertex_handle()) {
+            Locate_type lt;
+            int li;
+            const Face_handle f = CDT_base::locate(p, lt, li, v->face());
+            if (lt == FACE) return f;
+        }
+        return CDT_base::locate(p, start);
     }
 
 private:
     Face_handle hint_;
     size_type hint_vertices_ = 0;
+    mutable Vertex_handle asked_;  // alive: remove() clears it, and nothing else removes vertices
 };
 
 typedef CGAL::Delaunay_mesh_size_criteria_2<CDT> Criteria;
