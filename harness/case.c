@@ -251,6 +251,7 @@ static int build(parse_state *S, dt2h_case *c)
                     return DT2_ERROR(DT2_ERR_PARSE, "%s:%d: [%s] %s: unknown variable '%s' (frame %s has %s, %s)",
                                       P, L, field_name[f], comp_key[off + k], names[j], fr,
                                       frame_vars[c->frame][0], frame_vars[c->frame][1]);
+            dt2h_expr_init(&c->ex[f][k], c->ev[f][k], c->frame);
         }
     }
     for (int a = 0; a < 2; a++)
@@ -260,6 +261,7 @@ static int build(parse_state *S, dt2h_case *c)
                 return DT2_ERROR(DT2_ERR_PARSE, "%s:%d: [alpha] %s: cannot differentiate '%s' in %s",
                                   P, c->line[DT2H_ALPHA][a], comp_key[off + a],
                                   c->src[DT2H_ALPHA][a], frame_vars[c->frame][b]);
+            dt2h_expr_init(&c->dex[a][b], c->dalpha[a][b], c->frame);
         }
     return DT2_OK;
 }
@@ -468,7 +470,7 @@ int dt2h_case_check(const dt2h_case *c, double tol)
         }
         if (status != DT2_OK) break;
         dt2h_eval_dalpha(c, q, D);
-        dt2h_covariant(c, q, w);
+        dt2h_covariant_of(c, q, v[DT2H_ALPHA], v[DT2H_BETA], D, w);
         if (!finite2(D) || !finite2(D + 2) || !finite2(w)) {
             status = DT2_ERROR(DT2_ERR_NUMERIC, "case %s: the derivative of alpha is not finite at (%s,%s) = (%.6g, %.6g)",
                                 c->path, v0, v1, q[0], q[1]);

@@ -37,6 +37,19 @@
 enum { DT2H_CARTESIAN = 0, DT2H_SPHERICAL = 1 };      /* frame */
 enum { DT2H_ALPHA = 0, DT2H_BETA = 1, DT2H_OMEGA = 2 }; /* which field */
 
+/* One expression prepared for evaluation: libmatheval looks every variable passed up by name
+ * on each call, so only those the expression uses are passed, and one that uses none is
+ * evaluated once (the same doubles: the value depends only on the variables it uses). */
+typedef struct {
+    void *ev;            /* the evaluator (owned by the case) */
+    int nvar;            /* variables passed: 0 (constant: cst), 1 or 2 */
+    int var[2];          /* their frame indices (0: x / theta, 1: y / phi) */
+    char *names[2];      /* their names */
+    double cst;          /* the value when nvar = 0 */
+} dt2h_expr;
+/* Prepare ev (frame's variables; an expression naming any other variable gets both). */
+void dt2h_expr_init(dt2h_expr *x, void *ev, int frame);
+
 typedef struct {
     char *path;          /* file it was read from */
     char *name;          /* [case] name: a token [A-Za-z0-9_.-]+ */
@@ -49,6 +62,8 @@ typedef struct {
     int line[3][2];      /* line of each expression in the file */
     void *ev[3][2];      /* libmatheval evaluators */
     void *dalpha[2][2];  /* d alpha_a / d var_b (symbolic), [a][b] */
+    dt2h_expr ex[3][2];  /* ev prepared (dt2h_expr_init) */
+    dt2h_expr dex[2][2]; /* dalpha prepared */
 } dt2h_case;
 
 /* Read, compile and check a case file: the stated omega must equal
@@ -103,6 +118,9 @@ void dt2h_eval_dalpha(const dt2h_case *c, const double q[2], double D[4]);
  * (planar: beta_x d_x alpha + beta_y d_y alpha; sphere: Levi-Civita, see
  * dt2h_sphere_covariant). */
 void dt2h_covariant(const dt2h_case *c, const double q[2], double w[2]);
+/* The same from alpha, beta and D already evaluated at q. */
+void dt2h_covariant_of(const dt2h_case *c, const double q[2], const double al[2],
+                       const double be[2], const double D[4], double w[2]);
 /* The sphere's formula, exposed for tests: alpha = a e_t + b e_p with
  * D[2a+b] its partials in (theta, phi), beta = (bt, bp), at polar angle t. */
 void dt2h_sphere_covariant(double t, const double al[2], const double D[4],
@@ -121,6 +139,17 @@ typedef struct {
 } dt2h_field_ctx;
 /* dt2h_field_fn for a case's field (ctx is a dt2h_field_ctx). */
 void dt2h_field_ambient(const double x[3], double v[3], void *ctx);
+/* Several ambient fields at one point: v[j] (size 3) for j < n of the callback's context. */
+#define DT2H_MAX_FIELDS 3
+typedef void (*dt2h_fields_fn)(const double x[3], double v[][3], void *ctx);
+typedef struct {
+    const dt2h_case *c; /* case */
+    int n;              /* fields, at most DT2H_MAX_FIELDS */
+    const int *which;   /* DT2H_ALPHA, DT2H_BETA or DT2H_OMEGA each */
+} dt2h_fields_ctx;
+/* dt2h_fields_fn for n fields of a case (ctx is a dt2h_fields_ctx): v[j] bitwise that of
+ * dt2h_field_ambient for which[j], the coordinates and the frame computed once. */
+void dt2h_fields_ambient(const double x[3], double v[][3], void *ctx);
 /* The exact tensor G of alpha at ambient x (dt2_oracle callback; ctx is the
  * dt2h_case).  Sphere: G = sum_b (nabla_{e_b} alpha) outer e_b at x/|x|; polar
  * angles closer than DT2H_POLE_EPS to a pole are clamped to it. */
@@ -139,6 +168,14 @@ void dt2h_oracle_grad(const double x[3], double G[9], void *ctx);
  * Fails on a non-finite value. */
 int dt2h_edge_integrals(const dt2_mesh *m, int sphere, dt2h_field_fn f, void *ctx,
                         double *out);
+/* The same for n <= DT2H_MAX_FIELDS fields at once: out[j][e] bitwise dt2h_edge_integrals of
+ * field j (one pass: the quadrature points and f computed once per point). */
+int dt2h_edge_integrals_n(const dt2_mesh *m, int sphere, int n, dt2h_fields_fn f, void *ctx,
+                          double *const *out);
+/* alpha, beta and the exact omega of case c along every edge into out[DT2H_ALPHA..OMEGA], in
+ * one pass (dt2h_fields_ambient); on failure the fields are redone one by one so that the
+ * error is the one of the first failing field, whose index goes to *failed (else -1). */
+int dt2h_case_forms(const dt2_mesh *m, const dt2h_case *c, double *const out[3], int *failed);
 /* Gauss-Legendre nodes and weights on [0,1], n = DT2H_GL_POINTS. */
 void dt2h_gauss_legendre01(double t[DT2H_GL_POINTS], double w[DT2H_GL_POINTS]);
 

@@ -1,36 +1,60 @@
 /* field.c: analytic fields of a case, nabla_beta alpha = beta^b (d_b alpha_a + Gamma terms), exact tensor G. */
 #include <math.h>
 #include <matheval.h>
+#include <string.h>
 #include "dt2h.h"
 
 static char *vars[2][2] = {{"x", "y"}, {"theta", "phi"}};
 
-static double ev(void *e, int frame, const double q[2])
+void dt2h_expr_init(dt2h_expr *x, void *ev, int frame)
 {
-    double val[2] = {q[0], q[1]};
-    return evaluator_evaluate(e, 2, vars[frame], val);
+    char **names;
+    int nn, other = 0;
+    memset(x, 0, sizeof *x);
+    x->ev = ev;
+    evaluator_get_variables(ev, &names, &nn);
+    for (int j = 0; j < nn; j++)
+        other |= strcmp(names[j], vars[frame][0]) && strcmp(names[j], vars[frame][1]);
+    for (int k = 0; k < 2; k++) {
+        int used = other;
+        for (int j = 0; j < nn; j++) used |= !strcmp(names[j], vars[frame][k]);
+        if (used) x->var[x->nvar] = k, x->names[x->nvar++] = vars[frame][k];
+    }
+    if (x->nvar == 0) x->cst = evaluator_evaluate(ev, 0, NULL, NULL);
+}
+
+static double ev(const dt2h_expr *x, const double q[2])
+{
+    double val[2] = {q[x->var[0]], q[x->var[1]]};
+    return x->nvar ? evaluator_evaluate(x->ev, x->nvar, (char **)x->names, val) : x->cst;
 }
 
 void dt2h_eval(const dt2h_case *c, int which, const double q[2], double v[2])
 {
-    for (int k = 0; k < 2; k++) v[k] = ev(c->ev[which][k], c->frame, q);
+    for (int k = 0; k < 2; k++) v[k] = ev(&c->ex[which][k], q);
 }
 
 void dt2h_eval_dalpha(const dt2h_case *c, const double q[2], double D[4])
 {
     for (int a = 0; a < 2; a++)
-        for (int b = 0; b < 2; b++) D[2 * a + b] = ev(c->dalpha[a][b], c->frame, q);
+        for (int b = 0; b < 2; b++) D[2 * a + b] = ev(&c->dex[a][b], q);
 }
 
 /* On the unit sphere, in the orthonormal frame (e_t, e_p):
  * nabla_{e_t} e_t = nabla_{e_t} e_p = 0, nabla_{e_p} e_t = cot t e_p,
  * nabla_{e_p} e_p = -cot t e_t, and e_p acts on functions as d_p / sin t. */
+static void sphere_covariant_sc(double s, double ct, const double al[2], const double D[4],
+                                const double be[2], double w[2])
+{
+    w[0] = be[0] * D[0] + be[1] * (D[1] / s - al[1] * ct);
+    w[1] = be[0] * D[2] + be[1] * (D[3] / s + al[0] * ct);
+}
+
 void dt2h_sphere_covariant(double t, const double al[2], const double D[4],
                            const double be[2], double w[2])
 {
-    double s = sin(t), ct = cos(t) / s;
-    w[0] = be[0] * D[0] + be[1] * (D[1] / s - al[1] * ct);
-    w[1] = be[0] * D[2] + be[1] * (D[3] / s + al[0] * ct);
+    double s = sin(t);
+    sphere_covariant_sc(s, cos(t) / s, al, D, be, w);
 }
 
 void dt2h_covariant(const dt2h_case *c, const double q[2], double w[2])
@@ -39,6 +63,12 @@ void dt2h_covariant(const dt2h_case *c, const double q[2], double w[2])
     dt2h_eval(c, DT2H_ALPHA, q, al);
     dt2h_eval(c, DT2H_BETA, q, be);
     dt2h_eval_dalpha(c, q, D);
+    dt2h_covariant_of(c, q, al, be, D, w);
+}
+
+void dt2h_covariant_of(const dt2h_case *c, const double q[2], const double al[2],
+                       const double be[2], const double D[4], double w[2])
+{
     if (c->frame == DT2H_SPHERICAL) {
         dt2h_sphere_covariant(q[0], al, D, be, w);
     } else {
@@ -58,12 +88,17 @@ void dt2h_coords(int frame, const double x[3], double q[2])
     }
 }
 
+/* e_theta, e_phi from cos and sin of theta and phi */
+static void sphere_frame_sc(double ct, double st, double cp, double sp, double e0[3], double e1[3])
+{
+    e0[0] = ct * cp, e0[1] = ct * sp, e0[2] = -st;
+    e1[0] = -sp, e1[1] = cp, e1[2] = 0.0;
+}
+
 void dt2h_frame_vectors(int frame, const double q[2], double e0[3], double e1[3])
 {
     if (frame == DT2H_SPHERICAL) {
-        double ct = cos(q[0]), st = sin(q[0]), cp = cos(q[1]), sp = sin(q[1]);
-        e0[0] = ct * cp, e0[1] = ct * sp, e0[2] = -st;
-        e1[0] = -sp, e1[1] = cp, e1[2] = 0.0;
+        sphere_frame_sc(cos(q[0]), sin(q[0]), cos(q[1]), sin(q[1]), e0, e1);
     } else {
         e0[0] = 1.0, e0[1] = 0.0, e0[2] = 0.0;
         e1[0] = 0.0, e1[1] = 1.0, e1[2] = 0.0;
@@ -80,6 +115,18 @@ void dt2h_field_ambient(const double x[3], double v[3], void *ctx)
     for (int i = 0; i < 3; i++) v[i] = c2[0] * e0[i] + c2[1] * e1[i];
 }
 
+void dt2h_fields_ambient(const double x[3], double v[][3], void *ctx)
+{
+    const dt2h_fields_ctx *F = ctx;
+    double q[2], c2[2], e0[3], e1[3];
+    dt2h_coords(F->c->frame, x, q);
+    dt2h_frame_vectors(F->c->frame, q, e0, e1);
+    for (int j = 0; j < F->n; j++) {
+        dt2h_eval(F->c, F->which[j], q, c2);
+        for (int i = 0; i < 3; i++) v[j][i] = c2[0] * e0[i] + c2[1] * e1[i];
+    }
+}
+
 void dt2h_oracle_grad(const double x[3], double G[9], void *ctx)
 {
     const dt2h_case *c = ctx;
@@ -93,9 +140,10 @@ void dt2h_oracle_grad(const double x[3], double G[9], void *ctx)
         dt2h_eval_dalpha(c, q, D);
         /* nabla_{e_t} alpha and nabla_{e_p} alpha in frame components */
         const double et[2] = {1.0, 0.0}, ep[2] = {0.0, 1.0};
-        dt2h_sphere_covariant(q[0], al, D, et, nt);
-        dt2h_sphere_covariant(q[0], al, D, ep, np);
-        dt2h_frame_vectors(c->frame, q, e0, e1);
+        double ct = cos(q[0]), st = sin(q[0]); /* once for both covariants and the frame */
+        sphere_covariant_sc(st, ct / st, al, D, et, nt);
+        sphere_covariant_sc(st, ct / st, al, D, ep, np);
+        sphere_frame_sc(ct, st, cos(q[1]), sin(q[1]), e0, e1);
         for (int i = 0; i < 3; i++) {
             n0[i] = nt[0] * e0[i] + nt[1] * e1[i];
             n1[i] = np[0] * e0[i] + np[1] * e1[i];

@@ -16,15 +16,39 @@ void dt2h_gauss_legendre01(double t[DT2H_GL_POINTS], double w[DT2H_GL_POINTS])
     }
 }
 
+/* dt2h_fields_fn of a single dt2h_field_fn */
+typedef struct {
+    dt2h_field_fn f;
+    void *ctx;
+} one_field;
+
+static void one_field_fn(const double x[3], double v[][3], void *ctx)
+{
+    const one_field *F = ctx;
+    F->f(x, v[0], F->ctx);
+}
+
 int dt2h_edge_integrals(const dt2_mesh *m, int sphere, dt2h_field_fn f, void *ctx,
                         double *out)
 {
-    double t[DT2H_GL_POINTS], w[DT2H_GL_POINTS];
+    one_field F = {f, ctx};
+    double *const o[1] = {out};
     if (!m || !f || !out) return DT2_ERROR(DT2_ERR_ARG, "dt2h_edge_integrals: NULL argument");
+    return dt2h_edge_integrals_n(m, sphere, 1, one_field_fn, &F, o);
+}
+
+int dt2h_edge_integrals_n(const dt2_mesh *m, int sphere, int n, dt2h_fields_fn f, void *ctx,
+                          double *const *out)
+{
+    double t[DT2H_GL_POINTS], w[DT2H_GL_POINTS];
+    if (!m || !f || !out || n < 1 || n > DT2H_MAX_FIELDS)
+        return DT2_ERROR(DT2_ERR_ARG, "dt2h_edge_integrals: NULL argument or bad field count");
+    for (int j = 0; j < n; j++)
+        if (!out[j]) return DT2_ERROR(DT2_ERR_ARG, "dt2h_edge_integrals: NULL argument");
     dt2h_gauss_legendre01(t, w);
     for (int e = 0; e < m->ne; e++) {
         const double *p0 = m->pos + 3 * m->ev[2 * e], *q0 = m->pos + 3 * m->ev[2 * e + 1];
-        double th = 0.0, s = 1.0, sum = 0.0, p[3], q[3];
+        double th = 0.0, s = 1.0, sum[DT2H_MAX_FIELDS] = {0.0}, p[3], q[3];
         double rp = sphere ? sqrt(p0[0] * p0[0] + p0[1] * p0[1] + p0[2] * p0[2]) : 1.0;
         double rq = sphere ? sqrt(q0[0] * q0[0] + q0[1] * q0[1] + q0[2] * q0[2]) : 1.0;
         for (int i = 0; i < 3; i++) p[i] = p0[i] / rp, q[i] = q0[i] / rq; /* onto the sphere */
@@ -39,7 +63,7 @@ int dt2h_edge_integrals(const dt2_mesh *m, int sphere, dt2h_field_fn f, void *ct
                                   e, m->ev[2 * e], m->ev[2 * e + 1]);
         }
         for (int k = 0; k < DT2H_GL_POINTS; k++) {
-            double x[3], dx[3], v[3];
+            double x[3], dx[3], v[DT2H_MAX_FIELDS][3];
             if (sphere) {
                 /* slerp: x(t) = (sin((1-t) th) p + sin(t th) q) / sin th */
                 double a = sin((1.0 - t[k]) * th) / s, b = sin(t[k] * th) / s;
@@ -55,13 +79,36 @@ int dt2h_edge_integrals(const dt2_mesh *m, int sphere, dt2h_field_fn f, void *ct
                 }
             }
             f(x, v, ctx);
-            double d = v[0] * dx[0] + v[1] * dx[1] + v[2] * dx[2];
-            if (!isfinite(d))
-                return DT2_ERROR(DT2_ERR_NUMERIC, "field is not finite at (%.6g, %.6g, %.6g) on edge %d",
-                                  x[0], x[1], x[2], e);
-            sum += w[k] * d;
+            for (int j = 0; j < n; j++) {
+                double d = v[j][0] * dx[0] + v[j][1] * dx[1] + v[j][2] * dx[2];
+                if (!isfinite(d))
+                    return DT2_ERROR(DT2_ERR_NUMERIC, "field is not finite at (%.6g, %.6g, %.6g) on edge %d",
+                                      x[0], x[1], x[2], e);
+                sum[j] += w[k] * d;
+            }
         }
-        out[e] = sum;
+        for (int j = 0; j < n; j++) out[j][e] = sum[j];
+    }
+    return DT2_OK;
+}
+
+int dt2h_case_forms(const dt2_mesh *m, const dt2h_case *c, double *const out[3], int *failed)
+{
+    static const int all[3] = {DT2H_ALPHA, DT2H_BETA, DT2H_OMEGA};
+    int sphere, status;
+    *failed = -1;
+    if (!m || !c || !out) return DT2_ERROR(DT2_ERR_ARG, "dt2h_case_forms: NULL argument");
+    sphere = c->frame == DT2H_SPHERICAL;
+    dt2h_fields_ctx F = {c, 3, all};
+    if (dt2h_edge_integrals_n(m, sphere, 3, dt2h_fields_ambient, &F, out) == DT2_OK) return DT2_OK;
+    /* the one-pass error may name another field or edge than the field-by-field passes */
+    dt2_error_clear();
+    for (int k = 0; k < 3; k++) {
+        dt2h_field_ctx F1 = {c, k};
+        if ((status = dt2h_edge_integrals(m, sphere, dt2h_field_ambient, &F1, out[k])) != DT2_OK) {
+            *failed = k;
+            return status;
+        }
     }
     return DT2_OK;
 }

@@ -107,13 +107,11 @@ int dt2h_run_cov_opts(const dt2h_case *c, const dt2_mesh *m, dt2_cov **covp, con
         status = dt2h_face_regions(m, sphere, region_r, in, &nin, &area_out);
         if (status != DT2_OK) fail(status, "regions", c, mesh_path, NULL);
     }
-    double *dst[3] = {alpha, beta, we};
+    double *const dst[3] = {alpha, beta, we};
     static const char *const what[3] = {"alpha", "beta", "omega"};
-    for (int k = 0; status == DT2_OK && k < 3; k++) {
-        dt2h_field_ctx F = {c, k};
-        status = dt2h_edge_integrals(m, sphere, dt2h_field_ambient, &F, dst[k]);
-        if (status != DT2_OK) fail(status, what[k], c, mesh_path, NULL);
-    }
+    int failed = -1;
+    if (status == DT2_OK && (status = dt2h_case_forms(m, c, dst, &failed)) != DT2_OK)
+        fail(status, failed >= 0 ? what[failed] : "", c, mesh_path, NULL);
     if (status == DT2_OK && (status = dt2h_exact_noise_check(m, c, we)) != DT2_OK)
         fail(status, "", c, mesh_path, NULL);
     /* M^Id assembled and factorized once for every variant (and every case on m) */

@@ -71,12 +71,10 @@ int dt2h_write_vtk(const dt2h_case *c, const dt2_mesh *m, const char *mesh_path,
     /* alpha, beta, we (ne each); wh x3 (ne); analytic omega, Whitney of wh (3 nf); err x3 (nf) */
     buf = calloc(6 * ne + 6 * nf + 3 * nf + 1, sizeof(double));
     if (!buf) return DT2_ERROR(DT2_ERR_NOMEM, "--vtk: out of memory");
-    double *form[3] = {buf, buf + ne, buf + 2 * ne}, *wh = buf + 3 * ne;
+    double *const form[3] = {buf, buf + ne, buf + 2 * ne}, *wh = buf + 3 * ne;
     double *ev = buf + 6 * ne, *wv = ev + 3 * nf, *err = wv + 3 * nf;
-    for (int k = 0; status == DT2_OK && k < 3; k++) {
-        dt2h_field_ctx F = {c, k};
-        status = dt2h_edge_integrals(m, sphere, dt2h_field_ambient, &F, form[k]);
-    }
+    int failed;
+    status = dt2h_case_forms(m, c, form, &failed);
     if (status == DT2_OK && dt2_cov_new(m, &cov) < 0)
         status = dt2_error_context(DT2_ERR_NUMERIC, "--vtk");
     static const char *const fname[3] = {"alpha", "beta", "omega_exact"};
