@@ -8,6 +8,7 @@
 #include <stdlib.h>
 #include <string.h>
 #include <cmocka.h>
+#include <matheval.h>
 #include "dt2h.h"
 #include "dt2h_test.h"
 
@@ -199,6 +200,68 @@ static void test_oracle_at_pole(void **state)
     }
 }
 
+/* dt2h_eval / dt2h_eval_dalpha (only the variables an expression uses passed, constants
+ * evaluated once) give the doubles of libmatheval called with both frame variables. */
+static void expr_check(const dt2h_case *c)
+{
+    double pts[2 * DT2H_CHECK_MAXPTS];
+    int n = dt2h_case_check_points(c, pts), nconst = 0;
+    char *names[2] = {(char *)dt2h_frame_var(c->frame, 0), (char *)dt2h_frame_var(c->frame, 1)};
+    for (int f = 0; f < 3; f++)
+        for (int k = 0; k < 2; k++) nconst += c->ex[f][k].nvar == 0;
+    assert_true(nconst <= 6);
+    for (int i = 0; i < n; i++) {
+        double *q = pts + 2 * i, v[2], D[4];
+        for (int f = 0; f < 3; f++) {
+            dt2h_eval(c, f, q, v);
+            for (int k = 0; k < 2; k++) {
+                double ref = evaluator_evaluate(c->ev[f][k], 2, names, q);
+                assert_memory_equal(&v[k], &ref, sizeof ref);
+            }
+        }
+        dt2h_eval_dalpha(c, q, D);
+        for (int a = 0; a < 2; a++)
+            for (int b = 0; b < 2; b++) {
+                double ref = evaluator_evaluate(c->dalpha[a][b], 2, names, q);
+                assert_memory_equal(&D[2 * a + b], &ref, sizeof ref);
+            }
+    }
+}
+
+static void test_prepared_expressions(void **state)
+{
+    (void)state;
+    static const char *const more[] = {"cases/sphere-blue.ini", "cases/disk-green.ini"};
+    for (size_t i = 0; i < sizeof planar / sizeof *planar + sizeof spherical / sizeof *spherical; i++) {
+        size_t np = sizeof planar / sizeof *planar;
+        dt2h_case *c = test_case_load(i < np ? planar[i] : spherical[i - np]);
+        expr_check(c);
+        dt2h_case_free(&c);
+    }
+    dt2h_case *g = test_case_from_text(generic_sphere);
+    expr_check(g);
+    assert_int_equal(g->ex[DT2H_ALPHA][0].nvar, 2);
+    assert_int_equal(g->ex[DT2H_BETA][0].nvar, 1);
+    assert_string_equal(g->ex[DT2H_BETA][0].names[0], "phi");
+    assert_int_equal(g->ex[DT2H_OMEGA][0].nvar, 0);
+    dt2h_case_free(&g);
+    g = test_case_from_text(generic_plane);
+    expr_check(g);
+    dt2h_case_free(&g);
+    /* constants: beta = dx of disk-green, the derivatives of its phi component 0 in sphere-blue */
+    g = test_case_load(more[1]);
+    assert_int_equal(g->ex[DT2H_BETA][0].nvar, 0);
+    assert_true(g->ex[DT2H_BETA][0].cst == 1.0);
+    dt2h_case_free(&g);
+    g = test_case_load(more[0]);
+    assert_int_equal(g->dex[1][0].nvar, 0);
+    assert_int_equal(g->dex[1][1].nvar, 0);
+    assert_int_equal(g->dex[0][1].nvar, 1); /* libmatheval keeps (0*theta)*cos(2*theta): not folded */
+    assert_int_equal(g->dex[0][0].nvar, 1);
+    assert_string_equal(g->dex[0][0].names[0], "theta");
+    dt2h_case_free(&g);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -206,6 +269,7 @@ int main(void)
         cmocka_unit_test(test_sphere_symbolic_vs_fd),
         cmocka_unit_test(test_sphere_formula_values),
         cmocka_unit_test(test_oracle_at_pole),
+        cmocka_unit_test(test_prepared_expressions),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

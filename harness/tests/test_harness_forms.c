@@ -202,6 +202,78 @@ static void nan_field(const double x[3], double v[3], void *ctx)
     v[1] = v[2] = 0.0;
 }
 
+/* The one pass over alpha, beta and omega (dt2h_case_forms) gives the doubles of one pass per
+ * field, on the sphere and in the plane, for every case of cases/. */
+static void test_case_forms_bitwise(void **state)
+{
+    (void)state;
+    static const char *const cases[] = {"cases/sphere-blue.ini", "cases/sphere-pink.ini",
+                                        "cases/sphere-yellow.ini", "cases/fig2-sphere.ini",
+                                        "cases/disk-blue.ini", "cases/disk-green.ini",
+                                        "cases/disk-pink.ini", "cases/disk-yellow.ini",
+                                        "cases/concave-blue.ini", "cases/fig1-pink.ini"};
+    dt2_mesh *ms = tu_mesh_icosphere(2, 0.0, 1), *mp = NULL;
+    assert_int_equal(dt2_mesh_read("harness/tests/data/disk_h0.3.off", &mp), DT2_OK);
+    for (size_t i = 0; i < sizeof cases / sizeof *cases; i++) {
+        dt2h_case *c = test_case_load(cases[i]);
+        dt2_mesh *m = c->frame == DT2H_SPHERICAL ? ms : mp;
+        size_t ne = (size_t)m->ne;
+        double *buf = malloc(sizeof(double) * 6 * ne), *const out[3] = {buf, buf + ne, buf + 2 * ne};
+        int failed = 7;
+        assert_int_equal(dt2h_case_forms(m, c, out, &failed), DT2_OK);
+        assert_int_equal(failed, -1);
+        for (int k = 0; k < 3; k++) {
+            dt2h_field_ctx F = {c, k};
+            assert_int_equal(dt2h_edge_integrals(m, c->frame == DT2H_SPHERICAL, dt2h_field_ambient, &F,
+                                                 buf + 3 * ne), DT2_OK);
+            assert_memory_equal(out[k], buf + 3 * ne, sizeof(double) * ne);
+        }
+        free(buf);
+        dt2h_case_free(&c);
+    }
+    dt2_mesh_free(&ms);
+    dt2_mesh_free(&mp);
+}
+
+/* A failing field: the error of the field-by-field passes (the first failing field, then its
+ * first failing edge), not that of the first edge where any field fails. */
+static void test_case_forms_failure(void **state)
+{
+    (void)state;
+    static const char *const fld[2][2] = {{"x*0 + sqrt(0.5 - x)", "log(y + 0.9)"}, {"x", "log(y + 0.9)"}};
+    dt2_mesh *m = NULL;
+    assert_int_equal(dt2_mesh_read("harness/tests/data/disk_h0.3.off", &m), DT2_OK);
+    size_t ne = (size_t)m->ne;
+    double *buf = malloc(sizeof(double) * 4 * ne), *const out[3] = {buf, buf + ne, buf + 2 * ne};
+    for (int i = 0; i < 2; i++) {
+        char text[512], ref[1024];
+        snprintf(text, sizeof text,
+                 "[case]\nname = s\ndomain = disk\nframe = cartesian\nlabel = l\ncolor = c\n"
+                 "[alpha]\nx = %s\ny = 0\n[beta]\nx = %s\ny = 0\n[omega]\nx = 0\ny = 0\n",
+                 fld[i][0], fld[i][1]);
+        dt2h_case *c = test_case_from_text(text);
+        int failed = -1, want = i == 0 ? DT2H_ALPHA : DT2H_BETA;
+        dt2h_field_ctx F = {c, want};
+        assert_true(dt2h_edge_integrals(m, 0, dt2h_field_ambient, &F, buf + 3 * ne) < 0);
+        snprintf(ref, sizeof ref, "%s", dt2_last_error());
+        dt2_error_clear();
+        if (i == 0) { /* the one pass alone stops at another edge: the case the redo is for */
+            static const int all[3] = {DT2H_ALPHA, DT2H_BETA, DT2H_OMEGA};
+            dt2h_fields_ctx F3 = {c, 3, all};
+            assert_true(dt2h_edge_integrals_n(m, 0, 3, dt2h_fields_ambient, &F3, out) < 0);
+            assert_true(strcmp(dt2_last_error(), ref) != 0);
+            dt2_error_clear();
+        }
+        assert_true(dt2h_case_forms(m, c, out, &failed) < 0);
+        assert_int_equal(failed, want);
+        assert_string_equal(dt2_last_error(), ref);
+        dt2_error_clear();
+        dt2h_case_free(&c);
+    }
+    free(buf);
+    dt2_mesh_free(&m);
+}
+
 static void test_nonfinite_refused(void **state)
 {
     (void)state;
@@ -402,6 +474,8 @@ int main(void)
         cmocka_unit_test(test_sphere_exact_form),
         cmocka_unit_test(test_sphere_nearly_unit),
         cmocka_unit_test(test_nonfinite_refused),
+        cmocka_unit_test(test_case_forms_bitwise),
+        cmocka_unit_test(test_case_forms_failure),
         cmocka_unit_test(test_metrics_exact),
         cmocka_unit_test(test_metrics_perturbed),
         cmocka_unit_test(test_rows),
