@@ -251,7 +251,6 @@ static int build(parse_state *S, dt2h_case *c)
                     return DT2_ERROR(DT2_ERR_PARSE, "%s:%d: [%s] %s: unknown variable '%s' (frame %s has %s, %s)",
                                       P, L, field_name[f], comp_key[off + k], names[j], fr,
                                       frame_vars[c->frame][0], frame_vars[c->frame][1]);
-            dt2h_expr_init(&c->ex[f][k], c->ev[f][k], c->frame);
         }
     }
     for (int a = 0; a < 2; a++)
@@ -261,8 +260,8 @@ static int build(parse_state *S, dt2h_case *c)
                 return DT2_ERROR(DT2_ERR_PARSE, "%s:%d: [alpha] %s: cannot differentiate '%s' in %s",
                                   P, c->line[DT2H_ALPHA][a], comp_key[off + a],
                                   c->src[DT2H_ALPHA][a], frame_vars[c->frame][b]);
-            dt2h_expr_init(&c->dex[a][b], c->dalpha[a][b], c->frame);
         }
+    dt2h_case_prepare(c);
     return DT2_OK;
 }
 

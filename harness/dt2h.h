@@ -38,18 +38,21 @@ enum { DT2H_CARTESIAN = 0, DT2H_SPHERICAL = 1 };      /* frame */
 enum { DT2H_ALPHA = 0, DT2H_BETA = 1, DT2H_OMEGA = 2 }; /* which field */
 
 /* One expression prepared for evaluation: libmatheval looks every variable passed up by name
- * on each call, so only those the expression uses are passed, and one that uses none is
- * evaluated once (the same doubles: the value depends only on the variables it uses). */
+ * on each call, so only those the expression uses are passed; one that uses none is evaluated
+ * once, one that is a variable is its value, and at a point an expression with the same source
+ * text as another is evaluated once (the same doubles: the value depends only on the tree and
+ * the variables it uses). */
 typedef struct {
     void *ev;            /* the evaluator (owned by the case) */
     int nvar;            /* variables passed: 0 (constant: cst), 1 or 2 */
     int var[2];          /* their frame indices (0: x / theta, 1: y / phi) */
     char *names[2];      /* their names */
     double cst;          /* the value when nvar = 0 */
+    int ident;           /* the tree is variable var[0] itself */
+    int same;            /* index (below) of the first expression of the same text */
 } dt2h_expr;
-/* Prepare ev (frame's variables; an expression naming any other variable gets both). */
-void dt2h_expr_init(dt2h_expr *x, void *ev, int frame);
-
+/* Index of ex[f][k] (2 f + k) and dex[a][b] (6 + 2 a + b) among a case's expressions. */
+#define DT2H_NEXPR 10
 typedef struct {
     char *path;          /* file it was read from */
     char *name;          /* [case] name: a token [A-Za-z0-9_.-]+ */
@@ -62,9 +65,11 @@ typedef struct {
     int line[3][2];      /* line of each expression in the file */
     void *ev[3][2];      /* libmatheval evaluators */
     void *dalpha[2][2];  /* d alpha_a / d var_b (symbolic), [a][b] */
-    dt2h_expr ex[3][2];  /* ev prepared (dt2h_expr_init) */
+    dt2h_expr ex[3][2];  /* ev prepared (dt2h_case_prepare) */
     dt2h_expr dex[2][2]; /* dalpha prepared */
 } dt2h_case;
+/* Fill ex and dex of a case whose ev and dalpha are built (its variables checked). */
+void dt2h_case_prepare(dt2h_case *c);
 
 /* Read, compile and check a case file: the stated omega must equal
  * nabla_beta alpha (dt2h_case_check with DT2H_CHECK_TOL).  On error, *out is

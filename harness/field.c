@@ -6,12 +6,13 @@
 
 static char *vars[2][2] = {{"x", "y"}, {"theta", "phi"}};
 
-void dt2h_expr_init(dt2h_expr *x, void *ev, int frame)
+static void expr_init(dt2h_expr *x, void *ev, int frame, int index)
 {
     char **names;
     int nn, other = 0;
     memset(x, 0, sizeof *x);
     x->ev = ev;
+    x->same = index;
     evaluator_get_variables(ev, &names, &nn);
     for (int j = 0; j < nn; j++)
         other |= strcmp(names[j], vars[frame][0]) && strcmp(names[j], vars[frame][1]);
@@ -21,23 +22,68 @@ void dt2h_expr_init(dt2h_expr *x, void *ev, int frame)
         if (used) x->var[x->nvar] = k, x->names[x->nvar++] = vars[frame][k];
     }
     if (x->nvar == 0) x->cst = evaluator_evaluate(ev, 0, NULL, NULL);
+    x->ident = x->nvar == 1 && !strcmp(evaluator_get_string(ev), x->names[0]);
+}
+
+void dt2h_case_prepare(dt2h_case *c)
+{
+    for (int i = 0; i < 6; i++) {
+        dt2h_expr *x = &c->ex[i / 2][i % 2];
+        expr_init(x, c->ev[i / 2][i % 2], c->frame, i);
+        for (int j = 0; j < i && x->same == i; j++) /* the same text: the same tree */
+            if (!strcmp(c->src[j / 2][j % 2], c->src[i / 2][i % 2])) x->same = c->ex[j / 2][j % 2].same;
+    }
+    for (int a = 0; a < 2; a++)
+        for (int b = 0; b < 2; b++) {
+            expr_init(&c->dex[a][b], c->dalpha[a][b], c->frame, 6 + 2 * a + b);
+            if (a == 1 && !strcmp(c->src[DT2H_ALPHA][0], c->src[DT2H_ALPHA][1]))
+                c->dex[1][b].same = c->dex[0][b].same;
+        }
 }
 
 static double ev(const dt2h_expr *x, const double q[2])
 {
     double val[2] = {q[x->var[0]], q[x->var[1]]};
+    if (x->ident) return val[0];
     return x->nvar ? evaluator_evaluate(x->ev, x->nvar, (char **)x->names, val) : x->cst;
+}
+
+/* The expressions of a case evaluated at one point, each text once. */
+typedef struct {
+    const dt2h_case *c;
+    const double *q;
+    unsigned have;            /* bit i: val[i] is set */
+    double val[DT2H_NEXPR];
+} point_memo;
+
+static double memo_ev(point_memo *M, int i)
+{
+    const dt2h_expr *x = i < 6 ? &M->c->ex[i / 2][i % 2] : &M->c->dex[(i - 6) / 2][i % 2];
+    int r = x->same;
+    if (!(M->have >> r & 1)) M->val[r] = ev(x, M->q), M->have |= 1u << r;
+    return M->val[r];
+}
+
+static void eval_m(point_memo *M, int which, double v[2])
+{
+    for (int k = 0; k < 2; k++) v[k] = memo_ev(M, 2 * which + k);
+}
+
+static void dalpha_m(point_memo *M, double D[4])
+{
+    for (int i = 0; i < 4; i++) D[i] = memo_ev(M, 6 + i);
 }
 
 void dt2h_eval(const dt2h_case *c, int which, const double q[2], double v[2])
 {
-    for (int k = 0; k < 2; k++) v[k] = ev(&c->ex[which][k], q);
+    point_memo M = {c, q, 0, {0}};
+    eval_m(&M, which, v);
 }
 
 void dt2h_eval_dalpha(const dt2h_case *c, const double q[2], double D[4])
 {
-    for (int a = 0; a < 2; a++)
-        for (int b = 0; b < 2; b++) D[2 * a + b] = ev(&c->dex[a][b], q);
+    point_memo M = {c, q, 0, {0}};
+    dalpha_m(&M, D);
 }
 
 /* On the unit sphere, in the orthonormal frame (e_t, e_p):
@@ -60,9 +106,10 @@ void dt2h_sphere_covariant(double t, const double al[2], const double D[4],
 void dt2h_covariant(const dt2h_case *c, const double q[2], double w[2])
 {
     double al[2], be[2], D[4];
-    dt2h_eval(c, DT2H_ALPHA, q, al);
-    dt2h_eval(c, DT2H_BETA, q, be);
-    dt2h_eval_dalpha(c, q, D);
+    point_memo M = {c, q, 0, {0}};
+    eval_m(&M, DT2H_ALPHA, al);
+    eval_m(&M, DT2H_BETA, be);
+    dalpha_m(&M, D);
     dt2h_covariant_of(c, q, al, be, D, w);
 }
 
@@ -121,8 +168,9 @@ void dt2h_fields_ambient(const double x[3], double v[][3], void *ctx)
     double q[2], c2[2], e0[3], e1[3];
     dt2h_coords(F->c->frame, x, q);
     dt2h_frame_vectors(F->c->frame, q, e0, e1);
+    point_memo M = {F->c, q, 0, {0}};
     for (int j = 0; j < F->n; j++) {
-        dt2h_eval(F->c, F->which[j], q, c2);
+        eval_m(&M, F->which[j], c2);
         for (int i = 0; i < 3; i++) v[j][i] = c2[0] * e0[i] + c2[1] * e1[i];
     }
 }
@@ -136,8 +184,9 @@ void dt2h_oracle_grad(const double x[3], double G[9], void *ctx)
     if (c->frame == DT2H_SPHERICAL) {
         double al[2], nt[2], np[2], n0[3], n1[3];
         q[0] = fmin(fmax(q[0], DT2H_POLE_EPS), pi - DT2H_POLE_EPS);
-        dt2h_eval(c, DT2H_ALPHA, q, al);
-        dt2h_eval_dalpha(c, q, D);
+        point_memo M = {c, q, 0, {0}};
+        eval_m(&M, DT2H_ALPHA, al);
+        dalpha_m(&M, D);
         /* nabla_{e_t} alpha and nabla_{e_p} alpha in frame components */
         const double et[2] = {1.0, 0.0}, ep[2] = {0.0, 1.0};
         double ct = cos(q[0]), st = sin(q[0]); /* once for both covariants and the frame */

@@ -260,6 +260,21 @@ static void test_prepared_expressions(void **state)
     assert_int_equal(g->dex[0][0].nvar, 1);
     assert_string_equal(g->dex[0][0].names[0], "theta");
     dt2h_case_free(&g);
+    /* the same text evaluated once per point: alpha = omega in disk-blue (beta = x dx + y dy:
+     * the variables themselves); both components of alpha and omega in sphere-yellow */
+    g = test_case_load("cases/disk-blue.ini");
+    assert_true(g->ex[DT2H_BETA][0].ident && g->ex[DT2H_BETA][1].ident && !g->ex[DT2H_ALPHA][0].ident);
+    assert_int_equal(g->ex[DT2H_OMEGA][0].same, 0);
+    assert_int_equal(g->ex[DT2H_OMEGA][1].same, 1);
+    assert_int_equal(g->ex[DT2H_BETA][0].same, 2);
+    dt2h_case_free(&g);
+    g = test_case_load("cases/sphere-yellow.ini");
+    assert_int_equal(g->ex[DT2H_ALPHA][1].same, 0);
+    assert_int_equal(g->ex[DT2H_OMEGA][1].same, 4);
+    assert_int_equal(g->dex[1][0].same, 6);
+    assert_int_equal(g->dex[1][1].same, 7);
+    assert_int_equal(g->dex[0][1].same, 7);
+    dt2h_case_free(&g);
 }
 
 int main(void)
