@@ -65,8 +65,13 @@ typedef struct {
     int line[3][2];      /* line of each expression in the file */
     void *ev[3][2];      /* libmatheval evaluators */
     void *dalpha[2][2];  /* d alpha_a / d var_b (symbolic), [a][b] */
-    dt2h_expr ex[3][2];  /* ev prepared (dt2h_case_prepare) */
-    dt2h_expr dex[2][2]; /* dalpha prepared */
+    union {
+        struct {
+            dt2h_expr ex[3][2];  /* ev prepared (dt2h_case_prepare) */
+            dt2h_expr dex[2][2]; /* dalpha prepared */
+        };
+        dt2h_expr expr[DT2H_NEXPR]; /* the same, by index */
+    };
 } dt2h_case;
 /* Fill ex and dex of a case whose ev and dalpha are built (its variables checked). */
 void dt2h_case_prepare(dt2h_case *c);

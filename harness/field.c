@@ -1,10 +1,13 @@
 /* field.c: analytic fields of a case, nabla_beta alpha = beta^b (d_b alpha_a + Gamma terms), exact tensor G. */
 #include <math.h>
 #include <matheval.h>
+#include <stddef.h>
 #include <string.h>
 #include "dt2h.h"
 
 static char *vars[2][2] = {{"x", "y"}, {"theta", "phi"}};
+_Static_assert(offsetof(dt2h_case, dex) == offsetof(dt2h_case, expr) + 6 * sizeof(dt2h_expr),
+               "expr[6 + 2a + b] is dex[a][b]");
 
 static void expr_init(dt2h_expr *x, void *ev, int frame, int index)
 {
@@ -28,10 +31,10 @@ static void expr_init(dt2h_expr *x, void *ev, int frame, int index)
 void dt2h_case_prepare(dt2h_case *c)
 {
     for (int i = 0; i < 6; i++) {
-        dt2h_expr *x = &c->ex[i / 2][i % 2];
+        dt2h_expr *x = &c->expr[i];
         expr_init(x, c->ev[i / 2][i % 2], c->frame, i);
         for (int j = 0; j < i && x->same == i; j++) /* the same text: the same tree */
-            if (!strcmp(c->src[j / 2][j % 2], c->src[i / 2][i % 2])) x->same = c->ex[j / 2][j % 2].same;
+            if (!strcmp(c->src[j / 2][j % 2], c->src[i / 2][i % 2])) x->same = c->expr[j].same;
     }
     for (int a = 0; a < 2; a++)
         for (int b = 0; b < 2; b++) {
@@ -41,7 +44,7 @@ void dt2h_case_prepare(dt2h_case *c)
         }
 }
 
-static double ev(const dt2h_expr *x, const double q[2])
+static inline double ev(const dt2h_expr *x, const double q[2])
 {
     double val[2] = {q[x->var[0]], q[x->var[1]]};
     if (x->ident) return val[0];
@@ -56,9 +59,9 @@ typedef struct {
     double val[DT2H_NEXPR];
 } point_memo;
 
-static double memo_ev(point_memo *M, int i)
+static inline double memo_ev(point_memo *M, int i)
 {
-    const dt2h_expr *x = i < 6 ? &M->c->ex[i / 2][i % 2] : &M->c->dex[(i - 6) / 2][i % 2];
+    const dt2h_expr *x = &M->c->expr[i];
     int r = x->same;
     if (!(M->have >> r & 1)) M->val[r] = ev(x, M->q), M->have |= 1u << r;
     return M->val[r];
