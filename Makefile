@@ -96,7 +96,13 @@ install: $(LIB) $(SHLIB) core/dt2.pc.in
 	    -e 's|@VERSION@|$(VERSION)|g' core/dt2.pc.in > $(DESTDIR)$(LIBDIR)/pkgconfig/dt2.pc.tmp
 	mv $(DESTDIR)$(LIBDIR)/pkgconfig/dt2.pc.tmp $(DESTDIR)$(LIBDIR)/pkgconfig/dt2.pc
 
-$(BUILD)/bin/%: tools/%.c $(LIB)
+# compiled and linked in two steps (ccache caches compilations, not a compile+link command:
+# a fresh clone's build would otherwise recompile every tool, test and sanitizer binary)
+$(BUILD)/obj/tools/%.o: tools/%.c core/include/dt2.h
+	@mkdir -p $(@D)
+	$(CC) $(CFLAGS) -c $< -o $@
+.SECONDARY: $(TOOL_SRC:tools/%.c=$(BUILD)/obj/tools/%.o)
+$(BUILD)/bin/%: $(BUILD)/obj/tools/%.o $(LIB)
 	@mkdir -p $(@D)
 	$(CC) $(CFLAGS) $< -o $@ $(LIB) $(LDLIBS)
 
@@ -106,9 +112,12 @@ $(BUILD)/obj/harness/%.o: harness/%.c core/include/dt2.h $(wildcard harness/*.h)
 $(HLIB): $(H_OBJ)
 	@mkdir -p $(@D)
 	rm -f $@ && ar rcs $@ $^
-$(BUILD)/bin/harness: harness/main.c $(HLIB) $(LIB)
+$(BUILD)/obj/harness/main.o: harness/main.c core/include/dt2.h $(wildcard harness/*.h)
 	@mkdir -p $(@D)
-	$(CC) $(CFLAGS) -Iharness $< -o $@ $(HLIB) $(LIB) $(HLIBS) $(LDLIBS)
+	$(CC) $(CFLAGS) -Iharness -c $< -o $@
+$(BUILD)/bin/harness: $(BUILD)/obj/harness/main.o $(HLIB) $(LIB)
+	@mkdir -p $(@D)
+	$(CC) $(CFLAGS) $< -o $@ $(HLIB) $(LIB) $(HLIBS) $(LDLIBS)
 
 # The application driver: one file per command (apps/).
 # Compiled per file and linked apart, so ccache serves every compilation (it caches no link).
@@ -151,23 +160,41 @@ $(BUILD)/bin/cgal-heat: $(BUILD)/obj/peer/cgal-heat.o
 $(BUILD)/obj/tests/%.o: core/tests/%.c $(wildcard core/tests/*.h) core/include/dt2.h
 	@mkdir -p $(@D)
 	$(CC) $(CFLAGS) -Icore/tests -c $< -o $@
-$(BUILD)/tests/%: core/tests/%.c $(TU_OBJ) $(LIB)
+$(BUILD)/obj/htests/%.o: harness/tests/%.c $(wildcard harness/tests/*.h) $(wildcard core/tests/*.h) core/include/dt2.h $(wildcard harness/*.h)
 	@mkdir -p $(@D)
-	$(CC) $(CFLAGS) -Icore/tests $< -o $@ $(TU_OBJ) $(LIB) $(TLIBS) $(LDLIBS)
-$(BUILD)/tests/%: harness/tests/%.c $(wildcard harness/tests/*.h) $(TU_OBJ) $(HLIB) $(LIB)
+	$(CC) $(CFLAGS) -Icore/tests -Iharness -c $< -o $@
+.SECONDARY: $(CT_SRC:core/tests/%.c=$(BUILD)/obj/tests/%.o) $(HT_SRC:harness/tests/%.c=$(BUILD)/obj/htests/%.o)
+$(BUILD)/tests/%: $(BUILD)/obj/tests/%.o $(TU_OBJ) $(LIB)
 	@mkdir -p $(@D)
-	$(CC) $(CFLAGS) -Icore/tests -Iharness $< -o $@ $(TU_OBJ) $(HLIB) $(LIB) $(HLIBS) $(TLIBS) $(LDLIBS)
+	$(CC) $(CFLAGS) $< -o $@ $(TU_OBJ) $(LIB) $(TLIBS) $(LDLIBS)
+$(BUILD)/tests/%: $(BUILD)/obj/htests/%.o $(TU_OBJ) $(HLIB) $(LIB)
+	@mkdir -p $(@D)
+	$(CC) $(CFLAGS) $< -o $@ $(TU_OBJ) $(HLIB) $(LIB) $(HLIBS) $(TLIBS) $(LDLIBS)
 
-# A separate build of the library and the mesh tools under ASan + UBSan.
+# A separate build of the library and the mesh tools under ASan + UBSan: one object per source
+# (ccache caches each; the harness, mesh-info and alloc_fail link the same library objects).
 sanitize: $(ASAN)/bin/mesh-info $(ASAN)/bin/harness
+ASAN_CFL  = $(filter-out -O2,$(CFLAGS)) $(ASAN_FL)
+AS_LIB   := $(LIB_SRC:core/src/%.c=$(ASAN)/obj/core/%.o)
+AS_H     := $(H_SRC:harness/%.c=$(ASAN)/obj/harness/%.o) $(ASAN)/obj/harness/main.o
+.SECONDARY: $(AS_LIB) $(AS_H) $(ASAN)/obj/tools/mesh-info.o $(ASAN)/obj/alloc/alloc_fail.o
+$(ASAN)/obj/core/%.o: core/src/%.c core/include/dt2.h $(wildcard core/src/*.h)
+	@mkdir -p $(@D)
+	$(CC) $(ASAN_CFL) -c $< -o $@
+$(ASAN)/obj/harness/%.o: harness/%.c core/include/dt2.h $(wildcard harness/*.h)
+	@mkdir -p $(@D)
+	$(CC) $(ASAN_CFL) -Iharness -c $< -o $@
+$(ASAN)/obj/tools/%.o: tools/%.c core/include/dt2.h
+	@mkdir -p $(@D)
+	$(CC) $(ASAN_CFL) -c $< -o $@
 # The whole pipeline (patches, fits, pairings, solve, metrics) under ASan + UBSan too,
 # exercised by tests/sanitize_run.test.sh.
-$(ASAN)/bin/harness: harness/main.c $(H_SRC) $(LIB_SRC) core/include/dt2.h $(wildcard harness/*.h)
+$(ASAN)/bin/harness: $(AS_H) $(AS_LIB)
 	@mkdir -p $(@D)
-	$(CC) $(filter-out -O2,$(CFLAGS)) $(ASAN_FL) -Iharness harness/main.c $(H_SRC) $(LIB_SRC) -o $@ $(HLIBS) $(LDLIBS)
-$(ASAN)/bin/mesh-info: tools/mesh-info.c $(LIB_SRC) core/include/dt2.h
+	$(CC) $(ASAN_CFL) $^ -o $@ $(HLIBS) $(LDLIBS)
+$(ASAN)/bin/mesh-info: $(ASAN)/obj/tools/mesh-info.o $(AS_LIB)
 	@mkdir -p $(@D)
-	$(CC) $(filter-out -O2,$(CFLAGS)) $(ASAN_FL) tools/mesh-info.c $(LIB_SRC) -o $@ $(LDLIBS)
+	$(CC) $(ASAN_CFL) $^ -o $@ $(LDLIBS)
 
 # libFuzzer targets (clang, -fsanitize=fuzzer,address,undefined) for the OFF, OBJ, case INI
 # and polygon readers; seeds in fuzz/corpus/<target>/ (plus the test data), crashes kept in
@@ -197,33 +224,45 @@ $(FUZZ)/obj/core/%.o: core/src/%.c core/include/dt2.h $(wildcard core/src/*.h)
 $(FUZZ)/obj/harness/%.o: harness/%.c core/include/dt2.h $(wildcard harness/*.h)
 	@mkdir -p $(@D)
 	$(FUZZ_CC) $(FUZZ_CFL) -Iharness -c $< -o $@
-$(FUZZ)/fuzz_off: fuzz/fuzz_mesh.c fuzz/fuzz_util.h $(FZ_LIB)
-	$(FUZZ_CC) $(FUZZ_CFL) -fsanitize=fuzzer '-DFUZZ_EXT=".off"' $(filter-out %.h,$^) -o $@ $(LDLIBS)
-$(FUZZ)/fuzz_obj: fuzz/fuzz_mesh.c fuzz/fuzz_util.h $(FZ_LIB)
-	$(FUZZ_CC) $(FUZZ_CFL) -fsanitize=fuzzer '-DFUZZ_EXT=".obj"' $(filter-out %.h,$^) -o $@ $(LDLIBS)
-$(FUZZ)/fuzz_msh: fuzz/fuzz_mesh.c fuzz/fuzz_util.h $(FZ_LIB)
-	$(FUZZ_CC) $(FUZZ_CFL) -fsanitize=fuzzer '-DFUZZ_EXT=".msh"' $(filter-out %.h,$^) -o $@ $(LDLIBS)
-$(FUZZ)/fuzz_ply: fuzz/fuzz_mesh.c fuzz/fuzz_util.h $(FZ_LIB)
-	$(FUZZ_CC) $(FUZZ_CFL) -fsanitize=fuzzer '-DFUZZ_EXT=".ply"' $(filter-out %.h,$^) -o $@ $(LDLIBS)
-$(FUZZ)/fuzz_case: fuzz/fuzz_case.c fuzz/fuzz_util.h $(FZ_H) $(FZ_LIB)
-	$(FUZZ_CC) $(FUZZ_CFL) -fsanitize=fuzzer -Iharness $(filter-out %.h,$^) -o $@ $(HLIBS) $(LDLIBS)
+# the targets compiled and linked in two steps too (ccache); the mesh readers' harness once per
+# file extension
+$(FUZZ)/obj/fuzz_%.o: fuzz/fuzz_mesh.c fuzz/fuzz_util.h core/include/dt2.h
+	@mkdir -p $(@D)
+	$(FUZZ_CC) $(FUZZ_CFL) '-DFUZZ_EXT=".$*"' -c $< -o $@
+$(FUZZ)/obj/fuzz_case.o: fuzz/fuzz_case.c fuzz/fuzz_util.h core/include/dt2.h $(wildcard harness/*.h)
+	@mkdir -p $(@D)
+	$(FUZZ_CC) $(FUZZ_CFL) -Iharness -c $< -o $@
+.SECONDARY: $(FUZZ_BINS:$(FUZZ)/%=$(FUZZ)/obj/%.o)
+$(FUZZ)/fuzz_off $(FUZZ)/fuzz_obj $(FUZZ)/fuzz_msh $(FUZZ)/fuzz_ply: $(FUZZ)/fuzz_%: $(FUZZ)/obj/fuzz_%.o $(FZ_LIB)
+	$(FUZZ_CC) $(FUZZ_CFL) -fsanitize=fuzzer $^ -o $@ $(LDLIBS)
+$(FUZZ)/fuzz_case: $(FUZZ)/obj/fuzz_case.o $(FZ_H) $(FZ_LIB)
+	$(FUZZ_CC) $(FUZZ_CFL) -fsanitize=fuzzer $^ -o $@ $(HLIBS) $(LDLIBS)
 $(FUZZ)/obj/meshgen/%.o: meshgen/%.cpp $(wildcard meshgen/*.hpp)
 	@mkdir -p $(@D)
 	$(FUZZ_CXX) $(FUZZ_FL) -fsanitize=fuzzer-no-link -std=c++17 -DCGAL_NDEBUG -c $< -o $@
-$(FUZZ)/fuzz_poly: fuzz/fuzz_poly.cpp $(FUZZ)/obj/meshgen/mesh_util.o $(FUZZ)/obj/meshgen/planar_cgal.o
+$(FUZZ)/obj/fuzz_poly.o: fuzz/fuzz_poly.cpp $(wildcard meshgen/*.hpp)
+	@mkdir -p $(@D)
+	$(FUZZ_CXX) $(FUZZ_FL) -fsanitize=fuzzer-no-link -std=c++17 -c $< -o $@
+$(FUZZ)/fuzz_poly: $(FUZZ)/obj/fuzz_poly.o $(FUZZ)/obj/meshgen/mesh_util.o $(FUZZ)/obj/meshgen/planar_cgal.o
 	$(FUZZ_CXX) $(FUZZ_FL) -fsanitize=fuzzer -std=c++17 $^ -o $@ $(MGLIBS)
 
 # Allocation-failure test (tests/alloc/alloc_fail.c, CSparse Tcov style): the library under
 # ASan + UBSan with malloc/calloc/realloc wrapped (-Wl,--wrap), CHOLMOD's through
 # SuiteSparse_config; run by tests/alloc_fail.test.sh.
 ALLOC_WRAP = -Wl,--wrap=malloc -Wl,--wrap=calloc -Wl,--wrap=realloc
-$(ASAN)/bin/alloc_fail: tests/alloc/alloc_fail.c $(LIB_SRC) core/include/dt2.h $(wildcard core/src/*.h)
+# (the wrap is a link option: the library's ASan objects of `make sanitize` serve as they are)
+$(ASAN)/obj/alloc/%.o: tests/alloc/%.c core/include/dt2.h $(wildcard core/src/*.h)
 	@mkdir -p $(@D)
-	$(CC) $(filter-out -O2,$(CFLAGS)) $(ASAN_FL) $(ALLOC_WRAP) tests/alloc/alloc_fail.c $(LIB_SRC) -o $@ $(LDLIBS)
+	$(CC) $(ASAN_CFL) -c $< -o $@
+$(ASAN)/bin/alloc_fail: $(ASAN)/obj/alloc/alloc_fail.o $(AS_LIB)
+	@mkdir -p $(@D)
+	$(CC) $(ASAN_CFL) $(ALLOC_WRAP) $^ -o $@ $(LDLIBS)
 
+# the build step on every core (ccache serves the compilations of a fresh clone; links remain)
+TEST_MAKE_JOBS ?= $(shell nproc 2>/dev/null || echo 2)
 test:
 	@./scripts/deps.sh base test
-	@$(MAKE) --no-print-directory all $(TESTS) sanitize fuzz-build $(ASAN)/bin/alloc_fail
+	@$(MAKE) --no-print-directory -j$(TEST_MAKE_JOBS) all $(TESTS) sanitize fuzz-build $(ASAN)/bin/alloc_fail
 	@BUILD=$(BUILD) ./tests/run_tests.sh
 
 # The sweep through a real (private, local) Slurm and GNU parallel, compared with the local

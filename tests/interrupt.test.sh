@@ -4,6 +4,9 @@
 # Runs on a copy of the tree (tests/lib/tree_copy.sh): SIGTERM to the process group during the
 # sweep (the issue's `setsid ./run_all.sh & sleep 4; kill -TERM -- -$!`), SIGINT to the group during
 # the sweep, SIGTERM to run_all.sh alone (its children must go too), SIGTERM during the apps step.
+# The sweeps run on 2 levels of the default families (meshed once, by the first run: the finest
+# default level alone cost more than the rest of the test), the apps step after a sweep of one
+# family: what is interrupted is the same stage, reached sooner.
 set -u
 cd "$(dirname "$0")/.." || exit 1
 BUILD=${BUILD:-build}
@@ -29,7 +32,7 @@ signal.signal(signal.SIGINT, signal.SIG_DFL); os.setsid(); os.execvp(sys.argv[1]
         ./run_all.sh --no-build --no-bench $5 > "$T/out" 2> "$T/err") &
     pid=$!
     case $3 in
-        # the sweep has started when its harness runs have
+        # the sweep has started when its harness runs have (signalled 0.5 s later: a run is under way)
         # (up to 300 s: the first run meshes the default families, gmsh ones included, under load)
         sweep) wait_for 'pgrep -s "$pid" -f "harness run" > /dev/null' 300 || fail "$3: the sweep did not start" ;;
         apps) wait_for '[ -d "$T/tree/results/apps/tmp" ] && pgrep -s "$pid" -f dt2-apps > /dev/null' 90 || fail "$3: apps did not start" ;;
@@ -53,9 +56,9 @@ signal.signal(signal.SIGINT, signal.SIG_DFL); os.setsid(); os.execvp(sys.argv[1]
     pid=""
     echo "interrupt.test.sh: SIG$1 to the $2 during the $3: exit $rc, one line, results unchanged, no temp files"
 }
-one TERM group sweep 143 "--no-fig1" results/
-one INT group sweep 130 "--no-fig1" results/
-one TERM parent sweep 143 "--no-fig1" results/
-one TERM group apps 143 "--levels 1 --no-ablation" results/apps/
+one TERM group sweep 143 "--no-fig1 --levels 2" results/
+one INT group sweep 130 "--no-fig1 --levels 2" results/
+one TERM parent sweep 143 "--no-fig1 --levels 2" results/
+one TERM group apps 143 "--levels 1 --families disk --no-ablation" results/apps/
 grep -q "results/apps/poisson.tsv" "$T/before" || fail "no committed results/apps to protect"
 echo "interrupt.test.sh: ok"

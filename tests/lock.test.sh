@@ -4,6 +4,8 @@
 # two runs started together after `rm -rf meshes` both succeed (the meshes are made once, renamed
 # into place). A FIFO in cases/ (also under --gate) does not block: it is refused as not a
 # regular file and the gate fails instead of hanging.
+# The runs sweep only the families they are checked on (--families): one family while the lock is
+# held, the four whose meshes are checked in the concurrent meshing race.
 set -u
 cd "$(dirname "$0")/.." || exit 1
 BUILD=${BUILD:-build}
@@ -24,7 +26,7 @@ i=0; while flock -n "$T/tree/results/tmp/run_all.lock" true; do i=$((i + 1)); [ 
 "$R" --no-build --no-wait --levels 1 > "$T/out" 2> "$T/err"; rc=$?
 [ "$rc" -eq 2 ] || { cat "$T/err"; fail "--no-wait with the lock held: exit status $rc, expected 2"; }
 grep -q "another run_all.sh is running in this tree" "$T/err" || { cat "$T/err"; fail "--no-wait: no message"; }
-"$R" --no-build --levels 1 --no-fig1 --no-apps --no-ablation --no-bench --no-figures > "$T/out" 2> "$T/err" & W=$!
+"$R" --no-build --levels 1 --families disk --no-fig1 --no-apps --no-ablation --no-bench --no-figures > "$T/out" 2> "$T/err" & W=$!
 i=0; until grep -q "waiting for it" "$T/err" 2>/dev/null; do
     i=$((i + 1)); [ $i -gt 600 ] && { touch "$T/release"; cat "$T/err"; fail "no 'waiting' message while the lock was held"; }; sleep 0.1
 done
@@ -37,15 +39,15 @@ wait "$W"; rc=$?
 wait "$HOLD"; HOLD=""
 last=$(tail -n 1 "$T/out")
 sum_ok "$last" || { echo "$last"; fail "the summary line's stages do not add up to the total"; }
-"$R" --no-build --levels 1 --no-fig1 --no-apps --no-ablation --no-bench --no-figures --quiet > "$T/out" 2>&1 ||
+"$R" --no-build --levels 1 --families disk --no-fig1 --no-apps --no-ablation --no-bench --no-figures --quiet > "$T/out" 2>&1 ||
     { cat "$T/out"; fail "--quiet run failed"; }
 [ -s "$T/out" ] && { cat "$T/out"; fail "--quiet printed something on success"; }
 echo "lock.test.sh: a held lock makes --no-wait refuse and a plain run wait"
 
 # 2. two runs at once after rm -rf meshes: both succeed, each family meshed once
 rm -rf "$T/tree/meshes"
-"$R" --no-build --levels 2 --no-fig1 --no-apps --no-bench --no-figures > "$T/a.out" 2> "$T/a.err" & A=$!
-"$R" --no-build --levels 2 --no-fig1 --no-apps --no-bench --no-figures > "$T/b.out" 2> "$T/b.err" & B=$!
+"$R" --no-build --levels 2 --families disk,concave,sphere,disk-lloyd --no-fig1 --no-apps --no-bench --no-figures > "$T/a.out" 2> "$T/a.err" & A=$!
+"$R" --no-build --levels 2 --families disk,concave,sphere,disk-lloyd --no-fig1 --no-apps --no-bench --no-figures > "$T/b.out" 2> "$T/b.err" & B=$!
 wait "$A"; ra=$?
 wait "$B"; rb=$?
 [ "$ra" -eq 0 ] && [ "$rb" -eq 0 ] || { tail -5 "$T/a.err" "$T/b.err"; fail "two concurrent runs: exit status $ra and $rb"; }

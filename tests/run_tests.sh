@@ -2,24 +2,37 @@
 # run_tests.sh: run every cmocka binary and every tests/*.test.sh; print one summary line.
 BUILD=${BUILD:-build}
 pass=0; fail=0; failed=""
-for t in "$BUILD"/tests/test_*; do
-    [ -x "$t" ] || continue
-    out=$("$t" 2>&1); rc=$?
-    printf '%s\n' "$out" | grep -E '^\[ *(PASSED|FAILED|==========) *\]' | sed "s|^|$(basename "$t"): |"
-    n=$(printf '%s\n' "$out" | sed -n 's/^\[  PASSED  \] \([0-9]*\) test.*/\1/p' | awk '{s+=$1} END {print s+0}')
-    f=$(printf '%s\n' "$out" | sed -n 's/^\[  FAILED  \] \([0-9]*\) test.*/\1/p' | awk '{s+=$1} END {print s+0}')
-    if [ "$rc" -ne 0 ] && [ "$f" -eq 0 ]; then f=1; fi
-    [ "$f" -gt 0 ] && { printf '%s\n' "$out" | grep -E 'FAILED|ERROR|Failure|error' | head -20; failed="$failed $(basename "$t")"; }
-    pass=$((pass + n)); fail=$((fail + f))
-done
-# the shell tests, TEST_JOBS at a time (default: nproc; each works in its own temp dir or tree
-# copy), reported in name order; the longest ones first so that the pool drains evenly
 R=$(mktemp -d "${TMPDIR:-/tmp}/dt2_tests.XXXXXX") || exit 2
 trap 'rm -rf "$R"' EXIT
 export BUILD R
-ls tests/*.test.sh 2>/dev/null | awk '{ w = 1 } /stable|interrupt|lock|progress|verdict_runs|sanitize|fuzz|figures|alloc/ { w = 0 } { print w "\t" $0 }' |
+# python3 resolved once: when it is a launcher (a pyenv shim: a shell script that finds the
+# interpreter again on every call, ~0.1 s of CPU each, hundreds of calls), the tests call the
+# interpreter it resolves to directly. The same interpreter runs; only the launcher is skipped.
+py=$(python3 -c 'import sys; print(sys.executable)' 2>/dev/null)
+if [ -x "$py" ] && [ "$py" != "$(command -v python3)" ]; then
+    mkdir -p "$R/bin" && ln -s "$py" "$R/bin/python3" && PATH="$R/bin:$PATH" && export PATH
+fi
+# every cmocka binary and shell test, TEST_JOBS at a time (default: nproc; each shell test works
+# in its own temp dir or tree copy), reported in name order; the longest ones first (by their CPU
+# time alone, measured) so that the pool drains evenly
+{ ls tests/*.test.sh 2>/dev/null; for t in "$BUILD"/tests/test_*; do [ -x "$t" ] && echo "$t"; done; } |
+    awk -v first="stable lock fuzz alloc_fail gate interrupt families test_sparse bad_inputs verdict_runs figures gate_input meshgen" '
+        BEGIN { n = split(first, f, " "); for (i = 1; i <= n; i++) w[f[i]] = i }
+        { b = $0; sub(/.*\//, "", b); sub(/\.test\.sh$/, "", b); print ((b in w) ? w[b] : n + 1) "\t" $0 }' |
     sort -k1,1n -k2 | cut -f2 |
-    xargs -P "${TEST_JOBS:-$(nproc 2>/dev/null || echo 2)}" -I{} sh -c 'n=$(basename "$1"); sh "$1" > "$R/$n.out" 2>&1; echo $? > "$R/$n.rc"' _ {}
+    xargs -P "${TEST_JOBS:-$(nproc 2>/dev/null || echo 2)}" -I{} sh -c 'n=$(basename "$1")
+        case $1 in *.test.sh) sh "$1" ;; *) "$1" ;; esac > "$R/$n.out" 2>&1; echo $? > "$R/$n.rc"' _ {}
+for t in "$BUILD"/tests/test_*; do
+    [ -x "$t" ] || continue
+    n=$(basename "$t")
+    out=$(cat "$R/$n.out" 2>/dev/null); rc=$(cat "$R/$n.rc" 2>/dev/null || echo 1)
+    printf '%s\n' "$out" | grep -E '^\[ *(PASSED|FAILED|==========) *\]' | sed "s|^|$n: |"
+    np=$(printf '%s\n' "$out" | sed -n 's/^\[  PASSED  \] \([0-9]*\) test.*/\1/p' | awk '{s+=$1} END {print s+0}')
+    f=$(printf '%s\n' "$out" | sed -n 's/^\[  FAILED  \] \([0-9]*\) test.*/\1/p' | awk '{s+=$1} END {print s+0}')
+    if [ "$rc" -ne 0 ] && [ "$f" -eq 0 ]; then f=1; fi
+    [ "$f" -gt 0 ] && { printf '%s\n' "$out" | grep -E 'FAILED|ERROR|Failure|error' | head -20; failed="$failed $n"; }
+    pass=$((pass + np)); fail=$((fail + f))
+done
 for s in tests/*.test.sh; do
     [ -f "$s" ] || continue
     n=$(basename "$s")
