@@ -37,6 +37,11 @@ done
 # JOBS processes at once: one BLAS thread each (CHOLMOD's supernodal factor calls OpenBLAS, whose
 # idle threads spin; same bits, measured on the finest disk: 38 -> 27 s CPU for one heat call)
 export OPENBLAS_NUM_THREADS=${OPENBLAS_NUM_THREADS:-1}
+# CHOLMOD's supernodal factor opens 4 OpenMP threads (CHOLMOD_OMP_NUM_THREADS, fixed at its
+# build, whatever OMP_NUM_THREADS says) for its copy and clear loops; with JOBS processes on as
+# many cores they wake, spin and wait for a core (same bits; the finest disk's aniso call:
+# 28.4 -> 25.0 s CPU).  One thread per process.
+export OMP_THREAD_LIMIT=${OMP_THREAD_LIMIT:-1}
 case "$JOBS" in ''|*[!0-9]*|0) echo "apps.sh: --jobs must be a positive integer" >&2; exit 2 ;; esac
 BUILD=${BUILD:-build}
 PY=${PYTHON:-python3}
@@ -51,7 +56,7 @@ die() { echo "apps.sh: $*" >&2; exit 1; }
 on_signal() {
     trap '' INT TERM
     [ -n "${XPID:-}" ] && stop_tree "$XPID"
-    rm -rf "$R/tmp" "$R"/*.tmp "$TM"/*.tmp "$M"/.*.tmp.* 2>/dev/null
+    rm -rf "$R/tmp" "$R"/*.tmp "$TM"/*.tmp "$M"/.*.tmp.* "$M"/cgal/.*.tmp.* 2>/dev/null
     [ "${DT2_SIGNAL_QUIET:-}" = 1 ] || echo "apps.sh: interrupted by SIG$1; earlier results left as they were" >&2
     exit "$2"
 }
@@ -71,21 +76,51 @@ rm -rf "$R"/tmp/*
 NDISK=3; NSPH=3; TORI="24 48 96"; ICO="2 3 4 5"
 [ "$FULL" = 1 ] && { NDISK=5; NSPH=4; TORI="24 48 96 192"; ICO="2 3 4 5 6"; }
 say "meshes"
+# Cached like run_all.sh's meshes: meshes/apps/NAME.key holds a hash of the generator binary and
+# the generator command; a mesh is remade when its key differs (a changed meshgen/param-mesh or
+# command) or a file is missing.  Each generator writes into a temp file or directory first.
+# The two meshgen families (the slow ones) run at once when JOBS > 1.
+KEY_MESHGEN=$(sha256sum < "$MESHGEN" | cut -c1-64) KEY_PARAM=$(sha256sum < "$PARAM" | cut -c1-64)
+fresh() { [ "$(cat "$M/$1.key" 2>/dev/null)" = "$2" ]; }   # name key
+# meshgen_family NAME LEVELS ARGS...: NAME0.off .. NAME<LEVELS-1>.off (level l does not depend
+# on --levels, so a key without it serves both modes; missing levels remake the family)
+meshgen_family() {
+    local name=$1 lv=$2 key l tmp="$M/.$1.tmp.$BASHPID"
+    shift 2
+    key="$KEY_MESHGEN meshgen $*"
+    if fresh "$name" "$key"; then
+        for l in $(seq 0 $((lv - 1))); do [ -s "$M/$name$l.off" ] || break; done
+        [ "$l" = $((lv - 1)) ] && [ -s "$M/$name$l.off" ] && return 0
+    fi
+    rm -rf "$tmp" "$M/$name.key"
+    "$MESHGEN" "$@" --levels "$lv" -o "$tmp" >/dev/null || { rm -rf "$tmp"; echo "apps.sh: meshgen $1 failed" >&2; return 1; }
+    for l in $(seq 0 $((lv - 1))); do mv "$tmp/level$l.off" "$M/$name$l.off" || return 1; done
+    rm -rf "$tmp" "$M/$name.d"
+    echo "$key" > "$M/.$name.key.tmp.$BASHPID" && mv "$M/.$name.key.tmp.$BASHPID" "$M/$name.key"
+}
+param_mesh() {   # NAME ARGS...: NAME.off from tools/param-mesh
+    local name=$1 key
+    shift
+    key="$KEY_PARAM param-mesh $*"
+    fresh "$name" "$key" && [ -s "$M/$name.off" ] && return 0
+    rm -f "$M/$name.key"
+    "$PARAM" "$@" -o "$M/.$name.tmp.$BASHPID.off" && mv "$M/.$name.tmp.$BASHPID.off" "$M/$name.off" ||
+        { rm -f "$M/.$name.tmp.$BASHPID.off"; return 1; }
+    echo "$key" > "$M/.$name.key.tmp.$BASHPID" && mv "$M/.$name.key.tmp.$BASHPID" "$M/$name.key"
+}
 # file names carry the family: they are the "mesh" column of every table
-if [ ! -f "$M/disk$((NDISK - 1)).off" ]; then
-    rm -rf "$M/disk.d"; "$MESHGEN" disk --levels "$NDISK" --h0 0.1 -o "$M/disk.d" >/dev/null || die "meshgen disk"
-    for l in $(seq 0 $((NDISK - 1))); do cp "$M/disk.d/level$l.off" "$M/disk$l.off"; done
+if [ "$JOBS" -gt 1 ]; then
+    meshgen_family sphere "$NSPH" sphere --h0 0.2 & XPID=$!
+    meshgen_family disk "$NDISK" disk --h0 0.1 || die "meshgen disk"
+    wait "$XPID" || die "meshgen sphere"; XPID=""
+else
+    meshgen_family disk "$NDISK" disk --h0 0.1 || die "meshgen disk"
+    meshgen_family sphere "$NSPH" sphere --h0 0.2 || die "meshgen sphere"
 fi
-if [ ! -f "$M/sphere$((NSPH - 1)).off" ]; then
-    rm -rf "$M/sphere.d"; "$MESHGEN" sphere --levels "$NSPH" --h0 0.2 -o "$M/sphere.d" >/dev/null || die "meshgen sphere"
-    for l in $(seq 0 $((NSPH - 1))); do cp "$M/sphere.d/level$l.off" "$M/sphere$l.off"; done
-fi
-for n in $TORI; do
-    [ -f "$M/torus$n.off" ] || "$PARAM" torus --nu "$n" --nv $((n * 2 / 5)) --R 1 --r 0.4 -o "$M/torus$n.off" || die "param-mesh torus"
-done
-for l in $ICO; do [ -f "$M/ico$l.off" ] || "$PARAM" ellipsoid --level "$l" -o "$M/ico$l.off" || die "param-mesh ico"; done
-[ -f "$M/fig6_torus.off" ] || "$PARAM" torus --nu 160 --nv 48 --R 1 --r 0.3 -o "$M/fig6_torus.off" || die "param-mesh"
-[ -f "$M/fig6_ellipsoid.off" ] || "$PARAM" ellipsoid --level 5 --a 1 --b 0.6 --c 0.35 -o "$M/fig6_ellipsoid.off" || die "param-mesh"
+for n in $TORI; do param_mesh "torus$n" torus --nu "$n" --nv $((n * 2 / 5)) --R 1 --r 0.4 || die "param-mesh torus"; done
+for l in $ICO; do param_mesh "ico$l" ellipsoid --level "$l" || die "param-mesh ico"; done
+param_mesh fig6_torus torus --nu 160 --nv 48 --R 1 --r 0.3 || die "param-mesh"
+param_mesh fig6_ellipsoid ellipsoid --level 5 --a 1 --b 0.6 --c 0.35 || die "param-mesh"
 DISKS=$(seq 0 $((NDISK - 1)))
 SPHS=$(seq 0 $((NSPH - 1)))
 
@@ -136,21 +171,47 @@ job "fig6.ell.iso" "$APPS" heat --mesh "$M/fig6_ellipsoid.off" --iso --source-xy
 # carry timings (ours and CGAL's), so they run in a batch of their own after the main one, the
 # CGAL runs in it too: both sides are timed under the same load (--jobs 1: one at a time).
 JS=$R/tmp/jobs_timed.txt; : > "$JS"
+# The source vertex and CGAL's distances are kept in meshes/apps/cgal/ under the mesh's key
+# (mesh_key): a rerun on the same mesh and the same cgal-heat binary reads them instead of
+# recomputing (CGAL's t_setup/t_solve are then those of the run that computed them).
+KEY_CGAL=$([ "$HAVE_CGAL" = 1 ] && sha256sum < "$CGAL" | cut -c1-64)
+CG=$M/cgal
+mkdir -p "$CG"
+mesh_key() {  # basename: the key its generator wrote (disk3 -> disk.key)
+    case $1 in disk[0-9]*) cat "$M/disk.key" ;; sphere[0-9]*) cat "$M/sphere.key" ;; *) cat "$M/$1.key" ;; esac 2>/dev/null
+}
+put() { local t="${1%/*}/.${1##*/}.tmp.$$"; echo "$2" > "$t" && mv "$t" "$1"; }   # file text
+CGAL_NEW=""   # the peer runs of this batch, stored after it: "name key"
 iso_job() {   # name mesh exact xyz
-    local name=$1 mesh=$2 ex=$3 xyz=$4 src peer="" peer_opt=""
-    # the vertex nearest to xyz, as dt2-apps --source-xyz picks it (first minimum of the
-    # squared distance, vertices in file order), without a heat solve just to learn it
-    # (awk: a Python start per mesh cost more than the search)
-    src=$(awk -v xyz="$xyz" 'BEGIN { split(xyz, x, ","); nv = -1 }
-        { sub(/#.*/, "") } NF == 0 { next }
-        nv < 0 { if ($1 != "OFF") nv = $1 + 0; else if (NF > 1) nv = $2 + 0; v = 0; next }
-        { d = ($1 - x[1]) * ($1 - x[1]) + ($2 - x[2]) * ($2 - x[2]) + ($3 - x[3]) * ($3 - x[3])
-          if (v == 0 || d < bd) { bd = d; best = v }
-          if (++v == nv) { print best; found = 1; exit } }
-        END { if (!found) exit 1 }' "$mesh") || die "$mesh: cannot find the source vertex"
+    local name=$1 mesh=$2 ex=$3 xyz=$4 src peer="" peer_opt="" key
+    key="$(mesh_key "$name") $name $xyz"
+    if [ "$(sed -n 1p "$CG/$name.src" 2>/dev/null)" = "$key" ]; then
+        src=$(sed -n 2p "$CG/$name.src")
+    else
+        # the vertex nearest to xyz, as dt2-apps --source-xyz picks it (first minimum of the
+        # squared distance, vertices in file order), without a heat solve just to learn it
+        # (awk: a Python start per mesh cost more than the search)
+        src=$(awk -v xyz="$xyz" 'BEGIN { split(xyz, x, ","); nv = -1 }
+            { sub(/#.*/, "") } NF == 0 { next }
+            nv < 0 { if ($1 != "OFF") nv = $1 + 0; else if (NF > 1) nv = $2 + 0; v = 0; next }
+            { d = ($1 - x[1]) * ($1 - x[1]) + ($2 - x[2]) * ($2 - x[2]) + ($3 - x[3]) * ($3 - x[3])
+              if (v == 0 || d < bd) { bd = d; best = v }
+              if (++v == nv) { print best; found = 1; exit } }
+            END { if (!found) exit 1 }' "$mesh") || die "$mesh: cannot find the source vertex"
+        put "$CG/$name.src" "$key
+$src"
+    fi
     if [ "$HAVE_CGAL" = 1 ]; then   # one job: the peer distances, then the row reading them
-        peer="$CGAL $mesh $src > $R/tmp/$name.cgal 2> $R/tmp/$name.cgal.err &&"
-        peer_opt="--peer $R/tmp/$name.cgal"
+        key="$KEY_CGAL $key $src"
+        if [ "$(cat "$CG/$name.key" 2>/dev/null)" = "$key" ] && [ -s "$CG/$name.cgal" ]; then
+            peer_opt="--peer $CG/$name.cgal"
+        else
+            rm -f "$CG/$name.key"
+            peer="$CGAL $mesh $src > $R/tmp/$name.cgal 2> $R/tmp/$name.cgal.err &&"
+            peer_opt="--peer $R/tmp/$name.cgal"
+            CGAL_NEW="$CGAL_NEW$name $key
+"
+        fi
     fi
     J=$JS job "iso.$name.robin" $peer "$APPS" heat --mesh "$mesh" --iso --variant paper --exact "$ex" --source "$src" --nsrc 3 $peer_opt --no-header
     J=$JS job "iso.$name.neumann" "$APPS" heat --mesh "$mesh" --iso --variant paper --bc neumann --exact "$ex" --source "$src" --nsrc 3 --no-header
@@ -173,6 +234,10 @@ while read -r g runs; do
 done < "$SPLIT"
 say "$(wc -l < "$JS") timed runs (CGAL's included) on $JOBS jobs"
 xargs -P "$JOBS" -I{} sh -c '{}' < "$JS" & XPID=$!; wait "$XPID"; XPID=""
+printf '%s' "$CGAL_NEW" | while read -r name key; do   # the new peer runs that worked, kept
+    [ -s "$R/tmp/$name.cgal" ] && [ ! -s "$R/tmp/$name.cgal.err" ] || continue
+    cp "$R/tmp/$name.cgal" "$CG/.$name.cgal.tmp.$$" && mv "$CG/.$name.cgal.tmp.$$" "$CG/$name.cgal" && put "$CG/$name.key" "$key"
+done
 bad=0
 for e in "$R"/tmp/*.err; do
     if [ -s "$e" ]; then echo "apps.sh: $(basename "$e" .err): $(head -1 "$e")" >&2; bad=1; fi

@@ -22,6 +22,10 @@ struct dt2_heat {
     int np;              /* rows of P */
     double *wv;          /* workspace, size 4*nv */
     double *H;           /* H^sigma, size ne: with eps it fixes the step-1 matrix */
+    int hin;             /* 1 if H was given (not computed from the field) */
+    int fkind;           /* the field: kind, -1 for the identity */
+    double *fS;          /* a copy of its data (fn doubles; NULL for the identity) */
+    size_t fn;
     double t_AN, t_AD, t_P;  /* seconds each factor took when first computed */
     double t_shared;     /* sum of t_* of the factors shared from earlier objects */
     dt2_heat_stats st;   /* timings */
@@ -57,7 +61,7 @@ void dt2_heat_free(dt2_heat **h)
     if (!h || !*h) return;
     dt2_chol_free(&(*h)->AN); dt2_chol_free(&(*h)->AD); dt2_chol_free(&(*h)->P);
     free((*h)->s0); free((*h)->S2); free((*h)->F); free((*h)->dmap); free((*h)->pmap); free((*h)->wv);
-    free((*h)->H);
+    free((*h)->H); free((*h)->fS);
     free(*h); *h = NULL;
 }
 
@@ -124,6 +128,34 @@ static void dt2_heat_take(dt2_heat *h, const dt2_heat *p, int which)
     else { h->P = dt2_chol_share(p->P); h->t_P = p->t_P; h->t_shared += p->t_P; }
 }
 
+/* Keep a copy of the field s in h (compared by later objects: dt2_heat_same_field). */
+static int dt2_heat_keep_field(dt2_heat *h, const dt2_sym_field *s)
+{
+    const dt2_mesh *m = h->m;
+    h->fkind = -1; h->fn = 0;
+    if (!s || !s->S) return DT2_OK;
+    h->fkind = s->kind;
+    h->fn = (size_t)(s->kind == DT2_TENSOR_EDGE3 ? 9 * m->ne : s->kind == DT2_TENSOR_FACE2 ? 4 * m->nf : 9 * m->nf);
+    if (!(h->fS = malloc(h->fn * sizeof(double)))) return DT2_ERROR(DT2_ERR_NOMEM, "heat_new: out of memory");
+    memcpy(h->fS, s->S, h->fn * sizeof(double));
+    return DT2_OK;
+}
+
+/* An earlier object (same mesh) of a field equal to s entry by entry: its per-face tensors,
+ * frame gradients, mean metric edge length and (when both were computed from the field)
+ * H^sigma are functions of the mesh and the field only, so they are copied, not recomputed
+ * (the tscale sweep and the two variants of one sigma build many objects of one field). */
+static const dt2_heat *dt2_heat_same_field(const dt2_heat *h, const dt2_sym_field *s, const dt2_heat_prev *pv)
+{
+    int k, kind = s && s->S ? s->kind : -1;
+    for (k = 0; k < pv->n; k++) {
+        const dt2_heat *p = pv->h[k];
+        if (!p || p->fkind != kind || p->hsig < 0) continue;
+        if (kind < 0 || (p->fn == h->fn && !memcmp(p->fS, s->S, p->fn * sizeof(double)))) return p;
+    }
+    return NULL;
+}
+
 /* Step 1: eps = tscale (mean edge length in sigma^-1)^2 and the factors of
  * star0 + eps Delta^sigma (Neumann and/or Dirichlet); an earlier object with the
  * same H^sigma and eps has the same matrix (star0 is the mesh's). */
@@ -131,12 +163,14 @@ static int dt2_heat_step1(dt2_heat *h, const dt2_sym_field *s, const dt2_heat_pr
 {
     const dt2_mesh *m = h->m;
     dt2_csr *L = NULL, *A = NULL, *D = NULL;
-    double *lsig = malloc((size_t)m->ne * sizeof(double));
-    int v, e, k, status, needN, needD;
-    if (!lsig) return DT2_ERROR(DT2_ERR_NOMEM, "heat_new: out of memory");
-    if ((status = dt2_aniso_edge_lengths(m, s, lsig)) < 0) goto done;
-    h->hsig = 0.0;
-    for (e = 0; e < m->ne; e++) h->hsig += lsig[e] / m->ne;
+    double *lsig = NULL;
+    int v, e, k, status = DT2_OK, needN, needD;
+    if (h->hsig < 0) {       /* not copied from an object of the same field */
+        if (!(lsig = malloc((size_t)m->ne * sizeof(double)))) return DT2_ERROR(DT2_ERR_NOMEM, "heat_new: out of memory");
+        if ((status = dt2_aniso_edge_lengths(m, s, lsig)) < 0) goto done;
+        h->hsig = 0.0;
+        for (e = 0; e < m->ne; e++) h->hsig += lsig[e] / m->ne;
+    }
     h->eps = h->o.tscale * h->hsig * h->hsig;
     h->nd = 0;
     for (v = 0; v < m->nv; v++) h->dmap[v] = m->vbnd[v] ? -1 : h->nd++;
@@ -215,7 +249,7 @@ int dt2_heat_new_from(const dt2_mesh *m, const dt2_sym_field *s, const double *H
                       const dt2_heat_opts *o, const dt2_heat *const *prev, int nprev, dt2_heat **out)
 {
     dt2_heat *h = NULL;
-    const dt2_heat **same = NULL;
+    const dt2_heat **same = NULL, *geo = NULL;
     dt2_heat_prev pv = {NULL, 0};
     double *H, t0 = dt2_now();
     int status = DT2_OK, k;
@@ -250,11 +284,20 @@ int dt2_heat_new_from(const dt2_mesh *m, const dt2_sym_field *s, const double *H
                                "the heat method needs every vertex in a triangle", v);
             goto done;
         }
-    if (Hin) memcpy(H, Hin, (size_t)m->ne * sizeof(double));
-    else if ((status = dt2_aniso_weights(m, s, H)) < 0) goto done;
-    dt2_heat_faces(h, s);
     for (k = 0; k < nprev; k++) same[k] = prev[k] && prev[k]->m == m ? prev[k] : NULL;
     pv.h = same; pv.n = nprev;
+    h->hsig = -1.0;          /* step 1 computes it unless copied */
+    h->hin = Hin != NULL;
+    if ((status = dt2_heat_keep_field(h, s)) < 0) goto done;
+    geo = dt2_heat_same_field(h, s, &pv);
+    if (Hin) memcpy(H, Hin, (size_t)m->ne * sizeof(double));
+    else if (geo && !geo->hin) memcpy(H, geo->H, (size_t)m->ne * sizeof(double));
+    else if ((status = dt2_aniso_weights(m, s, H)) < 0) goto done;
+    if (geo) {
+        memcpy(h->S2, geo->S2, (size_t)4 * m->nf * sizeof(double));
+        memcpy(h->F, geo->F, (size_t)6 * m->nf * sizeof(double));
+        h->hsig = geo->hsig;
+    } else dt2_heat_faces(h, s);
     if ((status = dt2_heat_step1(h, s, &pv)) < 0 || (status = dt2_heat_step2(h, &pv)) < 0) goto done;
     h->st.eps = h->eps;
     h->st.hsig = h->hsig;

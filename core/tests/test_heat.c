@@ -136,14 +136,20 @@ static void test_new_from(void **state)
         {2, DT2_HEAT_METRIC, DT2_BC_NEUMANN, 4}, {2, DT2_HEAT_PAPER, DT2_BC_DIRICHLET, 4},
         {0, DT2_HEAT_METRIC, DT2_BC_ROBIN, 1}, {0, DT2_HEAT_PAPER, DT2_BC_ROBIN, 1},
         {0, DT2_HEAT_PAPER, DT2_BC_NEUMANN, 1}, {1, DT2_HEAT_METRIC, DT2_BC_DIRICHLET, 1},
+        /* field 3: S1's entries in other memory (geometry copied); 4: S1 but for one face (not) */
+        {3, DT2_HEAT_PAPER, DT2_BC_ROBIN, 2}, {4, DT2_HEAT_PAPER, DT2_BC_ROBIN, 2},
+        {4, DT2_HEAT_METRIC, DT2_BC_ROBIN, 2}, {3, DT2_HEAT_METRIC, DT2_BC_ROBIN, 2},
     };
     dt2_mesh *m = tu_mesh_disk(14, 0.25, 0, 11);
     double *S1 = const_field(m, 1.0, 0.0, 0.3), *S2 = const_field(m, 0.8, 0.2, 0.5);
+    double *S3 = const_field(m, 1.0, 0.0, 0.3), *S4 = const_field(m, 1.0, 0.0, 0.3);
     double *d1 = malloc((size_t)m->nv * sizeof(double)), *d2 = malloc((size_t)m->nv * sizeof(double));
-    dt2_sym_field f[3] = {{DT2_TENSOR_FACE3, NULL}, {DT2_TENSOR_FACE3, S1}, {DT2_TENSOR_FACE3, S2}};
+    dt2_sym_field f[5] = {{DT2_TENSOR_FACE3, NULL}, {DT2_TENSOR_FACE3, S1}, {DT2_TENSOR_FACE3, S2},
+                          {DT2_TENSOR_FACE3, S3}, {DT2_TENSOR_FACE3, S4}};
     dt2_heat *last[2] = {NULL, NULL};
     int k, src = center_vertex(m);
     (void)state;
+    S4[9 * (m->nf / 2) + 4] = 0.6;   /* one face's yy entry */
     for (k = 0; k < (int)(sizeof run / sizeof run[0]); k++) {
         dt2_heat_opts o;
         dt2_heat *h = NULL, *g = NULL;
@@ -163,7 +169,7 @@ static void test_new_from(void **state)
     }
     assert_int_equal(dt2_heat_new_from(m, NULL, NULL, NULL, NULL, 1, &last[0]), DT2_ERR_ARG);
     dt2_heat_free(&last[0]); dt2_heat_free(&last[1]);
-    free(S1); free(S2); free(d1); free(d2); dt2_mesh_free(&m);
+    free(S1); free(S2); free(S3); free(S4); free(d1); free(d2); dt2_mesh_free(&m);
 }
 
 static void test_refusals(void **state)
