@@ -39,6 +39,10 @@ typedef struct {
     /* heat: one run per (ratio, tscale) pair, ratio outer; ratio/tscale hold the first */
     double ratios[DA_LIST_MAX], tscales[DA_LIST_MAX];
     int nratio, ntscale;   /* 0 until given */
+    /* heat --bc B1,B2,..: the runs of each in turn (outermost); bc holds the current one */
+    char bclist[64];
+    const char *bcs[3];
+    int nbc;               /* 0 until given */
 } opts;
 
 void da_usage(void);                                  /* usage on stderr, exit 2 */

@@ -364,12 +364,15 @@ int da_cmd_heat(const opts *o)
     dt2_mesh_stats ms;
     dt2_heat *last[2] = {NULL, NULL};
     double *s0;
-    int variants[2], nvar = 0, src, bc, i, j, nr = o->nratio > 0 ? o->nratio : 1, nt = o->ntscale > 0 ? o->ntscale : 1;
+    int variants[2], nvar = 0, src, bc[3], b, i, j, nr = o->nratio > 0 ? o->nratio : 1, nt = o->ntscale > 0 ? o->ntscale : 1;
+    int nb = o->nbc > 0 ? o->nbc : 1;
     if (!o->variant || !strcmp(o->variant, "both")) { variants[nvar++] = DT2_HEAT_PAPER; variants[nvar++] = DT2_HEAT_METRIC; }
     else if ((variants[0] = dt2_heat_variant_from_name(o->variant)) >= 0) nvar = 1;
     else { fprintf(stderr, "dt2-apps: unknown --variant '%s'\n", o->variant); da_usage(); }
-    bc = dt2_heat_bc_from_name(o->bc ? o->bc : "robin");
-    if (bc < 0) { fprintf(stderr, "dt2-apps: unknown --bc '%s'\n", o->bc); da_usage(); }
+    for (b = 0; b < nb; b++) {
+        bc[b] = dt2_heat_bc_from_name(o->nbc > 0 ? o->bcs[b] : "robin");
+        if (bc[b] < 0) { fprintf(stderr, "dt2-apps: unknown --bc '%s'\n", o->bcs[b]); da_usage(); }
+    }
     dt2_mesh_get_stats(m, &ms);
     if (o->source >= 0) {
         if (o->source >= m->nv) { fprintf(stderr, "dt2-apps: %s: --source %d out of range [0,%d)\n", o->mesh, o->source, m->nv); exit(1); }
@@ -384,13 +387,18 @@ int da_cmd_heat(const opts *o)
     }
     s0 = da_xcalloc((size_t)m->nv, sizeof(double));
     dt2_star0(m, s0);
-    for (i = 0; i < nr; i++)
-        for (j = 0; j < nt; j++) {
-            opts oc = *o;
-            if (o->nratio > 0) oc.ratio = o->ratios[i];
-            if (o->ntscale > 0) oc.tscale = o->tscales[j];
-            heat_run(&oc, m, &ms, variants, nvar, bc, src, s0, o->header && i == 0 && j == 0, last);
-        }
+    /* bc outermost (a bc list has one ratio and tscale): robin then neumann shares the
+     * Neumann step-1 factor and the step-2 one; the peer is compared with B1's rows */
+    for (b = 0; b < nb; b++)
+        for (i = 0; i < nr; i++)
+            for (j = 0; j < nt; j++) {
+                opts oc = *o;
+                if (o->nbc > 0) oc.bc = o->bcs[b];
+                if (b > 0) oc.peer = NULL;
+                if (o->nratio > 0) oc.ratio = o->ratios[i];
+                if (o->ntscale > 0) oc.tscale = o->tscales[j];
+                heat_run(&oc, m, &ms, variants, nvar, bc[b], src, s0, o->header && b == 0 && i == 0 && j == 0, last);
+            }
     dt2_heat_free(&last[0]); dt2_heat_free(&last[1]);
     free(s0);
     dt2_mesh_free(&m);

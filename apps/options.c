@@ -8,7 +8,7 @@
 static void da_usage_exit(int code)
 {
     fprintf(code ? stderr : stdout,
-        "usage: dt2-apps heat        --mesh F.off [sigma] [--variant paper|metric|both] [--bc robin|neumann|dirichlet]\n"
+        "usage: dt2-apps heat        --mesh F.off [sigma] [--variant paper|metric|both] [--bc robin|neumann|dirichlet[,..]]\n"
         "                            [--tscale T[,T2..]] [--source V | --source-xyz X,Y,Z] [--exact none|plane|sphere]\n"
         "                            [--level C] [--nsrc N] [--peer FILE] [--dist-out FILE] [--contour-out FILE]\n"
         "                            [--contour-step S] [--vtk FILE] [--no-header]\n"
@@ -18,7 +18,8 @@ static void da_usage_exit(int code)
         "  sigma: --iso | --ratio R [--angle DEG] (sigma = Rot diag(1,R) Rot^t) | --tensor SXX,SXY,SYY |\n"
         "         --curvature K (sigma_e = (I + K Lambda_e^2)^-1, Fig. 6)\n"
         "  heat --ratio R1,R2,.. / --tscale T1,T2,..: the rows of every (ratio, tscale) pair in turn\n"
-        "         (ratio outer), as separate runs print them, sharing the factorizations of equal matrices\n");
+        "         (ratio outer), as separate runs print them, sharing the factorizations of equal matrices;\n"
+        "         --bc B1,B2,..: the same for each boundary condition in turn (outermost); --peer goes with B1\n");
     exit(code);
 }
 void da_usage(void) { da_usage_exit(2); }
@@ -99,15 +100,43 @@ static void num3_in(const char *opt, const char *s, double v[3], double lo, doub
     v[0] = num_in(opt, buf, lo, hi, 0); v[1] = num_in(opt, a, lo, hi, 0); v[2] = num_in(opt, b, lo, hi, 0);
 }
 
+/* --bc B1,B2,..: up to three names, split into o->bcs (checked by heat). */
+static void bc_list_in(const char *opt, const char *s, opts *o)
+{
+    char *t, *save = NULL;
+    if (strlen(s) >= sizeof o->bclist) bad_value(opt, s, "too long");
+    strcpy(o->bclist, s);
+    o->nbc = 0;
+    for (t = strtok_r(o->bclist, ",", &save); t; t = strtok_r(NULL, ",", &save)) {
+        if (o->nbc == (int)(sizeof o->bcs / sizeof o->bcs[0])) bad_value(opt, s, "at most three boundary conditions");
+        o->bcs[o->nbc++] = t;
+    }
+    if (o->nbc == 0) bad_value(opt, s, "expected robin, neumann or dirichlet");
+    o->bc = o->bcs[0];
+}
+
 /* Lists of ratios / time steps: heat only, and only where every run's output is a row
  * (a file option would be overwritten by each run); a later --iso/--tensor/--curvature
  * would make the ratios meaningless. */
 static void da_check_lists(const opts *o)
 {
     int many = o->nratio > 1 || o->ntscale > 1;
+    if (o->nbc > 1 && strcmp(o->cmd, "heat")) {
+        fprintf(stderr, "dt2-apps: %s: --bc takes one value (lists are for heat)\n", o->cmd);
+        exit(2);
+    }
+    if (o->nbc > 1 && (o->dist_out || o->contour_out || o->vtk)) {
+        fprintf(stderr, "dt2-apps: heat: several --bc values do not go with --dist-out, --contour-out or --vtk "
+                "(one file per run)\n");
+        exit(2);
+    }
     if (!many) return;
     if (strcmp(o->cmd, "heat")) {
         fprintf(stderr, "dt2-apps: %s: --ratio and --tscale take one value (lists are for heat)\n", o->cmd);
+        exit(2);
+    }
+    if (o->nbc > 1) {
+        fprintf(stderr, "dt2-apps: heat: a --bc list goes with one --ratio and one --tscale\n");
         exit(2);
     }
     if (o->dist_out || o->contour_out || o->vtk || o->peer) {
@@ -148,7 +177,7 @@ void da_parse(int argc, char **argv, opts *o)
         else if (!strcmp(k, "--tensor")) { num3_in(k, ARG, o->tensor, -DA_BIG, DA_BIG); o->sigma_kind = 1; o->have_sigma = 2; }
         else if (!strcmp(k, "--curvature")) { o->curvature = num_in(k, ARG, -DA_BIG, DA_BIG, 0); o->sigma_kind = 2; o->have_sigma = 1; }
         else if (!strcmp(k, "--variant")) o->variant = ARG;
-        else if (!strcmp(k, "--bc")) o->bc = ARG;
+        else if (!strcmp(k, "--bc")) bc_list_in(k, ARG, o);
         else if (!strcmp(k, "--tscale")) { o->ntscale = num_list_in(k, ARG, 0, DA_BIG, 1, o->tscales); o->tscale = o->tscales[0]; }
         else if (!strcmp(k, "--source")) o->source = int_in(k, ARG, 0, INT_MAX);
         else if (!strcmp(k, "--source-xyz")) { num3_in(k, ARG, o->xyz, -DA_BIG, DA_BIG); o->have_xyz = 1; }

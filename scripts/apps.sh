@@ -16,9 +16,11 @@
 #   heat_iso.tsv     sigma = I on the disk and the sphere, with CGAL Heat_method_3 as a peer
 #   bracket.tsv      the torus Lie bracket example, full and mean tensors
 #   fig4_*.seg, fig6_*.vtk  iso-contours (Fig. 4) and curvature-driven distances (Fig. 6)
+# Meshes, the iso source vertices and CGAL's peer distances are cached in meshes/apps/ (keyed on
+# the generator/cgal-heat binaries and commands; delete the directory to recompute them).
 # --full: 5 disk levels instead of 3 and one more sphere, torus and icosphere level.  --jobs N runs N dt2-apps calls at once
 # (default: nproc).  Environment: BUILD (default build), PYTHON (default python3),
-# OPENBLAS_NUM_THREADS (default 1).
+# OPENBLAS_NUM_THREADS, OMP_THREAD_LIMIT (default 1 each).
 set -u
 cd "$(dirname "$0")/.." || exit 2
 FULL=0 JOBS="" NO_BUILD=0
@@ -28,7 +30,7 @@ while [ $# -gt 0 ]; do
         --jobs) [ $# -ge 2 ] || { echo "apps.sh: --jobs needs a value" >&2; exit 2; }; JOBS=$2; shift ;;
         --jobs=*) JOBS=${1#*=} ;;
         --no-build) NO_BUILD=1 ;;
-        -h|--help) sed -n '2,20p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
+        -h|--help) sed -n '2,23p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
         *) echo "apps.sh: unknown argument '$1' (see --help)" >&2; exit 2 ;;
     esac
     shift
@@ -129,7 +131,8 @@ J=$R/tmp/jobs.txt; : > "$J"
 job() { local out=$1; shift; printf '%s > %s 2>%s.err\n' "$*" "$R/tmp/$out" "$R/tmp/$out" >> "$J"; }
 # note: "J=FILE job ..." appends to FILE instead
 # group GROUP "RUN..." CMD...: CMD prints the two rows (paper, metric) of each run in turn;
-# after the batch they are split into the files RUN... (as one job per run would write them)
+# after the batch they are split into the files RUN... (as one job per run would write them).
+# A run written RUN:N has N rows instead of two.
 SPLIT=$R/tmp/splits.txt; : > "$SPLIT"
 group() { local g=$1 runs=$2; shift 2; job "grp.$g" "$@"; echo "grp.$g $runs" >> "$SPLIT"; }
 # finest level first: the longest jobs start first and the batch ends sooner.  Per level:
@@ -182,6 +185,7 @@ mesh_key() {  # basename: the key its generator wrote (disk3 -> disk.key)
 }
 put() { local t="${1%/*}/.${1##*/}.tmp.$$"; echo "$2" > "$t" && mv "$t" "$1"; }   # file text
 CGAL_NEW=""   # the peer runs of this batch, stored after it: "name key"
+SPLIT_T=$R/tmp/splits_timed.txt; : > "$SPLIT_T"
 iso_job() {   # name mesh exact xyz
     local name=$1 mesh=$2 ex=$3 xyz=$4 src peer="" peer_opt="" key
     key="$(mesh_key "$name") $name $xyz"
@@ -213,8 +217,10 @@ $src"
 "
         fi
     fi
-    J=$JS job "iso.$name.robin" $peer "$APPS" heat --mesh "$mesh" --iso --variant paper --exact "$ex" --source "$src" --nsrc 3 $peer_opt --no-header
-    J=$JS job "iso.$name.neumann" "$APPS" heat --mesh "$mesh" --iso --variant paper --bc neumann --exact "$ex" --source "$src" --nsrc 3 --no-header
+    # one call for both: the Neumann run shares the robin run's Neumann step-1 and its step-2
+    # factor; the peer (its row after robin's) goes with robin only
+    J=$JS SPLIT=$SPLIT_T group "iso.$name" "iso.$name.robin:$((HAVE_CGAL + 1)) iso.$name.neumann:1" $peer \
+        "$APPS" heat --mesh "$mesh" --iso --variant paper --bc robin,neumann --exact "$ex" --source "$src" --nsrc 3 $peer_opt --no-header
 }
 say "source vertices"
 # largest mesh first (the batch ends sooner); the tables are collected by name
@@ -226,14 +232,22 @@ done
 
 say "$(wc -l < "$J") runs on $JOBS jobs"
 xargs -P "$JOBS" -I{} sh -c '{}' < "$J" & XPID=$!; wait "$XPID"; XPID=""
-while read -r g runs; do
-    awk -v dir="$R/tmp" -v runs="$runs" 'BEGIN { n = split(runs, f, " ") }
-        { k = int((NR - 1) / 2) + 1; if (k <= n) print > (dir "/" f[k]) }
-        END { if (NR != 2 * n) { printf "%d rows for %d runs (2 each)\n", NR, n > "/dev/stderr"; exit 1 } }' \
-        "$R/tmp/$g" 2>> "$R/tmp/$g.err"
-done < "$SPLIT"
+split_groups() {   # SPLITS: each group's rows into its runs' files
+    local g runs
+    while read -r g runs; do
+        awk -v dir="$R/tmp" -v runs="$runs" 'BEGIN { n = split(runs, f, " "); tot = 0
+                for (k = 1; k <= n; k++) { c[k] = 2; if (split(f[k], a, ":") == 2) { f[k] = a[1]; c[k] = a[2] + 0 }
+                                           tot += c[k] }
+                k = 1; left = c[1] }
+            { while (k <= n && left == 0) left = c[++k]; if (k <= n) { print > (dir "/" f[k]); left-- } }
+            END { if (NR != tot) { printf "%d rows for %d runs (%d expected)\n", NR, n, tot > "/dev/stderr"; exit 1 } }' \
+            "$R/tmp/$g" 2>> "$R/tmp/$g.err"
+    done < "$1"
+}
+split_groups "$SPLIT"
 say "$(wc -l < "$JS") timed runs (CGAL's included) on $JOBS jobs"
 xargs -P "$JOBS" -I{} sh -c '{}' < "$JS" & XPID=$!; wait "$XPID"; XPID=""
+split_groups "$SPLIT_T"
 printf '%s' "$CGAL_NEW" | while read -r name key; do   # the new peer runs that worked, kept
     [ -s "$R/tmp/$name.cgal" ] && [ ! -s "$R/tmp/$name.cgal.err" ] || continue
     cp "$R/tmp/$name.cgal" "$CG/.$name.cgal.tmp.$$" && mv "$CG/.$name.cgal.tmp.$$" "$CG/$name.cgal" && put "$CG/$name.key" "$key"

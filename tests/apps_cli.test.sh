@@ -50,7 +50,16 @@ cmp -s "$T.m17" "$T.s17" || bad "heat lists differ from single runs: $(diff "$T.
   "$A" heat --mesh "$D" --iso --tscale 2 --variant metric --bc neumann --exact plane --no-header; } > "$T.single"
 cut -f1-17 "$T.multi" > "$T.m17"; cut -f1-17 "$T.single" > "$T.s17"
 cmp -s "$T.m17" "$T.s17" && [ "$(wc -l < "$T.m17")" -eq 2 ] || bad "heat --iso --tscale list differs from single runs"
-for x in "heat --ratio 1,0.5 --vtk $T.l.vtk" "heat --tscale 1,2 --contour-out $T.l.seg" "heat --ratio 1,0.5 --iso" \
+# --bc list: the runs of each bc in turn, as single runs print them; --peer with the first only
+"$A" heat --mesh "$D" --iso --variant paper --exact plane --dist-out "$T.d" --no-header > /dev/null || bad "heat --dist-out"
+awk 'NR > 1 { print $4 * 1.01 }' "$T.d" > "$T.peer"
+"$A" heat --mesh "$D" --iso --variant paper --bc robin,neumann --exact plane --peer "$T.peer" --no-header > "$T.multi" || bad "heat --bc list"
+{ "$A" heat --mesh "$D" --iso --variant paper --exact plane --peer "$T.peer" --no-header
+  "$A" heat --mesh "$D" --iso --variant paper --bc neumann --exact plane --no-header; } > "$T.single"
+cut -f1-17 "$T.multi" > "$T.m17"; cut -f1-17 "$T.single" > "$T.s17"
+cmp -s "$T.m17" "$T.s17" && [ "$(wc -l < "$T.m17")" -eq 3 ] || bad "heat --bc list differs from single runs"
+for x in "heat --ratio 1,0.5 --vtk $T.l.vtk" "heat --iso --bc robin,neumann --vtk $T.l.vtk" "heat --ratio 1,0.5 --bc robin,neumann" \
+         "poisson --case const --bc robin,neumann" "heat --iso --bc ," "heat --tscale 1,2 --contour-out $T.l.seg" "heat --ratio 1,0.5 --iso" \
          "ellipticity --ratio 1,0.5" "heat --ratio 1,,2" "heat --ratio 1,x"; do
     "$A" $x --mesh "$D" >/dev/null 2>"$T.err"; rc=$?
     [ $rc -eq 2 ] && [ "$(wc -l < "$T.err")" -eq 1 ] || bad "dt2-apps $x: want one line, exit 2 (rc $rc)"
