@@ -94,7 +94,7 @@ meshgen_family() {
         for l in $(seq 0 $((lv - 1))); do [ -s "$M/$name$l.off" ] || break; done
         [ "$l" = $((lv - 1)) ] && [ -s "$M/$name$l.off" ] && return 0
     fi
-    rm -rf "$tmp" "$M/$name.key"
+    rm -rf "$tmp" "$M/$name.key" "$M/$name"[0-9]*.off   # no finer level of another generator left
     "$MESHGEN" "$@" --levels "$lv" -o "$tmp" >/dev/null || { rm -rf "$tmp"; echo "apps.sh: meshgen $1 failed" >&2; return 1; }
     for l in $(seq 0 $((lv - 1))); do mv "$tmp/level$l.off" "$M/$name$l.off" || return 1; done
     rm -rf "$tmp" "$M/$name.d"
