@@ -175,8 +175,10 @@ job "fig6.ell.iso" "$APPS" heat --mesh "$M/fig6_ellipsoid.off" --iso --source-xy
 # CGAL runs in it too: both sides are timed under the same load (--jobs 1: one at a time).
 JS=$R/tmp/jobs_timed.txt; : > "$JS"
 # The source vertex and CGAL's distances are kept in meshes/apps/cgal/ under the mesh's key
-# (mesh_key): a rerun on the same mesh and the same cgal-heat binary reads them instead of
-# recomputing (CGAL's t_setup/t_solve are then those of the run that computed them).
+# (mesh_key): a default-mode rerun on the same mesh and the same cgal-heat binary reads them
+# instead of recomputing (CGAL's t_setup/t_solve are then those of the run that computed them).
+# --full always runs CGAL: its timings are committed (full/results/timings/), so both sides of
+# that comparison come from the same run.
 KEY_CGAL=$([ "$HAVE_CGAL" = 1 ] && sha256sum < "$CGAL" | cut -c1-64)
 CG=$M/cgal
 mkdir -p "$CG"
@@ -207,7 +209,7 @@ $src"
     fi
     if [ "$HAVE_CGAL" = 1 ]; then   # one job: the peer distances, then the row reading them
         key="$KEY_CGAL $key $src"
-        if [ "$(cat "$CG/$name.key" 2>/dev/null)" = "$key" ] && [ -s "$CG/$name.cgal" ]; then
+        if [ "$FULL" = 0 ] && [ "$(cat "$CG/$name.key" 2>/dev/null)" = "$key" ] && [ -s "$CG/$name.cgal" ]; then
             peer_opt="--peer $CG/$name.cgal"
         else
             rm -f "$CG/$name.key"
