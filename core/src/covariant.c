@@ -218,22 +218,28 @@ done:
     return status;
 }
 
+int dt2_cov_solve_R(dt2_cov *c, dt2_csr **R, const double *beta, double *omega)
+{
+    double *y = dt2_malloc((size_t)c->m->ne, sizeof(double));
+    int st;
+    if (!y) st = DT2_ERROR(DT2_ERR_NOMEM, "cov_apply: out of memory");
+    else {
+        dt2_csr_spmv(*R, beta, y);
+        st = dt2_cov_solve(c, y, omega);
+    }
+    free(y); dt2_csr_free(R);
+    return st;
+}
+
 int dt2_cov_apply(dt2_cov *c, const dt2_tensor *T, const double *beta, double *omega)
 {
     dt2_csr *R = NULL;
-    double *y = NULL;
     int status, st;
     if (!c || !T || !beta || !omega) return DT2_ERROR(DT2_ERR_ARG, "cov_apply: NULL argument");
     status = dt2_cov_operator(c, T, &R);
     if (status < 0) return status;
-    y = dt2_malloc((size_t)c->m->ne, sizeof(double));
-    if (!y) { status = DT2_ERROR(DT2_ERR_NOMEM, "cov_apply: out of memory"); goto done; }
-    dt2_csr_spmv(R, beta, y);
-    st = dt2_cov_solve(c, y, omega);
-    if (st < 0) status = st;
-done:
-    free(y); dt2_csr_free(&R);
-    return status;
+    st = dt2_cov_solve_R(c, &R, beta, omega);
+    return st < 0 ? st : status;
 }
 
 int dt2_cov_derivative(dt2_cov *c, const double *alpha, const double *beta,

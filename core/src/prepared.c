@@ -330,17 +330,10 @@ int dt2_cov_operator_prepared(dt2_cov *c, const double *alpha, int variant, dt2_
 int dt2_cov_apply_prepared(dt2_cov *c, const double *alpha, int variant, const double *beta, double *omega)
 {
     dt2_csr *R = NULL;
-    double *y = NULL;
     int status, st;
     if (!c || !alpha || !beta || !omega) return DT2_ERROR(DT2_ERR_ARG, "cov_apply_prepared: NULL argument");
     status = dt2_cov_operator_prepared(c, alpha, variant, &R);
     if (status < 0) return status;
-    y = dt2_malloc((size_t)c->m->ne, sizeof(double));
-    if (!y) { status = DT2_ERROR(DT2_ERR_NOMEM, "cov_apply_prepared: out of memory"); goto done; }
-    dt2_csr_spmv(R, beta, y);
-    st = dt2_cov_solve(c, y, omega);
-    if (st < 0) status = st;
-done:
-    free(y); dt2_csr_free(&R);
-    return status;
+    st = dt2_cov_solve_R(c, &R, beta, omega);
+    return st < 0 ? st : status;
 }
