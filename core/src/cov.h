@@ -1,9 +1,25 @@
-/* cov.h: the covariant-derivative context, shared by covariant.c and prepared.c (internal). */
+/* cov.h: the covariant-derivative context and its prepared operator, shared by covariant.c and prepared.c
+ * (internal; prepared.c builds on covariant.c, never the other way). */
 #ifndef DT2_COV_H
 #define DT2_COV_H
 #include "util.h"
 
-typedef struct dt2_cov_prep dt2_cov_prep;   /* prepared.c: R's entries as functionals of alpha */
+/* The prepared operator (prepared.c builds it): R's entries as functionals of alpha. */
+#define DT2_PREP_SEG 4096   /* patches per segment: built and stored independently of thread count */
+typedef struct {
+    int lo, n;           /* patches lo .. lo+n-1 (edges or faces) */
+    int *off;            /* n+1: entries of patch lo+i are off[i] .. off[i+1]-1 */
+    int *idx;            /* off[n]: global edge of each entry */
+    double *g[2];        /* mean, full: w*off[n] coefficients, g[w*entry + k] (w = 1 edges, 3 faces) */
+    int cap;             /* entries allocated */
+} dt2_prep_seg;
+
+typedef struct dt2_cov_prep {
+    dt2_tensor_opts o;          /* the options it was prepared for */
+    int nseg[2];                /* [0] edge, [1] face segments */
+    dt2_prep_seg *seg[2];
+    int ngrown, nill;           /* as dt2_tensor_new counts them */
+} dt2_cov_prep;
 
 struct dt2_cov {
     const dt2_mesh *m;   /* not owned */
@@ -21,6 +37,7 @@ int dt2_cov_pattern(const dt2_cov *c, dt2_csr **out);
 int dt2_cov_solve(dt2_cov *c, const double *y, double *omega);
 /* omega = (M^Id)^-1 R beta (sizes ne); frees *R.  DT2_OK or < 0. */
 int dt2_cov_solve_R(dt2_cov *c, dt2_csr **R, const double *beta, double *omega);
+/* Frees a prepared operator (segments included); *p = NULL. */
 void dt2_cov_prep_free(dt2_cov_prep **p);
 
 #endif

@@ -25,6 +25,20 @@ const char *dt2_variant_name(int variant)
     }
 }
 
+void dt2_cov_prep_free(dt2_cov_prep **pp)
+{
+    int k, s;
+    if (!pp || !*pp) return;
+    for (k = 0; k < 2; k++) {
+        for (s = 0; (*pp)->seg[k] && s < (*pp)->nseg[k]; s++) {
+            dt2_prep_seg *g = (*pp)->seg[k] + s;
+            free(g->off); free(g->idx); free(g->g[0]); free(g->g[1]);
+        }
+        free((*pp)->seg[k]);
+    }
+    free(*pp); *pp = NULL;
+}
+
 void dt2_cov_free(dt2_cov **c)
 {
     if (!c || !*c) return;

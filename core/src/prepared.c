@@ -10,22 +10,6 @@
 #include "fit.h"
 #include "cov.h"
 
-#define DT2_PREP_SEG 4096   /* patches per segment: built and stored independently of thread count */
-
-typedef struct {
-    int lo, n;           /* patches lo .. lo+n-1 (edges or faces) */
-    int *off;            /* n+1: entries of patch lo+i are off[i] .. off[i+1]-1 */
-    int *idx;            /* off[n]: global edge of each entry */
-    double *g[2];        /* mean, full: w*off[n] coefficients, g[w*entry + k] (w = 1 edges, 3 faces) */
-    int cap;             /* entries allocated */
-} dt2_prep_seg;
-
-struct dt2_cov_prep {
-    dt2_tensor_opts o;          /* the options it was prepared for */
-    int nseg[2];                /* [0] edge, [1] face segments */
-    dt2_prep_seg *seg[2];
-    int ngrown, nill;           /* as dt2_tensor_new counts them */
-};
 
 /* The functionals of one patch: w per entry (1 edge, 3 face), in the patch's edge order. */
 typedef struct {
@@ -33,20 +17,6 @@ typedef struct {
     int idx[DT2_PATCH_MAXE];
     double g[2][3 * DT2_PATCH_MAXE];
 } dt2_prep_patch;
-
-void dt2_cov_prep_free(dt2_cov_prep **pp)
-{
-    int k, s;
-    if (!pp || !*pp) return;
-    for (k = 0; k < 2; k++) {
-        for (s = 0; (*pp)->seg[k] && s < (*pp)->nseg[k]; s++) {
-            dt2_prep_seg *g = (*pp)->seg[k] + s;
-            free(g->off); free(g->idx); free(g->g[0]); free(g->g[1]);
-        }
-        free((*pp)->seg[k]);
-    }
-    free(*pp); *pp = NULL;
-}
 
 /* d += the transpose of r -> k0 t[2c] + k1 t[2c+1], t the normal-jump profile of the residual r
  * on local edge c of patch face kF (the map of tensor.c's dt2_tensor_profiles). */
