@@ -56,9 +56,13 @@ static int l2_sums(const dt2_mesh *m, int nsol, const double *const *wh, const d
         if (!(nn > 0.0)) return DT2_ERROR(DT2_ERR_MESH, "face %d is degenerate", f);
         for (int i = 0; i < 3; i++) n[i] /= nn;
         S->area[r] += area;
+        double WX[3 * DT2H_TRI_POINTS], WV[NSOL_MAX][3 * DT2H_TRI_POINTS];   /* the Whitney fields at the points */
+        dt2_whitney_eval_pts(m, we, f, DT2H_TRI_POINTS, b, WX);
+        for (int k = 0; k < nsol; k++) dt2_whitney_eval_pts(m, wh[k], f, DT2H_TRI_POINTS, b, WV[k]);
         for (int q = 0; q < DT2H_TRI_POINTS; q++) {
             const double *bq = b + 3 * q;
-            double p[3], ex[3], wx[3];
+            double p[3], ex[3];
+            const double *wx = WX + 3 * q;
             for (int i = 0; i < 3; i++) p[i] = bq[0] * x0[i] + bq[1] * x1[i] + bq[2] * x2[i];
             if (sphere) {
                 double rr = sqrt(dot3(p, p));
@@ -73,13 +77,12 @@ static int l2_sums(const dt2_mesh *m, int nsol, const double *const *wh, const d
             if (!isfinite(e2))
                 return DT2_ERROR(DT2_ERR_NUMERIC, "the exact omega is not finite at (%.6g, %.6g, %.6g) in face %d",
                                   p[0], p[1], p[2], f);
-            dt2_whitney_eval(m, we, f, bq, wx);
             S->l2d[r] += aw * e2;
             S->td += aw * e2;
             S->md[r] += aw * dot3(wx, wx);
             for (int k = 0; k < nsol; k++) {
-                double wv[3], d2 = 0.0, m2 = 0.0;
-                dt2_whitney_eval(m, wh[k], f, bq, wv);
+                const double *wv = WV[k] + 3 * q;
+                double d2 = 0.0, m2 = 0.0;
                 for (int i = 0; i < 3; i++) {
                     d2 += (wv[i] - ex[i]) * (wv[i] - ex[i]);
                     m2 += (wv[i] - wx[i]) * (wv[i] - wx[i]);

@@ -263,6 +263,9 @@ void dt2_face_gradients(const dt2_mesh *m, int f, double g[9], double nrm[3]);
  * b (size 3) of face f, as an ambient vector out (size 3). */
 void dt2_whitney_eval(const dt2_mesh *m, const double *alpha, int f,
                       const double b[3], double out[3]);
+/* The same at npts barycentric points b (size 3*npts) of face f into out (size 3*npts), the face's
+ * gradients computed once: each point bitwise what dt2_whitney_eval gives. */
+void dt2_whitney_eval_pts(const dt2_mesh *m, const double *alpha, int f, int npts, const double *b, double *out);
 
 /* ---------------------------------------------------------------------- */
 /* 5. discrete 2-tensors (patch.c, fit.c, tensor.c, oracle.c, dirac.c)   */

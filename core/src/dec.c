@@ -159,18 +159,27 @@ void dt2_face_gradients(const dt2_mesh *m, int f, double g[9], double nrm[3])
     }
 }
 
+void dt2_whitney_eval_pts(const dt2_mesh *m, const double *alpha, int f, int npts, const double *b, double *out)
+{
+    double g[9], a[3];
+    int c, k, i;
+    if (!out || npts < 1) return;
+    for (i = 0; i < 3 * npts; i++) out[i] = 0.0;
+    if (!m || !alpha || !b || f < 0 || f >= m->nf) return;
+    dt2_face_gradients(m, f, g, NULL);            /* once for every point of the face */
+    for (c = 0; c < 3; c++) a[c] = alpha[m->fe[3 * f + c]] * m->fsgn[3 * f + c];
+    for (i = 0; i < npts; i++) {
+        const double *bi = b + 3 * i;
+        double *o = out + 3 * i;
+        for (c = 0; c < 3; c++) {                /* sum_c a_c (phi_p grad phi_q - phi_q grad phi_p) */
+            int p = (c + 1) % 3, q = (c + 2) % 3;
+            for (k = 0; k < 3; k++) o[k] += a[c] * (bi[p] * g[3 * q + k] - bi[q] * g[3 * p + k]);
+        }
+    }
+}
+
 void dt2_whitney_eval(const dt2_mesh *m, const double *alpha, int f,
                       const double b[3], double out[3])
 {
-    double g[9];
-    int c, k;
-    if (!out) return;
-    out[0] = out[1] = out[2] = 0.0;
-    if (!m || !alpha || !b || f < 0 || f >= m->nf) return;
-    dt2_face_gradients(m, f, g, NULL);
-    for (c = 0; c < 3; c++) {                    /* sum_c a_c (phi_p grad phi_q - phi_q grad phi_p) */
-        int p = (c + 1) % 3, q = (c + 2) % 3;
-        double a = alpha[m->fe[3 * f + c]] * m->fsgn[3 * f + c];
-        for (k = 0; k < 3; k++) out[k] += a * (b[p] * g[3 * q + k] - b[q] * g[3 * p + k]);
-    }
+    dt2_whitney_eval_pts(m, alpha, f, 1, b, out);
 }

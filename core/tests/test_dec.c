@@ -308,6 +308,38 @@ static void test_whitney(void **state)
 
 /* Scaling positions by s: d0, d1 fixed; star0 ~ s^2; H, M, L ~ s^0;
  * gradients and Whitney fields ~ 1/s. */
+/* dt2_whitney_eval_pts (the face's gradients once) gives every point bitwise what dt2_whitney_eval
+ * gives, on a curved mesh with a random 1-form; invalid faces and npts < 1 leave zeros / nothing. */
+static void test_whitney_pts(void **state)
+{
+    dt2_mesh *m = tu_mesh_paraboloid(6, 0.2, 1, 0.5, 9);
+    tu_rng r;
+    double *a, b[3 * 7], out[3 * 7], one[3];
+    int f, i;
+    (void)state;
+    tu_rng_seed(&r, 5);
+    a = tu_rng_vector(&r, m->ne);
+    for (i = 0; i < 7; i++) {
+        double x = tu_rng_uniform(&r), y = tu_rng_uniform(&r) * (1.0 - x);
+        b[3 * i] = x; b[3 * i + 1] = y; b[3 * i + 2] = 1.0 - x - y;
+    }
+    for (f = 0; f < m->nf; f++) {
+        dt2_whitney_eval_pts(m, a, f, 7, b, out);
+        for (i = 0; i < 7; i++) {
+            dt2_whitney_eval(m, a, f, b + 3 * i, one);
+            assert_memory_equal(one, out + 3 * i, sizeof one);
+        }
+    }
+    out[0] = 1.0;
+    dt2_whitney_eval_pts(m, a, m->nf, 1, b, out);
+    assert_true(out[0] == 0.0 && out[1] == 0.0 && out[2] == 0.0);
+    out[0] = 1.0;
+    dt2_whitney_eval_pts(m, a, 0, 0, b, out);
+    assert_true(out[0] == 1.0);
+    free(a);
+    dt2_mesh_free(&m);
+}
+
 static void test_scaling(void **state)
 {
     static const double S[2] = {1e-6, 1e6};
@@ -361,6 +393,7 @@ int main(void)
         cmocka_unit_test(test_mass1_spd_solve),
         cmocka_unit_test(test_whitney),
         cmocka_unit_test(test_scaling),
+        cmocka_unit_test(test_whitney_pts),
     };
     return cmocka_run_group_tests_name("dec", tests, setup, teardown);
 }
