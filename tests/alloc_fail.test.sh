@@ -1,5 +1,5 @@
 #!/bin/sh
-# alloc_fail.test.sh: mesh build, covariant operator (+ Lie bracket), heat setup (+ one
+# alloc_fail.test.sh: mesh build, covariant operator (+ Lie bracket), prepared operator, heat setup (+ one
 # distance; alone and sharing factors between objects) with the n-th allocation failing, for
 # every n up to their allocation count (the library's own and CHOLMOD's): each returns
 # DT2_ERR_NOMEM (or succeeds when the failure is harmless, e.g. a shrinking realloc), under

@@ -1,6 +1,6 @@
 /* alloc_fail.c: allocation-failure test in the style of CSparse's Tcov.  malloc, calloc and
  * realloc of the library are wrapped (-Wl,--wrap=...; calls inside CHOLMOD/LAPACK are not):
- * each scenario (mesh build, covariant operator, heat setup) is run once counting its
+ * each scenario (mesh build, covariant operator, prepared operator, heat setup) is run once counting its
  * allocations N, then N more times with the n-th allocation failing, n = 1..N.  Every failed
  * run must return DT2_ERR_NOMEM (a NULL result where the API returns pointers), leave no
  * output behind, and leak nothing (LeakSanitizer after every run); built with ASan + UBSan.
@@ -76,6 +76,28 @@ static int sc_cov(void)
     if (st >= 0) st = dt2_tensor_new(M, b, &mean, &Tb);
     if (st >= 0) st = dt2_lie_bracket(c, Ta, Tb, w);
     dt2_tensor_free(&Ta); dt2_tensor_free(&Tb);
+    dt2_cov_free(&c);
+    free(a); free(b); free(w);
+    return st < 0 ? st : 0;
+}
+
+/* The prepared operator: prepare, both variants applied, prepared again (the old one freed). */
+static int sc_prepared(void)
+{
+    dt2_cov *c = NULL;
+    double *a = __real_malloc(sizeof(double) * M->ne), *b = __real_malloc(sizeof(double) * M->ne);
+    double *w = __real_malloc(sizeof(double) * M->ne);
+    int e, st;
+    for (e = 0; e < M->ne; e++) { a[e] = sin(1.0 + e); b[e] = cos(2.0 * e); }
+    st = dt2_cov_new(M, &c);
+    if (st >= 0) st = dt2_cov_prepare(c, NULL);
+    if (st >= 0 && !dt2_cov_prepared_opts(c)) { fprintf(stderr, "cov_prepare succeeded without options\n"); st = 99; }
+    if (st >= 0) st = dt2_cov_apply_prepared(c, a, DT2_VARIANT_FULL, b, w);
+    if (st >= 0) st = dt2_cov_apply_prepared(c, b, DT2_VARIANT_MEAN, a, w);
+    if (st >= 0) {
+        st = dt2_cov_prepare(c, NULL);
+        if (st < 0 && dt2_cov_prepared_opts(c)) { fprintf(stderr, "failed cov_prepare left a prepared operator\n"); st = 99; }
+    }
     dt2_cov_free(&c);
     free(a); free(b); free(w);
     return st < 0 ? st : 0;
@@ -158,6 +180,7 @@ int main(void)
     M = m;
     bad |= run("mesh build", sc_mesh);
     bad |= run("covariant operator", sc_cov);
+    bad |= run("prepared operator", sc_prepared);
     bad |= run("heat setup", sc_heat);
     bad |= run("heat setup, shared factors", sc_heat_from);
     dt2_mesh_free(&m);
