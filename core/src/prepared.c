@@ -10,7 +10,6 @@
 #include "fit.h"
 #include "cov.h"
 
-
 /* The functionals of one patch: w per entry (1 edge, 3 face), in the patch's edge order. */
 typedef struct {
     int n, grown, ill;
@@ -36,8 +35,8 @@ static void dt2_prep_profile_adj(const dt2_mesh *m, const dt2_patch *p, int kF, 
     }
 }
 
-/* d += the Dirac part of the entry (d, dd) of face kF's block (covariant.c / pairing.c), as a
- * functional of the patch residual: sum_c 1/2 int t_c (W_d . n)(W_dd . n). */
+/* d += the Dirac part of the entry (d0, d1) of face kF's block (covariant.c / pairing.c), as a
+ * functional of the patch residual: sum_c 1/2 int t_c (W_d0 . n)(W_d1 . n). */
 static void dt2_prep_dirac_adj(const dt2_mesh *m, const dt2_patch *p, int kF, int d0, int d1, double *d)
 {
     int F = p->f[kF], c;
