@@ -61,6 +61,15 @@ ex=$(sed -n 's/.*relative error \([^ ]*\)$/\1/p' "$T/out")
 hx=$("$BUILD/bin/harness" run --case cases/disk-pink.ini --mesh "$T/disk.off" --variant full | cut -f9)
 awk -v a="$ex" -v b="$hx" 'BEGIN { exit !(a > 0 && b > 0 && (a - b) / b < 1e-6 && (b - a) / b < 1e-6) }' ||
     fail "example error '$ex' differs from the harness's err_mass '$hx'"
+# examples/many_forms.c: the prepared operator through the installed library agrees with the
+# per-1-form path
+# shellcheck disable=SC2086
+gcc -std=c11 -Wall -Wextra -Werror examples/many_forms.c $CFL $LIBS -lm -o "$T/many" 2> "$T/cc.log" ||
+    { cat "$T/cc.log"; fail "examples/many_forms.c does not build with pkg-config --cflags --libs dt2"; }
+LD_LIBRARY_PATH=$L "$T/many" "$T/disk.off" 4 > "$T/many.out" || fail "examples/many_forms failed"
+sed -n 's/.*4 1-forms: .* max relative difference \([^ ]*\)$/\1/p' "$T/many.out" | awk '{ n++; d = $1 } END { exit !(n == 1 && d + 0 < 1e-10) }' ||
+    fail "many_forms: prepared and direct omegas differ ($(cat "$T/many.out"))"
+LD_LIBRARY_PATH=$L "$T/many" "$T/disk.off" 0 > /dev/null 2>&1; [ $? -eq 2 ] || fail "many_forms K = 0 should be a usage error"
 # bad input: one line, exit 1
 LD_LIBRARY_PATH=$L "$T/cov" "$T/missing.off" > /dev/null 2> "$T/err"; rc=$?
 [ "$rc" -eq 1 ] && [ "$(wc -l < "$T/err")" -eq 1 ] && grep -q missing.off "$T/err" ||
