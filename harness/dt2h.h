@@ -150,7 +150,8 @@ typedef struct {
 /* dt2h_field_fn for a case's field (ctx is a dt2h_field_ctx). */
 void dt2h_field_ambient(const double x[3], double v[3], void *ctx);
 /* Several ambient fields at one point: v[j] (size 3) for j < n of the callback's context. */
-#define DT2H_MAX_FIELDS 3
+#define DT2H_MAX_FIELDS 24   /* 3 fields of up to DT2H_MAX_CASES_PASS cases */
+#define DT2H_MAX_CASES_PASS 8
 typedef void (*dt2h_fields_fn)(const double x[3], double v[][3], void *ctx);
 typedef struct {
     const dt2h_case *c; /* case */
@@ -160,6 +161,13 @@ typedef struct {
 /* dt2h_fields_fn for n fields of a case (ctx is a dt2h_fields_ctx): v[j] bitwise that of
  * dt2h_field_ambient for which[j], the coordinates and the frame computed once. */
 void dt2h_fields_ambient(const double x[3], double v[][3], void *ctx);
+/* The same for several cases of one frame: alpha, beta, omega of case k into v[3k..3k+2], each
+ * bitwise dt2h_fields_ambient's, the coordinates and the frame computed once for all. */
+typedef struct {
+    const dt2h_case *const *c; /* cases, all of c[0]'s frame */
+    int nc;                    /* at most DT2H_MAX_CASES_PASS */
+} dt2h_cases_ctx;
+void dt2h_cases_fields_ambient(const double x[3], double v[][3], void *ctx);
 /* The exact tensor G of alpha at ambient x (dt2_oracle callback; ctx is the
  * dt2h_case).  Sphere: G = sum_b (nabla_{e_b} alpha) outer e_b at x/|x|; polar
  * angles closer than DT2H_POLE_EPS to a pole are clamped to it. */
@@ -186,6 +194,11 @@ int dt2h_edge_integrals_n(const dt2_mesh *m, int sphere, int n, dt2h_fields_fn f
  * one pass (dt2h_fields_ambient); on failure the fields are redone one by one so that the
  * error is the one of the first failing field, whose index goes to *failed (else -1). */
 int dt2h_case_forms(const dt2_mesh *m, const dt2h_case *c, double *const out[3], int *failed);
+/* The forms of nc <= DT2H_MAX_CASES_PASS cases of one frame in one pass over the edges (the
+ * quadrature points, coordinates and frame once for all): out[3k + j] (size ne each) bitwise
+ * dt2h_case_forms of case k.  On failure (a field not finite) the caller redoes the cases one by
+ * one with dt2h_case_forms, whose error names the case's field. */
+int dt2h_cases_forms(const dt2_mesh *m, const dt2h_case *const *c, int nc, double *const *out);
 /* Gauss-Legendre nodes and weights on [0,1], n = DT2H_GL_POINTS. */
 void dt2h_gauss_legendre01(double t[DT2H_GL_POINTS], double w[DT2H_GL_POINTS]);
 
@@ -255,6 +268,8 @@ typedef struct {
     int growth;          /* boundary patch growth rule, DT2_GROW_* (default DT2_GROW_RINGS) */
     int prepared;        /* 1 (default): full/mean operators from dt2_cov_prepare, once per mesh and
                             shared by its cases; 0: dt2_tensor_new + dt2_cov_operator per case */
+    const double *const *forms;  /* NULL, or this case's alpha, beta, exact omega edge integrals
+                                    (3 arrays of ne, e.g. from dt2h_cases_forms) */
 } dt2h_opts;
 void dt2h_opts_default(dt2h_opts *o);
 /* in[f] (size nf) = 1 for the faces of the "in" region at distance r (layer or cap, >= 0);

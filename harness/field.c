@@ -178,6 +178,22 @@ void dt2h_fields_ambient(const double x[3], double v[][3], void *ctx)
     }
 }
 
+void dt2h_cases_fields_ambient(const double x[3], double v[][3], void *ctx)
+{
+    static const int all[3] = {DT2H_ALPHA, DT2H_BETA, DT2H_OMEGA};
+    const dt2h_cases_ctx *F = ctx;
+    double q[2], c2[2], e0[3], e1[3];
+    dt2h_coords(F->c[0]->frame, x, q);
+    dt2h_frame_vectors(F->c[0]->frame, q, e0, e1);
+    for (int k = 0; k < F->nc; k++) {
+        point_memo M = {F->c[k], q, 0, {0}};
+        for (int j = 0; j < 3; j++) {
+            eval_m(&M, all[j], c2);
+            for (int i = 0; i < 3; i++) v[3 * k + j][i] = c2[0] * e0[i] + c2[1] * e1[i];
+        }
+    }
+}
+
 void dt2h_oracle_grad(const double x[3], double G[9], void *ctx)
 {
     const dt2h_case *c = ctx;

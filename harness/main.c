@@ -260,6 +260,42 @@ static dt2_mesh *load_mesh(const char *meshp, double *t_load)
 /* Every case on one mesh, M^Id factorized once for all of them: the rows of
  * the cases that ran, in case order; a failed case is one line on stderr and
  * exit status 1, the others still run. */
+/* The edge integrals of the cases that fit mesh m, computed DT2H_MAX_CASES_PASS cases per pass
+ * over the edges (dt2h_cases_forms: quadrature points, coordinates and frame once for all):
+ * returned as 3 ne doubles per case, slot[k] >= 0 the place of case k in it (-1: the run computes
+ * them itself, as for a single case or a pass that failed -- then with its own error message).
+ * The numbers are bitwise those of the per-case computation. */
+static double *shared_forms(const dt2_mesh *m, dt2h_case *const *c, int ncase, const char *meshp, int *slot)
+{
+    const dt2h_case *bc[DT2H_MAX_CASES_PASS];
+    double *F, *out[3 * DT2H_MAX_CASES_PASS];
+    int n = 0, nb = 0, kb[DT2H_MAX_CASES_PASS];
+    size_t ne = (size_t)m->ne;
+    for (int k = 0; k < ncase; k++) {
+        slot[k] = -1;
+        if (c[k] && dt2h_mesh_check(c[k], m, meshp) == DT2_OK) slot[k] = n++;
+    }
+    dt2_error_clear();                    /* a misfit case reports itself in its run */
+    if (n < 2 || !(F = malloc(3 * (size_t)n * ne * sizeof(double)))) {
+        for (int k = 0; k < ncase; k++) slot[k] = -1;
+        return NULL;
+    }
+    for (int k = 0; k <= ncase; k++) {    /* batches of cases in order; k == ncase flushes */
+        if (k < ncase && slot[k] >= 0) {
+            for (int j = 0; j < 3; j++) out[3 * nb + j] = F + (3 * (size_t)slot[k] + j) * ne;
+            bc[nb] = c[k]; kb[nb++] = k;
+        }
+        if (nb > 0 && (nb == DT2H_MAX_CASES_PASS || k == ncase)) {
+            if (dt2h_cases_forms(m, bc, nb, out) != DT2_OK) {
+                dt2_error_clear();
+                for (int b = 0; b < nb; b++) slot[kb[b]] = -1;
+            }
+            nb = 0;
+        }
+    }
+    return F;
+}
+
 static int cmd_run(int argc, char **argv)
 {
     run_args A = {0};
@@ -268,8 +304,8 @@ static int cmd_run(int argc, char **argv)
     dt2h_row *rows = calloc((size_t)(A.ncase > 0 ? A.ncase : 1) * 3, sizeof *rows);
     dt2_mesh *m = NULL;
     dt2_cov *cov = NULL;
-    int nrows = 0, nok = 0, nload = 0, nfactor = 0;
-    double t_load = 0.0;
+    int nrows = 0, nok = 0, nload = 0, nfactor = 0, *slot = NULL;
+    double t_load = 0.0, *forms = NULL;   /* the cases' edge integrals, shared_forms */
     if (rc == 0 && (!c || !rows)) rc = 1, fputs("harness: out of memory\n", stderr);
     if (rc != 0) goto done;
     for (int k = 0; k < A.ncase; k++) {   /* a bad case: one line, the others still run */
@@ -286,10 +322,18 @@ static int cmd_run(int argc, char **argv)
         rc = 1;
         dt2_mesh_free(&m);
     }
-    for (int k = 0; m && k < A.ncase; k++) {
+    if (m && !(slot = malloc((size_t)A.ncase * sizeof *slot))) rc = 1, fputs("harness: out of memory\n", stderr);
+    if (m && slot) forms = shared_forms(m, c, A.ncase, A.meshp, slot);
+    for (int k = 0; m && slot && k < A.ncase; k++) {
         int n = 0, built = cov == NULL;
+        dt2h_opts ok = A.opts;
+        const double *fk[3];
         if (!c[k]) continue;
-        if (dt2h_run_cov_opts(c[k], m, &cov, A.meshp, A.family, A.level, t_load, A.mask, &A.opts,
+        if (slot[k] >= 0) {
+            for (int j = 0; j < 3; j++) fk[j] = forms + (3 * (size_t)slot[k] + j) * (size_t)m->ne;
+            ok.forms = fk;
+        }
+        if (dt2h_run_cov_opts(c[k], m, &cov, A.meshp, A.family, A.level, t_load, A.mask, &ok,
                               rows + nrows, &n) != DT2_OK)
             rc = 1, dt2_error_print(stderr, "harness");
         else if (A.vtk && dt2h_write_vtk(c[k], m, A.meshp, A.mask, A.vtk) != DT2_OK)
@@ -308,6 +352,8 @@ static int cmd_run(int argc, char **argv)
 done:
     dt2_cov_free(&cov);
     dt2_mesh_free(&m);
+    free(forms);
+    free(slot);
     for (int k = 0; c && k < A.ncase; k++) dt2h_case_free(&c[k]);
     for (int k = 0; k < A.nown; k++) free(A.owned[k]);
     free(c);

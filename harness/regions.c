@@ -10,6 +10,7 @@ void dt2h_opts_default(dt2h_opts *o)
     o->cap = DT2H_POLE_CAP;
     o->growth = DT2_GROW_RINGS;
     o->prepared = 1;
+    o->forms = NULL;
 }
 
 /* Squared distance from p (2-D) to the segment a-b. */

@@ -110,7 +110,9 @@ int dt2h_run_cov_opts(const dt2h_case *c, const dt2_mesh *m, dt2_cov **covp, con
     double *const dst[3] = {alpha, beta, we};
     static const char *const what[3] = {"alpha", "beta", "omega"};
     int failed = -1;
-    if (status == DT2_OK && (status = dt2h_case_forms(m, c, dst, &failed)) != DT2_OK)
+    if (status == DT2_OK && o->forms)   /* computed with the other cases of the mesh */
+        for (int k = 0; k < 3; k++) memcpy(dst[k], o->forms[k], (size_t)m->ne * sizeof(double));
+    else if (status == DT2_OK && (status = dt2h_case_forms(m, c, dst, &failed)) != DT2_OK)
         fail(status, failed >= 0 ? what[failed] : "", c, mesh_path, NULL);
     if (status == DT2_OK && (status = dt2h_exact_noise_check(m, c, we)) != DT2_OK)
         fail(status, "", c, mesh_path, NULL);

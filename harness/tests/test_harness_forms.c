@@ -235,6 +235,47 @@ static void test_case_forms_bitwise(void **state)
     dt2_mesh_free(&mp);
 }
 
+/* The cases of one frame in one pass (dt2h_cases_forms) give each case's dt2h_case_forms doubles;
+ * cases of two frames and too many cases are refused. */
+static void test_cases_forms_bitwise(void **state)
+{
+    (void)state;
+    static const char *const sph[] = {"cases/sphere-blue.ini", "cases/sphere-pink.ini", "cases/sphere-yellow.ini",
+                                      "cases/fig2-sphere.ini"};
+    static const char *const pla[] = {"cases/disk-blue.ini", "cases/disk-green.ini", "cases/disk-pink.ini",
+                                      "cases/disk-yellow.ini", "cases/concave-blue.ini", "cases/fig1-pink.ini"};
+    dt2_mesh *ms = tu_mesh_icosphere(2, 0.0, 1), *mp = NULL;
+    assert_int_equal(dt2_mesh_read("harness/tests/data/disk_h0.3.off", &mp), DT2_OK);
+    for (int g = 0; g < 2; g++) {
+        const char *const *names = g ? pla : sph;
+        int nc = g ? 6 : 4, failed;
+        dt2_mesh *m = g ? mp : ms;
+        size_t ne = (size_t)m->ne;
+        const dt2h_case *cc[6];
+        double *all = malloc(sizeof(double) * 3 * (size_t)nc * ne), *one = malloc(sizeof(double) * 3 * ne);
+        double *out[18], *const o1[3] = {one, one + ne, one + 2 * ne};
+        for (int k = 0; k < nc; k++) cc[k] = test_case_load(names[k]);
+        for (int j = 0; j < 3 * nc; j++) out[j] = all + (size_t)j * ne;
+        assert_int_equal(dt2h_cases_forms(m, cc, nc, out), DT2_OK);
+        for (int k = 0; k < nc; k++) {
+            assert_int_equal(dt2h_case_forms(m, cc[k], o1, &failed), DT2_OK);
+            assert_memory_equal(one, all + 3 * (size_t)k * ne, sizeof(double) * 3 * ne);
+        }
+        if (g) {
+            const dt2h_case *mix[2] = {cc[0], test_case_load(sph[0])};
+            assert_int_equal(dt2h_cases_forms(m, mix, 2, out), DT2_ERR_ARG);
+            dt2_error_clear();
+            dt2h_case_free((dt2h_case **)&mix[1]);
+        }
+        assert_int_equal(dt2h_cases_forms(m, cc, DT2H_MAX_CASES_PASS + 1, out), DT2_ERR_ARG);
+        dt2_error_clear();
+        for (int k = 0; k < nc; k++) dt2h_case_free((dt2h_case **)&cc[k]);
+        free(all); free(one);
+    }
+    dt2_mesh_free(&ms);
+    dt2_mesh_free(&mp);
+}
+
 /* A failing field: the error of the field-by-field passes (the first failing field, then its
  * first failing edge), not that of the first edge where any field fails. */
 static void test_case_forms_failure(void **state)
@@ -476,6 +517,7 @@ int main(void)
         cmocka_unit_test(test_nonfinite_refused),
         cmocka_unit_test(test_case_forms_bitwise),
         cmocka_unit_test(test_case_forms_failure),
+        cmocka_unit_test(test_cases_forms_bitwise),
         cmocka_unit_test(test_metrics_exact),
         cmocka_unit_test(test_metrics_perturbed),
         cmocka_unit_test(test_rows),
