@@ -153,16 +153,8 @@ void dt2h_field_ambient(const double x[3], double v[3], void *ctx);
 #define DT2H_MAX_FIELDS 24   /* 3 fields of up to DT2H_MAX_CASES_PASS cases */
 #define DT2H_MAX_CASES_PASS 8
 typedef void (*dt2h_fields_fn)(const double x[3], double v[][3], void *ctx);
-typedef struct {
-    const dt2h_case *c; /* case */
-    int n;              /* fields, at most DT2H_MAX_FIELDS */
-    const int *which;   /* DT2H_ALPHA, DT2H_BETA or DT2H_OMEGA each */
-} dt2h_fields_ctx;
-/* dt2h_fields_fn for n fields of a case (ctx is a dt2h_fields_ctx): v[j] bitwise that of
- * dt2h_field_ambient for which[j], the coordinates and the frame computed once. */
-void dt2h_fields_ambient(const double x[3], double v[][3], void *ctx);
-/* The same for several cases of one frame: alpha, beta, omega of case k into v[3k..3k+2], each
- * bitwise dt2h_fields_ambient's, the coordinates and the frame computed once for all. */
+/* dt2h_fields_fn for the cases of one frame: alpha, beta, omega of case k into v[3k..3k+2], each
+ * bitwise dt2h_field_ambient's, the coordinates and the frame computed once for all. */
 typedef struct {
     const dt2h_case *const *c; /* cases, all of c[0]'s frame */
     int nc;                    /* at most DT2H_MAX_CASES_PASS */
@@ -191,7 +183,7 @@ int dt2h_edge_integrals(const dt2_mesh *m, int sphere, dt2h_field_fn f, void *ct
 int dt2h_edge_integrals_n(const dt2_mesh *m, int sphere, int n, dt2h_fields_fn f, void *ctx,
                           double *const *out);
 /* alpha, beta and the exact omega of case c along every edge into out[DT2H_ALPHA..OMEGA], in
- * one pass (dt2h_fields_ambient); on failure the fields are redone one by one so that the
+ * one pass (dt2h_cases_forms of the one case); on failure the fields are redone one by one so that the
  * error is the one of the first failing field, whose index goes to *failed (else -1). */
 int dt2h_case_forms(const dt2_mesh *m, const dt2h_case *c, double *const out[3], int *failed);
 /* The forms of nc <= DT2H_MAX_CASES_PASS cases of one frame in one pass over the edges (the

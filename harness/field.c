@@ -165,19 +165,6 @@ void dt2h_field_ambient(const double x[3], double v[3], void *ctx)
     for (int i = 0; i < 3; i++) v[i] = c2[0] * e0[i] + c2[1] * e1[i];
 }
 
-void dt2h_fields_ambient(const double x[3], double v[][3], void *ctx)
-{
-    const dt2h_fields_ctx *F = ctx;
-    double q[2], c2[2], e0[3], e1[3];
-    dt2h_coords(F->c->frame, x, q);
-    dt2h_frame_vectors(F->c->frame, q, e0, e1);
-    point_memo M = {F->c, q, 0, {0}};
-    for (int j = 0; j < F->n; j++) {
-        eval_m(&M, F->which[j], c2);
-        for (int i = 0; i < 3; i++) v[j][i] = c2[0] * e0[i] + c2[1] * e1[i];
-    }
-}
-
 void dt2h_cases_fields_ambient(const double x[3], double v[][3], void *ctx)
 {
     static const int all[3] = {DT2H_ALPHA, DT2H_BETA, DT2H_OMEGA};

@@ -94,13 +94,11 @@ int dt2h_edge_integrals_n(const dt2_mesh *m, int sphere, int n, dt2h_fields_fn f
 
 int dt2h_case_forms(const dt2_mesh *m, const dt2h_case *c, double *const out[3], int *failed)
 {
-    static const int all[3] = {DT2H_ALPHA, DT2H_BETA, DT2H_OMEGA};
     int sphere, status;
     *failed = -1;
     if (!m || !c || !out) return DT2_ERROR(DT2_ERR_ARG, "dt2h_case_forms: NULL argument");
     sphere = c->frame == DT2H_SPHERICAL;
-    dt2h_fields_ctx F = {c, 3, all};
-    if (dt2h_edge_integrals_n(m, sphere, 3, dt2h_fields_ambient, &F, out) == DT2_OK) return DT2_OK;
+    if (dt2h_cases_forms(m, &c, 1, out) == DT2_OK) return DT2_OK;
     /* the one-pass error may name another field or edge than the field-by-field passes */
     dt2_error_clear();
     for (int k = 0; k < 3; k++) {

@@ -299,9 +299,8 @@ static void test_case_forms_failure(void **state)
         snprintf(ref, sizeof ref, "%s", dt2_last_error());
         dt2_error_clear();
         if (i == 0) { /* the one pass alone stops at another edge: the case the redo is for */
-            static const int all[3] = {DT2H_ALPHA, DT2H_BETA, DT2H_OMEGA};
-            dt2h_fields_ctx F3 = {c, 3, all};
-            assert_true(dt2h_edge_integrals_n(m, 0, 3, dt2h_fields_ambient, &F3, out) < 0);
+            const dt2h_case *one[1] = {c};
+            assert_true(dt2h_cases_forms(m, one, 1, out) < 0);
             assert_true(strcmp(dt2_last_error(), ref) != 0);
             dt2_error_clear();
         }
