@@ -118,7 +118,7 @@ static int dt2_fit_patch_qr(const dt2_patch *p, const double *alpha, const dt2_t
                             dt2_fit *fit, double *resid, dt2_fit_qr *qr)
 {
     dt2_fit_qr local;
-    double A0[6 * DT2_PATCH_MAXE], *A, b[DT2_PATCH_MAXE + 6], w[6] = {0};
+    double *A0, *A, b[DT2_PATCH_MAXE + 6], w[6] = {0};
     double h2;
     int n, k, j, status = DT2_OK, drv = o ? o->driver : DT2_FIT_HOUSEHOLDER;
     if (!p || !fit || (!alpha && resid) || p->ne < 1 || p->ne > DT2_PATCH_MAXE || !(p->h > 0))
@@ -128,7 +128,7 @@ static int dt2_fit_patch_qr(const dt2_patch *p, const double *alpha, const dt2_t
     if (!qr) qr = &local;
     n = qr->n = p->ne;
     qr->ok = 0;
-    A = qr->A;
+    A = qr->A; A0 = qr->A0;
     dt2_fit_design(p, A0);
     memcpy(A, A0, sizeof(double) * 6 * (size_t)n);
     for (k = 0; k < n; k++) b[k] = alpha ? alpha[p->e[k]] : 0.0;

@@ -8,6 +8,7 @@
 typedef struct {
     int n;                         /* rows = the patch's edges */
     int ok;                        /* 1: the fit used this QR (Householder, R nonsingular) */
+    double A0[6 * DT2_PATCH_MAXE]; /* the design (dt2_fit_design), kept for the residual */
     double A[6 * DT2_PATCH_MAXE];  /* R on and above the diagonal, reflector j below it: v_j = (1, A[j+1.., j]) */
     double tau[6];                 /* reflector weights; 0 where column j was already reduced */
 } dt2_fit_qr;
@@ -19,8 +20,8 @@ void dt2_fit_design(const dt2_patch *p, double *A);
 void dt2_fit_qr_solve(const dt2_fit_qr *q, double *b, double w[6]);
 /* g (size n) = Q [R^-T y; 0]: the functional b -> y . w(b) of the least-squares solution. */
 void dt2_fit_qr_adjoint(const dt2_fit_qr *q, const double y[6], double *g);
-/* The fit rule of dt2_fit_edge (is_face 0) / dt2_fit_face (1), with the QR of the patch used in
- * *qr (qr->ok 0 when that fit did not go through the Householder QR).  alpha NULL (resid NULL):
+/* The fit rule of dt2_fit_edge (is_face 0) / dt2_fit_face (1), with the design and the QR of the
+ * patch used in *qr (qr->ok 0 when that fit did not go through the Householder QR).  alpha NULL (resid NULL):
  * the patch choice only, which depends on the mesh alone (fit->v is then 0). */
 int dt2_fit_rule_qr(const dt2_mesh *m, int id, int is_face, const double *alpha, const dt2_tensor_opts *o,
                     dt2_patch *p, dt2_fit *fit, double *resid, dt2_fit_qr *qr);

@@ -50,9 +50,9 @@ static void dt2_prep_dirac_adj(const dt2_mesh *m, const dt2_patch *p, int kF, in
 }
 
 /* Mean and full functionals of the entry x = y . w + d . r (w the fit's solution in the scaled
- * frame, r = b - A0 w its residual): mean y . w; full d . b + (y - A0^t d) . w.  Without a QR
+ * frame, r = b - A0 w its residual, A0 = qr->A0): mean y . w; full d . b + (y - A0^t d) . w.  Without a QR
  * (other drivers, rank-deficient patches) the fit's response to each unit vector is used. */
-static void dt2_prep_entry(const dt2_patch *p, const dt2_fit_qr *qr, const double *A0, const double y[6],
+static void dt2_prep_entry(const dt2_patch *p, const dt2_fit_qr *qr, const double y[6],
                            const double *d, const double *U, const double *Ur, double *gm, double *gf, int w)
 {
     int n = p->ne, k, j;
@@ -62,7 +62,7 @@ static void dt2_prep_entry(const dt2_patch *p, const dt2_fit_qr *qr, const doubl
         for (k = 0; k < n; k++) gm[w * k] = g[k];
         for (j = 0; j < 6; j++) {
             double t = y[j];
-            for (k = 0; k < n; k++) t -= A0[k + (size_t)j * n] * d[k];
+            for (k = 0; k < n; k++) t -= qr->A0[k + (size_t)j * n] * d[k];
             z[j] = t;
         }
         dt2_fit_qr_adjoint(qr, z, g);
@@ -104,7 +104,7 @@ static int dt2_prep_one(const dt2_mesh *m, int id, int is_face, const dt2_tensor
     static _Thread_local dt2_patch p;
     static _Thread_local dt2_fit_qr qr;
     static _Thread_local double U[6 * DT2_PATCH_MAXE], Ur[DT2_PATCH_MAXE * DT2_PATCH_MAXE];
-    double A0[6 * DT2_PATCH_MAXE], d[DT2_PATCH_MAXE], y[6] = {0}, h2;
+    double d[DT2_PATCH_MAXE], y[6] = {0}, h2;
     dt2_fit fit;
     int st = dt2_fit_rule_qr(m, id, is_face, NULL, o, &p, &fit, NULL, &qr), n, k, s;
     if (st < 0) return st;
@@ -112,7 +112,6 @@ static int dt2_prep_one(const dt2_mesh *m, int id, int is_face, const dt2_tensor
     out->grown = fit.grown;
     out->ill = st > 0;
     memcpy(out->idx, p.e, (size_t)n * sizeof(int));
-    dt2_fit_design(&p, A0);
     if (!qr.ok && (s = dt2_prep_unit(&p, o, U, Ur)) < 0) return s;
     h2 = p.h * p.h;
     if (!is_face) {
@@ -126,7 +125,7 @@ static int dt2_prep_one(const dt2_mesh *m, int id, int is_face, const dt2_tensor
             for (kF = 0; kF < p.nring1 && p.f[kF] != F; kF++) ;
             dt2_prep_dirac_adj(m, &p, kF, dl, dl, d);
         }
-        dt2_prep_entry(&p, &qr, A0, y, d, U, Ur, out->g[0], out->g[1], 1);
+        dt2_prep_entry(&p, &qr, y, d, U, Ur, out->g[0], out->g[1], 1);
         return st;
     }
     for (k = 0; k < 3; k++) {                      /* entry (k, k+1) of face id */
@@ -137,7 +136,7 @@ static int dt2_prep_one(const dt2_mesh *m, int id, int is_face, const dt2_tensor
         y[2] = dt2_pair_id_off(m, id, k) / h2; y[3] = mb / h2; y[4] = mc / h2;
         memset(d, 0, sizeof(double) * (size_t)n);
         dt2_prep_dirac_adj(m, &p, 0, k, k1, d);
-        dt2_prep_entry(&p, &qr, A0, y, d, U, Ur, out->g[0] + k, out->g[1] + k, 3);
+        dt2_prep_entry(&p, &qr, y, d, U, Ur, out->g[0] + k, out->g[1] + k, 3);
     }
     return st;
 }
