@@ -486,7 +486,8 @@ if [ "$FULL" = 1 ] && [ -z "${DT2_FULL_TREE:-}" ]; then
     bg env DT2_FULL_TREE=1 DT2_T_BUILD="$T_BUILD" DT2_T_START="$T_START" ./full/run_all.sh "${ARGS[@]}" --no-build --jobs "$JOBS"
     rc=$?
     if [ "$MODE" != mesh ] && [ -f results/summary.json ]; then
-        bg "$PY" scripts/report.py --results results --finest "$FINEST" --out REPORT.md --no-timings --full-report full/REPORT.md ||
+        bg "$PY" scripts/report.py --results results --finest "$FINEST" --out REPORT.md --no-timings --full-report full/REPORT.md \
+            --jobs "$JOBS" ||
             { echo "run_all.sh: scripts/report.py (top-level REPORT.md) failed" >&2; rc=1; }
     fi
     exit $rc
