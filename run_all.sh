@@ -271,11 +271,23 @@ mesh_pool() {  # levels family...: the families JOBS at a time (the generators a
     while [ "$n" -gt 0 ]; do wait -n || rc=1; n=$((n - 1)); done
     return $rc
 }
+longest_first() {  # family...: ordered by the meshing seconds of the last run, longest first
+    # (results/timings/meshes.tsv; --full's is committed, so a fresh clone has it too), families
+    # it lacks first, ties in the given order. The pool starts the long families at once instead
+    # of the table's order, which left sphere-gmsh (a third of the CPU) to run alone at the end.
+    local tm=results/timings/meshes.tsv
+    [ -r "$tm" ] || tm=/dev/null
+    printf '%s\n' "$@" | awk -F'\t' -v OFS='\t' 'FILENAME != "-" { if (FNR > 1 && $4 != "-") s[$1] += $4; next }
+        { print ($1 in s ? s[$1] : "inf"), NR, $1 }' "$tm" - |
+        sort -t "$(printf '\t')" -k1,1gr -k2,2n | cut -f3
+}
 meshes() {  # levels families
     local t0 fam todo=""
     t0=$(now)
     [ -n "$MESH_KEY_BASE" ] || MESH_KEY_BASE=$(mesh_key_base)   # once per run, before the subshells (each would hash the binaries again)
     for fam in $2; do mesh_family_fresh "$fam" "$1" || todo="$todo $fam"; done
+    # shellcheck disable=SC2086
+    [ -z "$todo" ] || todo=$(longest_first $todo)
     if [ -n "$todo" ]; then
         # shellcheck disable=SC2086
         if ! bg mesh_pool "$1" $todo; then

@@ -478,22 +478,61 @@ std::uint64_t mix64(std::uint64_t z)
 }
 double unit(std::uint64_t z) { return double(z >> 11) * (1.0 / 9007199254740992.0); }  // [0, 1)
 
+// One boundary edge's test of lattice point (x, y): toggles *in when the ray to +x crosses
+// it; true when the point is closer than dmin to it.
+bool edge_test(const Pt2 &a, const Pt2 &b, double x, double y, double dmin, bool *in)
+{
+    if ((a.y > y) != (b.y > y) && x < a.x + (y - a.y) * (b.x - a.x) / (b.y - a.y)) *in = !*in;
+    const double ex = b.x - a.x, ey = b.y - a.y, ee = ex * ex + ey * ey;
+    double t = ee > 0 ? ((x - a.x) * ex + (y - a.y) * ey) / ee : 0.0;
+    t = std::min(1.0, std::max(0.0, t));
+    return std::hypot(x - a.x - t * ex, y - a.y - t * ey) < dmin;
+}
+
+// The boundary edges by horizontal band: band k lists (in loop and edge order) the edges whose
+// y-range, widened by pad > dmin, meets [y0 + k hb, y0 + (k + 1) hb).  An edge not listed for
+// a point's band neither straddles its y nor comes within dmin of it, so testing only the
+// listed edges decides exactly what testing all of them did (a parity and an "any"), in time
+// independent of the boundary's length.
+struct EdgeBands {
+    double y0 = 0, hb = 0;
+    std::vector<std::vector<std::pair<const Pt2 *, const Pt2 *>>> band;
+    long of(double y) const { return long(std::floor((y - y0) / hb)); }
+};
+
+EdgeBands edge_bands(const Domain &d, double lo, double hi, double hb, double pad)
+{
+    EdgeBands eb;
+    eb.y0 = lo - pad;
+    eb.hb = hb;
+    const long nb = eb.of(hi + pad) + 1;
+    if (!(hb > 0) || !(nb > 0) || nb > (1L << 22)) return EdgeBands();   // no bands: test every edge
+    eb.band.resize(std::size_t(nb));
+    for (const Loop &l : d.loops)
+        for (std::size_t i = 0, n = l.pts.size(); i < n; i++) {
+            const Pt2 &a = l.pts[i], &b = l.pts[(i + 1) % n];
+            const long k0 = std::max(0L, eb.of(std::min(a.y, b.y) - pad));
+            const long k1 = std::min(nb - 1, eb.of(std::max(a.y, b.y) + pad));
+            for (long k = k0; k <= k1; k++) eb.band[std::size_t(k)].push_back({&a, &b});
+        }
+    return eb;
+}
+
 // Inside the domain (crossing number over all loops: odd = inside the outer loop and
 // outside every hole) and at distance >= dmin from every boundary edge.
-bool inside_with_margin(const Domain &d, double x, double y, double dmin)
+bool inside_with_margin(const Domain &d, const EdgeBands &eb, double x, double y, double dmin)
 {
     bool in = false;
-    for (const Loop &l : d.loops) {
-        const std::size_t n = l.pts.size();
-        for (std::size_t i = 0; i < n; i++) {
-            const Pt2 &a = l.pts[i], &b = l.pts[(i + 1) % n];
-            if ((a.y > y) != (b.y > y) && x < a.x + (y - a.y) * (b.x - a.x) / (b.y - a.y)) in = !in;
-            const double ex = b.x - a.x, ey = b.y - a.y, ee = ex * ex + ey * ey;
-            double t = ee > 0 ? ((x - a.x) * ex + (y - a.y) * ey) / ee : 0.0;
-            t = std::min(1.0, std::max(0.0, t));
-            if (std::hypot(x - a.x - t * ex, y - a.y - t * ey) < dmin) return false;
-        }
+    if (eb.band.empty()) {
+        for (const Loop &l : d.loops)
+            for (std::size_t i = 0, n = l.pts.size(); i < n; i++)
+                if (edge_test(l.pts[i], l.pts[(i + 1) % n], x, y, dmin, &in)) return false;
+        return in;
     }
+    const long k = eb.of(y);
+    if (!(k >= 0 && k < long(eb.band.size()))) return false;   // beyond every edge's band (or NaN)
+    for (const auto &e : eb.band[std::size_t(k)])
+        if (edge_test(*e.first, *e.second, x, y, dmin, &in)) return false;
     return in;
 }
 } // namespace
@@ -506,7 +545,10 @@ std::vector<Pt2> lattice_points(const Domain &d, const LatticeOptions &o)
             lo[0] = std::min(lo[0], p.x); hi[0] = std::max(hi[0], p.x);
             lo[1] = std::min(lo[1], p.y); hi[1] = std::max(hi[1], p.y);
         }
-    const double dy = o.h * std::sqrt(3.0) / 2.0;
+    const double dy = o.h * std::sqrt(3.0) / 2.0, dmin = o.margin * o.h;
+    // pad: dmin with room for the round-off of the distance (coordinates of order |lo|, |hi|)
+    const double ext = std::max(std::max(std::fabs(lo[0]), std::fabs(hi[0])), std::max(std::fabs(lo[1]), std::fabs(hi[1])));
+    const EdgeBands eb = edge_bands(d, lo[1], hi[1], o.h, 1.5 * std::fabs(dmin) + 1e-9 * (1 + ext));
     const long j0 = long(std::floor(lo[1] / dy)) - 1, j1 = long(std::ceil(hi[1] / dy)) + 1;
     const long i0 = long(std::floor(lo[0] / o.h)) - 1, i1 = long(std::ceil(hi[0] / o.h)) + 1;
     std::vector<Pt2> pts;
@@ -516,7 +558,7 @@ std::vector<Pt2> lattice_points(const Domain &d, const LatticeOptions &o)
             const double r = o.jitter * o.h * std::sqrt(unit(key)), t = 2 * M_PI * unit(mix64(key));
             const double x = (double(i) + 0.5 * double(j & 1)) * o.h + r * std::cos(t);
             const double y = double(j) * dy + r * std::sin(t);
-            if (inside_with_margin(d, x, y, o.margin * o.h)) pts.push_back({x, y});
+            if (inside_with_margin(d, eb, x, y, dmin)) pts.push_back({x, y});
         }
     return pts;
 }
