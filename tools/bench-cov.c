@@ -55,8 +55,10 @@ static double peak_rss_mb(void)
 }
 
 /* The operator of alpha with options o: both passes (tensor, assembly); the
- * tensor pass's time is returned in *tp.  Exits on failure (one line). */
-static void operator(const dt2_mesh *m, dt2_cov *c, const double *a, const dt2_tensor_opts *o, double *tp)
+ * tensor pass's time is returned in *tp, the tensor in *keep (freed if keep is
+ * NULL).  Exits on failure (one line). */
+static void operator(const dt2_mesh *m, dt2_cov *c, const double *a, const dt2_tensor_opts *o, double *tp,
+                     dt2_tensor **keep)
 {
     dt2_tensor *T = NULL;
     dt2_csr *R = NULL;
@@ -65,7 +67,8 @@ static void operator(const dt2_mesh *m, dt2_cov *c, const double *a, const dt2_t
         exit(1);
     }
     *tp = T->seconds;
-    dt2_tensor_free(&T);
+    if (keep) *keep = T;
+    else dt2_tensor_free(&T);
     dt2_csr_free(&R);
 }
 
@@ -87,6 +90,7 @@ static int bench(const char *name, dt2_mesh *m, const opts *o, int drivers)
      * build the operator, solve; so the peak RSS is that of one such run */
     for (r = 0; r < runs; r++) {
         dt2_timings T0;
+        dt2_tensor *T = NULL;
         double t0;
         if (dt2_cov_new(m, &c) < 0) {
             dt2_error_context(dt2_last_status(), "%s", name);
@@ -97,12 +101,15 @@ static int bench(const char *name, dt2_mesh *m, const opts *o, int drivers)
         tf[r] = dt2_cov_timings(c)->t_factor;
         T0 = *dt2_cov_timings(c);
         t0 = dt2_now();
-        operator(m, c, a, &to, &tp[r]);
+        operator(m, c, a, &to, &tp[r], &T);
         tt[r] = dt2_now() - t0;
         ta[r] = dt2_cov_timings(c)->t_assembly - T0.t_assembly;
         T0 = *dt2_cov_timings(c);
-        if (dt2_cov_derivative(c, a, b, &to, NULL, w) < 0) { dt2_error_print(stderr, "bench-cov"); exit(1); }
+        /* the solve of omega = nabla_beta alpha, from the tensor just timed: the fits are not
+         * redone (dt2_cov_derivative would build the tensor of alpha a second time per run) */
+        if (dt2_cov_apply(c, T, b, w) < 0) { dt2_error_print(stderr, "bench-cov"); exit(1); }
         ts[r] = dt2_cov_timings(c)->t_solve - T0.t_solve;
+        dt2_tensor_free(&T);
         if (r < runs - 1) dt2_cov_free(&c);
     }
     {
@@ -122,7 +129,7 @@ static int bench(const char *name, dt2_mesh *m, const opts *o, int drivers)
             static const char *dn[3] = {"householder", "dgels+dtrcon", "dgelss(svd)"};
             dt2_tensor_opts od = DT2_TENSOR_OPTS_INIT;
             od.driver = drv;
-            for (r = 0; r < 3; r++) operator(m, c, a, &od, &tp[r]);
+            for (r = 0; r < 3; r++) operator(m, c, a, &od, &tp[r], NULL);
             fprintf(o->tsv ? stderr : stdout, "    fit driver %-13s patches+fits %8.4f s = %.3f us per patch\n", dn[drv],
                     median(tp, 3), 1e6 * median(tp, 3) / (m->ne + m->nf));
         }
