@@ -170,7 +170,7 @@ fi
 # nothing of their own on a signal (DT2_SIGNAL_QUIET): one message, from here.
 export DT2_SIGNAL_QUIET=1
 exec 8>&2   # the trap may run inside a redirected step: its message goes to the original stderr
-CHILD=""
+CHILD="" PEER=""
 cleanup_tmp() {
     rm -f results/*.new results/tmp/*.new REPORT.md.tmp
     rm -rf results/apps/tmp
@@ -181,6 +181,7 @@ cleanup_tmp() {
 on_signal() {  # name status
     trap '' INT TERM
     [ -n "${CHILD:-}" ] && stop_tree "$CHILD"
+    [ -n "${PEER:-}" ] && stop_tree "$PEER"   # the peer check running beside the table steps
     cleanup_tmp
     # the run in full/ is stopped by the outer run_all.sh, which prints the one line
     [ -n "${DT2_FULL_TREE:-}" ] || echo "run_all.sh: interrupted by SIG$1; earlier results left as they were" >&8
@@ -415,11 +416,13 @@ full_sweep() {
         for f in disk concave sphere sphere-regular; do
             [ -f "meshes/$f/level$pl.off" ] && set -- "$@" "$f=meshes/$f/level$pl.off"
         done
-        bg /usr/bin/python3 scripts/peer_fenicsx.py --dump-ops build/bin/dump-ops "$@" > results/tmp/peer.log 2>&1 ||
-            { tail -5 results/tmp/peer.log >&2; echo "run_all.sh: scripts/peer_fenicsx.py failed (log: results/tmp/peer.log)" >&2; rc=1; }
+        # in the background, next to the table steps below (it writes only results/peer_fenicsx.*,
+        # which they do not read): one process, mostly dolfinx's import and JIT, so it and the
+        # serial Python steps fill both cores instead of one each in turn
+        /usr/bin/python3 scripts/peer_fenicsx.py --dump-ops build/bin/dump-ops "$@" > results/tmp/peer.log 2>&1 & PEER=$!
     fi
     bg "$PY" scripts/sweep.py meshinfo --out results --timings results/timings --levels "$LEVELS" --mesh-info "$MESH_INFO" \
-        --families "$(echo $FAMILIES | tr ' ' ',')" || rc=1
+        --jobs "$JOBS" --families "$(echo $FAMILIES | tr ' ' ',')" || rc=1
     bg "$PY" scripts/families.py table --out results/families.tsv --levels "$LEVELS" --families "$(echo $FAMILIES | tr ' ' ',')" || rc=1
     # shellcheck disable=SC2046
     if bg "$PY" scripts/rates.py summary --finest "$FINEST" --tsv results/tmp/summary.tsv.new --json results/tmp/summary.json.new \
@@ -427,6 +430,10 @@ full_sweep() {
         mv results/tmp/summary.tsv.new results/summary.tsv && mv results/tmp/summary.json.new results/summary.json || rc=1
     else rc=1; fi
     bg "$PY" scripts/regions.py --results results --finest "$FINEST" || rc=1  # where the error lives (docs/metrics.md)
+    if [ -n "$PEER" ]; then
+        CHILD=$PEER; wait "$PEER"; prc=$?; CHILD="" PEER=""
+        [ "$prc" = 0 ] || { tail -5 results/tmp/peer.log >&2; echo "run_all.sh: scripts/peer_fenicsx.py failed (log: results/tmp/peer.log)" >&2; rc=1; }
+    fi
     T_TABLES=$(since "$t0")
     t0=$(now)
     say "plots"

@@ -607,7 +607,7 @@ MESH_TIMING_COLUMNS = ["family", "level", "nv", "seconds"]   # meshgen's wall ti
 
 def cmd_meshinfo(a):
     """results/meshes.tsv: quality of every mesh used (meshgen's index.tsv, completed by mesh-info)."""
-    rows = []
+    rows = []   # (row, mesh whose mesh-info completes it)
     try:
         bydom = family_domains(a)
     except ValueError as ex:
@@ -630,21 +630,26 @@ def cmd_meshinfo(a):
             if not os.path.exists(m):
                 continue
             r = dict(idx.get(lev, {}))
-            for k, v in mesh_info(a.mesh_info, m).items():
-                r.setdefault(k, v)
             r.update({"family": fam, "level": str(lev), "mesh": m})
-            rows.append(r)
+            rows.append((r, m))
     fp = os.path.join(a.out, "fig1_meshes.tsv")
     if os.path.exists(fp):
         with open(fp) as f:
             hd = f.readline().rstrip("\n").split("\t")
             for ln in f:
                 r0 = dict(zip(hd, ln.rstrip("\n").split("\t")))
-                r = {"family": "fig1", "level": r0["level"], "h_target": r0["h_target"], "mesh": r0["mesh"]}
-                for k, v in mesh_info(a.mesh_info, r0["mesh"]).items():
-                    r.setdefault(k, v)
-                r.setdefault("nv", r0["nv"])
-                rows.append(r)
+                rows.append(({"family": "fig1", "level": r0["level"], "h_target": r0["h_target"], "mesh": r0["mesh"],
+                              "_nv": r0["nv"]}, r0["mesh"]))
+    # one mesh-info process per mesh (a mesh read each, ~10 s CPU for --full's 86 meshes), --jobs at
+    # a time; the rows keep their order
+    with ThreadPoolExecutor(max_workers=max(1, a.jobs)) as ex:
+        infos = list(ex.map(lambda rm: mesh_info(a.mesh_info, rm[1]), rows))
+    for (r, _), info in zip(rows, infos):
+        for k, v in info.items():
+            r.setdefault(k, v)
+        if "_nv" in r:
+            r.setdefault("nv", r.pop("_nv"))
+    rows = [r for r, _ in rows]
     timings = a.timings or os.path.join(a.out, "timings")
     os.makedirs(timings, exist_ok=True)
     for path, cols in ((os.path.join(a.out, "meshes.tsv"), MESH_COLUMNS),
@@ -679,6 +684,7 @@ def main(argv=None):
             p.add_argument("--meshes", default="meshes")
             p.add_argument("--levels", type=int, default=6)
             p.add_argument("--mesh-info", default="build/bin/mesh-info")
+            p.add_argument("--jobs", type=int, default=os.cpu_count() or 1, help="mesh-info processes at once")
             continue
         p.add_argument("--out", required=True)
         p.add_argument("--meshes", default="meshes")
