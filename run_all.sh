@@ -170,7 +170,7 @@ fi
 # nothing of their own on a signal (DT2_SIGNAL_QUIET): one message, from here.
 export DT2_SIGNAL_QUIET=1
 exec 8>&2   # the trap may run inside a redirected step: its message goes to the original stderr
-CHILD="" PEER=""
+CHILD="" PEER="" FIG=""
 cleanup_tmp() {
     rm -f results/*.new results/tmp/*.new REPORT.md.tmp
     rm -rf results/apps/tmp
@@ -181,7 +181,9 @@ cleanup_tmp() {
 on_signal() {  # name status
     trap '' INT TERM
     [ -n "${CHILD:-}" ] && stop_tree "$CHILD"
-    [ -n "${PEER:-}" ] && stop_tree "$PEER"   # the peer check running beside the table steps
+    # the steps running beside the one in the foreground: the peer check, the figures
+    [ -n "${PEER:-}" ] && stop_tree "$PEER"
+    [ -n "${FIG:-}" ] && stop_tree "$FIG"
     cleanup_tmp
     # the run in full/ is stopped by the outer run_all.sh, which prints the one line
     [ -n "${DT2_FULL_TREE:-}" ] || echo "run_all.sh: interrupted by SIG$1; earlier results left as they were" >&8
@@ -381,6 +383,16 @@ full_sweep() {
     "$PY" scripts/growth.py --results results || rc=1
     T_ABL=$(add "$T_ABL" "$(since "$t1")")
     t0=$(now)
+    # figures.sh runs beside apps.sh: neither reads what the other writes (results/figures/,
+    # plots/figures/, meshes/figures/ against results/apps/, plots/apps/, meshes/apps/), and
+    # neither keeps both cores busy throughout (serial meshing, report and picture steps, batch
+    # tails), so together they take less than one after the other. T_APPS is apps.sh's wall time
+    # (next to the figures), T_FIGURES what the figures took beyond it.
+    if [ "$NO_FIGURES" = 0 ]; then
+        say "figures: scripts/figures.sh (beside the applications)"
+        # shellcheck disable=SC2046
+        ./scripts/figures.sh --no-build $([ "$FULL" = 1 ] && echo --full) > results/tmp/figures.log 2>&1 & FIG=$!
+    fi
     if [ "$NO_APPS" = 0 ]; then
         say "applications: scripts/apps.sh"
         # shellcheck disable=SC2046
@@ -389,10 +401,9 @@ full_sweep() {
     fi
     T_APPS=$(since "$t0")
     t0=$(now)
-    if [ "$NO_FIGURES" = 0 ]; then
-        say "figures: scripts/figures.sh"
-        # shellcheck disable=SC2046
-        bg ./scripts/figures.sh --no-build $([ "$FULL" = 1 ] && echo --full) > results/tmp/figures.log 2>&1 ||
+    if [ -n "$FIG" ]; then   # before the benchmark, which must have the machine to itself
+        CHILD=$FIG; wait "$FIG"; frc=$?; CHILD="" FIG=""
+        [ "$frc" = 0 ] ||
             { tail -20 results/tmp/figures.log >&2; echo "run_all.sh: scripts/figures.sh failed (log: results/tmp/figures.log)" >&2; rc=1; }
     fi
     T_FIGURES=$(since "$t0")
