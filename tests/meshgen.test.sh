@@ -118,6 +118,40 @@ else
     fail "polygon with holes, lloyd: $(cat "$T/err" "$T/log" 2>/dev/null)"
 fi
 
+# the lattice keeps a point only at distance >= margin * h (0.6 h) from every boundary edge:
+# meshgen tests a point against the edges of its horizontal band only, so a band missing an
+# edge would let a point closer than that in (or one inside a hole, which the Euler check sees)
+if "$MG" polygon --poly "$T/holes.poly" --style lattice --h 0.05 -o "$T/holest.off" 2> "$T/err" &&
+   BUILD=$BUILD sh "$CF" --planar --euler -1 --loops 3 "$T/holest.off" > "$T/log" &&
+   dmin=$(python3 - "$T/holes.poly" "$T/holest.off" <<'PY'
+import math, sys
+loops = []
+for ln in open(sys.argv[1]):
+    ln = ln.split("#")[0].strip()
+    if ln in ("outer", "hole"):
+        loops.append([])
+    elif ln:
+        loops[-1].append(tuple(map(float, ln.split())))
+segs = [(a, b) for l in loops for a, b in zip(l, l[1:] + l[:1]) if a != b]
+f = open(sys.argv[2]); f.readline(); nv = int(f.readline().split()[0])
+best = math.inf
+for _ in range(nv):
+    x, y = map(float, f.readline().split()[:2])
+    d = math.inf
+    for (ax, ay), (bx, by) in segs:
+        ex, ey = bx - ax, by - ay
+        t = min(1.0, max(0.0, ((x - ax) * ex + (y - ay) * ey) / (ex * ex + ey * ey)))
+        d = min(d, math.hypot(x - ax - t * ex, y - ay - t * ey))
+    if d > 1e-9:   # not a boundary sample: a lattice point
+        best = min(best, d)
+print("%.6f" % (best / 0.05))
+PY
+) && awk -v d="$dmin" 'BEGIN { exit !(d >= 0.6) }'; then
+    pass "polygon with 2 holes, --style lattice: Euler -1, 3 loops, every lattice point >= 0.6 h from the boundary (closest $dmin h)"
+else
+    fail "polygon with holes, lattice: closest ${dmin:-?} h $(cat "$T/err" "$T/log" 2>/dev/null)"
+fi
+
 # ------------------------------------------------------------------ curved boundary
 if "$MG" disk --h 0.1 --boundary-spacing 1.5 -v -o "$T/bs.off" 2> "$T/bs.err"; then
     passes=$(sed -n 's/.* passes \([0-9]*\) .*/\1/p' "$T/bs.err")
