@@ -276,8 +276,9 @@ mesh_pool() {  # levels family...: the families JOBS at a time (the generators a
 }
 longest_first() {  # family...: ordered by the meshing seconds of the last run, longest first
     # (results/timings/meshes.tsv; --full's is committed, so a fresh clone has it too, and its
-    # default run uses that one), families it lacks first, ties in the given order. The pool starts the long families at once instead
-    # of the table's order, which left sphere-gmsh (a third of the CPU) to run alone at the end.
+    # default run uses that one), families it lacks first, ties in the given order. The pool
+    # starts the long families at once instead of in the table's order, which left sphere-gmsh
+    # (a third of the CPU) to run alone at the end.
     local tm=results/timings/meshes.tsv
     [ -r "$tm" ] || tm=full/results/timings/meshes.tsv   # a fresh clone's default run: --full's
     [ -r "$tm" ] || tm=/dev/null
