@@ -906,8 +906,8 @@ class Report:
                "M^(d1 alpha); `us/edge` = operator time per edge (constant when the stage scales linearly in |E|). "
                "Each run does what a user run does (assemble and factorize M^Id, build the operator, solve), and "
                "the grids go from small to large, so the peak RSS of the process is that of one run on the "
-               "largest grid so far. The default sweep runs the two smaller grids, `--full` adds the 600k-edge "
-               "(200k-vertex) one." % rows[0].get("runs", "?"))
+               "largest grid so far, the 600k-edge (200k-vertex) one. Only `--full` runs it (the default run's report "
+               "has no timings)." % rows[0].get("runs", "?"))
         self.w()
         self.table(["mesh", "|V|", "|E|", "grown", "patches+fits (s)", "assembly (s)", "operator (s)", "us/edge",
                     "factor M^Id (s)", "solve (s)", "peak RSS (MB)"],
