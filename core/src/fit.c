@@ -235,3 +235,199 @@ int dt2_fit_face(const dt2_mesh *m, int f, const double *alpha, const dt2_tensor
     return dt2_fit_rule_qr(m, f, 1, alpha, o, p, fit, resid, NULL);
 }
 
+
+/* ---- four ring-1 fits at once ----
+ * The Householder fit of dt2_fit_patch_qr is a chain of dependent sqrt, division and short sums
+ * (~11 rows): latency-bound.  Four patches with the same edge count run here side by side, one
+ * per lane of a GCC vector (SoA), each lane performing exactly the scalar code's IEEE operations
+ * in the same order (no FMA: -std=c11 does not contract), so every result is bitwise the same. */
+#pragma GCC diagnostic ignored "-Wpsabi"   /* static helpers passing vectors: no ABI to keep */
+typedef double dt2_v4 __attribute__((vector_size(32)));
+typedef long long dt2_m4 __attribute__((vector_size(32)));
+
+#define DT2_INLINE static inline __attribute__((always_inline))
+DT2_INLINE dt2_v4 dt2_v4_sqrt(dt2_v4 x)
+{
+    int l;
+    for (l = 0; l < DT2_FIT_LANES; l++) x[l] = sqrt(x[l]);
+    return x;
+}
+
+/* (m ? a : b) lane by lane, m from a vector comparison (all bits set or clear). */
+DT2_INLINE dt2_v4 dt2_v4_select(dt2_m4 m, dt2_v4 a, dt2_v4 b)
+{
+    return (dt2_v4)(((dt2_m4)a & m) | ((dt2_m4)b & ~m));
+}
+
+DT2_INLINE int dt2_m4_bits(dt2_m4 m)
+{
+    int l, r = 0;
+    for (l = 0; l < DT2_FIT_LANES; l++) r |= (m[l] != 0) << l;
+    return r;
+}
+
+/* The Householder branch of dt2_fit_patch_qr on the patches pp[0..3] (same ne = n in [6,
+ * DT2_FIT4_MAXE]); lane l's outputs go to fit[l], resid + l * DT2_PATCH_MAXE (resid, alpha not
+ * NULL) and qr[l] (qr not NULL).  Returns the lanes whose fit is not that branch's plain case
+ * (a column already reduced, or R singular: the scalar code goes other ways); their outputs are
+ * not valid. */
+DT2_INLINE int dt2_fit4_body(const dt2_patch *const pp[DT2_FIT_LANES], const double *alpha, dt2_fit *fit,
+                             double *resid, dt2_fit_qr *qr)
+{
+    dt2_v4 A0[6 * DT2_FIT4_MAXE], A[6 * DT2_FIT4_MAXE], b[DT2_FIT4_MAXE], b0[DT2_FIT4_MAXE];
+    dt2_v4 tau[6], w[6], R[36], Ri[36], s, h, zero = {0.0, 0.0, 0.0, 0.0}, one = zero + 1.0;
+    dt2_v4 nr = zero, ni = zero, thr, rc, h2;
+    int n = pp[0]->ne, i, j, k, l, bad = 0;
+    if (n < 6 || n > DT2_FIT4_MAXE) return (1 << DT2_FIT_LANES) - 1;
+    for (l = 0; l < DT2_FIT_LANES; l++) { h[l] = pp[l]->h; s[l] = 1.0 / pp[l]->h; }
+    for (k = 0; k < n; k++) {                       /* dt2_fit_design */
+        dt2_v4 g0, g1, g2, g3, mx, my, dx, dy;
+        for (l = 0; l < DT2_FIT_LANES; l++) {
+            const double *g = pp[l]->seg + 4 * k;
+            g0[l] = g[0]; g1[l] = g[1]; g2[l] = g[2]; g3[l] = g[3];
+            b0[k][l] = alpha ? alpha[pp[l]->e[k]] : 0.0;
+        }
+        mx = 0.5 * (g0 + g2) * s; my = 0.5 * (g1 + g3) * s;
+        dx = (g2 - g0) * s; dy = (g3 - g1) * s;
+        A[k] = A0[k] = dx;
+        A[k + n] = A0[k + n] = dy;
+        A[k + 2 * n] = A0[k + 2 * n] = mx * dx + my * dy;
+        A[k + 3 * n] = A0[k + 3 * n] = my * dx + mx * dy;
+        A[k + 4 * n] = A0[k + 4 * n] = mx * dx - my * dy;
+        A[k + 5 * n] = A0[k + 5 * n] = my * dx - mx * dy;
+        b[k] = b0[k];
+    }
+    /* the loops over the 6 columns are unrolled so that the sums stay in registers */
+#pragma GCC unroll 6
+    for (j = 0; j < 6; j++) {                       /* dt2_fit_qr_factor */
+        dt2_v4 *a = A + j * n, x0 = a[j], xn = zero, nrm, beta, tj, sc, t[6];
+        for (i = j + 1; i < n; i++) xn += a[i] * a[i];
+        bad |= dt2_m4_bits(xn == zero);
+        nrm = dt2_v4_sqrt(x0 * x0 + xn);
+        beta = dt2_v4_select(x0 > zero, -nrm, nrm);
+        tj = (beta - x0) / beta;
+        bad |= dt2_m4_bits(tj == zero);             /* never (|tj| >= 1), as the scalar reflector tests it */
+        sc = 1.0 / (x0 - beta);
+        for (i = j + 1; i < n; i++) a[i] *= sc;
+        a[j] = beta;
+        /* the columns' dot products are independent: one pass over the rows, each sum in its order */
+#pragma GCC unroll 6
+        for (k = j + 1; k < 6; k++) t[k] = A[j + k * n];
+        for (i = j + 1; i < n; i++)
+#pragma GCC unroll 6
+            for (k = j + 1; k < 6; k++) t[k] += a[i] * A[i + k * n];
+#pragma GCC unroll 6
+        for (k = j + 1; k < 6; k++) {
+            dt2_v4 *c = A + k * n;
+            t[k] *= tj;
+            c[j] -= t[k];
+            for (i = j + 1; i < n; i++) c[i] -= t[k] * a[i];
+        }
+        tau[j] = tj;
+    }
+    for (j = 0; j < 6; j++)                         /* dt2_fit_rcond; the zeros below R's diagonal add nothing */
+        for (i = 0; i <= j; i++) { R[i + 6 * j] = A[i + j * n]; nr += R[i + 6 * j] * R[i + 6 * j]; }
+    thr = 1e-14 * dt2_v4_sqrt(nr);
+    for (j = 0; j < 6; j++) bad |= ~dt2_m4_bits(R[7 * j] > thr) & ~dt2_m4_bits(-R[7 * j] > thr) & 15;
+#pragma GCC unroll 6
+    for (j = 0; j < 6; j++)
+#pragma GCC unroll 6
+        for (i = j; i >= 0; i--) {
+            dt2_v4 t = i == j ? one : zero;
+#pragma GCC unroll 6
+            for (k = i + 1; k <= j; k++) t -= R[i + 6 * k] * Ri[k + 6 * j];
+            Ri[i + 6 * j] = t / R[7 * i];
+            ni += Ri[i + 6 * j] * Ri[i + 6 * j];
+        }
+    rc = 1.0 / dt2_v4_sqrt(nr * ni);
+    for (j = 0; j < 6; j++) w[j] = zero;
+    if (alpha) {                                    /* dt2_fit_qr_solve */
+        for (j = 0; j < 6; j++) {
+            const dt2_v4 *a = A + j * n;
+            dt2_v4 t = b[j];
+            for (i = j + 1; i < n; i++) t += a[i] * b[i];
+            t *= tau[j];
+            b[j] -= t;
+            for (i = j + 1; i < n; i++) b[i] -= t * a[i];
+        }
+#pragma GCC unroll 6
+        for (i = 5; i >= 0; i--) {
+            dt2_v4 t = b[i];
+#pragma GCC unroll 6
+            for (k = i + 1; k < 6; k++) t -= A[i + k * n] * w[k];
+            w[i] = t / A[i + i * n];
+        }
+    }
+    h2 = h * h;
+    for (l = 0; l < DT2_FIT_LANES; l++) {
+        dt2_fit *f = fit + l;
+        if (bad >> l & 1) continue;
+        f->rcond = rc[l];
+        f->v[0] = w[0][l] / h[l]; f->v[1] = w[1][l] / h[l];
+        for (j = 2; j < 6; j++) f->v[j] = w[j][l] / h2[l];
+        f->rings = pp[l]->rings;
+        f->grown = pp[l]->rings > 1;
+        if (qr) {
+            dt2_fit_qr *q = qr + l;
+            q->n = n; q->ok = 1;
+            for (k = 0; k < 6 * n; k++) { q->A0[k] = A0[k][l]; q->A[k] = A[k][l]; }
+            for (j = 0; j < 6; j++) q->tau[j] = tau[j][l];
+        }
+    }
+    if (alpha && resid)
+        for (k = 0; k < n; k++) {                   /* the residual */
+            dt2_v4 t = b0[k];
+            for (j = 0; j < 6; j++) t -= A0[k + j * n] * w[j];
+            for (l = 0; l < DT2_FIT_LANES; l++) resid[(size_t)l * DT2_PATCH_MAXE + k] = t[l];
+        }
+    return bad;
+}
+
+/* The kernel compiled twice: for AVX2, where the 4-lane vectors are native (GCC splits them into
+ * pairs of SSE2 registers otherwise, through memory), and for any x86-64; chosen at run time.
+ * Both perform the same IEEE operations (AVX2 brings no FMA), so the results do not depend on
+ * the machine. */
+#if defined(__GNUC__) && defined(__x86_64__)
+__attribute__((target("avx2"))) static int dt2_fit4_avx2(const dt2_patch *const pp[DT2_FIT_LANES],
+                                                         const double *alpha, dt2_fit *fit, double *resid,
+                                                         dt2_fit_qr *qr)
+{
+    return dt2_fit4_body(pp, alpha, fit, resid, qr);
+}
+#endif
+
+static int dt2_fit4_householder(const dt2_patch *const pp[DT2_FIT_LANES], const double *alpha, dt2_fit *fit,
+                                double *resid, dt2_fit_qr *qr)
+{
+#if defined(__GNUC__) && defined(__x86_64__)
+    if (__builtin_cpu_supports("avx2")) return dt2_fit4_avx2(pp, alpha, fit, resid, qr);
+#endif
+    return dt2_fit4_body(pp, alpha, fit, resid, qr);
+}
+
+int dt2_fit_rule4(const dt2_mesh *m, int id0, int cnt, int is_face, const double *alpha, const dt2_tensor_opts *o,
+                  dt2_patch *p, dt2_fit *fit, double *resid, dt2_fit_qr *qr)
+{
+    const dt2_patch *pp[DT2_FIT_LANES];
+    int l, k, n = -1, best = 0, act = 0, bad;
+    if (o->driver != DT2_FIT_HOUSEHOLDER || cnt < 2) return 0;
+    for (l = 0; l < cnt; l++) {
+        int id = id0 + l;
+        if (dt2_fit_grow(m, id, is_face, 1, o, p + l) < 0) return 0;
+        if (!is_face && id == o->test_fail_edge) p[l].ne = -1;   /* the scalar rule raises its error */
+    }
+    for (l = 0; l < cnt; l++) {                     /* the most frequent batchable edge count */
+        int c = 0, nl = p[l].ne;
+        if (nl < 6 || nl > DT2_FIT4_MAXE || !(p[l].h > 0)) continue;
+        for (k = 0; k < cnt; k++) c += p[k].ne == nl;
+        if (c > best) { best = c; n = nl; }
+    }
+    if (best < 2) return 0;
+    for (l = 0; l < cnt; l++) if (p[l].ne == n) act |= 1 << l;
+    for (l = 0; l < DT2_FIT_LANES; l++) pp[l] = l < cnt && (act >> l & 1) ? p + l : p + __builtin_ctz(act);
+    bad = dt2_fit4_householder(pp, alpha, fit, resid, qr);
+    act &= ~bad;
+    for (l = 0; l < cnt; l++)                       /* dt2_fit_rule_qr's acceptance of ring 1 */
+        if ((act >> l & 1) && !(fit[l].rcond >= o->rcond_min)) act &= ~(1 << l);
+    return act;
+}

@@ -26,4 +26,15 @@ void dt2_fit_qr_adjoint(const dt2_fit_qr *q, const double y[6], double *g);
 int dt2_fit_rule_qr(const dt2_mesh *m, int id, int is_face, const double *alpha, const dt2_tensor_opts *o,
                     dt2_patch *p, dt2_fit *fit, double *resid, dt2_fit_qr *qr);
 
+/* Patches fitted side by side by dt2_fit_rule4; their largest edge count (ring-1 patches: <= 13). */
+#define DT2_FIT_LANES 4
+#define DT2_FIT4_MAXE 32
+/* The ring-1 patches of ids id0 .. id0+cnt-1 (cnt <= DT2_FIT_LANES) in p[0..cnt-1], and, for the
+ * lanes l where dt2_fit_rule_qr accepts the ring-1 Householder fit, that very fit (bitwise) in
+ * fit[l], resid + l * DT2_PATCH_MAXE (alpha and resid not NULL), qr[l] (qr not NULL).  Returns the
+ * mask of those lanes; the others (other drivers, edge counts, growth) need dt2_fit_rule_qr.
+ * fit, resid and qr have room for DT2_FIT_LANES patches. */
+int dt2_fit_rule4(const dt2_mesh *m, int id0, int cnt, int is_face, const double *alpha, const dt2_tensor_opts *o,
+                  dt2_patch *p, dt2_fit *fit, double *resid, dt2_fit_qr *qr);
+
 #endif

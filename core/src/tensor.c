@@ -2,6 +2,7 @@
  * edge and face patches -- least-squares fit (mean tensor, Sec. 4.2) and Dirac residual profiles (Sec. 4.3). */
 #include <string.h>
 #include "whitney.h"
+#include "fit.h"
 
 void dt2_tensor_opts_default(dt2_tensor_opts *o)
 {
@@ -67,34 +68,57 @@ static void dt2_tensor_profiles(const dt2_mesh *m, const dt2_patch *p, const dou
     }
 }
 
-/* Edge patch of e: fit, and (full) the profiles on the edges of its two faces. */
-static int dt2_tensor_edge(const dt2_mesh *m, int e, const dt2_tensor_opts *o, dt2_tensor *T)
+/* The profiles on the edges of e's two faces from its patch p and residual res (full). */
+static void dt2_tensor_edge_prof(const dt2_mesh *m, int e, const dt2_patch *p, const double *res, dt2_tensor *T)
 {
-    dt2_patch p;
-    double res[DT2_PATCH_MAXE];
-    int st = dt2_fit_edge(m, e, T->alpha, o, &p, T->efit + e, res), s;
-    if (st < 0 || !T->eprof) return st;
+    int s;
     for (s = 0; s < 2; s++) {
         int F = m->ef[2 * e + s], kF;
         double *t = T->eprof + 12 * (size_t)e + 6 * s;
         if (F < 0) { memset(t, 0, 6 * sizeof(double)); continue; }
-        for (kF = 0; kF < p.nring1 && p.f[kF] != F; kF++) ;
-        dt2_tensor_profiles(m, &p, res, kF, t);
+        for (kF = 0; kF < p->nring1 && p->f[kF] != F; kF++) ;
+        dt2_tensor_profiles(m, p, res, kF, t);
     }
-    return st;
 }
 
-/* Face patch of f: fit, (d1 alpha)_f, and (full) the profiles on f's edges. */
-static int dt2_tensor_face(const dt2_mesh *m, int f, const dt2_tensor_opts *o, dt2_tensor *T)
+/* Face f's (d1 alpha)_f and (full) the profiles on f's edges from its patch p and residual res. */
+static void dt2_tensor_face_rest(const dt2_mesh *m, int f, const dt2_patch *p, const double *res, int st,
+                                 dt2_tensor *T)
 {
-    dt2_patch p;
-    double res[DT2_PATCH_MAXE], A[3];
-    int st = dt2_fit_face(m, f, T->alpha, o, &p, T->ffit + f, res);
+    double A[3];
     dt2_ti_local(m, T->alpha, f, A);
     T->curl[f] = A[0] + A[1] + A[2];
-    if (st < 0 || !T->fprof) return st;
-    dt2_tensor_profiles(m, &p, res, 0, T->fprof + 6 * (size_t)f);
-    return st;
+    if (st >= 0 && T->fprof) dt2_tensor_profiles(m, p, res, 0, T->fprof + 6 * (size_t)f);
+}
+
+/* Edge (is_face 0) or face (1) patches id0 .. id0+cnt-1 (cnt <= DT2_FIT_LANES): fit, and the rest
+ * of the first pass; the ring-1 Householder fits go four at a time (dt2_fit_rule4), the others
+ * through the rule one by one.  Adds to *ngrown, *nill; failures go to pe (item: the edge, or
+ * ne + the face). */
+static void dt2_tensor_group(const dt2_mesh *m, int is_face, int id0, int cnt, const dt2_tensor_opts *o,
+                             dt2_tensor *T, dt2_par_err *pe, int *ngrown, int *nill)
+{
+    static _Thread_local dt2_patch p[DT2_FIT_LANES];   /* ~10 kB each: off the parallel loop's stack */
+    static _Thread_local double res[DT2_FIT_LANES * DT2_PATCH_MAXE];
+    dt2_fit fit[DT2_FIT_LANES];
+    int done = dt2_fit_rule4(m, id0, cnt, is_face, T->alpha, o, p, fit, res, NULL), l;
+    for (l = 0; l < cnt; l++) {
+        int id = id0 + l, st = DT2_OK;
+        dt2_fit *out = is_face ? T->ffit + id : T->efit + id;
+        const dt2_patch *q = p + l;
+        const double *r = res + (size_t)l * DT2_PATCH_MAXE;
+        dt2_par_begin();
+        if (done >> l & 1) *out = fit[l];
+        else {   /* the rule from ring 1 (its patch and residual replace the lane's) */
+            st = is_face ? dt2_fit_face(m, id, T->alpha, o, p + l, out, res + (size_t)l * DT2_PATCH_MAXE)
+                         : dt2_fit_edge(m, id, T->alpha, o, p + l, out, res + (size_t)l * DT2_PATCH_MAXE);
+        }
+        if (is_face) dt2_tensor_face_rest(m, id, q, r, st, T);
+        else if (st >= 0 && T->eprof) dt2_tensor_edge_prof(m, id, q, r, T);
+        dt2_par_end(pe, is_face ? (long)m->ne + id : id, st);
+        if (st < 0) continue;
+        *ngrown += out->grown; *nill += st > 0;
+    }
 }
 
 static int dt2_tensor_alloc(const dt2_mesh *m, const double *alpha, int full, dt2_tensor **out)
@@ -124,7 +148,7 @@ int dt2_tensor_new(const dt2_mesh *m, const double *alpha, const dt2_tensor_opts
     dt2_tensor *T = NULL;
     dt2_par_err pe;
     double t0 = dt2_now();
-    int status, ngrown = 0, nill = 0, e, f;
+    int status, ngrown = 0, nill = 0, k;
     /* check inputs */
     if (!out) return DT2_ERROR(DT2_ERR_ARG, "tensor_new: NULL output");
     *out = NULL;
@@ -136,23 +160,14 @@ int dt2_tensor_new(const dt2_mesh *m, const double *alpha, const dt2_tensor_opts
     status = dt2_tensor_alloc(m, alpha, o->variant == DT2_VARIANT_FULL, &T);
     if (status < 0) goto done;
     dt2_par_init(&pe);
-    DT2_OMP("omp parallel for schedule(dynamic, 256) reduction(+:ngrown, nill)")
-    for (e = 0; e < m->ne; e++) {
-        int st;
-        dt2_par_begin();
-        st = dt2_tensor_edge(m, e, o, T);
-        dt2_par_end(&pe, e, st);
-        if (st < 0) continue;
-        ngrown += T->efit[e].grown; nill += st > 0;
-    }
-    DT2_OMP("omp parallel for schedule(dynamic, 256) reduction(+:ngrown, nill)")
-    for (f = 0; f < m->nf; f++) {
-        int st;
-        dt2_par_begin();
-        st = dt2_tensor_face(m, f, o, T);
-        dt2_par_end(&pe, (long)m->ne + f, st);
-        if (st < 0) continue;
-        ngrown += T->ffit[f].grown; nill += st > 0;
+    for (k = 0; k < 2; k++) {
+        int total = k ? m->nf : m->ne, ng = (total + DT2_FIT_LANES - 1) / DT2_FIT_LANES, q;
+        DT2_OMP("omp parallel for schedule(dynamic, 64) reduction(+:ngrown, nill)")
+        for (q = 0; q < ng; q++) {
+            int id0 = q * DT2_FIT_LANES;
+            dt2_tensor_group(m, k, id0, total - id0 < DT2_FIT_LANES ? total - id0 : DT2_FIT_LANES, o, T, &pe,
+                             &ngrown, &nill);
+        }
     }
     T->ngrown = ngrown; T->nill = nill;
     T->seconds = dt2_now() - t0;
