@@ -405,6 +405,47 @@ static int dt2_fit4_householder(const dt2_patch *const pp[DT2_FIT_LANES], const 
     return dt2_fit4_body(pp, alpha, fit, resid, qr);
 }
 
+/* dt2_fit_qr_adjoint of cnt <= 4 vectors side by side, one per lane, each with the scalar code's
+ * operations in order. */
+DT2_INLINE void dt2_adj4_body(const dt2_fit_qr *q, int cnt, const double *Y, double *G)
+{
+    dt2_v4 g[DT2_PATCH_MAXE], zero = {0.0, 0.0, 0.0, 0.0};
+    int n = q->n, i, j, k, l;
+    for (i = 0; i < 6; i++) {                       /* forward substitution with R^t */
+        dt2_v4 t;
+        for (l = 0; l < DT2_FIT_LANES; l++) t[l] = l < cnt ? Y[6 * l + i] : 0.0;
+        for (k = 0; k < i; k++) t -= q->A[k + (size_t)i * n] * g[k];
+        g[i] = t / q->A[i + (size_t)i * n];
+    }
+    for (i = 6; i < n; i++) g[i] = zero;
+    for (j = 5; j >= 0; j--) {                      /* Q = H_0 .. H_5 (dt2_fit_reflect) */
+        const double *a = q->A + (size_t)j * n;
+        dt2_v4 t = g[j];
+        if (q->tau[j] == 0.0) continue;
+        for (i = j + 1; i < n; i++) t += a[i] * g[i];
+        t *= q->tau[j];
+        g[j] -= t;
+        for (i = j + 1; i < n; i++) g[i] -= t * a[i];
+    }
+    for (l = 0; l < cnt; l++)
+        for (i = 0; i < n; i++) G[(size_t)l * DT2_PATCH_MAXE + i] = g[i][l];
+}
+
+#if defined(__GNUC__) && defined(__x86_64__)
+__attribute__((target("avx2"))) static void dt2_adj4_avx2(const dt2_fit_qr *q, int cnt, const double *Y, double *G)
+{
+    dt2_adj4_body(q, cnt, Y, G);
+}
+#endif
+
+void dt2_fit_qr_adjoint4(const dt2_fit_qr *q, int cnt, const double *Y, double *G)
+{
+#if defined(__GNUC__) && defined(__x86_64__)
+    if (__builtin_cpu_supports("avx2")) { dt2_adj4_avx2(q, cnt, Y, G); return; }
+#endif
+    dt2_adj4_body(q, cnt, Y, G);
+}
+
 int dt2_fit_rule4(const dt2_mesh *m, int id0, int cnt, int is_face, const double *alpha, const dt2_tensor_opts *o,
                   dt2_patch *p, dt2_fit *fit, double *resid, dt2_fit_qr *qr)
 {

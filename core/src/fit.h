@@ -36,5 +36,8 @@ int dt2_fit_rule_qr(const dt2_mesh *m, int id, int is_face, const double *alpha,
  * fit, resid and qr have room for DT2_FIT_LANES patches. */
 int dt2_fit_rule4(const dt2_mesh *m, int id0, int cnt, int is_face, const double *alpha, const dt2_tensor_opts *o,
                   dt2_patch *p, dt2_fit *fit, double *resid, dt2_fit_qr *qr);
+/* dt2_fit_qr_adjoint of the cnt <= DT2_FIT_LANES vectors Y + 6 l into G + l * DT2_PATCH_MAXE, at once
+ * (bitwise the same). */
+void dt2_fit_qr_adjoint4(const dt2_fit_qr *q, int cnt, const double *Y, double *G);
 
 #endif

@@ -78,6 +78,35 @@ static void dt2_prep_entry(const dt2_patch *p, const dt2_fit_qr *qr, const doubl
     }
 }
 
+/* dt2_prep_entry's QR branch for the ne <= 3 entries (Y + 6 e, D + e * DT2_PATCH_MAXE) of one patch
+ * at once, entry e's coefficients at gm[w k + e], gf[w k + e]: the adjoints go side by side. */
+static void dt2_prep_entries_qr(const dt2_patch *p, const dt2_fit_qr *qr, int ne, const double *Y, const double *D,
+                                double *gm, double *gf, int w)
+{
+    double YZ[6 * DT2_FIT_LANES], Z[6 * 3], G[DT2_FIT_LANES * DT2_PATCH_MAXE], H[3 * DT2_PATCH_MAXE];
+    int n = p->ne, e, k, j;
+    for (e = 0; e < ne; e++)
+        for (j = 0; j < 6; j++) {
+            const double *d = D + (size_t)e * DT2_PATCH_MAXE;
+            double t = Y[6 * e + j];
+            for (k = 0; k < n; k++) t -= qr->A0[k + (size_t)j * n] * d[k];
+            Z[6 * e + j] = t;
+        }
+    if (ne == 1) {                                  /* y and z in one call */
+        memcpy(YZ, Y, 6 * sizeof(double)); memcpy(YZ + 6, Z, 6 * sizeof(double));
+        dt2_fit_qr_adjoint4(qr, 2, YZ, G);
+        for (k = 0; k < n; k++) { gm[w * k] = G[k]; gf[w * k] = D[k] + G[DT2_PATCH_MAXE + k]; }
+        return;
+    }
+    dt2_fit_qr_adjoint4(qr, ne, Y, G);
+    dt2_fit_qr_adjoint4(qr, ne, Z, H);
+    for (e = 0; e < ne; e++)
+        for (k = 0; k < n; k++) {
+            gm[w * k + e] = G[(size_t)e * DT2_PATCH_MAXE + k];
+            gf[w * k + e] = D[(size_t)e * DT2_PATCH_MAXE + k] + H[(size_t)e * DT2_PATCH_MAXE + k];
+        }
+}
+
 /* The fit's solution w (scaled frame, U[6k..]) and residual (Ur[n k..]) for each unit vector. */
 static int dt2_prep_unit(const dt2_patch *p, const dt2_tensor_opts *o, double *U, double *Ur)
 {
@@ -97,23 +126,19 @@ static int dt2_prep_unit(const dt2_patch *p, const dt2_tensor_opts *o, double *U
     return DT2_OK;
 }
 
-/* The patch of edge e (is_face 0) or face id (1) with its functionals. */
-static int dt2_prep_one(const dt2_mesh *m, int id, int is_face, const dt2_tensor_opts *o,
-                        dt2_prep_patch *out)
+/* The functionals of edge e (is_face 0) or face id (1) from its patch p, the fit's QR and its status st. */
+static int dt2_prep_fill(const dt2_mesh *m, int id, int is_face, const dt2_tensor_opts *o, const dt2_patch *p,
+                         const dt2_fit_qr *qr, const dt2_fit *fit, int st, dt2_prep_patch *out)
 {
-    static _Thread_local dt2_patch p;
-    static _Thread_local dt2_fit_qr qr;
     static _Thread_local double U[6 * DT2_PATCH_MAXE], Ur[DT2_PATCH_MAXE * DT2_PATCH_MAXE];
-    double d[DT2_PATCH_MAXE], y[6] = {0}, h2;
-    dt2_fit fit;
-    int st = dt2_fit_rule_qr(m, id, is_face, NULL, o, &p, &fit, NULL, &qr), n, k, s;
-    if (st < 0) return st;
-    n = out->n = p.ne;
-    out->grown = fit.grown;
+    double d[DT2_PATCH_MAXE], y[6] = {0}, Y[6 * 3], D[3 * DT2_PATCH_MAXE], h2;
+    int n, k, s;
+    n = out->n = p->ne;
+    out->grown = fit->grown;
     out->ill = st > 0;
-    memcpy(out->idx, p.e, (size_t)n * sizeof(int));
-    if (!qr.ok && (s = dt2_prep_unit(&p, o, U, Ur)) < 0) return s;
-    h2 = p.h * p.h;
+    memcpy(out->idx, p->e, (size_t)n * sizeof(int));
+    if (!qr->ok && (s = dt2_prep_unit(p, o, U, Ur)) < 0) return s;
+    h2 = p->h * p->h;
     if (!is_face) {
         double mb, mc;
         dt2_pair_bc_diag(m, id, &mb, &mc);
@@ -122,23 +147,38 @@ static int dt2_prep_one(const dt2_mesh *m, int id, int is_face, const dt2_tensor
         for (s = 0; s < 2; s++) {
             int F = m->ef[2 * id + s], kF, dl = m->ec[2 * id + s];
             if (F < 0) continue;
-            for (kF = 0; kF < p.nring1 && p.f[kF] != F; kF++) ;
-            dt2_prep_dirac_adj(m, &p, kF, dl, dl, d);
+            for (kF = 0; kF < p->nring1 && p->f[kF] != F; kF++) ;
+            dt2_prep_dirac_adj(m, p, kF, dl, dl, d);
         }
-        dt2_prep_entry(&p, &qr, y, d, U, Ur, out->g[0], out->g[1], 1);
+        if (qr->ok) dt2_prep_entries_qr(p, qr, 1, y, d, out->g[0], out->g[1], 1);
+        else dt2_prep_entry(p, qr, y, d, U, Ur, out->g[0], out->g[1], 1);
         return st;
     }
     for (k = 0; k < 3; k++) {                      /* entry (k, k+1) of face id */
         int k1 = (k + 1) % 3;
-        double c2, s2, mb, mc;
+        double c2, s2, mb, mc, *yk = Y + 6 * k, *dk = D + (size_t)k * DT2_PATCH_MAXE;
         dt2_face_eta2(m, id, k, &c2, &s2);
         dt2_pair_bc_off(m, id, k, c2, s2, &mb, &mc);
-        y[2] = dt2_pair_id_off(m, id, k) / h2; y[3] = mb / h2; y[4] = mc / h2;
-        memset(d, 0, sizeof(double) * (size_t)n);
-        dt2_prep_dirac_adj(m, &p, 0, k, k1, d);
-        dt2_prep_entry(&p, &qr, y, d, U, Ur, out->g[0] + k, out->g[1] + k, 3);
+        yk[0] = yk[1] = yk[5] = 0.0;
+        yk[2] = dt2_pair_id_off(m, id, k) / h2; yk[3] = mb / h2; yk[4] = mc / h2;
+        memset(dk, 0, sizeof(double) * (size_t)n);
+        dt2_prep_dirac_adj(m, p, 0, k, k1, dk);
+        if (!qr->ok) dt2_prep_entry(p, qr, yk, dk, U, Ur, out->g[0] + k, out->g[1] + k, 3);
     }
+    if (qr->ok) dt2_prep_entries_qr(p, qr, 3, Y, D, out->g[0], out->g[1], 3);
     return st;
+}
+
+/* The patch of edge e (is_face 0) or face id (1) with its functionals. */
+static int dt2_prep_one(const dt2_mesh *m, int id, int is_face, const dt2_tensor_opts *o,
+                        dt2_prep_patch *out)
+{
+    static _Thread_local dt2_patch p;
+    static _Thread_local dt2_fit_qr qr;
+    dt2_fit fit;
+    int st = dt2_fit_rule_qr(m, id, is_face, NULL, o, &p, &fit, NULL, &qr);
+    if (st < 0) return st;
+    return dt2_prep_fill(m, id, is_face, o, &p, &qr, &fit, st, out);
 }
 
 /* Append patch pp to segment g (w coefficients per entry). */
@@ -173,10 +213,20 @@ static int dt2_prep_segment(const dt2_mesh *m, int is_face, int s, const dt2_ten
     g->n = total - g->lo < DT2_PREP_SEG ? total - g->lo : DT2_PREP_SEG;
     g->off = dt2_calloc((size_t)g->n + 1, sizeof(int));
     if (!g->off) return DT2_ERROR(DT2_ERR_NOMEM, "cov_prepare: out of memory");
-    for (i = 0; i < g->n; i++) {
-        if ((st = dt2_prep_one(m, g->lo + i, is_face, o, &pp)) < 0) return st;
-        *ngrown += pp.grown; *nill += pp.ill;
-        if ((st = dt2_prep_append(g, i, &pp, w)) < 0) return st;
+    for (i = 0; i < g->n; i += DT2_FIT_LANES) {   /* ring-1 Householder fits four at a time */
+        static _Thread_local dt2_patch p[DT2_FIT_LANES];
+        static _Thread_local dt2_fit_qr qr[DT2_FIT_LANES];
+        dt2_fit fit[DT2_FIT_LANES];
+        int cnt = g->n - i < DT2_FIT_LANES ? g->n - i : DT2_FIT_LANES, l;
+        int done = dt2_fit_rule4(m, g->lo + i, cnt, is_face, NULL, o, p, fit, NULL, qr);
+        for (l = 0; l < cnt; l++) {
+            int id = g->lo + i + l;
+            st = done >> l & 1 ? dt2_prep_fill(m, id, is_face, o, p + l, qr + l, fit + l, DT2_OK, &pp)
+                               : dt2_prep_one(m, id, is_face, o, &pp);
+            if (st < 0) return st;
+            *ngrown += pp.grown; *nill += pp.ill;
+            if ((st = dt2_prep_append(g, i + l, &pp, w)) < 0) return st;
+        }
     }
     return DT2_OK;
 }
