@@ -17,35 +17,38 @@ typedef struct {
     double g[2][3 * DT2_PATCH_MAXE];
 } dt2_prep_patch;
 
-/* d += the transpose of r -> k0 t[2c] + k1 t[2c+1], t the normal-jump profile of the residual r
- * on local edge c of patch face kF (the map of tensor.c's dt2_tensor_profiles). */
-static void dt2_prep_profile_adj(const dt2_mesh *m, const dt2_patch *p, int kF, int c, double k0, double k1,
-                                 double *d)
+/* D + e DT2_PATCH_MAXE += the Dirac part of the entry (d0[e], d1[e]) of face kF's block (covariant.c /
+ * pairing.c), e < ne, as a functional of the patch residual r: sum_c 1/2 int t_c (W_d0 . n)(W_d1 . n),
+ * t_c = k0 t[2c] + k1 t[2c+1] the normal-jump profile of r on local edge c (tensor.c's
+ * dt2_tensor_profiles, transposed).  The entries share each edge's normal traces; each D_e gets its
+ * terms in the order of one entry alone. */
+static void dt2_prep_dirac_adj(const dt2_mesh *m, const dt2_patch *p, int kF, int ne, const int *d0, const int *d1,
+                               double *D)
 {
-    int F = p->f[kF], E = m->fe[3 * F + c], s, dd;
-    if (m->ef[2 * E] < 0 || m->ef[2 * E + 1] < 0) return;   /* Neumann: t = 0 */
-    for (s = 0; s < 2; s++) {
-        int X = m->ef[2 * E + s], cX = m->ec[2 * E + s], kX;
-        double N[6], a = X == F ? k0 : k1, b = X == F ? k1 : k0;   /* X runs E the other way */
-        if (X == F) kX = kF;
-        else for (kX = 0; kX < p->nring1 && p->f[kX] != X; kX++) ;
-        dt2_ti_normal_traces(m, X, cX, N);
-        for (dd = 0; dd < 3; dd++)
-            d[p->fle[3 * kX + dd]] += m->fsgn[3 * X + dd] * (a * N[2 * dd] + b * N[2 * dd + 1]);
-    }
-}
-
-/* d += the Dirac part of the entry (d0, d1) of face kF's block (covariant.c / pairing.c), as a
- * functional of the patch residual: sum_c 1/2 int t_c (W_d0 . n)(W_d1 . n). */
-static void dt2_prep_dirac_adj(const dt2_mesh *m, const dt2_patch *p, int kF, int d0, int d1, double *d)
-{
-    int F = p->f[kF], c;
+    int F = p->f[kF], c, e;
     for (c = 0; c < 3; c++) {
-        double N[6], l = m->len[m->fe[3 * F + c]];
+        double N[6], k0[3], k1[3], l = m->len[m->fe[3 * F + c]];
+        int E = m->fe[3 * F + c], s, dd;
+        if (m->ef[2 * E] < 0 || m->ef[2 * E + 1] < 0) continue;   /* Neumann: t = 0 */
         dt2_ti_normal_traces(m, F, c, N);
-        dt2_prep_profile_adj(m, p, kF, c,
-                             0.5 * dt2_ti_cubic(l, 1.0, 0.0, N[2 * d0], N[2 * d0 + 1], N[2 * d1], N[2 * d1 + 1]),
-                             0.5 * dt2_ti_cubic(l, 0.0, 1.0, N[2 * d0], N[2 * d0 + 1], N[2 * d1], N[2 * d1 + 1]), d);
+        for (e = 0; e < ne; e++) {
+            const double *x = N + 2 * d0[e], *y = N + 2 * d1[e];
+            k0[e] = 0.5 * dt2_ti_cubic(l, 1.0, 0.0, x[0], x[1], y[0], y[1]);
+            k1[e] = 0.5 * dt2_ti_cubic(l, 0.0, 1.0, x[0], x[1], y[0], y[1]);
+        }
+        for (s = 0; s < 2; s++) {
+            int X = m->ef[2 * E + s], cX = m->ec[2 * E + s], kX;
+            double NX[6];
+            if (X == F) kX = kF;
+            else for (kX = 0; kX < p->nring1 && p->f[kX] != X; kX++) ;
+            dt2_ti_normal_traces(m, X, cX, NX);
+            for (e = 0; e < ne; e++) {
+                double a = X == F ? k0[e] : k1[e], b = X == F ? k1[e] : k0[e];   /* X runs E the other way */
+                double *d = D + (size_t)e * DT2_PATCH_MAXE;
+                for (dd = 0; dd < 3; dd++)
+                    d[p->fle[3 * kX + dd]] += m->fsgn[3 * X + dd] * (a * NX[2 * dd] + b * NX[2 * dd + 1]);
+            }
+        }
     }
 }
 
@@ -131,6 +134,7 @@ static int dt2_prep_fill(const dt2_mesh *m, int id, int is_face, const dt2_tenso
                          const dt2_fit_qr *qr, const dt2_fit *fit, int st, dt2_prep_patch *out)
 {
     static _Thread_local double U[6 * DT2_PATCH_MAXE], Ur[DT2_PATCH_MAXE * DT2_PATCH_MAXE];
+    static const int c0[3] = {0, 1, 2}, c1[3] = {1, 2, 0};
     double d[DT2_PATCH_MAXE], y[6] = {0}, Y[6 * 3], D[3 * DT2_PATCH_MAXE], h2;
     int n, k, s;
     n = out->n = p->ne;
@@ -148,24 +152,25 @@ static int dt2_prep_fill(const dt2_mesh *m, int id, int is_face, const dt2_tenso
             int F = m->ef[2 * id + s], kF, dl = m->ec[2 * id + s];
             if (F < 0) continue;
             for (kF = 0; kF < p->nring1 && p->f[kF] != F; kF++) ;
-            dt2_prep_dirac_adj(m, p, kF, dl, dl, d);
+            dt2_prep_dirac_adj(m, p, kF, 1, &dl, &dl, d);
         }
         if (qr->ok) dt2_prep_entries_qr(p, qr, 1, y, d, out->g[0], out->g[1], 1);
         else dt2_prep_entry(p, qr, y, d, U, Ur, out->g[0], out->g[1], 1);
         return st;
     }
     for (k = 0; k < 3; k++) {                      /* entry (k, k+1) of face id */
-        int k1 = (k + 1) % 3;
-        double c2, s2, mb, mc, *yk = Y + 6 * k, *dk = D + (size_t)k * DT2_PATCH_MAXE;
+        double c2, s2, mb, mc, *yk = Y + 6 * k;
         dt2_face_eta2(m, id, k, &c2, &s2);
         dt2_pair_bc_off(m, id, k, c2, s2, &mb, &mc);
         yk[0] = yk[1] = yk[5] = 0.0;
         yk[2] = dt2_pair_id_off(m, id, k) / h2; yk[3] = mb / h2; yk[4] = mc / h2;
-        memset(dk, 0, sizeof(double) * (size_t)n);
-        dt2_prep_dirac_adj(m, p, 0, k, k1, dk);
-        if (!qr->ok) dt2_prep_entry(p, qr, yk, dk, U, Ur, out->g[0] + k, out->g[1] + k, 3);
+        memset(D + (size_t)k * DT2_PATCH_MAXE, 0, sizeof(double) * (size_t)n);
     }
-    if (qr->ok) dt2_prep_entries_qr(p, qr, 3, Y, D, out->g[0], out->g[1], 3);
+    dt2_prep_dirac_adj(m, p, 0, 3, c0, c1, D);
+    if (!qr->ok)
+        for (k = 0; k < 3; k++)
+            dt2_prep_entry(p, qr, Y + 6 * k, D + (size_t)k * DT2_PATCH_MAXE, U, Ur, out->g[0] + k, out->g[1] + k, 3);
+    else dt2_prep_entries_qr(p, qr, 3, Y, D, out->g[0], out->g[1], 3);
     return st;
 }
 
