@@ -274,19 +274,30 @@ DT2_INLINE int dt2_m4_bits(dt2_m4 m)
 DT2_INLINE int dt2_fit4_body(const dt2_patch *const pp[DT2_FIT_LANES], const double *alpha, dt2_fit *fit,
                              double *resid, dt2_fit_qr *qr)
 {
-    dt2_v4 A0[6 * DT2_FIT4_MAXE], A[6 * DT2_FIT4_MAXE], b[DT2_FIT4_MAXE], b0[DT2_FIT4_MAXE];
-    dt2_v4 tau[6], w[6], R[36], Ri[36], s, h, zero = {0.0, 0.0, 0.0, 0.0}, one = zero + 1.0;
+    /* A's column 6 is b: Q^t b = H_5 .. H_0 b is the reflectors' update of a seventh column, the
+     * same operations as dt2_fit_reflect's, done along with the others */
+    dt2_v4 zero = {0.0, 0.0, 0.0, 0.0}, one = zero + 1.0, xn = zero;
+    dt2_v4 A0[6 * DT2_FIT4_MAXE], A[7 * DT2_FIT4_MAXE], b0[DT2_FIT4_MAXE], *b;
+    dt2_v4 tau[6], w[6], R[36], Ri[36], s, h;
     dt2_v4 nr = zero, ni = zero, thr, rc, h2;
     int n = pp[0]->ne, i, j, k, l, bad = 0;
     if (n < 6 || n > DT2_FIT4_MAXE) return (1 << DT2_FIT_LANES) - 1;
-    for (l = 0; l < DT2_FIT_LANES; l++) { h[l] = pp[l]->h; s[l] = 1.0 / pp[l]->h; }
+    b = A + 6 * n;
+    {
+        dt2_v4 t = {pp[0]->h, pp[1]->h, pp[2]->h, pp[3]->h};
+        h = t;
+        s = 1.0 / h;
+    }
     for (k = 0; k < n; k++) {                       /* dt2_fit_design */
-        dt2_v4 g0, g1, g2, g3, mx, my, dx, dy;
-        for (l = 0; l < DT2_FIT_LANES; l++) {
-            const double *g = pp[l]->seg + 4 * k;
-            g0[l] = g[0]; g1[l] = g[1]; g2[l] = g[2]; g3[l] = g[3];
-            b0[k][l] = alpha ? alpha[pp[l]->e[k]] : 0.0;
-        }
+        /* lanes assembled in registers (lane-by-lane stores would stall the vector loads) */
+        const double *q0 = pp[0]->seg + 4 * k, *q1 = pp[1]->seg + 4 * k, *q2 = pp[2]->seg + 4 * k,
+                     *q3 = pp[3]->seg + 4 * k;
+        dt2_v4 g0 = {q0[0], q1[0], q2[0], q3[0]}, g1 = {q0[1], q1[1], q2[1], q3[1]};
+        dt2_v4 g2 = {q0[2], q1[2], q2[2], q3[2]}, g3 = {q0[3], q1[3], q2[3], q3[3]}, mx, my, dx, dy;
+        if (alpha) {
+            dt2_v4 t = {alpha[pp[0]->e[k]], alpha[pp[1]->e[k]], alpha[pp[2]->e[k]], alpha[pp[3]->e[k]]};
+            b0[k] = t;
+        } else b0[k] = zero;
         mx = 0.5 * (g0 + g2) * s; my = 0.5 * (g1 + g3) * s;
         dx = (g2 - g0) * s; dy = (g3 - g1) * s;
         A[k] = A0[k] = dx;
@@ -300,8 +311,9 @@ DT2_INLINE int dt2_fit4_body(const dt2_patch *const pp[DT2_FIT_LANES], const dou
     /* the loops over the 6 columns are unrolled so that the sums stay in registers */
 #pragma GCC unroll 6
     for (j = 0; j < 6; j++) {                       /* dt2_fit_qr_factor */
-        dt2_v4 *a = A + j * n, x0 = a[j], xn = zero, nrm, beta, tj, sc, t[6];
-        for (i = j + 1; i < n; i++) xn += a[i] * a[i];
+        dt2_v4 *a = A + j * n, x0 = a[j], nrm, beta, tj, sc, t[7];
+        if (j == 0)                                 /* later columns: summed by the previous update */
+            for (i = j + 1; i < n; i++) xn += a[i] * a[i];
         bad |= dt2_m4_bits(xn == zero);
         nrm = dt2_v4_sqrt(x0 * x0 + xn);
         beta = dt2_v4_select(x0 > zero, -nrm, nrm);
@@ -311,17 +323,22 @@ DT2_INLINE int dt2_fit4_body(const dt2_patch *const pp[DT2_FIT_LANES], const dou
         for (i = j + 1; i < n; i++) a[i] *= sc;
         a[j] = beta;
         /* the columns' dot products are independent: one pass over the rows, each sum in its order */
-#pragma GCC unroll 6
-        for (k = j + 1; k < 6; k++) t[k] = A[j + k * n];
+#pragma GCC unroll 7
+        for (k = j + 1; k < 7; k++) t[k] = A[j + k * n];
         for (i = j + 1; i < n; i++)
-#pragma GCC unroll 6
-            for (k = j + 1; k < 6; k++) t[k] += a[i] * A[i + k * n];
-#pragma GCC unroll 6
-        for (k = j + 1; k < 6; k++) {
+#pragma GCC unroll 7
+            for (k = j + 1; k < 7; k++) t[k] += a[i] * A[i + k * n];
+        xn = zero;
+#pragma GCC unroll 7
+        for (k = j + 1; k < 7; k++) {
             dt2_v4 *c = A + k * n;
             t[k] *= tj;
             c[j] -= t[k];
-            for (i = j + 1; i < n; i++) c[i] -= t[k] * a[i];
+            if (k == j + 1 && j < 5) {              /* and the next column's sum of squares, in its order */
+                c[j + 1] -= t[k] * a[j + 1];
+                for (i = j + 2; i < n; i++) { c[i] -= t[k] * a[i]; xn += c[i] * c[i]; }
+            } else
+                for (i = j + 1; i < n; i++) c[i] -= t[k] * a[i];
         }
         tau[j] = tj;
     }
@@ -341,15 +358,7 @@ DT2_INLINE int dt2_fit4_body(const dt2_patch *const pp[DT2_FIT_LANES], const dou
         }
     rc = 1.0 / dt2_v4_sqrt(nr * ni);
     for (j = 0; j < 6; j++) w[j] = zero;
-    if (alpha) {                                    /* dt2_fit_qr_solve */
-        for (j = 0; j < 6; j++) {
-            const dt2_v4 *a = A + j * n;
-            dt2_v4 t = b[j];
-            for (i = j + 1; i < n; i++) t += a[i] * b[i];
-            t *= tau[j];
-            b[j] -= t;
-            for (i = j + 1; i < n; i++) b[i] -= t * a[i];
-        }
+    if (alpha) {                                    /* dt2_fit_qr_solve: b is Q^t b already */
 #pragma GCC unroll 6
         for (i = 5; i >= 0; i--) {
             dt2_v4 t = b[i];
@@ -377,6 +386,7 @@ DT2_INLINE int dt2_fit4_body(const dt2_patch *const pp[DT2_FIT_LANES], const dou
     if (alpha && resid)
         for (k = 0; k < n; k++) {                   /* the residual */
             dt2_v4 t = b0[k];
+#pragma GCC unroll 6
             for (j = 0; j < 6; j++) t -= A0[k + j * n] * w[j];
             for (l = 0; l < DT2_FIT_LANES; l++) resid[(size_t)l * DT2_PATCH_MAXE + k] = t[l];
         }

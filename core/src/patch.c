@@ -57,8 +57,9 @@ static int dt2_patch_add(const dt2_mesh *m, dt2_patch *p, int g, const double xy
         if (k == p->ne) {
             double *s = p->seg + 4 * k;
             if (p->ne >= DT2_PATCH_MAXE) return -1;
-            if (m->fsgn[3 * g + c] < 0) { int t = a; a = b; b = t; }   /* run v0 -> v1 */
-            s[0] = xy6[2 * a]; s[1] = xy6[2 * a + 1]; s[2] = xy6[2 * b]; s[3] = xy6[2 * b + 1];
+            /* run v0 -> v1: swap a and b where fsgn < 0, without a branch (the sign is a coin flip) */
+            int sw = -(m->fsgn[3 * g + c] < 0), a2 = a ^ ((a ^ b) & sw), b2 = b ^ ((a ^ b) & sw);
+            s[0] = xy6[2 * a2]; s[1] = xy6[2 * a2 + 1]; s[2] = xy6[2 * b2]; s[3] = xy6[2 * b2 + 1];
             p->e[k] = E;
             p->ne++;
         }
@@ -72,7 +73,7 @@ static int dt2_patch_add(const dt2_mesh *m, dt2_patch *p, int g, const double xy
  * and is not yet in the patch, and, when cand != NULL, is a candidate). */
 static int dt2_patch_across(const dt2_mesh *m, dt2_patch *p, int k, int c, const int *cand, int ncand)
 {
-    int f = p->f[k], E = m->fe[3 * f + c], side, g, cg, a, b, i;
+    int f = p->f[k], E = m->fe[3 * f + c], side, g, cg, a, i, ia, ib;
     double P[2], Q[2], xy6[6];
     side = m->ef[2 * E] == f ? 1 : 0;
     g = m->ef[2 * E + side];
@@ -82,12 +83,12 @@ static int dt2_patch_across(const dt2_mesh *m, dt2_patch *p, int k, int c, const
         if (i == ncand) return 0;
     }
     cg = m->ec[2 * E + side];
-    a = m->fv[3 * g + (cg + 1) % 3]; b = m->fv[3 * g + (cg + 2) % 3];
-    for (i = 0; i < 3; i++) {
-        int v = m->fv[3 * f + i];
-        if (v == a) { P[0] = p->fxy[6 * k + 2 * i]; P[1] = p->fxy[6 * k + 2 * i + 1]; }
-        if (v == b) { Q[0] = p->fxy[6 * k + 2 * i]; Q[1] = p->fxy[6 * k + 2 * i + 1]; }
-    }
+    a = m->fv[3 * g + (cg + 1) % 3];                /* P: where g's corner cg+1 is in f, Q: the other end of E */
+    i = (c + 1) % 3;                                /* E's ends: f's corners c+1 and c+2 */
+    ia = m->fv[3 * f + i] == a ? i : (c + 2) % 3;
+    ib = ia == i ? (c + 2) % 3 : i;
+    P[0] = p->fxy[6 * k + 2 * ia]; P[1] = p->fxy[6 * k + 2 * ia + 1];
+    Q[0] = p->fxy[6 * k + 2 * ib]; Q[1] = p->fxy[6 * k + 2 * ib + 1];
     dt2_place(m, g, cg, P, Q, xy6);
     return dt2_patch_add(m, p, g, xy6, cg, p->fle[3 * k + c]);
 }
