@@ -1,4 +1,5 @@
-/* test_patch.c: unfolded patches are isometric and framed as documented; fits are exact for linear forms; the growth rule. */
+/* test_patch.c: unfolded patches are isometric and framed as documented; fits are exact for linear forms; the growth rule;
+ * dt2_tensor_new's fits (four patches at a time) are bitwise those of the one-patch API. */
 #include <stdarg.h>
 #include <stddef.h>
 #include <setjmp.h>
@@ -204,6 +205,46 @@ static void test_growth_rule(void **state)
     free(al); dt2_mesh_free(&m); dt2_mesh_free(&m2);
 }
 
+/* dt2_tensor_new fits its ring-1 patches four at a time (fit.c's vector lanes); every edge and face fit
+ * must be bitwise the one-patch dt2_fit_edge / dt2_fit_face, on meshes with boundary edges, grown
+ * patches, obtuse triangles and curvature, for both growth rules and a driver without lanes. */
+static void test_lanes_bitwise(void **state)
+{
+    int k, g, e, f, nlane = 0;
+    (void)state;
+    for (k = 0; k < 4; k++) {
+        dt2_mesh *m = k == 0 ? tu_mesh_disk(14, 0.25, 1, 81) : k == 1 ? tu_mesh_paraboloid(12, 0.2, 0, 0.7, 82)
+                    : k == 2 ? tu_mesh_sphere_cap(10, 0.2, 1, 1.2, 83) : tu_mesh_icosphere(2, 0.2, 84);
+        tu_rng r;
+        double *alpha;
+        tu_rng_seed(&r, 85);
+        alpha = tu_rng_vector(&r, m->ne);
+        for (g = 0; g < 3; g++) {
+            dt2_tensor_opts o = DT2_TENSOR_OPTS_INIT;
+            dt2_tensor *T = NULL;
+            dt2_patch p;
+            dt2_fit fit;
+            if (g == 1) o.growth = DT2_GROW_EDGES;
+            if (g == 2) o.driver = DT2_FIT_DGELS;
+            o.rcond_min = k == 0 ? 0.05 : o.rcond_min;   /* more grown patches on the obtuse disk */
+            assert_true(dt2_tensor_new(m, alpha, &o, &T) >= 0);
+            for (e = 0; e < m->ne; e++) {
+                assert_true(dt2_fit_edge(m, e, alpha, &o, &p, &fit, NULL) >= 0);
+                assert_memory_equal(&fit, T->efit + e, sizeof fit);
+                nlane += g == 0 && p.rings == 1 && p.ne >= 6;
+            }
+            for (f = 0; f < m->nf; f++) {
+                assert_true(dt2_fit_face(m, f, alpha, &o, &p, &fit, NULL) >= 0);
+                assert_memory_equal(&fit, T->ffit + f, sizeof fit);
+            }
+            if (g == 0) assert_true(T->ngrown > 0 || k == 3);
+            dt2_tensor_free(&T);
+        }
+        free(alpha); dt2_mesh_free(&m);
+    }
+    assert_true(nlane > 1000);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -211,6 +252,7 @@ int main(void)
         cmocka_unit_test(test_fit_linear),
         cmocka_unit_test(test_drivers_agree),
         cmocka_unit_test(test_growth_rule),
+        cmocka_unit_test(test_lanes_bitwise),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
