@@ -154,12 +154,26 @@ void dt2h_field_ambient(const double x[3], double v[3], void *ctx);
 #define DT2H_MAX_CASES_PASS 8
 typedef void (*dt2h_fields_fn)(const double x[3], double v[][3], void *ctx);
 /* dt2h_fields_fn for the cases of one frame: alpha, beta, omega of case k into v[3k..3k+2], each
- * bitwise dt2h_field_ambient's, the coordinates and the frame computed once for all. */
+ * bitwise dt2h_field_ambient's, the coordinates and the frame computed once for all, and each
+ * distinct expression once: the context (dt2h_cases_ctx_init) numbers the expressions of all the
+ * cases by slot, one slot per source text (or derivative in one variable of one source text: the
+ * same tree, so the same doubles at a point). */
+#define DT2H_MAX_SLOTS (DT2H_MAX_CASES_PASS * DT2H_NEXPR)
 typedef struct {
     const dt2h_case *const *c; /* cases, all of c[0]'s frame */
     int nc;                    /* at most DT2H_MAX_CASES_PASS */
+    int nslot;                 /* distinct expressions */
+    const dt2h_expr *rep[DT2H_MAX_SLOTS];           /* the first of each slot */
+    unsigned char slot[DT2H_MAX_CASES_PASS][DT2H_NEXPR]; /* slot of c[k]->expr[i] */
 } dt2h_cases_ctx;
+/* Fill F for nc cases c; DT2_ERR_ARG for a bad count or cases of different frames. */
+int dt2h_cases_ctx_init(dt2h_cases_ctx *F, const dt2h_case *const *c, int nc);
 void dt2h_cases_fields_ambient(const double x[3], double v[][3], void *ctx);
+/* dt2_oracle_n callback for the cases of a dt2h_cases_ctx (n = its nc): G[k] bitwise
+ * dt2h_oracle_grad of case k, the coordinates, the frame and each slot once per point. */
+void dt2h_cases_oracle_grad(const double x[3], int n, double (*G)[9], void *ctx);
+/* Their tensors by dt2_tensor_oracle_n: T[k] bitwise dt2_tensor_oracle of case k. */
+int dt2h_cases_oracle(const dt2_mesh *m, const dt2h_case *const *c, int nc, dt2_tensor **T);
 /* The exact tensor G of alpha at ambient x (dt2_oracle callback; ctx is the
  * dt2h_case).  Sphere: G = sum_b (nabla_{e_b} alpha) outer e_b at x/|x|; polar
  * angles closer than DT2H_POLE_EPS to a pole are clamped to it. */
@@ -261,7 +275,9 @@ typedef struct {
     int prepared;        /* 1 (default): full/mean operators from dt2_cov_prepare, once per mesh and
                             shared by its cases; 0: dt2_tensor_new + dt2_cov_operator per case */
     const double *const *forms;  /* NULL, or this case's alpha, beta, exact omega edge integrals
-                                    (3 arrays of ne, e.g. from dt2h_cases_forms) */
+                                    (3 arrays of ne, e.g. from dt2h_cases_forms), read in place */
+    const dt2_tensor *oracle;    /* NULL, or this case's oracle tensor (e.g. from dt2h_cases_oracle;
+                                    its seconds count in the oracle row's t_assembly) */
 } dt2h_opts;
 void dt2h_opts_default(dt2h_opts *o);
 /* in[f] (size nf) = 1 for the faces of the "in" region at distance r (layer or cap, >= 0);

@@ -165,50 +165,146 @@ void dt2h_field_ambient(const double x[3], double v[3], void *ctx)
     for (int i = 0; i < 3; i++) v[i] = c2[0] * e0[i] + c2[1] * e1[i];
 }
 
+/* Expression i of a case as a key: its kind (0: a field component, 1 + b: d alpha_a / d var_b)
+ * and its source text (for a derivative, that of alpha_a). */
+static int expr_kind(int i) { return i < 6 ? 0 : 1 + (i - 6) % 2; }
+static const char *expr_text(const dt2h_case *c, int i)
+{
+    return i < 6 ? c->src[i / 2][i % 2] : c->src[DT2H_ALPHA][(i - 6) / 2];
+}
+
+int dt2h_cases_ctx_init(dt2h_cases_ctx *F, const dt2h_case *const *c, int nc)
+{
+    int repk[DT2H_MAX_SLOTS], repi[DT2H_MAX_SLOTS];
+    if (!F || !c || nc < 1 || nc > DT2H_MAX_CASES_PASS)
+        return DT2_ERROR(DT2_ERR_ARG, "dt2h_cases_forms: NULL argument or bad case count");
+    for (int k = 1; k < nc; k++)
+        if (c[k]->frame != c[0]->frame) return DT2_ERROR(DT2_ERR_ARG, "dt2h_cases_forms: cases of different frames");
+    F->c = c, F->nc = nc, F->nslot = 0;
+    for (int k = 0; k < nc; k++)
+        for (int i = 0; i < DT2H_NEXPR; i++) {
+            int s = 0;
+            while (s < F->nslot && (expr_kind(repi[s]) != expr_kind(i) ||
+                                    strcmp(expr_text(c[repk[s]], repi[s]), expr_text(c[k], i))))
+                s++;
+            if (s == F->nslot) repk[s] = k, repi[s] = i, F->rep[s] = &c[k]->expr[i], F->nslot++;
+            F->slot[k][i] = (unsigned char)s;
+        }
+    return DT2_OK;
+}
+
+/* The slots of a dt2h_cases_ctx evaluated at one point, each once. */
+typedef struct {
+    const dt2h_cases_ctx *F;
+    const double *q;
+    unsigned char have[DT2H_MAX_SLOTS];
+    double val[DT2H_MAX_SLOTS];
+} slot_memo;
+
+static inline double slot_ev(slot_memo *M, int k, int i)
+{
+    int s = M->F->slot[k][i];
+    if (!M->have[s]) M->val[s] = ev(M->F->rep[s], M->q), M->have[s] = 1;
+    return M->val[s];
+}
+
+static void slot_memo_init(slot_memo *M, const dt2h_cases_ctx *F, const double *q)
+{
+    M->F = F, M->q = q;
+    memset(M->have, 0, (size_t)F->nslot);
+}
+
 void dt2h_cases_fields_ambient(const double x[3], double v[][3], void *ctx)
 {
-    static const int all[3] = {DT2H_ALPHA, DT2H_BETA, DT2H_OMEGA};
     const dt2h_cases_ctx *F = ctx;
-    double q[2], c2[2], e0[3], e1[3];
+    double q[2], e0[3], e1[3];
+    slot_memo M;
     dt2h_coords(F->c[0]->frame, x, q);
     dt2h_frame_vectors(F->c[0]->frame, q, e0, e1);
-    for (int k = 0; k < F->nc; k++) {
-        point_memo M = {F->c[k], q, 0, {0}};
+    slot_memo_init(&M, F, q);
+    for (int k = 0; k < F->nc; k++)
         for (int j = 0; j < 3; j++) {
-            eval_m(&M, all[j], c2);
+            double c2[2] = {slot_ev(&M, k, 2 * j), slot_ev(&M, k, 2 * j + 1)};
             for (int i = 0; i < 3; i++) v[3 * k + j][i] = c2[0] * e0[i] + c2[1] * e1[i];
         }
+}
+
+/* G of the sphere at clamped q with cos and sin of q, from alpha and its partials there:
+ * G = sum_b (nabla_{e_b} alpha) outer e_b. */
+static void sphere_G(double ct, double st, double cp, double sp, const double al[2], const double D[4],
+                     double G[9])
+{
+    double nt[2], np[2], n0[3], n1[3], e0[3], e1[3];
+    /* nabla_{e_t} alpha and nabla_{e_p} alpha in frame components */
+    const double et[2] = {1.0, 0.0}, ep[2] = {0.0, 1.0};
+    sphere_covariant_sc(st, ct / st, al, D, et, nt);
+    sphere_covariant_sc(st, ct / st, al, D, ep, np);
+    sphere_frame_sc(ct, st, cp, sp, e0, e1);
+    for (int i = 0; i < 3; i++) {
+        n0[i] = nt[0] * e0[i] + nt[1] * e1[i];
+        n1[i] = np[0] * e0[i] + np[1] * e1[i];
     }
+    for (int i = 0; i < 3; i++)
+        for (int j = 0; j < 3; j++) G[3 * i + j] = n0[i] * e0[j] + n1[i] * e1[j];
+}
+
+static void planar_G(const double D[4], double G[9])
+{
+    G[0] = D[0], G[1] = D[1], G[2] = 0.0;
+    G[3] = D[2], G[4] = D[3], G[5] = 0.0;
+    G[6] = 0.0, G[7] = 0.0, G[8] = 0.0;
+}
+
+/* the oracle's frame coordinates of x: polar angles closer than DT2H_POLE_EPS to a pole clamped */
+static void oracle_coords(int frame, const double x[3], double q[2])
+{
+    const double pi = 3.14159265358979323846;
+    dt2h_coords(frame, x, q);
+    if (frame == DT2H_SPHERICAL) q[0] = fmin(fmax(q[0], DT2H_POLE_EPS), pi - DT2H_POLE_EPS);
 }
 
 void dt2h_oracle_grad(const double x[3], double G[9], void *ctx)
 {
     const dt2h_case *c = ctx;
-    const double pi = 3.14159265358979323846;
-    double q[2], D[4], e0[3], e1[3];
-    dt2h_coords(c->frame, x, q);
+    double q[2], D[4];
+    oracle_coords(c->frame, x, q);
+    point_memo M = {c, q, 0, {0}};
+    dalpha_m(&M, D);
     if (c->frame == DT2H_SPHERICAL) {
-        double al[2], nt[2], np[2], n0[3], n1[3];
-        q[0] = fmin(fmax(q[0], DT2H_POLE_EPS), pi - DT2H_POLE_EPS);
-        point_memo M = {c, q, 0, {0}};
+        double al[2];
         eval_m(&M, DT2H_ALPHA, al);
-        dalpha_m(&M, D);
-        /* nabla_{e_t} alpha and nabla_{e_p} alpha in frame components */
-        const double et[2] = {1.0, 0.0}, ep[2] = {0.0, 1.0};
-        double ct = cos(q[0]), st = sin(q[0]); /* once for both covariants and the frame */
-        sphere_covariant_sc(st, ct / st, al, D, et, nt);
-        sphere_covariant_sc(st, ct / st, al, D, ep, np);
-        sphere_frame_sc(ct, st, cos(q[1]), sin(q[1]), e0, e1);
-        for (int i = 0; i < 3; i++) {
-            n0[i] = nt[0] * e0[i] + nt[1] * e1[i];
-            n1[i] = np[0] * e0[i] + np[1] * e1[i];
-        }
-        for (int i = 0; i < 3; i++)
-            for (int j = 0; j < 3; j++) G[3 * i + j] = n0[i] * e0[j] + n1[i] * e1[j];
+        sphere_G(cos(q[0]), sin(q[0]), cos(q[1]), sin(q[1]), al, D, G);
     } else {
-        dt2h_eval_dalpha(c, q, D);
-        G[0] = D[0], G[1] = D[1], G[2] = 0.0;
-        G[3] = D[2], G[4] = D[3], G[5] = 0.0;
-        G[6] = 0.0, G[7] = 0.0, G[8] = 0.0;
+        planar_G(D, G);
     }
+}
+
+void dt2h_cases_oracle_grad(const double x[3], int n, double (*G)[9], void *ctx)
+{
+    const dt2h_cases_ctx *F = ctx;
+    int sphere = F->c[0]->frame == DT2H_SPHERICAL;
+    double q[2], ct = 0.0, st = 0.0, cp = 0.0, sp = 0.0;
+    slot_memo M;
+    oracle_coords(F->c[0]->frame, x, q);
+    if (sphere) ct = cos(q[0]), st = sin(q[0]), cp = cos(q[1]), sp = sin(q[1]);
+    slot_memo_init(&M, F, q);
+    for (int k = 0; k < n && k < F->nc; k++) {
+        double D[4], al[2];
+        for (int i = 0; i < 4; i++) D[i] = slot_ev(&M, k, 6 + i);
+        if (sphere) {
+            for (int a = 0; a < 2; a++) al[a] = slot_ev(&M, k, a);
+            sphere_G(ct, st, cp, sp, al, D, G[k]);
+        } else {
+            planar_G(D, G[k]);
+        }
+    }
+}
+
+int dt2h_cases_oracle(const dt2_mesh *m, const dt2h_case *const *c, int nc, dt2_tensor **T)
+{
+    dt2h_cases_ctx F;
+    int st = dt2h_cases_ctx_init(&F, c, nc);
+    if (st != DT2_OK) return st;
+    dt2_oracle_n orc = {dt2h_cases_oracle_grad, &F};
+    return dt2_tensor_oracle_n(m, &orc, nc, T);
 }

@@ -113,10 +113,10 @@ int dt2h_case_forms(const dt2_mesh *m, const dt2h_case *c, double *const out[3],
 
 int dt2h_cases_forms(const dt2_mesh *m, const dt2h_case *const *c, int nc, double *const *out)
 {
+    dt2h_cases_ctx F;
     if (!m || !c || !out || nc < 1 || nc > DT2H_MAX_CASES_PASS)
         return DT2_ERROR(DT2_ERR_ARG, "dt2h_cases_forms: NULL argument or bad case count");
-    for (int k = 1; k < nc; k++)
-        if (c[k]->frame != c[0]->frame) return DT2_ERROR(DT2_ERR_ARG, "dt2h_cases_forms: cases of different frames");
-    dt2h_cases_ctx F = {c, nc};
+    int st = dt2h_cases_ctx_init(&F, c, nc);
+    if (st != DT2_OK) return st;
     return dt2h_edge_integrals_n(m, c[0]->frame == DT2H_SPHERICAL, 3 * nc, dt2h_cases_fields_ambient, &F, out);
 }

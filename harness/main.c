@@ -296,6 +296,26 @@ static double *shared_forms(const dt2_mesh *m, dt2h_case *const *c, int ncase, c
     return F;
 }
 
+/* The oracle tensors of the cases with a shared_forms slot, DT2H_MAX_CASES_PASS cases per pass over
+ * the faces (dt2h_cases_oracle: the quadrature points, coordinates, frame and each distinct
+ * expression once for all): T[k] (NULL: the run computes it itself, as for a single case or a pass
+ * that failed -- then with its own error message), bitwise the per-case tensor. */
+static void shared_oracle(const dt2_mesh *m, dt2h_case *const *c, int ncase, const int *slot, dt2_tensor **T)
+{
+    const dt2h_case *bc[DT2H_MAX_CASES_PASS];
+    int nb = 0, kb[DT2H_MAX_CASES_PASS];
+    for (int k = 0; k <= ncase; k++) {    /* batches of cases in order; k == ncase flushes */
+        if (k < ncase && slot[k] >= 0) bc[nb] = c[k], kb[nb++] = k;
+        if (nb > 1 && (nb == DT2H_MAX_CASES_PASS || k == ncase)) {
+            dt2_tensor *bt[DT2H_MAX_CASES_PASS];
+            if (dt2h_cases_oracle(m, bc, nb, bt) == DT2_OK)
+                for (int b = 0; b < nb; b++) T[kb[b]] = bt[b];
+            dt2_error_clear();
+        }
+        if (nb == DT2H_MAX_CASES_PASS || k == ncase) nb = 0;
+    }
+}
+
 static int cmd_run(int argc, char **argv)
 {
     run_args A = {0};
@@ -304,9 +324,10 @@ static int cmd_run(int argc, char **argv)
     dt2h_row *rows = calloc((size_t)(A.ncase > 0 ? A.ncase : 1) * 3, sizeof *rows);
     dt2_mesh *m = NULL;
     dt2_cov *cov = NULL;
+    dt2_tensor **orc = calloc((size_t)(A.ncase > 0 ? A.ncase : 1), sizeof *orc); /* shared_oracle */
     int nrows = 0, nok = 0, nload = 0, nfactor = 0, *slot = NULL;
     double t_load = 0.0, *forms = NULL;   /* the cases' edge integrals, shared_forms */
-    if (rc == 0 && (!c || !rows)) rc = 1, fputs("harness: out of memory\n", stderr);
+    if (rc == 0 && (!c || !rows || !orc)) rc = 1, fputs("harness: out of memory\n", stderr);
     if (rc != 0) goto done;
     for (int k = 0; k < A.ncase; k++) {   /* a bad case: one line, the others still run */
         if (dt2h_case_load(A.cases[k], &c[k]) == DT2_OK) nload++;
@@ -324,6 +345,7 @@ static int cmd_run(int argc, char **argv)
     }
     if (m && !(slot = malloc((size_t)A.ncase * sizeof *slot))) rc = 1, fputs("harness: out of memory\n", stderr);
     if (m && slot) forms = shared_forms(m, c, A.ncase, A.meshp, slot);
+    if (forms && (A.mask & 1 << DT2_VARIANT_ORACLE)) shared_oracle(m, c, A.ncase, slot, orc);
     for (int k = 0; m && slot && k < A.ncase; k++) {
         int n = 0, built = cov == NULL;
         dt2h_opts ok = A.opts;
@@ -333,6 +355,7 @@ static int cmd_run(int argc, char **argv)
             for (int j = 0; j < 3; j++) fk[j] = forms + (3 * (size_t)slot[k] + j) * (size_t)m->ne;
             ok.forms = fk;
         }
+        ok.oracle = orc[k];
         if (dt2h_run_cov_opts(c[k], m, &cov, A.meshp, A.family, A.level, t_load, A.mask, &ok,
                               rows + nrows, &n) != DT2_OK)
             rc = 1, dt2_error_print(stderr, "harness");
@@ -340,6 +363,7 @@ static int cmd_run(int argc, char **argv)
             rc = 1, dt2_error_print(stderr, "harness");
         else nrows += n, nok++;
         nfactor += built && cov != NULL;
+        dt2_tensor_free(&orc[k]);         /* used */
     }
     if (nrows > 0 && (dt2h_rows_print(stdout, A.format, A.header, rows, nrows) != DT2_OK ||
                       (fflush(stdout) != 0 && DT2_ERROR(DT2_ERR_IO, "cannot write the results"))))
@@ -355,6 +379,8 @@ done:
     free(forms);
     free(slot);
     for (int k = 0; c && k < A.ncase; k++) dt2h_case_free(&c[k]);
+    for (int k = 0; orc && k < A.ncase; k++) dt2_tensor_free(&orc[k]);
+    free(orc);
     for (int k = 0; k < A.nown; k++) free(A.owned[k]);
     free(c);
     free(rows);

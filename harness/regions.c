@@ -11,6 +11,7 @@ void dt2h_opts_default(dt2h_opts *o)
     o->growth = DT2_GROW_RINGS;
     o->prepared = 1;
     o->forms = NULL;
+    o->oracle = NULL;
 }
 
 /* Squared distance from p (2-D) to the segment a-b. */

@@ -42,14 +42,18 @@ int dt2h_run_cov(const dt2h_case *c, const dt2_mesh *m, dt2_cov **covp, const ch
  * (dt2_tensor_mean_view, bitwise equal to building it). */
 static int run_variant(dt2_cov *cov, const dt2_mesh *m, int v, int mask, const dt2h_opts *o,
                        const double *alpha, const double *beta, const dt2_oracle *orc,
-                       dt2_tensor **tensor, double *w, double *t_patches)
+                       dt2_tensor **tensor, double *w, double *t_patches, double *t_assembly)
 {
     dt2_tensor_opts to = DT2_TENSOR_OPTS_INIT;
     dt2_tensor view;
     int st = DT2_OK;
     to.variant = v;
     to.growth = o->growth;
-    *t_patches = 0.0;
+    *t_patches = *t_assembly = 0.0;
+    if (v == DT2_VARIANT_ORACLE && o->oracle) {   /* the tensor built with the other cases */
+        *t_assembly = o->oracle->seconds;        /* its share of the quadrature pass */
+        return dt2_cov_apply(cov, o->oracle, beta, w);
+    }
     if (v == DT2_VARIANT_ORACLE) return dt2_cov_derivative(cov, alpha, beta, &to, orc, w);
     if (o->prepared) {                   /* once per mesh (cov is shared by the cases on it) */
         const dt2_tensor_opts *po = dt2_cov_prepared_opts(cov);
@@ -73,7 +77,8 @@ int dt2h_run_cov_opts(const dt2h_case *c, const dt2_mesh *m, dt2_cov **covp, con
                       const char *family, int level, double t_load, int mask,
                       const dt2h_opts *o, dt2h_row *rows, int *nrows)
 {
-    double *alpha = NULL, *beta = NULL, *we = NULL, *wh = NULL, area_out = NAN;
+    double *own = NULL, *wh = NULL, area_out = NAN;
+    const double *alpha, *beta, *we;
     unsigned char *in = NULL;
     dt2h_opts defaults;
     int nin = 0;
@@ -93,12 +98,14 @@ int dt2h_run_cov_opts(const dt2h_case *c, const dt2_mesh *m, dt2_cov **covp, con
     status = dt2h_mesh_check(c, m, mesh_path);
     if (status != DT2_OK) return status;
     size_t ne = (size_t)(m->ne > 0 ? m->ne : 1);
-    alpha = malloc(ne * sizeof(double));
-    beta = malloc(ne * sizeof(double));
-    we = malloc(ne * sizeof(double));
+    if (!o->forms) own = malloc(3 * ne * sizeof(double));   /* else read in place */
     wh = malloc(3 * ne * sizeof(double));
     in = malloc((size_t)(m->nf > 0 ? m->nf : 1));
-    if (!alpha || !beta || !we || !wh || !in)
+    double *const dst[3] = {own, own ? own + ne : NULL, own ? own + 2 * ne : NULL};
+    alpha = o->forms ? o->forms[0] : dst[0];
+    beta = o->forms ? o->forms[1] : dst[1];
+    we = o->forms ? o->forms[2] : dst[2];
+    if ((!o->forms && !own) || !wh || !in)
         status = fail(DT2_ERROR(DT2_ERR_NOMEM, "out of memory"), "", c, mesh_path, NULL);
     /* the discrete 1-forms: integrals along the oriented edges */
     int sphere = c->frame == DT2H_SPHERICAL;
@@ -107,12 +114,9 @@ int dt2h_run_cov_opts(const dt2h_case *c, const dt2_mesh *m, dt2_cov **covp, con
         status = dt2h_face_regions(m, sphere, region_r, in, &nin, &area_out);
         if (status != DT2_OK) fail(status, "regions", c, mesh_path, NULL);
     }
-    double *const dst[3] = {alpha, beta, we};
     static const char *const what[3] = {"alpha", "beta", "omega"};
     int failed = -1;
-    if (status == DT2_OK && o->forms)   /* computed with the other cases of the mesh */
-        for (int k = 0; k < 3; k++) memcpy(dst[k], o->forms[k], (size_t)m->ne * sizeof(double));
-    else if (status == DT2_OK && (status = dt2h_case_forms(m, c, dst, &failed)) != DT2_OK)
+    if (status == DT2_OK && !o->forms && (status = dt2h_case_forms(m, c, dst, &failed)) != DT2_OK)
         fail(status, failed >= 0 ? what[failed] : "", c, mesh_path, NULL);
     if (status == DT2_OK && (status = dt2h_exact_noise_check(m, c, we)) != DT2_OK)
         fail(status, "", c, mesh_path, NULL);
@@ -131,8 +135,8 @@ int dt2h_run_cov_opts(const dt2h_case *c, const dt2_mesh *m, dt2_cov **covp, con
         const dt2_timings *T = dt2_cov_timings(cov);
         dt2_timings before = *T;
         double *w = wh + (size_t)nr * ne;
-        double tp = 0.0;
-        status = run_variant(cov, m, v, mask, o, alpha, beta, &orc, &tensor, w, &tp);
+        double tp = 0.0, ta = 0.0;
+        status = run_variant(cov, m, v, mask, o, alpha, beta, &orc, &tensor, w, &tp, &ta);
         if (status < 0) {
             fail(status, "", c, mesh_path, vname);
             break;
@@ -148,7 +152,7 @@ int dt2h_run_cov_opts(const dt2h_case *c, const dt2_mesh *m, dt2_cov **covp, con
         r->h_mean = m->ne > 0 ? hsum / m->ne : 0.0;
         r->t_load = t_load;
         r->t_patches = T->t_patches - before.t_patches + tp;
-        r->t_assembly = T->t_assembly - before.t_assembly;
+        r->t_assembly = T->t_assembly - before.t_assembly + ta;
         r->t_factor = T->t_factor;
         r->t_solve = T->t_solve - before.t_solve;
         r->ngrown = T->ngrown;
@@ -166,9 +170,7 @@ int dt2h_run_cov_opts(const dt2h_case *c, const dt2_mesh *m, dt2_cov **covp, con
     }
     for (int k = 0; status == DT2_OK && k < nr; k++) rows[k].err = err[k];
     dt2_tensor_free(&tensor);
-    free(alpha);
-    free(beta);
-    free(we);
+    free(own);
     free(wh);
     free(in);
     *nrows = status == DT2_OK ? nr : 0;

@@ -426,6 +426,16 @@ dt2_tensor dt2_tensor_mean_view(const dt2_tensor *T);
 /* The oracle variant's tensor (oracle.c): 7-point degree-5 quadrature of
  * int_f W_c^t G W_d on every face with G from orc.  Output: *out. */
 int dt2_tensor_oracle(const dt2_mesh *m, const dt2_oracle *orc, dt2_tensor **out);
+/* n exact tensors at one point: G[j] (size 9, as dt2_oracle's) for j < n. */
+typedef struct {
+    void (*grad_n)(const double x[3], int n, double (*G)[9], void *ctx); /* callback */
+    void *ctx;                                                           /* user data */
+} dt2_oracle_n;
+/* The tensors of n oracles in one pass (the quadrature points and Whitney fields computed once
+ * for all, e.g. for several cases on one mesh): out[j] (j < n) bitwise dt2_tensor_oracle of the
+ * oracle whose tensor is G[j]; each one's seconds is the pass's time / n.  On error every out[j]
+ * is NULL (the first non-finite face of any of them is named). */
+int dt2_tensor_oracle_n(const dt2_mesh *m, const dt2_oracle_n *orc, int n, dt2_tensor **out);
 void dt2_tensor_free(dt2_tensor **T);
 
 /* Residual edge-based Dirac tensors (dirac.c).  For face f and its local edge
