@@ -28,6 +28,36 @@ static double dot3(const double a[3], const double b[3])
 
 #define NSOL_MAX 8
 
+/* The local Whitney fields of face f at the rule's points: B[3 (3 i + c) + k] = component k of
+ * phi_p grad phi_q - phi_q grad phi_p (p, q = c+1, c+2) at point i, the face's gradients once. */
+static void whitney_basis(const dt2_mesh *m, int f, const double b[3 * DT2H_TRI_POINTS],
+                          double B[27 * DT2H_TRI_POINTS])
+{
+    double g[9];
+    dt2_face_gradients(m, f, g, NULL);
+    for (int i = 0; i < DT2H_TRI_POINTS; i++)
+        for (int c = 0; c < 3; c++) {
+            int p = (c + 1) % 3, q = (c + 2) % 3;
+            for (int k = 0; k < 3; k++)
+                B[9 * i + 3 * c + k] = b[3 * i + p] * g[3 * q + k] - b[3 * i + q] * g[3 * p + k];
+        }
+}
+
+/* The Whitney field of 1-form w at the points from the basis: bitwise dt2_whitney_eval_pts (the
+ * same products summed in the same order), one basis for every 1-form on the face. */
+static void whitney_apply(const dt2_mesh *m, int f, const double *w, const double B[27 * DT2H_TRI_POINTS],
+                          double out[3 * DT2H_TRI_POINTS])
+{
+    double a[3];
+    for (int c = 0; c < 3; c++) a[c] = w[m->fe[3 * f + c]] * m->fsgn[3 * f + c];
+    for (int i = 0; i < DT2H_TRI_POINTS; i++)
+        for (int k = 0; k < 3; k++) {
+            double o = 0.0;
+            for (int c = 0; c < 3; c++) o += a[c] * B[9 * i + 3 * c + k];
+            out[3 * i + k] = o;
+        }
+}
+
 /* Quadrature sums over the faces, split by region (index 1: in[f] = 1, index 0: the rest; all
  * faces in index 1 when in is NULL): l2n[2k+r] = sum of w |W(wh[k]) - omega|^2, l2d[r] = sum of
  * w |omega|^2, mn[2k+r] = sum of w |W(wh[k]) - W(we)|^2, md[r] = sum of w |W(we)|^2 (the M^Id
@@ -57,8 +87,10 @@ static int l2_sums(const dt2_mesh *m, int nsol, const double *const *wh, const d
         for (int i = 0; i < 3; i++) n[i] /= nn;
         S->area[r] += area;
         double WX[3 * DT2H_TRI_POINTS], WV[NSOL_MAX][3 * DT2H_TRI_POINTS];   /* the Whitney fields at the points */
-        dt2_whitney_eval_pts(m, we, f, DT2H_TRI_POINTS, b, WX);
-        for (int k = 0; k < nsol; k++) dt2_whitney_eval_pts(m, wh[k], f, DT2H_TRI_POINTS, b, WV[k]);
+        double WB[27 * DT2H_TRI_POINTS];
+        whitney_basis(m, f, b, WB);
+        whitney_apply(m, f, we, WB, WX);
+        for (int k = 0; k < nsol; k++) whitney_apply(m, f, wh[k], WB, WV[k]);
         for (int q = 0; q < DT2H_TRI_POINTS; q++) {
             const double *bq = b + 3 * q;
             double p[3], ex[3];
