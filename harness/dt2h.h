@@ -169,6 +169,9 @@ typedef struct {
 /* Fill F for nc cases c; DT2_ERR_ARG for a bad count or cases of different frames. */
 int dt2h_cases_ctx_init(dt2h_cases_ctx *F, const dt2h_case *const *c, int nc);
 void dt2h_cases_fields_ambient(const double x[3], double v[][3], void *ctx);
+/* dt2h_fields_fn for the cases of a dt2h_cases_ctx: omega of case k into v[k], bitwise
+ * dt2h_field_ambient's (DT2H_OMEGA). */
+void dt2h_cases_omega_ambient(const double x[3], double v[][3], void *ctx);
 /* dt2_oracle_n callback for the cases of a dt2h_cases_ctx (n = its nc): G[k] bitwise
  * dt2h_oracle_grad of case k, the coordinates, the frame and each slot once per point. */
 void dt2h_cases_oracle_grad(const double x[3], int n, double (*G)[9], void *ctx);
@@ -260,6 +263,29 @@ int dt2h_errors_compute_regions(const dt2_mesh *m, const dt2_csr *M, int nsol,
                                 dt2h_field_fn f, void *ctx, const unsigned char *in,
                                 dt2h_errors *err);
 
+/* The quadrature sums of the L2 and region errors over the faces (index 1: faces "in" the region,
+ * 0: the others; all in 1 without regions): l2n[2k+r] = sum of w |W(wh[k]) - omega|^2, l2d[r] = sum
+ * of w |omega|^2, mn[2k+r] = sum of w |W(wh[k]) - W(we)|^2, md[r] = sum of w |W(we)|^2 (the M^Id
+ * norms restricted to the region: the rule is exact for the quadratic |W|^2 on a flat face). */
+#define DT2H_NSOL_MAX 8
+typedef struct {
+    double l2n[2 * DT2H_NSOL_MAX], l2d[2], mn[2 * DT2H_NSOL_MAX], md[2], area[2];
+    double tn[DT2H_NSOL_MAX], td; /* the unsplit L2 sums, accumulated in face order as always */
+} dt2h_l2sums;
+/* The sums of nc <= DT2H_MAX_CASES_PASS cases of one frame in one pass over the faces (the
+ * geometry, the Whitney basis, the coordinates, the frame and each distinct expression once for
+ * all): S[j] bitwise those dt2h_errors_compute_regions forms for case c[j] with its nsol[j]
+ * solutions wh[j] and exact integrals we[j].  On failure the caller redoes the cases one by one
+ * (dt2h_errors_compute_regions: the error of the case). */
+int dt2h_errors_sums_cases(const dt2_mesh *m, const dt2h_case *const *c, int nc, const int *nsol,
+                           const double *const *const *wh, const double *const *we,
+                           const unsigned char *in, dt2h_l2sums *S);
+/* dt2h_errors_compute_regions with the sums given (pre; NULL: computed). */
+int dt2h_errors_compute_pre(const dt2_mesh *m, const dt2_csr *M, int nsol,
+                            const double *const *wh, const double *we, int sphere,
+                            dt2h_field_fn f, void *ctx, const unsigned char *in,
+                            const dt2h_l2sums *pre, dt2h_errors *err);
+
 /* Where the error lives (regions.c; docs/metrics.md explains the choice of the constants).
  * Planar: a face is "in" (interior) when its centroid is at distance >= layer from every
  * boundary edge of the mesh, "out" (the boundary layer) otherwise.  Sphere: "in" when the
@@ -268,6 +294,13 @@ int dt2h_errors_compute_regions(const dt2_mesh *m, const dt2_csr *M, int nsol,
  * level, so the restricted errors have rates of their own. */
 #define DT2H_LAYER_D 0.1  /* planar boundary layer width (the unit disk: 19 % of the area) */
 #define DT2H_POLE_CAP 0.3 /* polar cap radius, rad (17.2 deg; the omega check samples [0.3, pi-0.3]) */
+/* A run whose errors are left to the caller (dt2h_opts.defer): its solutions and regions. */
+typedef struct {
+    int nsol;            /* solutions, one per row (variant order) */
+    double *wh;          /* nsol arrays of ne doubles (owned: dt2h_deferred_free) */
+    unsigned char *in;   /* the "in" faces, as dt2h_face_regions (owned) */
+} dt2h_deferred;
+void dt2h_deferred_free(dt2h_deferred *d);
 typedef struct {
     double layer;        /* planar: boundary layer width d */
     double cap;          /* sphere: polar cap radius, radians */
@@ -278,6 +311,8 @@ typedef struct {
                                     (3 arrays of ne, e.g. from dt2h_cases_forms), read in place */
     const dt2_tensor *oracle;    /* NULL, or this case's oracle tensor (e.g. from dt2h_cases_oracle;
                                     its seconds count in the oracle row's t_assembly) */
+    dt2h_deferred *defer;        /* NULL, or (with forms) where the run leaves its solutions instead of
+                                    computing the errors: the caller does, by dt2h_run_errors */
 } dt2h_opts;
 void dt2h_opts_default(dt2h_opts *o);
 /* in[f] (size nf) = 1 for the faces of the "in" region at distance r (layer or cap, >= 0);
@@ -345,6 +380,11 @@ int dt2h_run_cov_opts(const dt2h_case *c, const dt2_mesh *m, dt2_cov **cov, cons
                       const char *family, int level, double t_load, int mask,
                       const dt2h_opts *o, dt2h_row *rows, int *nrows);
 
+/* The errors of a deferred run (d, with the exact integrals we it read) into its d->nsol rows,
+ * bitwise those the run computes itself; pre: the sums from dt2h_errors_sums_cases, or NULL
+ * (computed here).  On failure the run's message (case, mesh, problem). */
+int dt2h_run_errors(const dt2h_case *c, const dt2_mesh *m, const dt2_cov *cov, const char *mesh_path,
+                    const double *we, const dt2h_deferred *d, const dt2h_l2sums *pre, dt2h_row *rows);
 
 /* ---------------------------------------------------------------------- */
 /* 7. VTK output (vtkout.c)                                                */

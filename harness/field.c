@@ -229,6 +229,20 @@ void dt2h_cases_fields_ambient(const double x[3], double v[][3], void *ctx)
         }
 }
 
+void dt2h_cases_omega_ambient(const double x[3], double v[][3], void *ctx)
+{
+    const dt2h_cases_ctx *F = ctx;
+    double q[2], e0[3], e1[3];
+    slot_memo M;
+    dt2h_coords(F->c[0]->frame, x, q);
+    dt2h_frame_vectors(F->c[0]->frame, q, e0, e1);
+    slot_memo_init(&M, F, q);
+    for (int k = 0; k < F->nc; k++) {
+        double c2[2] = {slot_ev(&M, k, 2 * DT2H_OMEGA), slot_ev(&M, k, 2 * DT2H_OMEGA + 1)};
+        for (int i = 0; i < 3; i++) v[k][i] = c2[0] * e0[i] + c2[1] * e1[i];
+    }
+}
+
 /* G of the sphere at clamped q with cos and sin of q, from alpha and its partials there:
  * G = sum_b (nabla_{e_b} alpha) outer e_b. */
 static void sphere_G(double ct, double st, double cp, double sp, const double al[2], const double D[4],

@@ -316,6 +316,59 @@ static void shared_oracle(const dt2_mesh *m, dt2h_case *const *c, int ncase, con
     }
 }
 
+/* What a case's run left: its rows (at rows + 3k), its errors deferred, or its failure's message
+ * (printed in case order after every run, as if the cases ran one by one). */
+typedef struct {
+    int n, failed, status;
+    char msg[DT2_MSG_MAX];
+    dt2h_deferred d;
+} case_out;
+
+static void case_failed(case_out *o)
+{
+    o->failed = 1, o->n = 0;
+    o->status = dt2_last_status();
+    snprintf(o->msg, sizeof o->msg, "%s", dt2_last_error());
+    dt2h_deferred_free(&o->d);
+}
+
+/* The errors of the deferred runs, DT2H_MAX_CASES_PASS cases per pass over the faces
+ * (dt2h_errors_sums_cases: the face geometry, the coordinates, the frame and each distinct
+ * expression once for all); a pass that fails leaves each case to compute its own (its own error
+ * message).  The rows' errors bitwise those of the runs one by one. */
+static void shared_errors(const dt2_mesh *m, const dt2_cov *cov, dt2h_case *const *c, int ncase,
+                          const char *meshp, const double *forms, const int *slot, case_out *out,
+                          dt2h_row *rows)
+{
+    const dt2h_case *bc[DT2H_MAX_CASES_PASS];
+    const double *const *wh[DT2H_MAX_CASES_PASS];
+    const double *we[DT2H_MAX_CASES_PASS], *sol[DT2H_MAX_CASES_PASS][3];
+    dt2h_l2sums S[DT2H_MAX_CASES_PASS];
+    int nb = 0, kb[DT2H_MAX_CASES_PASS], nsol[DT2H_MAX_CASES_PASS];
+    size_t ne = (size_t)(m->ne > 0 ? m->ne : 1);
+    for (int k = 0; k <= ncase; k++) {    /* batches of cases in order; k == ncase flushes */
+        if (k < ncase && !out[k].failed && out[k].d.wh) {
+            bc[nb] = c[k], kb[nb] = k, nsol[nb] = out[k].d.nsol;
+            we[nb] = forms + (3 * (size_t)slot[k] + 2) * (size_t)m->ne;
+            for (int j = 0; j < nsol[nb]; j++) sol[nb][j] = out[k].d.wh + (size_t)j * ne;
+            wh[nb] = sol[nb], nb++;
+        }
+        if (nb > 0 && (nb == DT2H_MAX_CASES_PASS || k == ncase)) {
+            /* the regions are those of the frame and the options: the same for every case here */
+            int pre = nb > 1 && dt2h_errors_sums_cases(m, bc, nb, nsol, wh, we, out[kb[0]].d.in, S) == DT2_OK;
+            dt2_error_clear();
+            for (int b = 0; b < nb; b++) {
+                case_out *o = &out[kb[b]];
+                if (dt2h_run_errors(bc[b], m, cov, meshp, we[b], &o->d, pre ? S + b : NULL,
+                                    rows + 3 * (size_t)kb[b]) != DT2_OK)
+                    case_failed(o);
+                dt2h_deferred_free(&o->d);
+            }
+            nb = 0;
+        }
+    }
+}
+
 static int cmd_run(int argc, char **argv)
 {
     run_args A = {0};
@@ -325,9 +378,10 @@ static int cmd_run(int argc, char **argv)
     dt2_mesh *m = NULL;
     dt2_cov *cov = NULL;
     dt2_tensor **orc = calloc((size_t)(A.ncase > 0 ? A.ncase : 1), sizeof *orc); /* shared_oracle */
+    case_out *out = calloc((size_t)(A.ncase > 0 ? A.ncase : 1), sizeof *out);
     int nrows = 0, nok = 0, nload = 0, nfactor = 0, *slot = NULL;
     double t_load = 0.0, *forms = NULL;   /* the cases' edge integrals, shared_forms */
-    if (rc == 0 && (!c || !rows || !orc)) rc = 1, fputs("harness: out of memory\n", stderr);
+    if (rc == 0 && (!c || !rows || !orc || !out)) rc = 1, fputs("harness: out of memory\n", stderr);
     if (rc != 0) goto done;
     for (int k = 0; k < A.ncase; k++) {   /* a bad case: one line, the others still run */
         if (dt2h_case_load(A.cases[k], &c[k]) == DT2_OK) nload++;
@@ -346,24 +400,35 @@ static int cmd_run(int argc, char **argv)
     if (m && !(slot = malloc((size_t)A.ncase * sizeof *slot))) rc = 1, fputs("harness: out of memory\n", stderr);
     if (m && slot) forms = shared_forms(m, c, A.ncase, A.meshp, slot);
     if (forms && (A.mask & 1 << DT2_VARIANT_ORACLE)) shared_oracle(m, c, A.ncase, slot, orc);
-    for (int k = 0; m && slot && k < A.ncase; k++) {
-        int n = 0, built = cov == NULL;
+    for (int k = 0; m && slot && k < A.ncase; k++) {   /* the runs; errors of the shared ones deferred */
+        int built = cov == NULL;
         dt2h_opts ok = A.opts;
         const double *fk[3];
         if (!c[k]) continue;
         if (slot[k] >= 0) {
             for (int j = 0; j < 3; j++) fk[j] = forms + (3 * (size_t)slot[k] + j) * (size_t)m->ne;
             ok.forms = fk;
+            ok.defer = &out[k].d;
         }
         ok.oracle = orc[k];
         if (dt2h_run_cov_opts(c[k], m, &cov, A.meshp, A.family, A.level, t_load, A.mask, &ok,
-                              rows + nrows, &n) != DT2_OK)
-            rc = 1, dt2_error_print(stderr, "harness");
-        else if (A.vtk && dt2h_write_vtk(c[k], m, A.meshp, A.mask, A.vtk) != DT2_OK)
-            rc = 1, dt2_error_print(stderr, "harness");
-        else nrows += n, nok++;
+                              rows + 3 * (size_t)k, &out[k].n) != DT2_OK)
+            case_failed(&out[k]);
         nfactor += built && cov != NULL;
         dt2_tensor_free(&orc[k]);         /* used */
+    }
+    if (m && slot) shared_errors(m, cov, c, A.ncase, A.meshp, forms, slot, out, rows);
+    for (int k = 0; m && slot && k < A.ncase; k++) {   /* in case order, as if run one by one */
+        if (!c[k]) continue;
+        if (out[k].failed)
+            rc = 1, fprintf(stderr, "harness: %s%s\n", out[k].status > 0 ? "warning: " : "",
+                            out[k].msg[0] ? out[k].msg : "unknown error");
+        else if (A.vtk && dt2h_write_vtk(c[k], m, A.meshp, A.mask, A.vtk) != DT2_OK)
+            rc = 1, dt2_error_print(stderr, "harness");
+        else {
+            memmove(rows + nrows, rows + 3 * (size_t)k, (size_t)out[k].n * sizeof *rows);
+            nrows += out[k].n, nok++;
+        }
     }
     if (nrows > 0 && (dt2h_rows_print(stdout, A.format, A.header, rows, nrows) != DT2_OK ||
                       (fflush(stdout) != 0 && DT2_ERROR(DT2_ERR_IO, "cannot write the results"))))
@@ -381,6 +446,8 @@ done:
     for (int k = 0; c && k < A.ncase; k++) dt2h_case_free(&c[k]);
     for (int k = 0; orc && k < A.ncase; k++) dt2_tensor_free(&orc[k]);
     free(orc);
+    for (int k = 0; out && k < A.ncase; k++) dt2h_deferred_free(&out[k].d);
+    free(out);
     for (int k = 0; k < A.nown; k++) free(A.owned[k]);
     free(c);
     free(rows);

@@ -26,7 +26,7 @@ static double dot3(const double a[3], const double b[3])
     return a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
 }
 
-#define NSOL_MAX 8
+#define NSOL_MAX DT2H_NSOL_MAX
 
 /* The local Whitney fields of face f at the rule's points: B[3 (3 i + c) + k] = component k of
  * phi_p grad phi_q - phi_q grad phi_p (p, q = c+1, c+2) at point i, the face's gradients once. */
@@ -58,21 +58,38 @@ static void whitney_apply(const dt2_mesh *m, int f, const double *w, const doubl
         }
 }
 
-/* Quadrature sums over the faces, split by region (index 1: in[f] = 1, index 0: the rest; all
- * faces in index 1 when in is NULL): l2n[2k+r] = sum of w |W(wh[k]) - omega|^2, l2d[r] = sum of
- * w |omega|^2, mn[2k+r] = sum of w |W(wh[k]) - W(we)|^2, md[r] = sum of w |W(we)|^2 (the M^Id
- * norms restricted to the region: the rule is exact for the quadratic |W|^2 on a flat face). */
-typedef struct {
-    double l2n[2 * NSOL_MAX], l2d[2], mn[2 * NSOL_MAX], md[2], area[2];
-    double tn[NSOL_MAX], td; /* the unsplit L2 sums, accumulated in face order as always */
-} region_sums;
+/* The sums of case j (its omega ex at the point, the Whitney fields WX of its we and WV of its
+ * solutions there) at one point of weight aw. */
+static void point_sums(int nsol, const double ex[3], const double *wx, const double (*WV)[3 * DT2H_TRI_POINTS],
+                       int q, double aw, int r, dt2h_l2sums *S)
+{
+    double e2 = dot3(ex, ex);
+    S->l2d[r] += aw * e2;
+    S->td += aw * e2;
+    S->md[r] += aw * dot3(wx, wx);
+    for (int k = 0; k < nsol; k++) {
+        const double *wv = WV[k] + 3 * q;
+        double d2 = 0.0, m2 = 0.0;
+        for (int i = 0; i < 3; i++) {
+            d2 += (wv[i] - ex[i]) * (wv[i] - ex[i]);
+            m2 += (wv[i] - wx[i]) * (wv[i] - wx[i]);
+        }
+        S->l2n[2 * k + r] += aw * d2;
+        S->tn[k] += aw * d2;
+        S->mn[2 * k + r] += aw * m2;
+    }
+}
 
-static int l2_sums(const dt2_mesh *m, int nsol, const double *const *wh, const double *we,
-                   int sphere, dt2h_field_fn fn, void *ctx, const unsigned char *in, region_sums *S)
+/* The sums of nc cases in one pass over the faces: case j's exact omega is v[j] of fn, its
+ * solutions wh[j][k < nsol[j]], its exact integrals we[j]; the face's geometry and Whitney basis
+ * once for all. */
+static int l2_sums_n(const dt2_mesh *m, int nc, const int *nsol, const double *const *const *wh,
+                     const double *const *we, int sphere, dt2h_fields_fn fn, void *ctx,
+                     const unsigned char *in, dt2h_l2sums *S)
 {
     double b[3 * DT2H_TRI_POINTS], w[DT2H_TRI_POINTS];
     dt2h_triangle_rule(b, w);
-    memset(S, 0, sizeof *S);
+    for (int j = 0; j < nc; j++) memset(S + j, 0, sizeof *S);
     for (int f = 0; f < m->nf; f++) {
         const double *x0 = m->pos + 3 * m->fv[3 * f], *x1 = m->pos + 3 * m->fv[3 * f + 1],
                      *x2 = m->pos + 3 * m->fv[3 * f + 2];
@@ -85,47 +102,63 @@ static int l2_sums(const dt2_mesh *m, int nsol, const double *const *wh, const d
         double nn = sqrt(dot3(n, n)), area = 0.5 * nn;
         if (!(nn > 0.0)) return DT2_ERROR(DT2_ERR_MESH, "face %d is degenerate", f);
         for (int i = 0; i < 3; i++) n[i] /= nn;
-        S->area[r] += area;
-        double WX[3 * DT2H_TRI_POINTS], WV[NSOL_MAX][3 * DT2H_TRI_POINTS];   /* the Whitney fields at the points */
-        double WB[27 * DT2H_TRI_POINTS];
+        for (int j = 0; j < nc; j++) S[j].area[r] += area;
+        double WB[27 * DT2H_TRI_POINTS], WX[DT2H_MAX_CASES_PASS][3 * DT2H_TRI_POINTS];
+        double WV[DT2H_MAX_CASES_PASS][NSOL_MAX][3 * DT2H_TRI_POINTS];   /* the Whitney fields at the points */
         whitney_basis(m, f, b, WB);
-        whitney_apply(m, f, we, WB, WX);
-        for (int k = 0; k < nsol; k++) whitney_apply(m, f, wh[k], WB, WV[k]);
+        for (int j = 0; j < nc; j++) {
+            whitney_apply(m, f, we[j], WB, WX[j]);
+            for (int k = 0; k < nsol[j]; k++) whitney_apply(m, f, wh[j][k], WB, WV[j][k]);
+        }
         for (int q = 0; q < DT2H_TRI_POINTS; q++) {
             const double *bq = b + 3 * q;
-            double p[3], ex[3];
-            const double *wx = WX + 3 * q;
+            double p[3], ex[DT2H_MAX_FIELDS][3];
             for (int i = 0; i < 3; i++) p[i] = bq[0] * x0[i] + bq[1] * x1[i] + bq[2] * x2[i];
             if (sphere) {
                 double rr = sqrt(dot3(p, p));
                 for (int i = 0; i < 3; i++) p[i] /= rr;
             }
             fn(p, ex, ctx);
-            if (sphere) { /* the analytic field at x/|x|, projected onto the face */
-                double en = dot3(ex, n);
-                for (int i = 0; i < 3; i++) ex[i] -= en * n[i];
-            }
-            double e2 = dot3(ex, ex), aw = area * w[q];
-            if (!isfinite(e2))
-                return DT2_ERROR(DT2_ERR_NUMERIC, "the exact omega is not finite at (%.6g, %.6g, %.6g) in face %d",
-                                  p[0], p[1], p[2], f);
-            S->l2d[r] += aw * e2;
-            S->td += aw * e2;
-            S->md[r] += aw * dot3(wx, wx);
-            for (int k = 0; k < nsol; k++) {
-                const double *wv = WV[k] + 3 * q;
-                double d2 = 0.0, m2 = 0.0;
-                for (int i = 0; i < 3; i++) {
-                    d2 += (wv[i] - ex[i]) * (wv[i] - ex[i]);
-                    m2 += (wv[i] - wx[i]) * (wv[i] - wx[i]);
+            for (int j = 0; j < nc; j++) {
+                if (sphere) { /* the analytic field at x/|x|, projected onto the face */
+                    double en = dot3(ex[j], n);
+                    for (int i = 0; i < 3; i++) ex[j][i] -= en * n[i];
                 }
-                S->l2n[2 * k + r] += aw * d2;
-                S->tn[k] += aw * d2;
-                S->mn[2 * k + r] += aw * m2;
+                if (!isfinite(dot3(ex[j], ex[j])))
+                    return DT2_ERROR(DT2_ERR_NUMERIC, "the exact omega is not finite at (%.6g, %.6g, %.6g) in face %d",
+                                      p[0], p[1], p[2], f);
+                point_sums(nsol[j], ex[j], WX[j] + 3 * q, (const double (*)[3 * DT2H_TRI_POINTS])WV[j], q,
+                           area * w[q], r, S + j);
             }
         }
     }
     return DT2_OK;
+}
+
+/* dt2h_fields_fn of a single dt2h_field_fn */
+typedef struct {
+    dt2h_field_fn f;
+    void *ctx;
+} one_field;
+
+static void one_field_fn(const double x[3], double v[][3], void *ctx)
+{
+    const one_field *F = ctx;
+    F->f(x, v[0], F->ctx);
+}
+
+int dt2h_errors_sums_cases(const dt2_mesh *m, const dt2h_case *const *c, int nc, const int *nsol,
+                           const double *const *const *wh, const double *const *we,
+                           const unsigned char *in, dt2h_l2sums *S)
+{
+    dt2h_cases_ctx F;
+    if (!m || !nsol || !wh || !we || !S) return DT2_ERROR(DT2_ERR_ARG, "dt2h_errors_sums_cases: NULL argument");
+    int st = dt2h_cases_ctx_init(&F, c, nc);
+    if (st != DT2_OK) return st;
+    for (int j = 0; j < nc; j++)
+        if (nsol[j] < 1 || nsol[j] > NSOL_MAX || !we[j] || !wh[j])
+            return DT2_ERROR(DT2_ERR_ARG, "dt2h_errors_sums_cases: bad solutions of case %d", j);
+    return l2_sums_n(m, nc, nsol, wh, we, c[0]->frame == DT2H_SPHERICAL, dt2h_cases_omega_ambient, &F, in, S);
 }
 
 /* sqrt(num / den), NaN for an empty region (den = 0) */
@@ -135,7 +168,7 @@ static double ratio(double num, double den)
 }
 
 /* The region-restricted errors of solution k from the sums. */
-static void region_errors(const region_sums *S, int k, dt2h_errors *e)
+static void region_errors(const dt2h_l2sums *S, int k, dt2h_errors *e)
 {
     double tot = S->mn[2 * k] + S->mn[2 * k + 1];
     e->err_mass_in = ratio(S->mn[2 * k + 1], S->md[1]);
@@ -174,8 +207,16 @@ int dt2h_errors_compute_regions(const dt2_mesh *m, const dt2_csr *M, int nsol,
                                 dt2h_field_fn f, void *ctx, const unsigned char *in,
                                 dt2h_errors *err)
 {
+    return dt2h_errors_compute_pre(m, M, nsol, wh, we, sphere, f, ctx, in, NULL, err);
+}
+
+int dt2h_errors_compute_pre(const dt2_mesh *m, const dt2_csr *M, int nsol,
+                            const double *const *wh, const double *we, int sphere,
+                            dt2h_field_fn f, void *ctx, const unsigned char *in,
+                            const dt2h_l2sums *pre, dt2h_errors *err)
+{
     double *d = NULL, *Md = NULL, wmass = 0.0, wl2 = 0.0;
-    region_sums S;
+    dt2h_l2sums S;
     int status = DT2_OK;
     if (!m || !M || !wh || !we || !f || !err || nsol < 1 || nsol > NSOL_MAX)
         return DT2_ERROR(DT2_ERR_ARG, "dt2h_errors_compute: bad argument");
@@ -206,7 +247,12 @@ int dt2h_errors_compute_regions(const dt2_mesh *m, const dt2_csr *M, int nsol,
     }
     for (int k = 0; status == DT2_OK && k < nsol; k++)
         status = edge_errors(m, M, wh[k], we, wmass, d, Md, err + k);
-    if (status == DT2_OK) status = l2_sums(m, nsol, wh, we, sphere, f, ctx, in, &S);
+    if (status == DT2_OK && pre) S = *pre;
+    else if (status == DT2_OK) {
+        one_field F1 = {f, ctx};
+        const double *const *whs[1] = {wh};
+        status = l2_sums_n(m, 1, &nsol, whs, &we, sphere, one_field_fn, &F1, in, &S);
+    }
     if (status == DT2_OK && !(S.td > 0.0))
         status = DT2_ERROR(DT2_ERR_NUMERIC, "the exact omega has zero L2 norm: relative errors are undefined");
     for (int k = 0; status == DT2_OK && k < nsol; k++) {

@@ -82,8 +82,6 @@ int dt2h_run_cov_opts(const dt2h_case *c, const dt2_mesh *m, dt2_cov **covp, con
     unsigned char *in = NULL;
     dt2h_opts defaults;
     int nin = 0;
-    const double *sol[3];
-    dt2h_errors err[3];
     dt2_cov *cov = covp ? *covp : NULL;
     dt2_tensor *tensor = NULL;   /* of alpha: built once for the full and mean variants */
     int status = DT2_OK, nr = 0;
@@ -159,20 +157,46 @@ int dt2h_run_cov_opts(const dt2h_case *c, const dt2_mesh *m, dt2_cov **covp, con
         r->region_r = region_r;
         r->nf_in = nin;
         r->area_out = area_out;
-        sol[nr++] = w;
+        nr++;
     }
-    /* the errors of every variant in one pass over the analytic omega */
-    if (status == DT2_OK) {
-        dt2h_field_ctx F = {c, DT2H_OMEGA};
-        status = dt2h_errors_compute_regions(m, dt2_cov_mass(cov), nr, sol, we, sphere,
-                                             dt2h_field_ambient, &F, in, err);
-        if (status != DT2_OK) fail(status, "", c, mesh_path, NULL);
+    /* the errors of every variant in one pass over the analytic omega (or the caller's, with the
+       other cases of the mesh) */
+    if (status == DT2_OK && o->defer && o->forms) {
+        o->defer->nsol = nr, o->defer->wh = wh, o->defer->in = in;
+        wh = NULL, in = NULL;
+    } else if (status == DT2_OK) {
+        dt2h_deferred d = {nr, wh, in};
+        status = dt2h_run_errors(c, m, cov, mesh_path, we, &d, NULL, rows);
     }
-    for (int k = 0; status == DT2_OK && k < nr; k++) rows[k].err = err[k];
     dt2_tensor_free(&tensor);
     free(own);
     free(wh);
     free(in);
     *nrows = status == DT2_OK ? nr : 0;
     return status;
+}
+
+int dt2h_run_errors(const dt2h_case *c, const dt2_mesh *m, const dt2_cov *cov, const char *mesh_path,
+                    const double *we, const dt2h_deferred *d, const dt2h_l2sums *pre, dt2h_row *rows)
+{
+    const double *sol[3];
+    dt2h_errors err[3];
+    if (!c || !m || !cov || !we || !d || !d->wh || d->nsol < 1 || d->nsol > 3 || !rows)
+        return DT2_ERROR(DT2_ERR_ARG, "dt2h_run_errors: bad argument");
+    size_t ne = (size_t)(m->ne > 0 ? m->ne : 1);
+    for (int k = 0; k < d->nsol; k++) sol[k] = d->wh + (size_t)k * ne;
+    dt2h_field_ctx F = {c, DT2H_OMEGA};
+    int status = dt2h_errors_compute_pre(m, dt2_cov_mass(cov), d->nsol, sol, we, c->frame == DT2H_SPHERICAL,
+                                         dt2h_field_ambient, &F, d->in, pre, err);
+    if (status != DT2_OK) return fail(status, "", c, mesh_path ? mesh_path : "(mesh)", NULL);
+    for (int k = 0; k < d->nsol; k++) rows[k].err = err[k];
+    return DT2_OK;
+}
+
+void dt2h_deferred_free(dt2h_deferred *d)
+{
+    if (!d) return;
+    free(d->wh);
+    free(d->in);
+    d->wh = NULL, d->in = NULL, d->nsol = 0;
 }
