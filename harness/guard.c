@@ -3,42 +3,67 @@
 #include <stdlib.h>
 #include "dt2h.h"
 
-/* |omega| at x */
-static double omega_norm(const double x[3], const dt2h_field_ctx *F)
+/* |omega| of case k at x from the vectors of dt2h_cases_omega_ambient */
+static double norm3(const double v[3])
 {
-    double v[3];
-    dt2h_field_ambient(x, v, (void *)F);
     return sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
 }
 
-int dt2h_exact_noise_check(const dt2_mesh *m, const dt2h_case *c, const double *we)
+int dt2h_noise_sums_cases(const dt2_mesh *m, const dt2h_case *const *c, int nc, double *an)
 {
-    double wn = 0.0, an = 0.0, *vn;
+    dt2h_cases_ctx F;
+    double *vn, v[DT2H_MAX_FIELDS][3];
     unsigned char *done;
-    if (!m || !c || !we) return DT2_ERROR(DT2_ERR_ARG, "dt2h_exact_noise_check: NULL argument");
-    dt2h_field_ctx F = {c, DT2H_OMEGA};
+    if (!m || !an) return DT2_ERROR(DT2_ERR_ARG, "dt2h_exact_noise_check: NULL argument");
+    int st = dt2h_cases_ctx_init(&F, c, nc);
+    if (st != DT2_OK) return st;
     /* |omega| at a vertex once, not once per edge end (the same doubles) */
-    vn = malloc(sizeof(double) * (size_t)(m->nv > 0 ? m->nv : 1));
+    vn = malloc(sizeof(double) * (size_t)nc * (size_t)(m->nv > 0 ? m->nv : 1));
     done = calloc((size_t)(m->nv > 0 ? m->nv : 1), 1);
     if (!vn || !done) {
         free(vn);
         free(done);
         return DT2_ERROR(DT2_ERR_NOMEM, "dt2h_exact_noise_check: out of memory");
     }
+    for (int k = 0; k < nc; k++) an[k] = 0.0;
     for (int e = 0; e < m->ne; e++) {
         const double *p = m->pos + 3 * m->ev[2 * e], *q = m->pos + 3 * m->ev[2 * e + 1];
-        double mid[3] = {0.5 * (p[0] + q[0]), 0.5 * (p[1] + q[1]), 0.5 * (p[2] + q[2])}, mx = 0.0;
-        for (int k = 0; k < 2; k++) {   /* |omega| at the ends and the midpoint */
-            int i = m->ev[2 * e + k];
-            if (!done[i]) vn[i] = omega_norm(m->pos + 3 * i, &F), done[i] = 1;
-            mx = fmax(mx, vn[i]);
+        double mid[3] = {0.5 * (p[0] + q[0]), 0.5 * (p[1] + q[1]), 0.5 * (p[2] + q[2])}, mx[DT2H_MAX_CASES_PASS];
+        for (int k = 0; k < nc; k++) mx[k] = 0.0;
+        for (int j = 0; j < 2; j++) {   /* |omega| at the ends and the midpoint */
+            int i = m->ev[2 * e + j];
+            if (!done[i]) {
+                dt2h_cases_omega_ambient(m->pos + 3 * i, v, &F);
+                for (int k = 0; k < nc; k++) vn[(size_t)nc * i + k] = norm3(v[k]);
+                done[i] = 1;
+            }
+            for (int k = 0; k < nc; k++) mx[k] = fmax(mx[k], vn[(size_t)nc * i + k]);
         }
-        mx = fmax(mx, omega_norm(mid, &F));
-        wn += we[e] * we[e];
-        an += (mx * m->len[e]) * (mx * m->len[e]);
+        dt2h_cases_omega_ambient(mid, v, &F);
+        for (int k = 0; k < nc; k++) {
+            mx[k] = fmax(mx[k], norm3(v[k]));
+            an[k] += (mx[k] * m->len[e]) * (mx[k] * m->len[e]);
+        }
     }
     free(vn);
     free(done);
+    return DT2_OK;
+}
+
+int dt2h_exact_noise_check(const dt2_mesh *m, const dt2h_case *c, const double *we)
+{
+    return dt2h_exact_noise_check_an(m, c, we, NAN);
+}
+
+int dt2h_exact_noise_check_an(const dt2_mesh *m, const dt2h_case *c, const double *we, double an)
+{
+    double wn = 0.0;
+    if (!m || !c || !we) return DT2_ERROR(DT2_ERR_ARG, "dt2h_exact_noise_check: NULL argument");
+    if (isnan(an)) {
+        int st = dt2h_noise_sums_cases(m, &c, 1, &an);
+        if (st != DT2_OK) return st;
+    }
+    for (int e = 0; e < m->ne; e++) wn += we[e] * we[e];
     wn = sqrt(wn), an = sqrt(an);
     if (!(wn > DT2H_NOISE_RATIO * an))
         return DT2_ERROR(DT2_ERR_NUMERIC, "the exact omega's edge integrals are round-off noise on this mesh "

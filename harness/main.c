@@ -265,7 +265,8 @@ static dt2_mesh *load_mesh(const char *meshp, double *t_load)
  * returned as 3 ne doubles per case, slot[k] >= 0 the place of case k in it (-1: the run computes
  * them itself, as for a single case or a pass that failed -- then with its own error message).
  * The numbers are bitwise those of the per-case computation. */
-static double *shared_forms(const dt2_mesh *m, dt2h_case *const *c, int ncase, const char *meshp, int *slot)
+static double *shared_forms(const dt2_mesh *m, dt2h_case *const *c, int ncase, const char *meshp, int *slot,
+                            double *noise)
 {
     const dt2h_case *bc[DT2H_MAX_CASES_PASS];
     double *F, *out[3 * DT2H_MAX_CASES_PASS];
@@ -286,10 +287,14 @@ static double *shared_forms(const dt2_mesh *m, dt2h_case *const *c, int ncase, c
             bc[nb] = c[k]; kb[nb++] = k;
         }
         if (nb > 0 && (nb == DT2H_MAX_CASES_PASS || k == ncase)) {
+            double an[DT2H_MAX_CASES_PASS];
             if (dt2h_cases_forms(m, bc, nb, out) != DT2_OK) {
                 dt2_error_clear();
                 for (int b = 0; b < nb; b++) slot[kb[b]] = -1;
+            } else if (dt2h_noise_sums_cases(m, bc, nb, an) == DT2_OK) {
+                for (int b = 0; b < nb; b++) noise[kb[b]] = an[b];   /* the noise check's sums */
             }
+            dt2_error_clear();
             nb = 0;
         }
     }
@@ -381,6 +386,7 @@ static int cmd_run(int argc, char **argv)
     case_out *out = calloc((size_t)(A.ncase > 0 ? A.ncase : 1), sizeof *out);
     int nrows = 0, nok = 0, nload = 0, nfactor = 0, *slot = NULL;
     double t_load = 0.0, *forms = NULL;   /* the cases' edge integrals, shared_forms */
+    double *noise = NULL;                 /* their noise check's sums (NaN: none) */
     if (rc == 0 && (!c || !rows || !orc || !out)) rc = 1, fputs("harness: out of memory\n", stderr);
     if (rc != 0) goto done;
     for (int k = 0; k < A.ncase; k++) {   /* a bad case: one line, the others still run */
@@ -397,10 +403,12 @@ static int cmd_run(int argc, char **argv)
         rc = 1;
         dt2_mesh_free(&m);
     }
-    if (m && !(slot = malloc((size_t)A.ncase * sizeof *slot))) rc = 1, fputs("harness: out of memory\n", stderr);
-    if (m && slot) forms = shared_forms(m, c, A.ncase, A.meshp, slot);
+    if (m && (!(slot = malloc((size_t)A.ncase * sizeof *slot)) || !(noise = malloc((size_t)A.ncase * sizeof *noise))))
+        rc = 1, fputs("harness: out of memory\n", stderr);
+    for (int k = 0; noise && k < A.ncase; k++) noise[k] = NAN;
+    if (m && slot && noise) forms = shared_forms(m, c, A.ncase, A.meshp, slot, noise);
     if (forms && (A.mask & 1 << DT2_VARIANT_ORACLE)) shared_oracle(m, c, A.ncase, slot, orc);
-    for (int k = 0; m && slot && k < A.ncase; k++) {   /* the runs; errors of the shared ones deferred */
+    for (int k = 0; m && slot && noise && k < A.ncase; k++) {   /* the runs; errors of the shared ones deferred */
         int built = cov == NULL;
         dt2h_opts ok = A.opts;
         const double *fk[3];
@@ -411,14 +419,15 @@ static int cmd_run(int argc, char **argv)
             ok.defer = &out[k].d;
         }
         ok.oracle = orc[k];
+        ok.noise_an = noise[k];
         if (dt2h_run_cov_opts(c[k], m, &cov, A.meshp, A.family, A.level, t_load, A.mask, &ok,
                               rows + 3 * (size_t)k, &out[k].n) != DT2_OK)
             case_failed(&out[k]);
         nfactor += built && cov != NULL;
         dt2_tensor_free(&orc[k]);         /* used */
     }
-    if (m && slot) shared_errors(m, cov, c, A.ncase, A.meshp, forms, slot, out, rows);
-    for (int k = 0; m && slot && k < A.ncase; k++) {   /* in case order, as if run one by one */
+    if (m && slot && noise) shared_errors(m, cov, c, A.ncase, A.meshp, forms, slot, out, rows);
+    for (int k = 0; m && slot && noise && k < A.ncase; k++) {   /* in case order, as if run one by one */
         if (!c[k]) continue;
         if (out[k].failed)
             rc = 1, fprintf(stderr, "harness: %s%s\n", out[k].status > 0 ? "warning: " : "",
@@ -443,6 +452,7 @@ done:
     dt2_mesh_free(&m);
     free(forms);
     free(slot);
+    free(noise);
     for (int k = 0; c && k < A.ncase; k++) dt2h_case_free(&c[k]);
     for (int k = 0; orc && k < A.ncase; k++) dt2_tensor_free(&orc[k]);
     free(orc);

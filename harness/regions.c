@@ -12,6 +12,7 @@ void dt2h_opts_default(dt2h_opts *o)
     o->prepared = 1;
     o->forms = NULL;
     o->oracle = NULL;
+    o->noise_an = NAN;
     o->defer = NULL;
 }
 
