@@ -276,6 +276,100 @@ static void test_cases_forms_bitwise(void **state)
     dt2_mesh_free(&mp);
 }
 
+/* The cases of one frame in one pass: the oracle tensors (dt2h_cases_oracle), the error sums
+ * (dt2h_errors_sums_cases) and the noise check's sums (dt2h_noise_sums_cases) give each case's
+ * own doubles: dt2_tensor_oracle of dt2h_oracle_grad, dt2h_errors_compute_regions, and the
+ * maximum of |omega| at the ends and the midpoint of each edge by dt2h_field_ambient. */
+static void test_cases_shared_bitwise(void **state)
+{
+    (void)state;
+    static const char *const sph[] = {"cases/sphere-blue.ini", "cases/sphere-pink.ini", "cases/sphere-yellow.ini",
+                                      "cases/fig2-sphere.ini"};
+    static const char *const pla[] = {"cases/disk-blue.ini", "cases/disk-green.ini", "cases/disk-pink.ini",
+                                      "cases/disk-yellow.ini", "cases/concave-blue.ini", "cases/fig1-pink.ini"};
+    dt2_mesh *ms = tu_mesh_icosphere(2, 0.0, 1), *mp = NULL;
+    assert_int_equal(dt2_mesh_read("harness/tests/data/disk_h0.3.off", &mp), DT2_OK);
+    for (int g = 0; g < 2; g++) {
+        const char *const *names = g ? pla : sph;
+        int nc = g ? 6 : 4, sphere = !g, nsol[6];
+        dt2_mesh *m = g ? mp : ms;
+        size_t ne = (size_t)m->ne;
+        const dt2h_case *cc[6];
+        dt2_tensor *T[6], *T1 = NULL;
+        dt2h_l2sums S[6];
+        double *all = malloc(sizeof(double) * 3 * (size_t)nc * ne), *wh = malloc(sizeof(double) * 3 * ne);
+        double *out[18], an[6];
+        const double *we[6], *sol[3] = {wh, wh + ne, wh + 2 * ne}, *const *whs[6];
+        unsigned char *in = malloc((size_t)m->nf);
+        dt2_csr *M = dt2_mass1(m);
+        for (int k = 0; k < nc; k++) cc[k] = test_case_load(names[k]);
+        for (int j = 0; j < 3 * nc; j++) out[j] = all + (size_t)j * ne;
+        assert_int_equal(dt2h_cases_forms(m, cc, nc, out), DT2_OK);
+        assert_int_equal(dt2h_face_regions(m, sphere, sphere ? DT2H_POLE_CAP : DT2H_LAYER_D, in, NULL, NULL), DT2_OK);
+        /* oracle tensors */
+        assert_int_equal(dt2h_cases_oracle(m, cc, nc, T), DT2_OK);
+        for (int k = 0; k < nc; k++) {
+            dt2_oracle orc = {dt2h_oracle_grad, (void *)cc[k]};
+            assert_int_equal(dt2_tensor_oracle(m, &orc, &T1), DT2_OK);
+            assert_memory_equal(T[k]->blk, T1->blk, sizeof(double) * 9 * (size_t)m->nf);
+            dt2_tensor_free(&T1);
+            dt2_tensor_free(&T[k]);
+        }
+        /* error sums: three perturbed solutions per case */
+        for (int k = 0; k < nc; k++) {
+            we[k] = all + (3 * (size_t)k + 2) * ne, nsol[k] = 3, whs[k] = sol;
+        }
+        for (int k = 0; k < nc; k++) {
+            for (size_t e = 0; e < ne; e++)
+                for (int v = 0; v < 3; v++) wh[v * ne + e] = we[k][e] * (1.0 + 0.01 * (v + 1) * sin((double)e));
+            int one = 3;
+            const double *w1[1] = {we[k]};
+            const double *const *s1[1] = {sol};
+            assert_int_equal(dt2h_errors_sums_cases(m, cc + k, 1, &one, s1, w1, in, S + k), DT2_OK);
+            dt2h_field_ctx F = {cc[k], DT2H_OMEGA};
+            dt2h_errors e1[3], e2[3];
+            assert_int_equal(dt2h_errors_compute_regions(m, M, 3, sol, we[k], sphere, dt2h_field_ambient, &F, in, e1), DT2_OK);
+            assert_int_equal(dt2h_errors_compute_pre(m, M, 3, sol, we[k], sphere, dt2h_field_ambient, &F, in, S + k, e2), DT2_OK);
+            assert_memory_equal(e1, e2, sizeof e1);
+            assert_true(e1[2].err_mass > e1[0].err_mass && e1[0].err_mass > 0.0);
+        }
+        /* the same sums from one pass over all cases (the same solutions for each: the sums differ
+           only through the case's omega and we) */
+        dt2h_l2sums Sn[6];
+        assert_int_equal(dt2h_errors_sums_cases(m, cc, nc, nsol, whs, we, in, Sn), DT2_OK);
+        for (int k = 0; k < nc; k++) {
+            const double *w1[1] = {we[k]};
+            const double *const *s1[1] = {sol};
+            int one = 3;
+            assert_int_equal(dt2h_errors_sums_cases(m, cc + k, 1, &one, s1, w1, in, S + k), DT2_OK);
+            assert_memory_equal(&Sn[k], &S[k], sizeof *S);
+        }
+        /* the noise check's sums */
+        assert_int_equal(dt2h_noise_sums_cases(m, cc, nc, an), DT2_OK);
+        for (int k = 0; k < nc; k++) {
+            dt2h_field_ctx F = {cc[k], DT2H_OMEGA};
+            double ref = 0.0;
+            for (int e = 0; e < m->ne; e++) {
+                const double *p = m->pos + 3 * m->ev[2 * e], *q = m->pos + 3 * m->ev[2 * e + 1];
+                double x[3][3], mx = 0.0, v[3];
+                for (int i = 0; i < 3; i++) x[0][i] = p[i], x[1][i] = q[i], x[2][i] = 0.5 * (p[i] + q[i]);
+                for (int j = 0; j < 3; j++) {
+                    dt2h_field_ambient(x[j], v, &F);
+                    mx = fmax(mx, sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]));
+                }
+                ref += (mx * m->len[e]) * (mx * m->len[e]);
+            }
+            assert_memory_equal(&an[k], &ref, sizeof ref);
+            assert_true(ref > 0.0);
+        }
+        for (int k = 0; k < nc; k++) dt2h_case_free((dt2h_case **)&cc[k]);
+        dt2_csr_free(&M);
+        free(all); free(wh); free(in);
+    }
+    dt2_mesh_free(&ms);
+    dt2_mesh_free(&mp);
+}
+
 /* A failing field: the error of the field-by-field passes (the first failing field, then its
  * first failing edge), not that of the first edge where any field fails. */
 static void test_case_forms_failure(void **state)
@@ -517,6 +611,7 @@ int main(void)
         cmocka_unit_test(test_case_forms_bitwise),
         cmocka_unit_test(test_case_forms_failure),
         cmocka_unit_test(test_cases_forms_bitwise),
+        cmocka_unit_test(test_cases_shared_bitwise),
         cmocka_unit_test(test_metrics_exact),
         cmocka_unit_test(test_metrics_perturbed),
         cmocka_unit_test(test_rows),
