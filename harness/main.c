@@ -263,7 +263,8 @@ static dt2_mesh *load_mesh(const char *meshp, double *t_load)
 /* The edge integrals of the cases that fit mesh m, computed DT2H_MAX_CASES_PASS cases per pass
  * over the edges (dt2h_cases_forms: quadrature points, coordinates and frame once for all):
  * returned as 3 ne doubles per case, slot[k] >= 0 the place of case k in it (-1: the run computes
- * them itself, as for a single case or a pass that failed -- then with its own error message).
+ * them itself, as for a single case or a pass that failed -- then with its own error message);
+ * noise[k] the sums of its noise check (dt2h_noise_sums_cases, in the same batches; NaN: none).
  * The numbers are bitwise those of the per-case computation. */
 static double *shared_forms(const dt2_mesh *m, dt2h_case *const *c, int ncase, const char *meshp, int *slot,
                             double *noise)
