@@ -3,7 +3,10 @@
  * each scenario (mesh build, covariant operator, prepared operator, heat setup) is run once counting its
  * allocations N, then N more times with the n-th allocation failing, n = 1..N.  Every failed
  * run must return DT2_ERR_NOMEM (a NULL result where the API returns pointers), leave no
- * output behind, and leak nothing (LeakSanitizer after every run); built with ASan + UBSan.
+ * output behind, and leak nothing; built with ASan + UBSan.  LeakSanitizer checks once after
+ * the N runs of a scenario (a block leaked by any run is still unreachable then; one check
+ * costs ~30 ms, one per run was 24 s of the 25 s); on a leak, alloc_fail --each (a check after
+ * every run, as tests/alloc_fail.test.sh then reruns it) names the failing allocation.
  * Prints one line per scenario: "alloc_fail: <scenario>: N allocation points, all NOMEM". */
 #include <math.h>
 #include <sanitizer/lsan_interface.h>
@@ -138,39 +141,59 @@ static int sc_heat_from(void)
     return st < 0 ? st : 0;
 }
 
-static int run(const char *name, int (*sc)(void))
+static int each = 0;   /* --each: a leak check after every run */
+
+/* the N runs of a scenario with allocation n = 1..N failing; leak-checked after every run with
+ * each_run, else once at the end */
+static int fail_runs(const char *name, int (*sc)(void), long total, int each_run, long *absorbed)
 {
-    long n, total, bad = 0, absorbed = 0;
+    long n, bad = 0;
     int st;
-    fail_at = 0; ncalls = 0;
-    if ((st = sc()) != 0) { printf("alloc_fail: %s: fails without allocation failures (%d)\n", name, st); return 1; }
-    total = ncalls;
-    if (__lsan_do_recoverable_leak_check()) { printf("alloc_fail: %s: leaks without failures\n", name); return 1; }
+    *absorbed = 0;
     for (n = 1; n <= total; n++) {
         ncalls = 0; fail_at = n;
         st = sc();
         fail_at = 0;
-        if (st == 0) absorbed++;   /* e.g. a failed shrinking realloc: harmless, result unchanged */
+        if (st == 0) (*absorbed)++;   /* e.g. a failed shrinking realloc: harmless, result unchanged */
         else if (st != DT2_ERR_NOMEM) {
             printf("alloc_fail: %s: allocation %ld of %ld failing gives status %d, not DT2_ERR_NOMEM (%s)\n",
                    name, n, total, st, dt2_last_error());
             bad++;
         }
-        if (__lsan_do_recoverable_leak_check()) {
+        if (each_run && __lsan_do_recoverable_leak_check()) {
             printf("alloc_fail: %s: allocation %ld of %ld failing leaks (report above)\n", name, n, total);
             bad++;
         }
     }
-    if (!bad)
-        printf("alloc_fail: %s: %ld allocation points: %ld DT2_ERR_NOMEM, %ld absorbed (success), no leak, no crash\n",
-               name, total, total - absorbed, absorbed);
+    if (!each_run && __lsan_do_recoverable_leak_check()) {
+        printf("alloc_fail: %s: a failing allocation leaks (report above); alloc_fail --each names it\n", name);
+        bad++;
+    }
     return bad ? 1 : 0;
 }
 
-int main(void)
+static int run(const char *name, int (*sc)(void))
+{
+    long total, absorbed = 0;
+    int st;
+    fail_at = 0; ncalls = 0;
+    if ((st = sc()) != 0) { printf("alloc_fail: %s: fails without allocation failures (%d)\n", name, st); return 1; }
+    total = ncalls;
+    if (__lsan_do_recoverable_leak_check()) { printf("alloc_fail: %s: leaks without failures\n", name); return 1; }
+    st = fail_runs(name, sc, total, each, &absorbed);
+    if (st == 0)
+        printf("alloc_fail: %s: %ld allocation points: %ld DT2_ERR_NOMEM, %ld absorbed (success), no leak, no crash\n",
+               name, total, total - absorbed, absorbed);
+    return st ? 1 : 0;
+}
+
+int main(int argc, char **argv)
 {
     dt2_mesh *m = NULL;
     int bad = 0;
+    setvbuf(stdout, NULL, _IOLBF, 0);   /* the lines before LeakSanitizer's report at exit */
+    if (argc > 1 && strcmp(argv[1], "--each") == 0) each = 1;
+    else if (argc > 1) { fprintf(stderr, "usage: alloc_fail [--each]\n"); return 2; }
     /* CHOLMOD allocates through SuiteSparse_config: route it through the counter too */
     SuiteSparse_config.malloc_func = __wrap_malloc;
     SuiteSparse_config.calloc_func = __wrap_calloc;
