@@ -199,7 +199,7 @@ $(ASAN)/bin/mesh-info: $(ASAN)/obj/tools/mesh-info.o $(AS_LIB)
 # libFuzzer targets (clang, -fsanitize=fuzzer,address,undefined) for the OFF, OBJ, case INI
 # and polygon readers; seeds in fuzz/corpus/<target>/ (plus the test data), crashes kept in
 # fuzz/regress/<target>/ and replayed by make test.  `make fuzz [FUZZ_RUNS=N]` runs each
-# target N times (default 200000; the nightly: 1000000); make test runs 20000 with seed 1.
+# target N times (default 200000; the nightly: 1000000); make test replays the seeds and runs 5000 with seed 1.
 FUZZ      := $(BUILD)/fuzz
 FUZZ_CC  ?= $(CCACHE) clang
 FUZZ_CXX ?= $(CCACHE) clang++
