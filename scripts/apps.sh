@@ -20,7 +20,7 @@
 # the generator/cgal-heat binaries and commands; delete the directory to recompute them).
 # --full: 5 disk levels instead of 3 and one more sphere, torus and icosphere level.  --jobs N runs N dt2-apps calls at once
 # (default: nproc).  Environment: BUILD (default build), PYTHON (default python3),
-# OPENBLAS_NUM_THREADS, OMP_THREAD_LIMIT (default 1 each).
+# OPENBLAS_NUM_THREADS, OMP_THREAD_LIMIT (default 1 each), DT2_APPS_SMALL (tests: smaller meshes).
 set -u
 cd "$(dirname "$0")/.." || exit 2
 FULL=0 JOBS="" NO_BUILD=0
@@ -75,8 +75,13 @@ mkdir -p "$M" "$R" "$P" "$R/tmp" "$TM"
 rm -rf "$R"/tmp/*
 
 # ---- meshes --------------------------------------------------------------
-NDISK=3; NSPH=3; TORI="24 48 96"; ICO="2 3 4 5"
+NDISK=3; NSPH=3; TORI="24 48 96"; ICO="2 3 4 5"; F6T="--nu 160 --nv 48"; F6E="--level 5"
 [ "$FULL" = 1 ] && { NDISK=5; NSPH=4; TORI="24 48 96 192"; ICO="2 3 4 5 6"; }
+# DT2_APPS_SMALL=1, for the tests that check this stage's plumbing rather than its numbers
+# (tests/stable.test.sh: a rerun is byte-identical): 2 disk and sphere levels, 2 tori and
+# icospheres, smaller Fig. 6 meshes; the same commands, tables, report and plots (every
+# factorization here is simplicial at either size, core/src/chol.c), a third of the CPU.
+[ "${DT2_APPS_SMALL:-0}" = 1 ] && [ "$FULL" = 0 ] && { NDISK=2; NSPH=2; TORI="24 48"; ICO="2 3"; F6T="--nu 40 --nv 12"; F6E="--level 3"; }
 say "meshes"
 # Cached like run_all.sh's meshes: meshes/apps/NAME.key holds a hash of the generator binary and
 # the generator command; a mesh is remade when its key differs (a changed meshgen/param-mesh or
@@ -121,8 +126,10 @@ else
 fi
 for n in $TORI; do param_mesh "torus$n" torus --nu "$n" --nv $((n * 2 / 5)) --R 1 --r 0.4 || die "param-mesh torus"; done
 for l in $ICO; do param_mesh "ico$l" ellipsoid --level "$l" || die "param-mesh ico"; done
-param_mesh fig6_torus torus --nu 160 --nv 48 --R 1 --r 0.3 || die "param-mesh"
-param_mesh fig6_ellipsoid ellipsoid --level 5 --a 1 --b 0.6 --c 0.35 || die "param-mesh"
+# shellcheck disable=SC2086
+param_mesh fig6_torus torus $F6T --R 1 --r 0.3 || die "param-mesh"
+# shellcheck disable=SC2086
+param_mesh fig6_ellipsoid ellipsoid $F6E --a 1 --b 0.6 --c 0.35 || die "param-mesh"
 DISKS=$(seq 0 $((NDISK - 1)))
 SPHS=$(seq 0 $((NSPH - 1)))
 

@@ -5,7 +5,10 @@
 # table, summary, plots, report); every file under results/ and plots/ except the uncommitted
 # timings must be the same after both runs, the committed tables must have no timing column, and
 # the timings must be in results/timings/.
+# The applications stage on its smaller meshes (DT2_APPS_SMALL, scripts/apps.sh): the same
+# commands, tables and plots, a third of its CPU (it ran twice at full size: 30 of 72 s).
 set -u
+export DT2_APPS_SMALL=1
 cd "$(dirname "$0")/.." || exit 1
 BUILD=${BUILD:-build}
 . tests/lib/tree_copy.sh
