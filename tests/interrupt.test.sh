@@ -6,8 +6,11 @@
 # the sweep, SIGTERM to run_all.sh alone (its children must go too), SIGTERM during the apps step.
 # The sweeps run on 2 levels of the default families (meshed once, by the first run: the finest
 # default level alone cost more than the rest of the test), the apps step after a sweep of one
-# family: what is interrupted is the same stage, reached sooner.
+# family: what is interrupted is the same stage, reached sooner (and sooner still on the stage's
+# smaller meshes, DT2_APPS_SMALL of scripts/apps.sh: its meshing before the first dt2-apps run
+# 2.9 -> 0.6 s of CPU).
 set -u
+export DT2_APPS_SMALL=1
 cd "$(dirname "$0")/.." || exit 1
 BUILD=${BUILD:-build}
 . tests/lib/tree_copy.sh
