@@ -14,14 +14,26 @@ if [ -x "$py" ] && [ "$py" != "$(command -v python3)" ]; then
 fi
 # every cmocka binary and shell test, TEST_JOBS at a time (default: nproc; each shell test works
 # in its own temp dir or tree copy), reported in name order; the longest ones first (by their CPU
-# time alone, measured) so that the pool drains evenly
+# time alone, measured: $BUILD/test_times.tsv has each one's start, wall and CPU seconds) so that
+# the pool drains evenly
 { ls tests/*.test.sh 2>/dev/null; for t in "$BUILD"/tests/test_*; do [ -x "$t" ] && echo "$t"; done; } |
     awk -v first="stable lock fuzz alloc_fail gate interrupt families test_sparse bad_inputs verdict_runs figures gate_input meshgen" '
         BEGIN { n = split(first, f, " "); for (i = 1; i <= n; i++) w[f[i]] = i }
         { b = $0; sub(/.*\//, "", b); sub(/\.test\.sh$/, "", b); print ((b in w) ? w[b] : n + 1) "\t" $0 }' |
     sort -k1,1n -k2 | cut -f2 |
     xargs -P "${TEST_JOBS:-$(nproc 2>/dev/null || echo 2)}" -I{} sh -c 'n=$(basename "$1")
-        case $1 in *.test.sh) sh "$1" ;; *) "$1" ;; esac > "$R/$n.out" 2>&1; echo $? > "$R/$n.rc"' _ {}
+        t0=$(date +%s.%N)
+        case $1 in *.test.sh) sh "$1" ;; *) "$1" ;; esac > "$R/$n.out" 2>&1; echo $? > "$R/$n.rc"
+        times > "$R/$n.times"   # not in a pipe: a subshell would count no children
+        echo "$n $t0 $(date +%s.%N) $(tail -n 1 "$R/$n.times")" > "$R/$n.time"' _ {}
+# per-test times: name, start (s after the first start), wall, CPU (user + system of the test's processes)
+cat "$R"/*.time 2>/dev/null | awk -v OFS='\t' '{ gsub(/[ms]/, " ", $4); gsub(/[ms]/, " ", $5)
+        split($4, u, " "); split($5, y, " "); t[NR] = $1; a[NR] = $2; w[NR] = $3 - $2
+        c[NR] = u[1] * 60 + u[2] + y[1] * 60 + y[2]; if (NR == 1 || $2 < m) m = $2 }
+    END { print "test", "start_s", "wall_s", "cpu_s"
+          for (i = 1; i <= NR; i++) printf "%s\t%.1f\t%.1f\t%.1f\n", t[i], a[i] - m, w[i], c[i] }' |
+    { read -r h; echo "$h"; sort -t "$(printf '\t')" -k4,4nr; } > "$BUILD/test_times.tsv.tmp" &&
+    mv "$BUILD/test_times.tsv.tmp" "$BUILD/test_times.tsv"
 for t in "$BUILD"/tests/test_*; do
     [ -x "$t" ] || continue
     n=$(basename "$t")
