@@ -5,7 +5,8 @@
 # into place). A FIFO in cases/ (also under --gate) does not block: it is refused as not a
 # regular file and the gate fails instead of hanging.
 # The runs sweep only the families they are checked on (--families): one family while the lock is
-# held, the four whose meshes are checked in the concurrent meshing race.
+# held, the four whose meshes are checked in the concurrent meshing race (one level: the race is
+# the same at any level count, and two levels cost 2.5 s more of CPU).
 set -u
 cd "$(dirname "$0")/.." || exit 1
 BUILD=${BUILD:-build}
@@ -46,8 +47,8 @@ echo "lock.test.sh: a held lock makes --no-wait refuse and a plain run wait"
 
 # 2. two runs at once after rm -rf meshes: both succeed, each family meshed once
 rm -rf "$T/tree/meshes"
-"$R" --no-build --levels 2 --families disk,concave,sphere,disk-lloyd --no-fig1 --no-apps --no-bench --no-figures > "$T/a.out" 2> "$T/a.err" & A=$!
-"$R" --no-build --levels 2 --families disk,concave,sphere,disk-lloyd --no-fig1 --no-apps --no-bench --no-figures > "$T/b.out" 2> "$T/b.err" & B=$!
+"$R" --no-build --levels 1 --families disk,concave,sphere,disk-lloyd --no-fig1 --no-apps --no-bench --no-figures > "$T/a.out" 2> "$T/a.err" & A=$!
+"$R" --no-build --levels 1 --families disk,concave,sphere,disk-lloyd --no-fig1 --no-apps --no-bench --no-figures > "$T/b.out" 2> "$T/b.err" & B=$!
 wait "$A"; ra=$?
 wait "$B"; rb=$?
 [ "$ra" -eq 0 ] && [ "$rb" -eq 0 ] || { tail -5 "$T/a.err" "$T/b.err"; fail "two concurrent runs: exit status $ra and $rb"; }
