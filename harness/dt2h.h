@@ -153,6 +153,12 @@ void dt2h_field_ambient(const double x[3], double v[3], void *ctx);
 #define DT2H_MAX_FIELDS 24   /* 3 fields of up to DT2H_MAX_CASES_PASS cases */
 #define DT2H_MAX_CASES_PASS 8
 typedef void (*dt2h_fields_fn)(const double x[3], double v[][3], void *ctx);
+/* A dt2h_fields_fn of one dt2h_field_fn f (n = 1): v[0] = f(x) (dt2h_one_field_fn, ctx a dt2h_one_field). */
+typedef struct {
+    dt2h_field_fn f;
+    void *ctx;
+} dt2h_one_field;
+void dt2h_one_field_fn(const double x[3], double v[][3], void *ctx);
 /* dt2h_fields_fn for the cases of one frame: alpha, beta, omega of case k into v[3k..3k+2], each
  * bitwise dt2h_field_ambient's, the coordinates and the frame computed once for all, and each
  * distinct expression once: the context (dt2h_cases_ctx_init) numbers the expressions of all the

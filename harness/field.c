@@ -214,14 +214,21 @@ static void slot_memo_init(slot_memo *M, const dt2h_cases_ctx *F, const double *
     memset(M->have, 0, (size_t)F->nslot);
 }
 
+/* The point x of the cases of F: its coordinates q (size 2), frame vectors e0, e1 and an empty memo. */
+static void slot_memo_at(slot_memo *M, const dt2h_cases_ctx *F, const double x[3], double q[2],
+                         double e0[3], double e1[3])
+{
+    dt2h_coords(F->c[0]->frame, x, q);
+    dt2h_frame_vectors(F->c[0]->frame, q, e0, e1);
+    slot_memo_init(M, F, q);
+}
+
 void dt2h_cases_fields_ambient(const double x[3], double v[][3], void *ctx)
 {
     const dt2h_cases_ctx *F = ctx;
     double q[2], e0[3], e1[3];
     slot_memo M;
-    dt2h_coords(F->c[0]->frame, x, q);
-    dt2h_frame_vectors(F->c[0]->frame, q, e0, e1);
-    slot_memo_init(&M, F, q);
+    slot_memo_at(&M, F, x, q, e0, e1);
     for (int k = 0; k < F->nc; k++)
         for (int j = 0; j < 3; j++) {
             double c2[2] = {slot_ev(&M, k, 2 * j), slot_ev(&M, k, 2 * j + 1)};
@@ -234,9 +241,7 @@ void dt2h_cases_omega_ambient(const double x[3], double v[][3], void *ctx)
     const dt2h_cases_ctx *F = ctx;
     double q[2], e0[3], e1[3];
     slot_memo M;
-    dt2h_coords(F->c[0]->frame, x, q);
-    dt2h_frame_vectors(F->c[0]->frame, q, e0, e1);
-    slot_memo_init(&M, F, q);
+    slot_memo_at(&M, F, x, q, e0, e1);
     for (int k = 0; k < F->nc; k++) {
         double c2[2] = {slot_ev(&M, k, 2 * DT2H_OMEGA), slot_ev(&M, k, 2 * DT2H_OMEGA + 1)};
         for (int i = 0; i < 3; i++) v[k][i] = c2[0] * e0[i] + c2[1] * e1[i];
@@ -321,4 +326,10 @@ int dt2h_cases_oracle(const dt2_mesh *m, const dt2h_case *const *c, int nc, dt2_
     if (st != DT2_OK) return st;
     dt2_oracle_n orc = {dt2h_cases_oracle_grad, &F};
     return dt2_tensor_oracle_n(m, &orc, nc, T);
+}
+
+void dt2h_one_field_fn(const double x[3], double v[][3], void *ctx)
+{
+    const dt2h_one_field *F = ctx;
+    F->f(x, v[0], F->ctx);
 }

@@ -16,25 +16,13 @@ void dt2h_gauss_legendre01(double t[DT2H_GL_POINTS], double w[DT2H_GL_POINTS])
     }
 }
 
-/* dt2h_fields_fn of a single dt2h_field_fn */
-typedef struct {
-    dt2h_field_fn f;
-    void *ctx;
-} one_field;
-
-static void one_field_fn(const double x[3], double v[][3], void *ctx)
-{
-    const one_field *F = ctx;
-    F->f(x, v[0], F->ctx);
-}
-
 int dt2h_edge_integrals(const dt2_mesh *m, int sphere, dt2h_field_fn f, void *ctx,
                         double *out)
 {
-    one_field F = {f, ctx};
+    dt2h_one_field F = {f, ctx};
     double *const o[1] = {out};
     if (!m || !f || !out) return DT2_ERROR(DT2_ERR_ARG, "dt2h_edge_integrals: NULL argument");
-    return dt2h_edge_integrals_n(m, sphere, 1, one_field_fn, &F, o);
+    return dt2h_edge_integrals_n(m, sphere, 1, dt2h_one_field_fn, &F, o);
 }
 
 int dt2h_edge_integrals_n(const dt2_mesh *m, int sphere, int n, dt2h_fields_fn f, void *ctx,

@@ -135,18 +135,6 @@ static int l2_sums_n(const dt2_mesh *m, int nc, const int *nsol, const double *c
     return DT2_OK;
 }
 
-/* dt2h_fields_fn of a single dt2h_field_fn */
-typedef struct {
-    dt2h_field_fn f;
-    void *ctx;
-} one_field;
-
-static void one_field_fn(const double x[3], double v[][3], void *ctx)
-{
-    const one_field *F = ctx;
-    F->f(x, v[0], F->ctx);
-}
-
 int dt2h_errors_sums_cases(const dt2_mesh *m, const dt2h_case *const *c, int nc, const int *nsol,
                            const double *const *const *wh, const double *const *we,
                            const unsigned char *in, dt2h_l2sums *S)
@@ -249,9 +237,9 @@ int dt2h_errors_compute_pre(const dt2_mesh *m, const dt2_csr *M, int nsol,
         status = edge_errors(m, M, wh[k], we, wmass, d, Md, err + k);
     if (status == DT2_OK && pre) S = *pre;
     else if (status == DT2_OK) {
-        one_field F1 = {f, ctx};
+        dt2h_one_field F1 = {f, ctx};
         const double *const *whs[1] = {wh};
-        status = l2_sums_n(m, 1, &nsol, whs, &we, sphere, one_field_fn, &F1, in, &S);
+        status = l2_sums_n(m, 1, &nsol, whs, &we, sphere, dt2h_one_field_fn, &F1, in, &S);
     }
     if (status == DT2_OK && !(S.td > 0.0))
         status = DT2_ERROR(DT2_ERR_NUMERIC, "the exact omega has zero L2 norm: relative errors are undefined");

@@ -235,17 +235,27 @@ static void test_case_forms_bitwise(void **state)
     dt2_mesh_free(&mp);
 }
 
+/* The cases and meshes of the shared-pass tests: 4 sphere cases on an icosphere, 6 planar on a disk. */
+static const char *const shared_sph[] = {"cases/sphere-blue.ini", "cases/sphere-pink.ini", "cases/sphere-yellow.ini",
+                                         "cases/fig2-sphere.ini"};
+static const char *const shared_pla[] = {"cases/disk-blue.ini", "cases/disk-green.ini", "cases/disk-pink.ini",
+                                         "cases/disk-yellow.ini", "cases/concave-blue.ini", "cases/fig1-pink.ini"};
+
+static void shared_meshes(dt2_mesh **ms, dt2_mesh **mp)
+{
+    *ms = tu_mesh_icosphere(2, 0.0, 1);
+    assert_non_null(*ms);
+    assert_int_equal(dt2_mesh_read("harness/tests/data/disk_h0.3.off", mp), DT2_OK);
+}
+
 /* The cases of one frame in one pass (dt2h_cases_forms) give each case's dt2h_case_forms doubles;
  * cases of two frames and too many cases are refused. */
 static void test_cases_forms_bitwise(void **state)
 {
     (void)state;
-    static const char *const sph[] = {"cases/sphere-blue.ini", "cases/sphere-pink.ini", "cases/sphere-yellow.ini",
-                                      "cases/fig2-sphere.ini"};
-    static const char *const pla[] = {"cases/disk-blue.ini", "cases/disk-green.ini", "cases/disk-pink.ini",
-                                      "cases/disk-yellow.ini", "cases/concave-blue.ini", "cases/fig1-pink.ini"};
-    dt2_mesh *ms = tu_mesh_icosphere(2, 0.0, 1), *mp = NULL;
-    assert_int_equal(dt2_mesh_read("harness/tests/data/disk_h0.3.off", &mp), DT2_OK);
+    const char *const *sph = shared_sph, *const *pla = shared_pla;
+    dt2_mesh *ms = NULL, *mp = NULL;
+    shared_meshes(&ms, &mp);
     for (int g = 0; g < 2; g++) {
         const char *const *names = g ? pla : sph;
         int nc = g ? 6 : 4, failed;
@@ -283,12 +293,9 @@ static void test_cases_forms_bitwise(void **state)
 static void test_cases_shared_bitwise(void **state)
 {
     (void)state;
-    static const char *const sph[] = {"cases/sphere-blue.ini", "cases/sphere-pink.ini", "cases/sphere-yellow.ini",
-                                      "cases/fig2-sphere.ini"};
-    static const char *const pla[] = {"cases/disk-blue.ini", "cases/disk-green.ini", "cases/disk-pink.ini",
-                                      "cases/disk-yellow.ini", "cases/concave-blue.ini", "cases/fig1-pink.ini"};
-    dt2_mesh *ms = tu_mesh_icosphere(2, 0.0, 1), *mp = NULL;
-    assert_int_equal(dt2_mesh_read("harness/tests/data/disk_h0.3.off", &mp), DT2_OK);
+    const char *const *sph = shared_sph, *const *pla = shared_pla;
+    dt2_mesh *ms = NULL, *mp = NULL;
+    shared_meshes(&ms, &mp);
     for (int g = 0; g < 2; g++) {
         const char *const *names = g ? pla : sph;
         int nc = g ? 6 : 4, sphere = !g, nsol[6];
