@@ -1,5 +1,6 @@
 /* mesh_io_internal.h: the line reader and vertex/face soup shared by the mesh readers
- * (mesh_io.c: OFF, OBJ; mesh_io_msh.c: gmsh MSH 2.2/4.1 ASCII; mesh_io_ply.c: PLY ASCII).
+ * (mesh_io.c: OFF, OBJ; mesh_io_msh.c: gmsh MSH 2.2/4.1 ASCII; mesh_io_ply.c: PLY ASCII),
+ * defined in mesh_soup.c.
  * Every reader reports a fault as one line "path:line: problem" and builds through
  * dt2_mesh_build, so all formats get the same validation. */
 #ifndef DT2_MESH_IO_INTERNAL_H
