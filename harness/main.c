@@ -302,26 +302,6 @@ static double *shared_forms(const dt2_mesh *m, dt2h_case *const *c, int ncase, c
     return F;
 }
 
-/* The oracle tensors of the cases with a shared_forms slot, DT2H_MAX_CASES_PASS cases per pass over
- * the faces (dt2h_cases_oracle: the quadrature points, coordinates, frame and each distinct
- * expression once for all): T[k] (NULL: the run computes it itself, as for a single case or a pass
- * that failed -- then with its own error message), bitwise the per-case tensor. */
-static void shared_oracle(const dt2_mesh *m, dt2h_case *const *c, int ncase, const int *slot, dt2_tensor **T)
-{
-    const dt2h_case *bc[DT2H_MAX_CASES_PASS];
-    int nb = 0, kb[DT2H_MAX_CASES_PASS];
-    for (int k = 0; k <= ncase; k++) {    /* batches of cases in order; k == ncase flushes */
-        if (k < ncase && slot[k] >= 0) bc[nb] = c[k], kb[nb++] = k;
-        if (nb > 1 && (nb == DT2H_MAX_CASES_PASS || k == ncase)) {
-            dt2_tensor *bt[DT2H_MAX_CASES_PASS];
-            if (dt2h_cases_oracle(m, bc, nb, bt) == DT2_OK)
-                for (int b = 0; b < nb; b++) T[kb[b]] = bt[b];
-            dt2_error_clear();
-        }
-        if (nb == DT2H_MAX_CASES_PASS || k == ncase) nb = 0;
-    }
-}
-
 /* What a case's run left: its rows (at rows + 3k), its errors deferred, or its failure's message
  * (printed in case order after every run, as if the cases ran one by one). */
 typedef struct {
@@ -336,6 +316,79 @@ static void case_failed(case_out *o)
     o->status = dt2_last_status();
     snprintf(o->msg, sizeof o->msg, "%s", dt2_last_error());
     dt2h_deferred_free(&o->d);
+}
+
+/* Case k's run of the variants in mask (after those of its earlier run, if any): its rows at
+ * rows + 3k + o->n, its deferred solutions appended to o->d (variant order), or its failure. */
+typedef struct {
+    const run_args *A;
+    const dt2_mesh *m;
+    dt2_cov **cov;
+    double t_load;
+    const double *forms;  /* shared_forms */
+    const int *slot;
+    const double *noise;
+    int nfactor;          /* times M^Id was factorized */
+} run_ctx;
+
+static void run_case(run_ctx *R, dt2h_case *const *c, int k, int mask, const dt2_tensor *orc, case_out *o,
+                     dt2h_row *rows)
+{
+    const dt2_mesh *m = R->m;
+    size_t ne = (size_t)(m->ne > 0 ? m->ne : 1);
+    int built = *R->cov == NULL, n = 0;
+    dt2h_opts ok = R->A->opts;
+    dt2h_deferred d = {0, NULL, NULL};
+    const double *fk[3];
+    if (R->slot[k] >= 0) {
+        for (int j = 0; j < 3; j++) fk[j] = R->forms + (3 * (size_t)R->slot[k] + j) * (size_t)m->ne;
+        ok.forms = fk;
+        ok.defer = &d;
+    }
+    ok.oracle = orc;
+    ok.noise_an = R->noise[k];
+    int st = dt2h_run_cov_opts(c[k], m, R->cov, R->A->meshp, R->A->family, R->A->level, R->t_load, mask, &ok,
+                               rows + 3 * (size_t)k + o->n, &n);
+    R->nfactor += built && *R->cov != NULL;
+    if (st == DT2_OK && d.wh && o->d.wh) {   /* a second run: its solutions after the first's */
+        double *w = realloc(o->d.wh, (size_t)(o->d.nsol + d.nsol) * ne * sizeof(double));
+        if (!w) st = dt2_error_context(DT2_ERROR(DT2_ERR_NOMEM, "out of memory"), "case %s, mesh %s",
+                                       c[k]->path, R->A->meshp);
+        else {
+            memcpy(w + (size_t)o->d.nsol * ne, d.wh, (size_t)d.nsol * ne * sizeof(double));
+            o->d.wh = w, o->d.nsol += d.nsol;
+        }
+        dt2h_deferred_free(&d);
+    } else if (st == DT2_OK && d.wh) o->d = d;
+    if (st != DT2_OK) {
+        dt2h_deferred_free(&d);
+        case_failed(o);
+    } else o->n += n;
+}
+
+/* The oracle variants of the cases with a shared_forms slot whose full and mean variants (if asked
+ * for) ran, after the prepared operator is freed: their tensors DT2H_MAX_CASES_PASS cases per pass
+ * over the faces (dt2h_cases_oracle: the quadrature points, coordinates, frame and each distinct
+ * expression once for all; bitwise the per-case tensor; a single case or a pass that failed builds
+ * its own, with its own error message), each batch freed before the next is built. */
+static void oracle_runs(run_ctx *R, dt2h_case *const *c, int ncase, case_out *out, dt2h_row *rows)
+{
+    const dt2h_case *bc[DT2H_MAX_CASES_PASS];
+    dt2_tensor *bt[DT2H_MAX_CASES_PASS];
+    int nb = 0, kb[DT2H_MAX_CASES_PASS];
+    for (int k = 0; k <= ncase; k++) {    /* batches of cases in order; k == ncase flushes */
+        if (k < ncase && c[k] && R->slot[k] >= 0 && !out[k].failed) bc[nb] = c[k], kb[nb++] = k;
+        if (nb == 0 || (nb < DT2H_MAX_CASES_PASS && k < ncase)) continue;
+        for (int b = 0; b < nb; b++) bt[b] = NULL;
+        if (nb > 1 && dt2h_cases_oracle(R->m, bc, nb, bt) != DT2_OK)
+            for (int b = 0; b < nb; b++) bt[b] = NULL;
+        dt2_error_clear();
+        for (int b = 0; b < nb; b++) {
+            run_case(R, c, kb[b], 1 << DT2_VARIANT_ORACLE, bt[b], &out[kb[b]], rows);
+            dt2_tensor_free(&bt[b]);      /* used */
+        }
+        nb = 0;
+    }
 }
 
 /* The errors of the deferred runs, DT2H_MAX_CASES_PASS cases per pass over the faces
@@ -383,12 +436,11 @@ static int cmd_run(int argc, char **argv)
     dt2h_row *rows = calloc((size_t)(A.ncase > 0 ? A.ncase : 1) * 3, sizeof *rows);
     dt2_mesh *m = NULL;
     dt2_cov *cov = NULL;
-    dt2_tensor **orc = calloc((size_t)(A.ncase > 0 ? A.ncase : 1), sizeof *orc); /* shared_oracle */
     case_out *out = calloc((size_t)(A.ncase > 0 ? A.ncase : 1), sizeof *out);
     int nrows = 0, nok = 0, nload = 0, nfactor = 0, *slot = NULL;
     double t_load = 0.0, *forms = NULL;   /* the cases' edge integrals, shared_forms */
     double *noise = NULL;                 /* their noise check's sums (NaN: none) */
-    if (rc == 0 && (!c || !rows || !orc || !out)) rc = 1, fputs("harness: out of memory\n", stderr);
+    if (rc == 0 && (!c || !rows || !out)) rc = 1, fputs("harness: out of memory\n", stderr);
     if (rc != 0) goto done;
     for (int k = 0; k < A.ncase; k++) {   /* a bad case: one line, the others still run */
         if (dt2h_case_load(A.cases[k], &c[k]) == DT2_OK) nload++;
@@ -408,25 +460,17 @@ static int cmd_run(int argc, char **argv)
         rc = 1, fputs("harness: out of memory\n", stderr);
     for (int k = 0; noise && k < A.ncase; k++) noise[k] = NAN;
     if (m && slot && noise) forms = shared_forms(m, c, A.ncase, A.meshp, slot, noise);
-    if (forms && (A.mask & 1 << DT2_VARIANT_ORACLE)) shared_oracle(m, c, A.ncase, slot, orc);
-    for (int k = 0; m && slot && noise && k < A.ncase; k++) {   /* the runs; errors of the shared ones deferred */
-        int built = cov == NULL;
-        dt2h_opts ok = A.opts;
-        const double *fk[3];
-        if (!c[k]) continue;
-        if (slot[k] >= 0) {
-            for (int j = 0; j < 3; j++) fk[j] = forms + (3 * (size_t)slot[k] + j) * (size_t)m->ne;
-            ok.forms = fk;
-            ok.defer = &out[k].d;
-        }
-        ok.oracle = orc[k];
-        ok.noise_an = noise[k];
-        if (dt2h_run_cov_opts(c[k], m, &cov, A.meshp, A.family, A.level, t_load, A.mask, &ok,
-                              rows + 3 * (size_t)k, &out[k].n) != DT2_OK)
-            case_failed(&out[k]);
-        nfactor += built && cov != NULL;
-        dt2_tensor_free(&orc[k]);         /* used */
+    /* The full and mean variants of every case first (a case without a slot: all of its variants),
+       then, with the prepared operator they share freed (the largest thing on a big mesh), the
+       oracle variants: the peak is not the prepared operator and the oracle tensors at once. */
+    run_ctx R = {&A, m, &cov, t_load, forms, slot, noise, 0};
+    for (int k = 0; m && slot && noise && k < A.ncase; k++) {   /* errors of the shared ones deferred */
+        int mk = slot[k] >= 0 ? A.mask & ~(1 << DT2_VARIANT_ORACLE) : A.mask;
+        if (c[k] && mk) run_case(&R, c, k, mk, NULL, &out[k], rows);
     }
+    dt2_cov_unprepare(cov);
+    if (m && slot && noise && (A.mask & 1 << DT2_VARIANT_ORACLE)) oracle_runs(&R, c, A.ncase, out, rows);
+    nfactor = R.nfactor;
     if (m && slot && noise) shared_errors(m, cov, c, A.ncase, A.meshp, forms, slot, out, rows);
     for (int k = 0; m && slot && noise && k < A.ncase; k++) {   /* in case order, as if run one by one */
         if (!c[k]) continue;
@@ -455,8 +499,6 @@ done:
     free(slot);
     free(noise);
     for (int k = 0; c && k < A.ncase; k++) dt2h_case_free(&c[k]);
-    for (int k = 0; orc && k < A.ncase; k++) dt2_tensor_free(&orc[k]);
-    free(orc);
     for (int k = 0; out && k < A.ncase; k++) dt2h_deferred_free(&out[k].d);
     free(out);
     for (int k = 0; k < A.nown; k++) free(A.owned[k]);

@@ -583,6 +583,9 @@ int dt2_cov_operator_prepared(dt2_cov *c, const double *alpha, int variant, dt2_
 int dt2_cov_apply_prepared(dt2_cov *c, const double *alpha, int variant, const double *beta, double *omega);
 /* The options c was prepared with, NULL if dt2_cov_prepare has not succeeded on c. */
 const dt2_tensor_opts *dt2_cov_prepared_opts(const dt2_cov *c);
+/* Frees c's prepared operator (nothing else: M^Id and its factor stay), e.g. once its last full or
+ * mean variant is done and the memory is wanted for others; dt2_cov_prepare builds it again. */
+void dt2_cov_unprepare(dt2_cov *c);
 const dt2_csr *dt2_cov_mass(const dt2_cov *c);      /* M^Id, |E| x |E| */
 const dt2_timings *dt2_cov_timings(const dt2_cov *c);
 void dt2_cov_free(dt2_cov **c);

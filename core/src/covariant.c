@@ -39,6 +39,11 @@ void dt2_cov_prep_free(dt2_cov_prep **pp)
     free(*pp); *pp = NULL;
 }
 
+void dt2_cov_unprepare(dt2_cov *c)
+{
+    if (c) dt2_cov_prep_free(&c->prep);
+}
+
 void dt2_cov_free(dt2_cov **c)
 {
     if (!c || !*c) return;
