@@ -2,6 +2,9 @@
 #include <errno.h>
 #include <glob.h>
 #include <limits.h>
+#ifdef __GLIBC__
+#include <malloc.h>
+#endif
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -509,6 +512,13 @@ done:
 
 int main(int argc, char **argv)
 {
+#ifdef __GLIBC__
+    /* A fixed threshold (glibc raises it to 32 MB as blocks are freed): every block of 128 kB or more
+       is mapped on its own and returned when freed -- the R of each solve, the prepared operator once
+       dt2_cov_unprepare frees it -- instead of staying resident in the heap (~8 % of the peak RSS of a
+       600k-edge run; docs/performance.md). */
+    mallopt(M_MMAP_THRESHOLD, 128 * 1024);
+#endif
     if (argc < 2) return usage("missing command", NULL);
     if (!strcmp(argv[1], "--help") || !strcmp(argv[1], "-h") || !strcmp(argv[1], "help")) {
         fputs(usage_text, stdout);

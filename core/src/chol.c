@@ -142,6 +142,8 @@ static int dt2_chol_factor_impl(const dt2_csr *A, const dt2_chol *const *like, i
                            "(pivot %ld)", C->n, (long)C->L->minor);
         goto done;
     }
+    cholmod_free_work(&C->cm);       /* the factorization's workspace (~32 bytes per row): not needed
+                                        to solve, and live for the factor's whole life otherwise */
     if (C->cm.status != CHOLMOD_OK) {
         status = DT2_ERROR(C->cm.status == CHOLMOD_OUT_OF_MEMORY ? DT2_ERR_NOMEM : DT2_ERR_NUMERIC,
                            "chol_factor: CHOLMOD status %d", C->cm.status);
