@@ -353,6 +353,25 @@ static void test_prepared(void **state)
     assert_true(dt2_cov_prepare(c, NULL) >= 0);
     assert_int_equal(dt2_cov_operator_prepared(c, a, DT2_VARIANT_ORACLE, &R), DT2_ERR_ARG);
     assert_null(R);
+    {   /* dt2_cov_unprepare drops it (M^Id stays); prepared again, the same bits */
+        dt2_csr *P = NULL;
+        tu_rng r;
+        tu_rng_seed(&r, 5);
+        double *b = tu_rng_vector(&r, ms[0]->ne);
+        assert_true(dt2_cov_operator_prepared(c, b, DT2_VARIANT_FULL, &P) >= 0);
+        dt2_cov_unprepare(c);
+        assert_null(dt2_cov_prepared_opts(c));
+        assert_int_equal(dt2_cov_operator_prepared(c, b, DT2_VARIANT_FULL, &R), DT2_ERR_ARG);
+        assert_non_null(dt2_cov_mass(c));
+        assert_true(dt2_cov_prepare(c, NULL) >= 0);
+        assert_true(dt2_cov_operator_prepared(c, b, DT2_VARIANT_FULL, &R) >= 0);
+        assert_int_equal(R->p[R->nrow], P->p[P->nrow]);
+        assert_memory_equal(R->x, P->x, (size_t)P->p[P->nrow] * sizeof(double));
+        dt2_csr_free(&R); dt2_csr_free(&P); free(b);
+        dt2_cov_unprepare(c);
+        dt2_cov_unprepare(NULL);                     /* harmless */
+        assert_true(dt2_cov_prepare(c, NULL) >= 0);
+    }
     o.max_rings = 0;
     assert_int_equal(dt2_cov_prepare(c, &o), DT2_ERR_ARG);
     free(a); dt2_cov_free(&c);
