@@ -325,6 +325,11 @@ typedef struct {
                                     its seconds count in the oracle row's t_assembly) */
     dt2h_deferred *defer;        /* NULL, or (with forms) where the run leaves its solutions instead of
                                     computing the errors: the caller does, by dt2h_run_errors */
+    int rhs;                     /* with defer and the prepared operator: the full and mean variants
+                                    leave the right-hand side R(alpha) beta in place of omega_h, and a
+                                    context built by the run is not factorized: the caller factorizes
+                                    (dt2_cov_factorize) and solves (dt2_cov_solve) once the prepared
+                                    operator is freed, so that it and the factor are never held at once */
 } dt2h_opts;
 void dt2h_opts_default(dt2h_opts *o);
 /* in[f] (size nf) = 1 for the faces of the "in" region at distance r (layer or cap, >= 0);

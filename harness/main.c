@@ -332,11 +332,14 @@ typedef struct {
     const int *slot;
     const double *noise;
     int nfactor;          /* times M^Id was factorized */
+    int lazy;             /* the shared cases' full and mean variants leave right-hand sides, M^Id
+                             factorized after the prepared operator is freed (solved_rhs) */
 } run_ctx;
 
 static void run_case(run_ctx *R, dt2h_case *const *c, int k, int mask, const dt2_tensor *orc, case_out *o,
                      dt2h_row *rows)
 {
+    int rhs = R->lazy && R->slot[k] >= 0 && !(mask & 1 << DT2_VARIANT_ORACLE);
     const dt2_mesh *m = R->m;
     size_t ne = (size_t)(m->ne > 0 ? m->ne : 1);
     int built = *R->cov == NULL, n = 0;
@@ -350,9 +353,10 @@ static void run_case(run_ctx *R, dt2h_case *const *c, int k, int mask, const dt2
     }
     ok.oracle = orc;
     ok.noise_an = R->noise[k];
+    ok.rhs = rhs;
     int st = dt2h_run_cov_opts(c[k], m, R->cov, R->A->meshp, R->A->family, R->A->level, R->t_load, mask, &ok,
                                rows + 3 * (size_t)k + o->n, &n);
-    R->nfactor += built && *R->cov != NULL;
+    R->nfactor += built && *R->cov != NULL && !rhs;   /* else counted by solve_rhs */
     if (st == DT2_OK && d.wh && o->d.wh) {   /* a second run: its solutions after the first's */
         double *w = realloc(o->d.wh, (size_t)(o->d.nsol + d.nsol) * ne * sizeof(double));
         if (!w) st = dt2_error_context(DT2_ERROR(DT2_ERR_NOMEM, "out of memory"), "case %s, mesh %s",
@@ -367,6 +371,44 @@ static void run_case(run_ctx *R, dt2h_case *const *c, int k, int mask, const dt2
         dt2h_deferred_free(&d);
         case_failed(o);
     } else o->n += n;
+}
+
+/* With R->lazy, once the prepared operator is freed: M^Id factorized, and the right-hand sides the
+ * shared cases' full and mean variants left solved in place.  A failure is the one the runs would
+ * have met (the same message: "dt2_cov_new" for the factorization, the variant for a solve). */
+static void solve_rhs(run_ctx *R, dt2h_case *const *c, int ncase, case_out *out, const dt2h_row *rows)
+{
+    size_t ne = (size_t)(R->m->ne > 0 ? R->m->ne : 1);
+    char msg[DT2_MSG_MAX];
+    double *w = NULL;
+    int st = DT2_OK;
+    if (!*R->cov) return;                 /* built by a run: factorized, as dt2_cov_new would have */
+    if ((st = dt2_cov_factorize(*R->cov)) < 0) {
+        snprintf(msg, sizeof msg, "%s", dt2_last_error());
+        dt2_cov_free(R->cov);             /* as if its runs had failed to build it */
+    } else if (!(w = malloc(ne * sizeof *w))) {
+        st = DT2_ERROR(DT2_ERR_NOMEM, "out of memory");
+    } else R->nfactor++;
+    for (int k = 0; k < ncase; k++) {
+        case_out *o = &out[k];
+        if (!c[k] || R->slot[k] < 0 || o->failed || !o->d.wh) continue;
+        int sk = st;
+        if (sk < 0 && !w && *R->cov == NULL) {
+            DT2_ERROR(sk, "%s", msg);
+            dt2_error_context(sk, "case %s, mesh %s: dt2_cov_new", c[k]->path, R->A->meshp);
+        } else if (sk < 0) {
+            dt2_error_context(sk, "case %s, mesh %s", c[k]->path, R->A->meshp);
+        }
+        for (int j = 0; sk >= 0 && j < o->d.nsol; j++) {
+            double *y = o->d.wh + (size_t)j * ne;
+            if ((sk = dt2_cov_solve(*R->cov, y, w)) < 0)
+                dt2_error_context(sk, "case %s, mesh %s, variant %s", c[k]->path, R->A->meshp,
+                                  rows[3 * (size_t)k + j].variant);
+            else memcpy(y, w, ne * sizeof *w);
+        }
+        if (sk < 0) case_failed(o);
+    }
+    free(w);
 }
 
 /* The oracle variants of the cases with a shared_forms slot whose full and mean variants (if asked
@@ -466,12 +508,20 @@ static int cmd_run(int argc, char **argv)
     /* The full and mean variants of every case first (a case without a slot: all of its variants),
        then, with the prepared operator they share freed (the largest thing on a big mesh), the
        oracle variants: the peak is not the prepared operator and the oracle tensors at once. */
-    run_ctx R = {&A, m, &cov, t_load, forms, slot, noise, 0};
+    run_ctx R = {&A, m, &cov, t_load, forms, slot, noise, 0, 0};
+    /* M^Id factorized only then (the prepared operator and the factor are the largest things: never
+       both at once); the cases without a slot, which solve in their runs, run after it */
+    R.lazy = A.solver == DT2_SOLVER_DIRECT && A.opts.prepared;
     for (int k = 0; m && slot && noise && k < A.ncase; k++) {   /* errors of the shared ones deferred */
         int mk = slot[k] >= 0 ? A.mask & ~(1 << DT2_VARIANT_ORACLE) : A.mask;
-        if (c[k] && mk) run_case(&R, c, k, mk, NULL, &out[k], rows);
+        if (c[k] && mk && (slot[k] >= 0 || !R.lazy)) run_case(&R, c, k, mk, NULL, &out[k], rows);
     }
     dt2_cov_unprepare(cov);
+    if (m && slot && noise && R.lazy) {
+        solve_rhs(&R, c, A.ncase, out, rows);
+        for (int k = 0; k < A.ncase; k++)
+            if (c[k] && slot[k] < 0) run_case(&R, c, k, A.mask, NULL, &out[k], rows);
+    }
     if (m && slot && noise && (A.mask & 1 << DT2_VARIANT_ORACLE)) oracle_runs(&R, c, A.ncase, out, rows);
     nfactor = R.nfactor;
     if (m && slot && noise) shared_errors(m, cov, c, A.ncase, A.meshp, forms, slot, out, rows);

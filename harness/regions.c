@@ -14,6 +14,7 @@ void dt2h_opts_default(dt2h_opts *o)
     o->oracle = NULL;
     o->noise_an = NAN;
     o->defer = NULL;
+    o->rhs = 0;
 }
 
 /* Squared distance from p (2-D) to the segment a-b. */

@@ -36,6 +36,18 @@ int dt2h_run_cov(const dt2h_case *c, const dt2_mesh *m, dt2_cov **covp, const ch
     return dt2h_run_cov_opts(c, m, covp, mesh_path, family, level, t_load, mask, NULL, rows, nrows);
 }
 
+/* y = R(alpha) beta of variant v into y (what dt2_cov_apply_prepared solves M^Id omega = y for, the
+ * same doubles); st: dt2_cov_prepare's status. */
+static int rhs_prepared(dt2_cov *cov, const double *alpha, int v, const double *beta, double *y, int st)
+{
+    dt2_csr *R = NULL;
+    int so = dt2_cov_operator_prepared(cov, alpha, v, &R);
+    if (so < 0) return so;
+    dt2_csr_spmv(R, beta, y);
+    dt2_csr_free(&R);
+    return st > 0 ? st : so;
+}
+
 /* omega_h of variant v into w.  Prepared (default): the operator of alpha from the functionals
  * that dt2_cov_prepare stores once per mesh.  Direct: the full and mean variants share one first
  * pass, the tensor of alpha built once (full when the mask asks for it) and the mean one its view
@@ -59,6 +71,7 @@ static int run_variant(dt2_cov *cov, const dt2_mesh *m, int v, int mask, const d
         const dt2_tensor_opts *po = dt2_cov_prepared_opts(cov);
         if (!po || po->growth != to.growth) st = dt2_cov_prepare(cov, &to);
         if (st < 0) return st;
+        if (o->rhs && o->defer) return rhs_prepared(cov, alpha, v, beta, w, st);
         int sa = dt2_cov_apply_prepared(cov, alpha, v, beta, w);
         return sa < 0 ? sa : (st > 0 ? st : sa);
     }
@@ -120,7 +133,8 @@ int dt2h_run_cov_opts(const dt2h_case *c, const dt2_mesh *m, dt2_cov **covp, con
         fail(status, "", c, mesh_path, NULL);
     /* M^Id assembled and factorized once for every variant (and every case on m) */
     if (status == DT2_OK && !cov) {
-        status = dt2_cov_new(m, &cov);
+        status = o->rhs && o->defer && o->forms && o->prepared ? dt2_cov_new_solver(m, DT2_SOLVER_PCG, 0, &cov)
+                                                                : dt2_cov_new(m, &cov);
         if (status < 0) fail(status, "dt2_cov_new", c, mesh_path, NULL);
         else status = DT2_OK, *covp = cov;
     }

@@ -858,6 +858,13 @@ int dt2_solver_from_name(const char *name); /* direct | pcg | auto; -1 if unknow
  * solves of dt2_cov_apply / dt2_lie_bracket run dt2_pcg, t_factor stays 0);
  * DT2_SOLVER_AUTO needs nsolves, the expected solves (dt2_solver_choose). */
 int dt2_cov_new_solver(const dt2_mesh *m, int solver, int nsolves, dt2_cov **out);
+/* A context made with DT2_SOLVER_PCG factorized now (CHOLMOD, as dt2_cov_new; timed as t_factor;
+ * DT2_OK if it already is): e.g. once a prepared operator's right-hand sides are built and the operator
+ * freed, so that the two are never held at once.  Later solves use the factor. */
+int dt2_cov_factorize(dt2_cov *c);
+/* omega (size ne) with M^Id omega = y: by the factor if there is one, else by PCG (timed as t_solve;
+ * y and omega distinct). */
+int dt2_cov_solve(dt2_cov *c, const double *y, double *omega);
 
 /* ---------------------------------------------------------------------- */
 /* 16. input files (file.c)                                                */

@@ -33,8 +33,6 @@ struct dt2_cov {
 
 /* An empty R (values 0) on the pattern of M^Id in *out. */
 int dt2_cov_pattern(const dt2_cov *c, dt2_csr **out);
-/* M^Id omega = y by the solver chosen at dt2_cov_new_solver (timed as t_solve). */
-int dt2_cov_solve(dt2_cov *c, const double *y, double *omega);
 /* omega = (M^Id)^-1 R beta (sizes ne); frees *R.  DT2_OK or < 0. */
 int dt2_cov_solve_R(dt2_cov *c, dt2_csr **R, const double *beta, double *omega);
 /* Frees a prepared operator (segments included); *p = NULL. */

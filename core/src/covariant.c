@@ -115,6 +115,18 @@ done:
     return status;
 }
 
+int dt2_cov_factorize(dt2_cov *c)
+{
+    double t0;
+    int status;
+    if (!c) return DT2_ERROR(DT2_ERR_ARG, "cov_factorize: NULL context");
+    if (c->L) return DT2_OK;
+    t0 = dt2_now();
+    status = dt2_chol_factor(c->M, &c->L);
+    c->tm.t_factor += dt2_now() - t0;
+    return status;
+}
+
 const dt2_csr *dt2_cov_mass(const dt2_cov *c) { return c ? c->M : NULL; }
 const dt2_timings *dt2_cov_timings(const dt2_cov *c) { return c ? &c->tm : NULL; }
 

@@ -372,6 +372,30 @@ static void test_prepared(void **state)
         dt2_cov_unprepare(NULL);                     /* harmless */
         assert_true(dt2_cov_prepare(c, NULL) >= 0);
     }
+    {   /* R(alpha) beta built on an unfactorized context, the operator freed, then factorized and
+           solved: bitwise dt2_cov_apply_prepared on a context factorized at once */
+        dt2_cov *d = NULL;
+        dt2_csr *P = NULL;
+        tu_rng r;
+        int ne = ms[0]->ne;
+        tu_rng_seed(&r, 6);
+        double *al = tu_rng_vector(&r, ne), *be = tu_rng_vector(&r, ne);
+        double *w1 = malloc(sizeof(double) * ne), *y = malloc(sizeof(double) * ne), *w2 = malloc(sizeof(double) * ne);
+        assert_true(dt2_cov_apply_prepared(c, al, DT2_VARIANT_MEAN, be, w1) >= 0);
+        assert_true(dt2_cov_new_solver(ms[0], DT2_SOLVER_PCG, 0, &d) >= 0);
+        assert_true(dt2_cov_prepare(d, NULL) >= 0);
+        assert_true(dt2_cov_operator_prepared(d, al, DT2_VARIANT_MEAN, &P) >= 0);
+        dt2_csr_spmv(P, be, y);
+        dt2_csr_free(&P);
+        dt2_cov_unprepare(d);
+        assert_true(dt2_cov_timings(d)->t_factor == 0.0);
+        assert_int_equal(dt2_cov_factorize(d), DT2_OK);
+        assert_int_equal(dt2_cov_factorize(d), DT2_OK);   /* already: nothing to do */
+        assert_int_equal(dt2_cov_solve(d, y, w2), DT2_OK);
+        assert_memory_equal(w1, w2, sizeof(double) * ne);
+        assert_int_equal(dt2_cov_factorize(NULL), DT2_ERR_ARG);
+        free(al); free(be); free(w1); free(y); free(w2); dt2_cov_free(&d);
+    }
     o.max_rings = 0;
     assert_int_equal(dt2_cov_prepare(c, &o), DT2_ERR_ARG);
     free(a); dt2_cov_free(&c);
