@@ -376,7 +376,7 @@ static void run_case(run_ctx *R, dt2h_case *const *c, int k, int mask, const dt2
 /* With R->lazy, once the prepared operator is freed: M^Id factorized, and the right-hand sides the
  * shared cases' full and mean variants left solved in place.  A failure is the one the runs would
  * have met (the same message: "dt2_cov_new" for the factorization, the variant for a solve). */
-static void solve_rhs(run_ctx *R, dt2h_case *const *c, int ncase, case_out *out, const dt2h_row *rows)
+static void solve_rhs(run_ctx *R, dt2h_case *const *c, int ncase, case_out *out, dt2h_row *rows)
 {
     size_t ne = (size_t)(R->m->ne > 0 ? R->m->ne : 1);
     char msg[DT2_MSG_MAX];
@@ -401,7 +401,12 @@ static void solve_rhs(run_ctx *R, dt2h_case *const *c, int ncase, case_out *out,
         }
         for (int j = 0; sk >= 0 && j < o->d.nsol; j++) {
             double *y = o->d.wh + (size_t)j * ne;
-            if ((sk = dt2_cov_solve(*R->cov, y, w)) < 0)
+            dt2h_row *r = rows + 3 * (size_t)k + j;   /* its timings, as if solved in the run */
+            double t0 = dt2_cov_timings(*R->cov)->t_solve;
+            sk = dt2_cov_solve(*R->cov, y, w);
+            r->t_factor = dt2_cov_timings(*R->cov)->t_factor;
+            r->t_solve += dt2_cov_timings(*R->cov)->t_solve - t0;
+            if (sk < 0)
                 dt2_error_context(sk, "case %s, mesh %s, variant %s", c[k]->path, R->A->meshp,
                                   rows[3 * (size_t)k + j].variant);
             else memcpy(y, w, ne * sizeof *w);
