@@ -4,11 +4,7 @@
 
 void dt2_dirac_trace(const dt2_mesh *m, int f, int c, const double A[3], double t[2])
 {
-    double N[6];
-    int d;
-    dt2_ti_normal_traces(m, f, c, N);
-    t[0] = t[1] = 0.0;
-    for (d = 0; d < 3; d++) { t[0] += A[d] * N[2 * d]; t[1] += A[d] * N[2 * d + 1]; }
+    dt2_ti_trace(m, f, c, A, t);
 }
 
 double dt2_dirac_Tk(const dt2_mesh *m, int f, int c, const double A[3])

@@ -28,11 +28,10 @@ static int dt2_patch_has_face(const dt2_patch *p, int g)
     return -1;
 }
 
-/* Append face g with corners xy6; returns 0, or -1 if a capacity is exceeded.  cg >= 0: g is
- * unfolded across its local edge cg, already the patch's edge kE, with both its ends: only the
- * third vertex is looked up.  An edge is looked up only if both its ends were in the patch
- * already (a patch's edges join its vertices). */
-static int dt2_patch_add(const dt2_mesh *m, dt2_patch *p, int g, const double xy6[6], int cg, int kE)
+/* Append face g with corners xy6 (the first face of a patch; dt2_patch_add_across the others);
+ * returns 0, or -1 if a capacity is exceeded.  An edge is looked up only if both its ends were in
+ * the patch already (a patch's edges join its vertices). */
+static int dt2_patch_add(const dt2_mesh *m, dt2_patch *p, int g, const double xy6[6])
 {
     int c, k, nf = p->nf, isnew[3] = {0, 0, 0};
     if (nf >= DT2_PATCH_MAXF) return -1;
@@ -40,7 +39,6 @@ static int dt2_patch_add(const dt2_mesh *m, dt2_patch *p, int g, const double xy
     memcpy(p->fxy + 6 * nf, xy6, 6 * sizeof(double));
     for (c = 0; c < 3; c++) {                       /* vertices: first placement wins */
         int v = m->fv[3 * g + c];
-        if (cg >= 0 && c != cg) continue;
         for (k = 0; k < p->nv && p->v[k] != v; k++) ;
         if (k == p->nv) {
             if (p->nv >= DT2_PATCH_MAXV) return -1;
@@ -51,13 +49,48 @@ static int dt2_patch_add(const dt2_mesh *m, dt2_patch *p, int g, const double xy
     }
     for (c = 0; c < 3; c++) {                       /* edges: first face wins */
         int E = m->fe[3 * g + c], a = (c + 1) % 3, b = (c + 2) % 3;
-        if (c == cg) { p->fle[3 * nf + c] = kE; continue; }
         if (isnew[a] || isnew[b]) k = p->ne;
         else for (k = 0; k < p->ne && p->e[k] != E; k++) ;
         if (k == p->ne) {
             double *s = p->seg + 4 * k;
             if (p->ne >= DT2_PATCH_MAXE) return -1;
             /* run v0 -> v1: swap a and b where fsgn < 0, without a branch (the sign is a coin flip) */
+            int sw = -(m->fsgn[3 * g + c] < 0), a2 = a ^ ((a ^ b) & sw), b2 = b ^ ((a ^ b) & sw);
+            s[0] = xy6[2 * a2]; s[1] = xy6[2 * a2 + 1]; s[2] = xy6[2 * b2]; s[3] = xy6[2 * b2 + 1];
+            p->e[k] = E;
+            p->ne++;
+        }
+        p->fle[3 * nf + c] = k;
+    }
+    p->nf++;
+    return 0;
+}
+
+/* Append face g unfolded across its local edge cg, already the patch's edge kE with both its ends
+ * (returns as dt2_patch_add; the same appends in the same order): only corner cg is looked up, and
+ * g's two other edges both end at it, so they are new with it and looked up otherwise. */
+static int dt2_patch_add_across(const dt2_mesh *m, dt2_patch *p, int g, const double xy6[6], int cg, int kE)
+{
+    static const int nx[3] = {1, 2, 0}, pv[3] = {2, 0, 1};   /* (c + 1) % 3, (c + 2) % 3 */
+    int c, k, nf = p->nf, v = m->fv[3 * g + cg], isnew;
+    if (nf >= DT2_PATCH_MAXF) return -1;
+    p->f[nf] = g;
+    memcpy(p->fxy + 6 * nf, xy6, 6 * sizeof(double));
+    for (k = 0; k < p->nv && p->v[k] != v; k++) ;
+    isnew = k == p->nv;
+    if (isnew) {
+        if (p->nv >= DT2_PATCH_MAXV) return -1;
+        p->v[k] = v; p->xy[2 * k] = xy6[2 * cg]; p->xy[2 * k + 1] = xy6[2 * cg + 1];
+        p->nv++;
+    }
+    for (c = 0; c < 3; c++) {
+        int E = m->fe[3 * g + c], a = nx[c], b = pv[c];
+        if (c == cg) { p->fle[3 * nf + c] = kE; continue; }
+        if (isnew) k = p->ne;
+        else for (k = 0; k < p->ne && p->e[k] != E; k++) ;
+        if (k == p->ne) {
+            double *s = p->seg + 4 * k;
+            if (p->ne >= DT2_PATCH_MAXE) return -1;
             int sw = -(m->fsgn[3 * g + c] < 0), a2 = a ^ ((a ^ b) & sw), b2 = b ^ ((a ^ b) & sw);
             s[0] = xy6[2 * a2]; s[1] = xy6[2 * a2 + 1]; s[2] = xy6[2 * b2]; s[3] = xy6[2 * b2 + 1];
             p->e[k] = E;
@@ -90,7 +123,7 @@ static int dt2_patch_across(const dt2_mesh *m, dt2_patch *p, int k, int c, const
     P[0] = p->fxy[6 * k + 2 * ia]; P[1] = p->fxy[6 * k + 2 * ia + 1];
     Q[0] = p->fxy[6 * k + 2 * ib]; Q[1] = p->fxy[6 * k + 2 * ib + 1];
     dt2_place(m, g, cg, P, Q, xy6);
-    return dt2_patch_add(m, p, g, xy6, cg, p->fle[3 * k + c]);
+    return dt2_patch_add_across(m, p, g, xy6, cg, p->fle[3 * k + c]);
 }
 
 /* Faces around vertex v, starting from face f0 (walk both ways); appended to
@@ -191,7 +224,7 @@ int dt2_patch_edge_grow(const dt2_mesh *m, int e, int rings, int growth, dt2_pat
             P[0] = s == 0 ? -0.5 * l : 0.5 * l; P[1] = 0.0;
             Q[0] = -P[0]; Q[1] = 0.0;
             dt2_place(m, g, m->ec[2 * e + s], P, Q, xy6);
-            dt2_patch_add(m, p, g, xy6, -1, -1);
+            dt2_patch_add(m, p, g, xy6);
         } else {
             int c0;
             for (c0 = 0; c0 < 3 && m->fe[3 * p->f[0] + c0] != e; c0++) ;
@@ -222,7 +255,7 @@ int dt2_patch_face_grow(const dt2_mesh *m, int f, int rings, int growth, dt2_pat
     dt2_place(m, f, 2, P, Q, xy6);
     cx = (xy6[0] + xy6[2] + xy6[4]) / 3.0; cy = (xy6[1] + xy6[3] + xy6[5]) / 3.0;
     for (c = 0; c < 3; c++) { xy6[2 * c] -= cx; xy6[2 * c + 1] -= cy; }
-    dt2_patch_add(m, p, f, xy6, -1, -1);
+    dt2_patch_add(m, p, f, xy6);
     for (c = 0; c < 3; c++) dt2_patch_across(m, p, 0, c, NULL, 0);
     p->nring1 = p->nf;
     if (rings > 1) status = dt2_patch_grow_by(m, p, rings, growth);

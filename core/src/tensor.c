@@ -61,7 +61,7 @@ static void dt2_tensor_profiles(const dt2_mesh *m, const dt2_patch *p, const dou
             else for (kX = 0; kX < p->nring1 && p->f[kX] != X; kX++) ;
             cX = m->ec[2 * E + s];
             for (d = 0; d < 3; d++) A[d] = m->fsgn[3 * X + d] * res[p->fle[3 * kX + d]];
-            dt2_dirac_trace(m, X, cX, A, u);
+            dt2_ti_trace(m, X, cX, A, u);
             if (X == F) { t[2 * c] += u[0]; t[2 * c + 1] += u[1]; }
             else { t[2 * c] += u[1]; t[2 * c + 1] += u[0]; }   /* X runs E the other way */
         }

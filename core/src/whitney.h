@@ -17,6 +17,17 @@ static inline void dt2_ti_normal_traces(const dt2_mesh *m, int f, int c, double 
     N[2 * q] = -s;        N[2 * q + 1] = 0.0;         /* W_q = -phi_p grad phi_c on edge c */
 }
 
+/* dt2_dirac_trace inline (the same operations in the same order): the first pass calls it per
+ * patch face edge and side, and the call and N's round trip through memory are not free. */
+static inline void dt2_ti_trace(const dt2_mesh *m, int f, int c, const double A[3], double t[2])
+{
+    double N[6];
+    int d;
+    dt2_ti_normal_traces(m, f, c, N);
+    t[0] = t[1] = 0.0;
+    for (d = 0; d < 3; d++) { t[0] += A[d] * N[2 * d]; t[1] += A[d] * N[2 * d + 1]; }
+}
+
 /* int_0^l (t0 l0 + t1 l1)(x0 l0 + x1 l1)(y0 l0 + y1 l1) ds, l0 + l1 = 1 linear along the edge. */
 static inline double dt2_ti_cubic(double l, double t0, double t1, double x0, double x1,
                                   double y0, double y1)
