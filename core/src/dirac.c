@@ -4,7 +4,7 @@
 
 void dt2_dirac_trace(const dt2_mesh *m, int f, int c, const double A[3], double t[2])
 {
-    dt2_ti_trace(m, f, c, A, t);
+    dt2_ti_trace(m, f, c, 1.0 / m->len[m->fe[3 * f + c]], A, t);
 }
 
 double dt2_dirac_Tk(const dt2_mesh *m, int f, int c, const double A[3])

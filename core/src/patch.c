@@ -9,7 +9,8 @@
 static void dt2_place(const dt2_mesh *m, int g, int cg, const double P[2], const double Q[2],
                       double out[6])
 {
-    int p = (cg + 1) % 3, q = (cg + 2) % 3;
+    static const int nx[3] = {1, 2, 0}, pv[3] = {2, 0, 1};   /* (c + 1) % 3, (c + 2) % 3 */
+    int p = nx[cg], q = pv[cg];
     double ux = Q[0] - P[0], uy = Q[1] - P[1], L = sqrt(ux * ux + uy * uy);
     double l = m->len[m->fe[3 * g + cg]];
     double lpr = m->len[m->fe[3 * g + q]], lqr = m->len[m->fe[3 * g + p]];
@@ -106,6 +107,7 @@ static int dt2_patch_add_across(const dt2_mesh *m, dt2_patch *p, int g, const do
  * and is not yet in the patch, and, when cand != NULL, is a candidate). */
 static int dt2_patch_across(const dt2_mesh *m, dt2_patch *p, int k, int c, const int *cand, int ncand)
 {
+    static const int nx[3] = {1, 2, 0}, pv[3] = {2, 0, 1};   /* (c + 1) % 3, (c + 2) % 3 */
     int f = p->f[k], E = m->fe[3 * f + c], side, g, cg, a, i, ia, ib;
     double P[2], Q[2], xy6[6];
     side = m->ef[2 * E] == f ? 1 : 0;
@@ -116,10 +118,10 @@ static int dt2_patch_across(const dt2_mesh *m, dt2_patch *p, int k, int c, const
         if (i == ncand) return 0;
     }
     cg = m->ec[2 * E + side];
-    a = m->fv[3 * g + (cg + 1) % 3];                /* P: where g's corner cg+1 is in f, Q: the other end of E */
-    i = (c + 1) % 3;                                /* E's ends: f's corners c+1 and c+2 */
-    ia = m->fv[3 * f + i] == a ? i : (c + 2) % 3;
-    ib = ia == i ? (c + 2) % 3 : i;
+    a = m->fv[3 * g + nx[cg]];                      /* P: where g's corner cg+1 is in f, Q: the other end of E */
+    i = nx[c];                                      /* E's ends: f's corners c+1 and c+2 */
+    ia = m->fv[3 * f + i] == a ? i : pv[c];
+    ib = ia == i ? pv[c] : i;
     P[0] = p->fxy[6 * k + 2 * ia]; P[1] = p->fxy[6 * k + 2 * ia + 1];
     Q[0] = p->fxy[6 * k + 2 * ib]; Q[1] = p->fxy[6 * k + 2 * ib + 1];
     dt2_place(m, g, cg, P, Q, xy6);

@@ -49,22 +49,29 @@ void dt2_tensor_free(dt2_tensor **T)
  * of an edge of F and for the face patch of F).  Boundary edges: t = 0. */
 static void dt2_tensor_profiles(const dt2_mesh *m, const dt2_patch *p, const double *res, int kF, double t[6])
 {
-    int F = p->f[kF], c;
+    int F = p->f[kF], c, d;
+    double AF[3];                                   /* F's local residual, shared by its three edges */
+    for (d = 0; d < 3; d++) AF[d] = m->fsgn[3 * F + d] * res[p->fle[3 * kF + d]];
     for (c = 0; c < 3; c++) {
-        int E = m->fe[3 * F + c], s, X, kX, cX, d;
-        double A[3], u[2];
-        t[2 * c] = t[2 * c + 1] = 0.0;
-        if (m->ef[2 * E] < 0 || m->ef[2 * E + 1] < 0) continue;   /* Neumann */
+        int E = m->fe[3 * F + c], s, X, kX, cX;
+        double AX[3], u[2], t0 = 0.0, t1 = 0.0, il;  /* summed in registers: t could alias res or m */
+        const double *A;
+        if (m->ef[2 * E] < 0 || m->ef[2 * E + 1] < 0) { t[2 * c] = t[2 * c + 1] = 0.0; continue; }   /* Neumann */
+        il = 1.0 / m->len[E];                       /* dt2_ti_normal_traces's, for both sides */
         for (s = 0; s < 2; s++) {
             X = m->ef[2 * E + s];
-            if (X == F) kX = kF;
-            else for (kX = 0; kX < p->nring1 && p->f[kX] != X; kX++) ;
             cX = m->ec[2 * E + s];
-            for (d = 0; d < 3; d++) A[d] = m->fsgn[3 * X + d] * res[p->fle[3 * kX + d]];
-            dt2_ti_trace(m, X, cX, A, u);
-            if (X == F) { t[2 * c] += u[0]; t[2 * c + 1] += u[1]; }
-            else { t[2 * c] += u[1]; t[2 * c + 1] += u[0]; }   /* X runs E the other way */
+            if (X == F) A = AF;
+            else {
+                for (kX = 0; kX < p->nring1 && p->f[kX] != X; kX++) ;
+                for (d = 0; d < 3; d++) AX[d] = m->fsgn[3 * X + d] * res[p->fle[3 * kX + d]];
+                A = AX;
+            }
+            dt2_ti_trace(m, X, cX, il, A, u);
+            if (X == F) { t0 += u[0]; t1 += u[1]; }
+            else { t0 += u[1]; t1 += u[0]; }        /* X runs E the other way */
         }
+        t[2 * c] = t0; t[2 * c + 1] = t1;
     }
 }
 

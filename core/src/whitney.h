@@ -6,24 +6,30 @@
 /* Normal traces of the three local Whitney fields W_d (d = 0,1,2, oriented
  * counter-clockwise in f: W_d = phi_{d+1} grad phi_{d+2} - phi_{d+2} grad phi_{d+1})
  * along local edge c of face f, against the inward normal of f, as endpoint
- * values at corners p = c+1 and q = c+2: N[2d+0] at p, N[2d+1] at q. */
-static inline void dt2_ti_normal_traces(const dt2_mesh *m, int f, int c, double N[6])
+ * values at corners p = c+1 and q = c+2: N[2d+0] at p, N[2d+1] at q; il = 1 / the edge's length. */
+static inline void dt2_ti_normal_traces_il(const dt2_mesh *m, int f, int c, double il, double N[6])
 {
     int p = (c + 1) % 3, q = (c + 2) % 3;
     double cp = m->cot[3 * f + p], cq = m->cot[3 * f + q];
-    double il = 1.0 / m->len[m->fe[3 * f + c]], s = (cp + cq) * il;
+    double s = (cp + cq) * il;
     N[2 * c] = -cp * il;  N[2 * c + 1] = cq * il;     /* W_c: (phi_q cot_q - phi_p cot_p)/l */
     N[2 * p] = 0.0;       N[2 * p + 1] = s;           /* W_p = phi_q grad phi_c on edge c */
     N[2 * q] = -s;        N[2 * q + 1] = 0.0;         /* W_q = -phi_p grad phi_c on edge c */
 }
 
+/* The same with il = 1 / the length of f's local edge c (callers sharing an edge pass it to _il). */
+static inline void dt2_ti_normal_traces(const dt2_mesh *m, int f, int c, double N[6])
+{
+    dt2_ti_normal_traces_il(m, f, c, 1.0 / m->len[m->fe[3 * f + c]], N);
+}
+
 /* dt2_dirac_trace inline (the same operations in the same order): the first pass calls it per
  * patch face edge and side, and the call and N's round trip through memory are not free. */
-static inline void dt2_ti_trace(const dt2_mesh *m, int f, int c, const double A[3], double t[2])
+static inline void dt2_ti_trace(const dt2_mesh *m, int f, int c, double il, const double A[3], double t[2])
 {
     double N[6];
     int d;
-    dt2_ti_normal_traces(m, f, c, N);
+    dt2_ti_normal_traces_il(m, f, c, il, N);
     t[0] = t[1] = 0.0;
     for (d = 0; d < 3; d++) { t[0] += A[d] * N[2 * d]; t[1] += A[d] * N[2 * d + 1]; }
 }
