@@ -29,6 +29,33 @@ static int dt2_patch_has_face(const dt2_patch *p, int g)
     return -1;
 }
 
+/* dt2_patch_add into an empty patch, straight through: corners and edges are all new, appended in
+ * order.  Returns -1 (nothing counted) if g repeats a vertex: the general path handles that. */
+static int dt2_patch_add_first(const dt2_mesh *m, dt2_patch *p, int g, const double xy6[6])
+{
+    int c, nv = 0;
+    p->f[0] = g;
+    memcpy(p->fxy, xy6, 6 * sizeof(double));
+    for (c = 0; c < 3; c++) {
+        int v = m->fv[3 * g + c], k;
+        for (k = 0; k < nv && p->v[k] != v; k++) ;
+        if (k < nv) return -1;
+        p->v[nv++] = v;
+    }
+    memcpy(p->xy, xy6, 6 * sizeof(double));
+    for (c = 0; c < 3; c++) {
+        int a = (c + 1) % 3, b = (c + 2) % 3, sw = -(m->fsgn[3 * g + c] < 0);
+        int a2 = a ^ ((a ^ b) & sw), b2 = b ^ ((a ^ b) & sw);
+        double *s = p->seg + 4 * c;
+        s[0] = xy6[2 * a2]; s[1] = xy6[2 * a2 + 1]; s[2] = xy6[2 * b2]; s[3] = xy6[2 * b2 + 1];
+        p->e[c] = m->fe[3 * g + c];
+        p->fle[c] = c;
+    }
+    p->nv = p->ne = 3;
+    p->nf = 1;
+    return 0;
+}
+
 /* Append face g with corners xy6 (the first face of a patch; dt2_patch_add_across the others);
  * returns 0, or -1 if a capacity is exceeded.  An edge is looked up only if both its ends were in
  * the patch already (a patch's edges join its vertices). */
@@ -36,6 +63,7 @@ static int dt2_patch_add(const dt2_mesh *m, dt2_patch *p, int g, const double xy
 {
     int c, k, nf = p->nf, isnew[3] = {0, 0, 0};
     if (nf >= DT2_PATCH_MAXF) return -1;
+    if (nf == 0 && p->nv == 0 && p->ne == 0 && dt2_patch_add_first(m, p, g, xy6) == 0) return 0;
     p->f[nf] = g;
     memcpy(p->fxy + 6 * nf, xy6, 6 * sizeof(double));
     for (c = 0; c < 3; c++) {                       /* vertices: first placement wins */
