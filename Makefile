@@ -12,7 +12,9 @@ ifeq ($(origin CXX),default)
 CXX       = $(CCACHE) g++
 endif
 BUILD    ?= build
-WARN      = -Wall -Wextra -Wshadow -Wstrict-prototypes -Werror
+# -Wno-psabi: fit.c's 4-lane helpers pass GCC vectors between static functions; GCC's note on the
+# 2011 ABI change for such arguments (not silenced by its pragma) concerns no exported interface
+WARN      = -Wall -Wextra -Wshadow -Wstrict-prototypes -Werror -Wno-psabi
 CFLAGS   ?= -O2
 # OpenMP parallelizes the per-patch passes of the covariant operator (2 threads:
 # 0.51 s vs 0.93 s at 600k edges); results do not depend on the thread count.
