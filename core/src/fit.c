@@ -241,7 +241,6 @@ int dt2_fit_face(const dt2_mesh *m, int f, const double *alpha, const dt2_tensor
  * (~11 rows): latency-bound.  Four patches with the same edge count run here side by side, one
  * per lane of a GCC vector (SoA), each lane performing exactly the scalar code's IEEE operations
  * in the same order (no FMA: -std=c11 does not contract), so every result is bitwise the same. */
-#pragma GCC diagnostic ignored "-Wpsabi"   /* static helpers passing vectors: no ABI to keep */
 typedef double dt2_v4 __attribute__((vector_size(32)));
 typedef long long dt2_m4 __attribute__((vector_size(32)));
 
