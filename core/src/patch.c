@@ -56,6 +56,25 @@ static int dt2_patch_add_first(const dt2_mesh *m, dt2_patch *p, int g, const dou
     return 0;
 }
 
+/* Edge c of face g (unfolded at xy6) in the patch: its index, appended as a segment run v0 -> v1
+ * when new (search 0: known to be new), or -1 when the patch is full. */
+static inline int dt2_patch_put_edge(const dt2_mesh *m, dt2_patch *p, int g, int c, const double xy6[6], int search)
+{
+    static const int nx[3] = {1, 2, 0}, pv[3] = {2, 0, 1};   /* (c + 1) % 3, (c + 2) % 3 */
+    int E = m->fe[3 * g + c], a = nx[c], b = pv[c], k = p->ne;
+    if (search) for (k = 0; k < p->ne && p->e[k] != E; k++) ;
+    if (k == p->ne) {
+        double *s = p->seg + 4 * k;
+        if (p->ne >= DT2_PATCH_MAXE) return -1;
+        /* run v0 -> v1: swap a and b where fsgn < 0, without a branch (the sign is a coin flip) */
+        int sw = -(m->fsgn[3 * g + c] < 0), a2 = a ^ ((a ^ b) & sw), b2 = b ^ ((a ^ b) & sw);
+        s[0] = xy6[2 * a2]; s[1] = xy6[2 * a2 + 1]; s[2] = xy6[2 * b2]; s[3] = xy6[2 * b2 + 1];
+        p->e[k] = E;
+        p->ne++;
+    }
+    return k;
+}
+
 /* Append face g with corners xy6 (the first face of a patch; dt2_patch_add_across the others);
  * returns 0, or -1 if a capacity is exceeded.  An edge is looked up only if both its ends were in
  * the patch already (a patch's edges join its vertices). */
@@ -77,18 +96,8 @@ static int dt2_patch_add(const dt2_mesh *m, dt2_patch *p, int g, const double xy
         }
     }
     for (c = 0; c < 3; c++) {                       /* edges: first face wins */
-        int E = m->fe[3 * g + c], a = (c + 1) % 3, b = (c + 2) % 3;
-        if (isnew[a] || isnew[b]) k = p->ne;
-        else for (k = 0; k < p->ne && p->e[k] != E; k++) ;
-        if (k == p->ne) {
-            double *s = p->seg + 4 * k;
-            if (p->ne >= DT2_PATCH_MAXE) return -1;
-            /* run v0 -> v1: swap a and b where fsgn < 0, without a branch (the sign is a coin flip) */
-            int sw = -(m->fsgn[3 * g + c] < 0), a2 = a ^ ((a ^ b) & sw), b2 = b ^ ((a ^ b) & sw);
-            s[0] = xy6[2 * a2]; s[1] = xy6[2 * a2 + 1]; s[2] = xy6[2 * b2]; s[3] = xy6[2 * b2 + 1];
-            p->e[k] = E;
-            p->ne++;
-        }
+        if ((k = dt2_patch_put_edge(m, p, g, c, xy6, !(isnew[(c + 1) % 3] || isnew[(c + 2) % 3]))) < 0)
+            return -1;
         p->fle[3 * nf + c] = k;
     }
     p->nf++;
@@ -100,7 +109,6 @@ static int dt2_patch_add(const dt2_mesh *m, dt2_patch *p, int g, const double xy
  * g's two other edges both end at it, so they are new with it and looked up otherwise. */
 static int dt2_patch_add_across(const dt2_mesh *m, dt2_patch *p, int g, const double xy6[6], int cg, int kE)
 {
-    static const int nx[3] = {1, 2, 0}, pv[3] = {2, 0, 1};   /* (c + 1) % 3, (c + 2) % 3 */
     int c, k, nf = p->nf, v = m->fv[3 * g + cg], isnew;
     if (nf >= DT2_PATCH_MAXF) return -1;
     p->f[nf] = g;
@@ -113,18 +121,8 @@ static int dt2_patch_add_across(const dt2_mesh *m, dt2_patch *p, int g, const do
         p->nv++;
     }
     for (c = 0; c < 3; c++) {
-        int E = m->fe[3 * g + c], a = nx[c], b = pv[c];
         if (c == cg) { p->fle[3 * nf + c] = kE; continue; }
-        if (isnew) k = p->ne;
-        else for (k = 0; k < p->ne && p->e[k] != E; k++) ;
-        if (k == p->ne) {
-            double *s = p->seg + 4 * k;
-            if (p->ne >= DT2_PATCH_MAXE) return -1;
-            int sw = -(m->fsgn[3 * g + c] < 0), a2 = a ^ ((a ^ b) & sw), b2 = b ^ ((a ^ b) & sw);
-            s[0] = xy6[2 * a2]; s[1] = xy6[2 * a2 + 1]; s[2] = xy6[2 * b2]; s[3] = xy6[2 * b2 + 1];
-            p->e[k] = E;
-            p->ne++;
-        }
+        if ((k = dt2_patch_put_edge(m, p, g, c, xy6, !isnew)) < 0) return -1;
         p->fle[3 * nf + c] = k;
     }
     p->nf++;
