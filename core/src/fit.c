@@ -100,18 +100,6 @@ void dt2_fit_qr_solve(const dt2_fit_qr *q, double *b, double w[6])
     }
 }
 
-void dt2_fit_qr_adjoint(const dt2_fit_qr *q, const double y[6], double *g)
-{
-    int i, j, k, n = q->n;
-    for (i = 0; i < 6; i++) {                       /* forward substitution with R^t */
-        double t = y[i];
-        for (k = 0; k < i; k++) t -= q->A[k + (size_t)i * n] * g[k];
-        g[i] = t / q->A[i + (size_t)i * n];
-    }
-    for (i = 6; i < n; i++) g[i] = 0.0;
-    for (j = 5; j >= 0; j--) dt2_fit_reflect(q, j, g);  /* Q = H_0 .. H_5 */
-}
-
 /* dt2_fit_patch, with the Householder QR it used in *qr (when qr != NULL; qr->ok 0 otherwise).
  * alpha NULL (with resid NULL): the patch's geometry only -- rcond and status, no solve. */
 static int dt2_fit_patch_qr(const dt2_patch *p, const double *alpha, const dt2_tensor_opts *o,
@@ -414,8 +402,9 @@ static int dt2_fit4_householder(const dt2_patch *const pp[DT2_FIT_LANES], const 
     return dt2_fit4_body(pp, alpha, fit, resid, qr);
 }
 
-/* dt2_fit_qr_adjoint of cnt <= 4 vectors side by side, one per lane, each with the scalar code's
- * operations in order. */
+/* g = Q [R^-T y; 0] (forward substitution with R^t, then H_5 .. H_0 as dt2_fit_reflect applies
+ * them) of cnt <= 4 vectors y side by side, one per lane: each lane the operations of one vector
+ * alone, in order. */
 DT2_INLINE void dt2_adj4_body(const dt2_fit_qr *q, int cnt, const double *Y, double *G)
 {
     dt2_v4 g[DT2_PATCH_MAXE], zero = {0.0, 0.0, 0.0, 0.0};

@@ -18,8 +18,6 @@ typedef struct {
 void dt2_fit_design(const dt2_patch *p, double *A);
 /* w (size 6) = R^-1 Q^T b: the least-squares solution; b (size n) is overwritten by Q^T b. */
 void dt2_fit_qr_solve(const dt2_fit_qr *q, double *b, double w[6]);
-/* g (size n) = Q [R^-T y; 0]: the functional b -> y . w(b) of the least-squares solution. */
-void dt2_fit_qr_adjoint(const dt2_fit_qr *q, const double y[6], double *g);
 /* The fit rule of dt2_fit_edge (is_face 0) / dt2_fit_face (1), with the design and the QR of the
  * patch used in *qr (qr->ok 0 when that fit did not go through the Householder QR).  alpha NULL (resid NULL):
  * the patch choice only, which depends on the mesh alone (fit->v is then 0). */
@@ -36,8 +34,8 @@ int dt2_fit_rule_qr(const dt2_mesh *m, int id, int is_face, const double *alpha,
  * fit, resid and qr have room for DT2_FIT_LANES patches. */
 int dt2_fit_rule4(const dt2_mesh *m, int id0, int cnt, int is_face, const double *alpha, const dt2_tensor_opts *o,
                   dt2_patch *p, dt2_fit *fit, double *resid, dt2_fit_qr *qr);
-/* dt2_fit_qr_adjoint of the cnt <= DT2_FIT_LANES vectors Y + 6 l into G + l * DT2_PATCH_MAXE, at once
- * (bitwise the same). */
+/* g (size n) = Q [R^-T y; 0], the functional b -> y . w(b) of the least-squares solution, of the
+ * cnt <= DT2_FIT_LANES vectors y = Y + 6 l into g = G + l * DT2_PATCH_MAXE, at once. */
 void dt2_fit_qr_adjoint4(const dt2_fit_qr *q, int cnt, const double *Y, double *G);
 
 #endif

@@ -53,25 +53,13 @@ static void dt2_prep_dirac_adj(const dt2_mesh *m, const dt2_patch *p, int kF, in
 }
 
 /* Mean and full functionals of the entry x = y . w + d . r (w the fit's solution in the scaled
- * frame, r = b - A0 w its residual, A0 = qr->A0): mean y . w; full d . b + (y - A0^t d) . w.  Without a QR
- * (other drivers, rank-deficient patches) the fit's response to each unit vector is used. */
-static void dt2_prep_entry(const dt2_patch *p, const dt2_fit_qr *qr, const double y[6],
-                           const double *d, const double *U, const double *Ur, double *gm, double *gf, int w)
+ * frame, r = b - A0 w its residual): mean y . w; full d . b + (y - A0^t d) . w.  This is the
+ * patch without a QR (other drivers, rank-deficient patches): the fit's response to each unit
+ * vector is used (dt2_prep_entries_qr has the QR patches). */
+static void dt2_prep_entry_unit(const dt2_patch *p, const double y[6], const double *d, const double *U,
+                                const double *Ur, double *gm, double *gf, int w)
 {
     int n = p->ne, k, j;
-    double z[6], g[DT2_PATCH_MAXE];
-    if (qr->ok) {
-        dt2_fit_qr_adjoint(qr, y, g);
-        for (k = 0; k < n; k++) gm[w * k] = g[k];
-        for (j = 0; j < 6; j++) {
-            double t = y[j];
-            for (k = 0; k < n; k++) t -= qr->A0[k + (size_t)j * n] * d[k];
-            z[j] = t;
-        }
-        dt2_fit_qr_adjoint(qr, z, g);
-        for (k = 0; k < n; k++) gf[w * k] = d[k] + g[k];
-        return;
-    }
     for (k = 0; k < n; k++) {                      /* U: w of unit vector k, Ur: its residual */
         double t = 0.0, r = 0.0;
         for (j = 0; j < 6; j++) t += y[j] * U[6 * k + j];
@@ -81,8 +69,9 @@ static void dt2_prep_entry(const dt2_patch *p, const dt2_fit_qr *qr, const doubl
     }
 }
 
-/* dt2_prep_entry's QR branch for the ne <= 3 entries (Y + 6 e, D + e * DT2_PATCH_MAXE) of one patch
- * at once, entry e's coefficients at gm[w k + e], gf[w k + e]: the adjoints go side by side. */
+/* dt2_prep_entry_unit's functionals for a patch with a QR (A0 = qr->A0), for its ne <= 3 entries
+ * (Y + 6 e, D + e * DT2_PATCH_MAXE) at once, entry e's coefficients at gm[w k + e], gf[w k + e]:
+ * mean Q [R^-T y; 0], full d + Q [R^-T z; 0] with z = y - A0^t d, the adjoints side by side. */
 static void dt2_prep_entries_qr(const dt2_patch *p, const dt2_fit_qr *qr, int ne, const double *Y, const double *D,
                                 double *gm, double *gf, int w)
 {
@@ -155,7 +144,7 @@ static int dt2_prep_fill(const dt2_mesh *m, int id, int is_face, const dt2_tenso
             dt2_prep_dirac_adj(m, p, kF, 1, &dl, &dl, d);
         }
         if (qr->ok) dt2_prep_entries_qr(p, qr, 1, y, d, out->g[0], out->g[1], 1);
-        else dt2_prep_entry(p, qr, y, d, U, Ur, out->g[0], out->g[1], 1);
+        else dt2_prep_entry_unit(p, y, d, U, Ur, out->g[0], out->g[1], 1);
         return st;
     }
     for (k = 0; k < 3; k++) {                      /* entry (k, k+1) of face id */
@@ -169,7 +158,7 @@ static int dt2_prep_fill(const dt2_mesh *m, int id, int is_face, const dt2_tenso
     dt2_prep_dirac_adj(m, p, 0, 3, c0, c1, D);
     if (!qr->ok)
         for (k = 0; k < 3; k++)
-            dt2_prep_entry(p, qr, Y + 6 * k, D + (size_t)k * DT2_PATCH_MAXE, U, Ur, out->g[0] + k, out->g[1] + k, 3);
+            dt2_prep_entry_unit(p, Y + 6 * k, D + (size_t)k * DT2_PATCH_MAXE, U, Ur, out->g[0] + k, out->g[1] + k, 3);
     else dt2_prep_entries_qr(p, qr, 3, Y, D, out->g[0], out->g[1], 3);
     return st;
 }
