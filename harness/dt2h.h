@@ -244,9 +244,9 @@ typedef struct {
  * one-triangle mesh on which omega's potential vanishes at every vertex
  * (err_mass 2.9e16 with exit 0 before).  Returns 0 or DT2_ERR_NUMERIC. */
 #define DT2H_NOISE_RATIO 1e-10
-int dt2h_exact_noise_check(const dt2_mesh *m, const dt2h_case *c, const double *we);
-/* The same with an, the sum over the edges of (|e| max |omega|)^2, given (NaN: computed). */
-int dt2h_exact_noise_check_an(const dt2_mesh *m, const dt2h_case *c, const double *we, double an);
+/* an: the sum over the edges of (|e| max |omega|)^2 when known (dt2h_noise_sums_cases), NaN to
+ * have it computed here. */
+int dt2h_exact_noise_check(const dt2_mesh *m, const dt2h_case *c, const double *we, double an);
 /* an of nc <= DT2H_MAX_CASES_PASS cases of one frame in one pass (the points' coordinates, frame
  * and each distinct expression once for all), bitwise the one-case value. */
 int dt2h_noise_sums_cases(const dt2_mesh *m, const dt2h_case *const *c, int nc, double *an);
@@ -320,7 +320,7 @@ typedef struct {
                             shared by its cases; 0: dt2_tensor_new + dt2_cov_operator per case */
     const double *const *forms;  /* NULL, or this case's alpha, beta, exact omega edge integrals
                                     (3 arrays of ne, e.g. from dt2h_cases_forms), read in place */
-    double noise_an;             /* NaN, or this case's sum for dt2h_exact_noise_check_an */
+    double noise_an;             /* NaN, or this case's sum for dt2h_exact_noise_check */
     const dt2_tensor *oracle;    /* NULL, or this case's oracle tensor (e.g. from dt2h_cases_oracle;
                                     its seconds count in the oracle row's t_assembly) */
     dt2h_deferred *defer;        /* NULL, or (with forms) where the run leaves its solutions instead of

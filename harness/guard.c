@@ -50,12 +50,7 @@ int dt2h_noise_sums_cases(const dt2_mesh *m, const dt2h_case *const *c, int nc, 
     return DT2_OK;
 }
 
-int dt2h_exact_noise_check(const dt2_mesh *m, const dt2h_case *c, const double *we)
-{
-    return dt2h_exact_noise_check_an(m, c, we, NAN);
-}
-
-int dt2h_exact_noise_check_an(const dt2_mesh *m, const dt2h_case *c, const double *we, double an)
+int dt2h_exact_noise_check(const dt2_mesh *m, const dt2h_case *c, const double *we, double an)
 {
     double wn = 0.0;
     if (!m || !c || !we) return DT2_ERROR(DT2_ERR_ARG, "dt2h_exact_noise_check: NULL argument");

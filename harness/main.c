@@ -260,9 +260,6 @@ static dt2_mesh *load_mesh(const char *meshp, double *t_load)
     return m;
 }
 
-/* Every case on one mesh, M^Id factorized once for all of them: the rows of
- * the cases that ran, in case order; a failed case is one line on stderr and
- * exit status 1, the others still run. */
 /* The edge integrals of the cases that fit mesh m, computed DT2H_MAX_CASES_PASS cases per pass
  * over the edges (dt2h_cases_forms: quadrature points, coordinates and frame once for all):
  * returned as 3 ne doubles per case, slot[k] >= 0 the place of case k in it (-1: the run computes
@@ -478,6 +475,9 @@ static void shared_errors(const dt2_mesh *m, const dt2_cov *cov, dt2h_case *cons
     }
 }
 
+/* Every case on one mesh, M^Id factorized once for all of them: the rows of
+ * the cases that ran, in case order; a failed case is one line on stderr and
+ * exit status 1, the others still run. */
 static int cmd_run(int argc, char **argv)
 {
     run_args A = {0};

@@ -129,7 +129,7 @@ int dt2h_run_cov_opts(const dt2h_case *c, const dt2_mesh *m, dt2_cov **covp, con
     int failed = -1;
     if (status == DT2_OK && !o->forms && (status = dt2h_case_forms(m, c, dst, &failed)) != DT2_OK)
         fail(status, failed >= 0 ? what[failed] : "", c, mesh_path, NULL);
-    if (status == DT2_OK && (status = dt2h_exact_noise_check_an(m, c, we, o->noise_an)) != DT2_OK)
+    if (status == DT2_OK && (status = dt2h_exact_noise_check(m, c, we, o->noise_an)) != DT2_OK)
         fail(status, "", c, mesh_path, NULL);
     /* M^Id assembled and factorized once for every variant (and every case on m) */
     if (status == DT2_OK && !cov) {
