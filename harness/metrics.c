@@ -28,36 +28,6 @@ static double dot3(const double a[3], const double b[3])
 
 #define NSOL_MAX DT2H_NSOL_MAX
 
-/* The local Whitney fields of face f at the rule's points: B[3 (3 i + c) + k] = component k of
- * phi_p grad phi_q - phi_q grad phi_p (p, q = c+1, c+2) at point i, the face's gradients once. */
-static void whitney_basis(const dt2_mesh *m, int f, const double b[3 * DT2H_TRI_POINTS],
-                          double B[27 * DT2H_TRI_POINTS])
-{
-    double g[9];
-    dt2_face_gradients(m, f, g, NULL);
-    for (int i = 0; i < DT2H_TRI_POINTS; i++)
-        for (int c = 0; c < 3; c++) {
-            int p = (c + 1) % 3, q = (c + 2) % 3;
-            for (int k = 0; k < 3; k++)
-                B[9 * i + 3 * c + k] = b[3 * i + p] * g[3 * q + k] - b[3 * i + q] * g[3 * p + k];
-        }
-}
-
-/* The Whitney field of 1-form w at the points from the basis: bitwise dt2_whitney_eval_pts (the
- * same products summed in the same order), one basis for every 1-form on the face. */
-static void whitney_apply(const dt2_mesh *m, int f, const double *w, const double B[27 * DT2H_TRI_POINTS],
-                          double out[3 * DT2H_TRI_POINTS])
-{
-    double a[3];
-    for (int c = 0; c < 3; c++) a[c] = w[m->fe[3 * f + c]] * m->fsgn[3 * f + c];
-    for (int i = 0; i < DT2H_TRI_POINTS; i++)
-        for (int k = 0; k < 3; k++) {
-            double o = 0.0;
-            for (int c = 0; c < 3; c++) o += a[c] * B[9 * i + 3 * c + k];
-            out[3 * i + k] = o;
-        }
-}
-
 /* The sums of case j (its omega ex at the point, the Whitney fields WX of its we and WV of its
  * solutions there) at one point of weight aw. */
 static void point_sums(int nsol, const double ex[3], const double *wx, const double (*WV)[3 * DT2H_TRI_POINTS],
@@ -103,12 +73,12 @@ static int l2_sums_n(const dt2_mesh *m, int nc, const int *nsol, const double *c
         if (!(nn > 0.0)) return DT2_ERROR(DT2_ERR_MESH, "face %d is degenerate", f);
         for (int i = 0; i < 3; i++) n[i] /= nn;
         for (int j = 0; j < nc; j++) S[j].area[r] += area;
-        double WB[27 * DT2H_TRI_POINTS], WX[DT2H_MAX_CASES_PASS][3 * DT2H_TRI_POINTS];
+        double WB[9 * DT2H_TRI_POINTS], WX[DT2H_MAX_CASES_PASS][3 * DT2H_TRI_POINTS];
         double WV[DT2H_MAX_CASES_PASS][NSOL_MAX][3 * DT2H_TRI_POINTS];   /* the Whitney fields at the points */
-        whitney_basis(m, f, b, WB);
+        dt2_whitney_basis(m, f, DT2H_TRI_POINTS, b, WB);   /* one basis for every 1-form */
         for (int j = 0; j < nc; j++) {
-            whitney_apply(m, f, we[j], WB, WX[j]);
-            for (int k = 0; k < nsol[j]; k++) whitney_apply(m, f, wh[j][k], WB, WV[j][k]);
+            dt2_whitney_apply(m, we[j], f, DT2H_TRI_POINTS, WB, WX[j]);
+            for (int k = 0; k < nsol[j]; k++) dt2_whitney_apply(m, wh[j][k], f, DT2H_TRI_POINTS, WB, WV[j][k]);
         }
         for (int q = 0; q < DT2H_TRI_POINTS; q++) {
             const double *bq = b + 3 * q;

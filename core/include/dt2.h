@@ -266,6 +266,11 @@ void dt2_whitney_eval(const dt2_mesh *m, const double *alpha, int f,
 /* The same at npts barycentric points b (size 3*npts) of face f into out (size 3*npts), the face's
  * gradients computed once: each point bitwise what dt2_whitney_eval gives. */
 void dt2_whitney_eval_pts(const dt2_mesh *m, const double *alpha, int f, int npts, const double *b, double *out);
+/* The same in two steps, for several 1-forms on one face: the local Whitney fields W_c of face f at
+ * the npts points b into B (size 9*npts: B[9i+3c+k], component k of W_c at point i; zeros for an
+ * invalid face), then sum_c alpha_c W_c from B into out (size 3*npts), bitwise dt2_whitney_eval_pts. */
+void dt2_whitney_basis(const dt2_mesh *m, int f, int npts, const double *b, double *B);
+void dt2_whitney_apply(const dt2_mesh *m, const double *alpha, int f, int npts, const double *B, double *out);
 
 /* ---------------------------------------------------------------------- */
 /* 5. discrete 2-tensors (patch.c, fit.c, tensor.c, oracle.c, dirac.c)   */

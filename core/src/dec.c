@@ -159,22 +159,52 @@ void dt2_face_gradients(const dt2_mesh *m, int f, double g[9], double nrm[3])
     }
 }
 
+/* The local fields B[9 i + 3 c + k] = (phi_p grad phi_q - phi_q grad phi_p)_k at point i (p, q = c+1, c+2). */
+static void dt2_whitney_basis_g(const double g[9], int npts, const double *b, double *B)
+{
+    for (int i = 0; i < npts; i++)
+        for (int c = 0; c < 3; c++) {
+            int p = (c + 1) % 3, q = (c + 2) % 3;
+            for (int k = 0; k < 3; k++) B[9 * i + 3 * c + k] = b[3 * i + p] * g[3 * q + k] - b[3 * i + q] * g[3 * p + k];
+        }
+}
+
+void dt2_whitney_basis(const dt2_mesh *m, int f, int npts, const double *b, double *B)
+{
+    double g[9];
+    if (!B || npts < 1) return;
+    for (int i = 0; i < 9 * npts; i++) B[i] = 0.0;
+    if (!m || !b || f < 0 || f >= m->nf) return;
+    dt2_face_gradients(m, f, g, NULL);
+    dt2_whitney_basis_g(g, npts, b, B);
+}
+
+void dt2_whitney_apply(const dt2_mesh *m, const double *alpha, int f, int npts, const double *B, double *out)
+{
+    double a[3];
+    if (!out || npts < 1) return;
+    for (int i = 0; i < 3 * npts; i++) out[i] = 0.0;
+    if (!m || !alpha || !B || f < 0 || f >= m->nf) return;
+    for (int c = 0; c < 3; c++) a[c] = alpha[m->fe[3 * f + c]] * m->fsgn[3 * f + c];
+    for (int i = 0; i < npts; i++)                /* sum_c a_c W_c */
+        for (int k = 0; k < 3; k++) {
+            double o = 0.0;
+            for (int c = 0; c < 3; c++) o += a[c] * B[9 * i + 3 * c + k];
+            out[3 * i + k] = o;
+        }
+}
+
 void dt2_whitney_eval_pts(const dt2_mesh *m, const double *alpha, int f, int npts, const double *b, double *out)
 {
-    double g[9], a[3];
-    int c, k, i;
+    double g[9];
     if (!out || npts < 1) return;
-    for (i = 0; i < 3 * npts; i++) out[i] = 0.0;
+    for (int i = 0; i < 3 * npts; i++) out[i] = 0.0;
     if (!m || !alpha || !b || f < 0 || f >= m->nf) return;
     dt2_face_gradients(m, f, g, NULL);            /* once for every point of the face */
-    for (c = 0; c < 3; c++) a[c] = alpha[m->fe[3 * f + c]] * m->fsgn[3 * f + c];
-    for (i = 0; i < npts; i++) {
-        const double *bi = b + 3 * i;
-        double *o = out + 3 * i;
-        for (c = 0; c < 3; c++) {                /* sum_c a_c (phi_p grad phi_q - phi_q grad phi_p) */
-            int p = (c + 1) % 3, q = (c + 2) % 3;
-            for (k = 0; k < 3; k++) o[k] += a[c] * (bi[p] * g[3 * q + k] - bi[q] * g[3 * p + k]);
-        }
+    for (int i = 0; i < npts; i++) {             /* point by point: no buffer for the basis */
+        double Bi[9];
+        dt2_whitney_basis_g(g, 1, b + 3 * i, Bi);
+        dt2_whitney_apply(m, alpha, f, 1, Bi, out + 3 * i);
     }
 }
 

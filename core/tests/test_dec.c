@@ -308,8 +308,8 @@ static void test_whitney(void **state)
 
 /* Scaling positions by s: d0, d1 fixed; star0 ~ s^2; H, M, L ~ s^0;
  * gradients and Whitney fields ~ 1/s. */
-/* dt2_whitney_eval_pts (the face's gradients once) gives every point bitwise what dt2_whitney_eval
- * gives, on a curved mesh with a random 1-form; invalid faces and npts < 1 leave zeros / nothing. */
+/* dt2_whitney_eval_pts (the face's gradients once) and dt2_whitney_basis + dt2_whitney_apply give
+ * every point bitwise what dt2_whitney_eval gives, on a curved mesh with a random 1-form; invalid faces and npts < 1 leave zeros / nothing. */
 static void test_whitney_pts(void **state)
 {
     dt2_mesh *m = tu_mesh_paraboloid(6, 0.2, 1, 0.5, 9);
@@ -324,7 +324,11 @@ static void test_whitney_pts(void **state)
         b[3 * i] = x; b[3 * i + 1] = y; b[3 * i + 2] = 1.0 - x - y;
     }
     for (f = 0; f < m->nf; f++) {
+        double B[9 * 7], two[3 * 7];
         dt2_whitney_eval_pts(m, a, f, 7, b, out);
+        dt2_whitney_basis(m, f, 7, b, B);            /* the two-step form: the same bits */
+        dt2_whitney_apply(m, a, f, 7, B, two);
+        assert_memory_equal(two, out, sizeof two);
         for (i = 0; i < 7; i++) {
             dt2_whitney_eval(m, a, f, b + 3 * i, one);
             assert_memory_equal(one, out + 3 * i, sizeof one);
