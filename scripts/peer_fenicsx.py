@@ -174,11 +174,21 @@ def check_mesh(name, meshpath, dump_ops, tol, workdir):
     Pv = sp.csr_matrix((np.ones(nv), (np.arange(nv), pdof)), shape=(nv, nv))
     rel_l = row_rel_diff(Lp, Pv @ Ld @ Pv.T)
     ok = rel_m <= tol and rel_l <= tol and viol == 0 and (scale_err != scale_err or scale_err <= 1e-12)
-    return {"mesh": name, "gdim": gdim, "nv": nv, "ne": ne, "nf": nf, "max_rel_mass": "%.2e" % rel_m,
-            "max_rel_stiff": "%.2e" % rel_l, "sign_flips": int(np.sum(sign < 0)),
+    return {"mesh": name, "gdim": gdim, "nv": nv, "ne": ne, "nf": nf, "max_rel_mass": roundoff(rel_m, "%.2e"),
+            "max_rel_stiff": roundoff(rel_l, "%.2e"), "sign_flips": int(np.sum(sign < 0)),
             "sign_rule_violations": viol,
-            "dof_scale_err": "%.1e" % scale_err if scale_err == scale_err else "-",
+            "dof_scale_err": roundoff(scale_err, "%.1e") if scale_err == scale_err else "-",
             "verdict": "agree" if ok else "DISAGREE"}
+
+
+ROUNDOFF = 1e-14
+
+
+def roundoff(v, fmt):
+    """v printed, or "< 1e-14" when it is below: a difference at round-off level differs between
+    CPUs (BLAS kernels: a DOF scale error of 1.8e-15 on one, 7.7e-16 on another), and the committed
+    table must not change with the machine; above the bound the value is printed."""
+    return "< %.0e" % ROUNDOFF if v < ROUNDOFF else fmt % v
 
 
 def sign_rule_checks(msh, V, x, ev, dof_of, sign, gdim, nf, vin):

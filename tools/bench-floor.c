@@ -557,7 +557,8 @@ static void write_tsv(FILE *fp, const table *t, int runs)
     fprintf(fp, "mesh\tne\tstage\tlib_s\tfloor_s\tratio\tlib_cpu_s\tfloor_cpu_s\tcpu_ratio\ttarget\truns\tthreads\tnote\n");
     for (i = 0; i < t->n; i++) {
         const row *r = t->r + i;
-        fprintf(fp, "%s\t%d\t%s\t%.5f\t%.5f\t%.3f\t%.5f\t%.5f\t%.3f\t%s\t%d\t%d\t%s\n", base(r->mesh), r->ne, r->stage,
+        /* %.5g: a stage on a tiny mesh takes microseconds, which %.5f printed as 0 */
+        fprintf(fp, "%s\t%d\t%s\t%.5g\t%.5g\t%.3f\t%.5g\t%.5g\t%.3f\t%s\t%d\t%d\t%s\n", base(r->mesh), r->ne, r->stage,
                 r->lib.w, r->floor.w, r->lib.w / r->floor.w, r->lib.c, r->floor.c, r->lib.c / r->floor.c, r->target, runs,
                 omp_get_max_threads(), r->note);
     }
@@ -572,7 +573,7 @@ static void write_md(FILE *fp, const table *t, int runs)
     fprintf(fp, "|---|---:|---|---:|---:|---:|---:|---|---|\n");
     for (i = 0; i < t->n; i++) {
         const row *r = t->r + i;
-        fprintf(fp, "| %s | %d | %s | %.4f | %.4f | %.2f | %.2f | %s | %s |\n", base(r->mesh), r->ne, r->stage, r->lib.w,
+        fprintf(fp, "| %s | %d | %s | %.4g | %.4g | %.2f | %.2f | %s | %s |\n", base(r->mesh), r->ne, r->stage, r->lib.w,
                 r->floor.w, r->lib.w / r->floor.w, r->lib.c / r->floor.c, r->target, r->note);
     }
 }

@@ -8,6 +8,9 @@
  * beta omega_norm (|omega|_M, M = M^Id) lambda (K comma-separated eigenvalues, ascending;
  * those counted in nzero printed as 0).
  * alpha = eigenvector I (default 0), beta = eigenvector J (default 1), both M^Id-normalized.
+ * Eigenvectors are canonical: each cluster of equal eigenvalues (the harmonic forms among them)
+ * gets the basis Gram-Schmidt makes of fixed references projected onto it, and so each single
+ * eigenvector its sign; ARPACK's own basis of a degenerate eigenspace depends on round-off.
  * --canonical: instead, alpha (beta) = the M^Id-orthogonal projection of a fixed reference 1-form
  * onto the eigen-cluster of eigenvector I (J): all eigenvalues within 15 % of it (the harmonic
  * ones for a zero eigenvalue).  This is independent of the basis ARPACK returns in a degenerate
@@ -211,6 +214,63 @@ static double mnorm(const dt2_csr *M, const double *x, double *w)
     return sqrt(fmax(s, 0.0));
 }
 
+/* A fixed pseudo-random value in [-1, 1) for edge e and index k (splitmix64). */
+static double ref_value(int e, int k)
+{
+    unsigned long long z = (unsigned long long)e * 0x9E3779B97F4A7C15ull + (unsigned long long)(k + 1) * 0xD1B54A32D192ED03ull;
+    z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
+    z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
+    z ^= z >> 31;
+    return (double)(z >> 11) * 0x1.0p-52 - 1.0;
+}
+
+/* Replace the basis ARPACK returned for each cluster [lo, hi) of equal eigenvalues (the harmonic
+ * forms: |lambda| < 1e-8 lambda_max; others: within 1e-4 relative) by a canonical one: the
+ * M-orthogonal projections onto the cluster's span of fixed references ref_value(., lo..hi-1),
+ * Gram-Schmidt-orthonormalized in M.  A basis of a degenerate eigenspace, and each eigenvector's
+ * sign, depend on round-off (the twisted torus's harmonic pair moved at 5e-6 between two CPUs);
+ * the span does not.  For a cluster of one this only fixes the sign.  tmp: 2 ne doubles. */
+static void canonical_basis(const dt2_mesh *m, const dt2_csr *M, const double *lam, double *X, int nev,
+                            double *tmp, const char *path)
+{
+    size_t ne = (size_t)m->ne;
+    double top = fabs(lam[nev - 1]), *r = tmp, *w = tmp + ne, c[200];
+    double *H = xcalloc(ne * (size_t)nev, sizeof(double));
+    for (int lo = 0, hi; lo < nev; lo = hi) {
+        for (hi = lo + 1; hi < nev; hi++) {
+            int zero = fabs(lam[lo]) < 1e-8 * top, z2 = fabs(lam[hi]) < 1e-8 * top;
+            if (zero != z2 || (!zero && fabs(lam[hi] - lam[lo]) > 1e-4 * fabs(lam[lo]))) break;
+        }
+        for (int k = lo; k < hi; k++) {
+            double *h = H + (size_t)k * ne;
+            for (int e = 0; e < m->ne; e++) r[e] = ref_value(e, k);
+            dt2_csr_spmv(M, r, w);
+            for (int j = lo; j < hi; j++) {
+                c[j - lo] = 0;
+                for (int e = 0; e < m->ne; e++) c[j - lo] += X[(size_t)j * ne + e] * w[e];
+            }
+            memset(h, 0, ne * sizeof(double));
+            for (int j = lo; j < hi; j++)
+                for (int e = 0; e < m->ne; e++) h[e] += c[j - lo] * X[(size_t)j * ne + e];
+            for (int j = lo; j < k; j++) {  /* Gram-Schmidt against the canonical vectors before */
+                const double *g = H + (size_t)j * ne;
+                double d = 0;
+                dt2_csr_spmv(M, g, w);
+                for (int e = 0; e < m->ne; e++) d += h[e] * w[e];
+                for (int e = 0; e < m->ne; e++) h[e] -= d * g[e];
+            }
+            double n = mnorm(M, h, w);
+            if (!(n > 1e-8 * mnorm(M, r, w))) {
+                fprintf(stderr, "dt2-eigen: %s: a reference 1-form has no component in the eigenspace of %d\n", path, k);
+                exit(1);
+            }
+            for (int e = 0; e < m->ne; e++) h[e] /= n;
+        }
+    }
+    memcpy(X, H, ne * (size_t)nev * sizeof(double));
+    free(H);
+}
+
 int main(int argc, char **argv)
 {
     opts o;
@@ -235,6 +295,9 @@ int main(int argc, char **argv)
     dt2_tensor_opts_default(&topts);
     topts.variant = dt2_variant_from_name(o.variant);
     if (dt2_cov_new(m, &cov) < 0) fail(o.mesh, "covariant derivative");
+    double *tmp2 = xcalloc(2 * ne, sizeof(double));
+    canonical_basis(m, dt2_cov_mass(cov), lam, X, o.nev, tmp2, o.mesh);
+    free(tmp2);
     if (o.canonical) {
         static const double a1[3] = {1.0, 0.3, 0.2}, a2[3] = {0.2, 1.0, 0.4}, b1[3] = {0.1, 0.2, 1.0}, b2[3] = {1.0, -0.5, 0.3};
         ca = xcalloc(ne, sizeof(double)); cb = xcalloc(ne, sizeof(double));
