@@ -174,7 +174,8 @@ CHILD="" PEER="" FIG=""
 cleanup_tmp() {
     rm -f results/*.new results/tmp/*.new REPORT.md.tmp
     rm -rf results/apps/tmp
-    find results meshes -name '.*.tmp.*' -prune -exec rm -rf {} + 2>/dev/null
+    # and FILE.tmp of a tool killed while writing (dt2-eigen's curves under results/tmp/figures)
+    find results meshes \( -name '.*.tmp.*' -o -name '*.tmp' \) -prune -exec rm -rf {} + 2>/dev/null
     return 0
 }
 . scripts/proc.sh   # stop_tree PID
