@@ -698,7 +698,11 @@ def fig3_section(rows, lic=()):
     L = ["### Fig. 3: covariant derivative of the smoothest eigenfields on real meshes", "",
          "alpha and beta are the eigenvectors of the two smallest eigenvalues of the Hodge Laplacian on "
          "1-forms (`dt2_hodge1_eigs`, ARPACK-NG shift-invert with a CHOLMOD factor; docs/hodge.md), "
-         "normalized in M^Id; omega = nabla_beta alpha (variant full). Drawn as integral curves traced across "
+         "normalized in M^Id; where eigenvalues coincide (the 2g harmonic forms of a genus-g mesh) the basis "
+         "is made canonical, the M^Id-projections of fixed pseudo-random 1-forms Gram-Schmidt-orthonormalized "
+         "(ARPACK's own basis of a degenerate eigenspace depends on round-off: |omega|_M of the twisted torus "
+         "moved in its 5th digit between two CPUs), and every eigenvector's sign is fixed the same way. "
+         "omega = nabla_beta alpha (variant full). Drawn as integral curves traced across "
          "the triangles (`dt2_trace`, 160 deterministic seeds, both directions, length <= 12 % of the bounding "
          "box; colour = magnitude, scale clipped at its 98th percentile) over the shaded surface, hidden parts removed by a depth buffer. "
          "Meshes: libcgal-demo's `bunny00.off` isotropically remeshed by `dt2-refine remesh` (CGAL "

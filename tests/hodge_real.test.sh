@@ -20,6 +20,19 @@ for mg in eight:2 elephant:3; do
     nxt=$(printf '%s\n' "$row" | cut -f11 | cut -d, -f$((2 * g + 1)))
     awk -v x="$nxt" 'BEGIN { exit !(x > 1e-3) }' || fail "$m: first nonzero eigenvalue $nxt"
 done
+# the eigenbasis is canonical: ARPACK's basis of the twisted torus's harmonic pair changes with
+# --nev (another Krylov process; across machines, with the BLAS kernels), and with it omega and
+# |omega|_M in the 6th digit; dt2-eigen's canonical basis of each eigen-cluster must not.  Also
+# elephant.off's 6 harmonic forms (alpha, beta: two of them).
+"$B/param-mesh" torus --nu 64 --nv 22 --R 1 --r 0.35 --twist 1 -o "$T/tt.off" > /dev/null || fail "param-mesh"
+for m in tt elephant; do
+    w=""
+    for n in 8 9 12; do
+        x=$("$B/dt2-eigen" --mesh "$T/$m.off" --nev $n --no-header 2>/dev/null | cut -f10) || fail "dt2-eigen $m --nev $n"
+        [ -z "$w" ] || [ "$x" = "$w" ] || fail "$m: |omega|_M $x with --nev $n, $w with --nev 8: the eigenbasis is not canonical"
+        w=$x
+    done
+done
 # Loop levels and the self-convergence script (2 levels of eight.off)
 "$B/dt2-refine" loop --levels 2 "$T/eight.off" "$T/L" || fail "dt2-refine loop"
 [ -s "$T/L1.off" ] && [ -s "$T/L2.off" ] || fail "no Loop levels"
