@@ -141,6 +141,10 @@ T_START=${DT2_T_START:-$(now)}   # the run in full/ counts from the outer run's 
 # Runs go in parallel over the cores, so each run is single-threaded (OpenMP, OpenBLAS);
 # the benchmark below gets the whole machine back.
 if [ "$JOBS" -gt 1 ]; then export OMP_NUM_THREADS=1 OPENBLAS_NUM_THREADS=1; fi
+# glibc >= 2.35 (older ones ignore it): malloc's big blocks on transparent huge pages; a harness
+# run at sphere level 5 spent ~20 % of its time in 4 kB page faults and page clearing (0.91x wall
+# with it, rows identical).  Only the speed changes; a tunable the caller set is kept.
+export GLIBC_TUNABLES=${GLIBC_TUNABLES:-glibc.malloc.hugetlb=1}
 mkdir -p results/tmp results/timings || exit 2
 GATE_ARGS() { echo --baseline results/baseline.tsv --slope-tol "$SLOPE_TOL" --err-tol "$ERR_TOL" --finest "$FINEST" --cases cases --levels "$GATE_LEVELS"; }
 # a malformed baseline or tolerance is refused at once: before waiting for the lock or sweeping
