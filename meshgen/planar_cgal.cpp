@@ -35,8 +35,30 @@ namespace {
 typedef CGAL::Exact_predicates_inexact_constructions_kernel K;
 typedef K::Point_2 Point;
 typedef K::Segment_2 Segment;
-typedef CGAL::Delaunay_mesh_vertex_base_2<K> Vb;
-typedef CGAL::Delaunay_mesh_face_base_2<K> Fb;
+// Handles ordered by creation, not by address.  CGAL compares handles (std::set<Vertex_handle> in
+// Mesh_global_optimizer_2, the bad-face queue of Refine_faces) by the element's time stamp when
+// its type has one, else by its address.  By address, the Lloyd optimizer visits the vertices in
+// heap order, so its centroid sums round differently from one process to the next: the same
+// command gave another disk-lloyd level 2 when only the length of the -o path changed (all
+// vertices moved at 1e-16, one by 3e-4), and the full sweep's lloyd levels 4-5 differed between
+// two clones.  With time stamps (Compact_container assigns them) the order is the order of
+// insertion, the same in every run.
+template <class Base>
+class Stamped : public Base {
+public:
+    typedef CGAL::Tag_true Has_timestamp;
+    template <class TDS2> struct Rebind_TDS {
+        typedef Stamped<typename Base::template Rebind_TDS<TDS2>::Other> Other;
+    };
+    using Base::Base;
+    std::size_t time_stamp() const { return ts_; }
+    void set_time_stamp(const std::size_t &ts) { ts_ = ts; }
+
+private:
+    std::size_t ts_ = std::size_t(-1);
+};
+typedef Stamped<CGAL::Delaunay_mesh_vertex_base_2<K>> Vb;
+typedef Stamped<CGAL::Delaunay_mesh_face_base_2<K>> Fb;
 typedef CGAL::Triangulation_data_structure_2<Vb, Fb> Tds;
 typedef CGAL::Constrained_Delaunay_triangulation_2<K, Tds> CDT_base;
 typedef CDT_base::Vertex_handle Vertex_handle;

@@ -70,6 +70,18 @@ for name in disk concave sphere sphere-reg disk-lloyd disk-lat concave-lat spher
 done
 [ $same = 1 ] && pass "rerun of every family: byte-identical OFF files (cmp), index.tsv identical but for seconds" \
     || fail "reruns differ"
+# Lloyd visits vertices in handle order: by creation (time stamps), never by heap address, which
+# moves with the length of the -o path (the old meshgen gave 3 different level 2 meshes for the
+# 4 path lengths below)
+ll=""
+for n in 1 20 40 200; do
+    d=$T/ll$(printf "%${n}s" | tr ' ' y)
+    "$MG" disk --style lloyd --levels 3 --h0 0.3 -o "$d" > /dev/null 2>&1 || { ll="meshgen failed"; break; }
+    [ -z "$ll" ] && ll=$d/level2.off
+    cmp -s "$ll" "$d/level2.off" || { ll="level 2 differs with an -o path $n characters long"; break; }
+done
+case $ll in */level2.off) pass "lloyd: the same level 2 with -o paths of 4 lengths (no heap-address order)" ;;
+    *) fail "lloyd: $ll (handles compared by address?)" ;; esac
 same=1
 "$MG" disk --h 0.15 -o "$T/d1.off" && cmp -s "$T/d1.off" "$T/disk/level1.off" || same=0
 "$MG" sphere --h 0.2 -o "$T/s1.off" && cmp -s "$T/s1.off" "$T/sphere/level1.off" || same=0
