@@ -106,13 +106,13 @@ dt2_csr *dt2_mass1(const dt2_mesh *m)
     size_t ne = (size_t)(m->ne > 0 ? m->ne : 1);
     M = calloc(1, sizeof *M);
     if (M) M->p = malloc((ne + 1) * sizeof(int));
-    if (M && M->p) M->j = malloc(5 * ne * sizeof(int));
+    if (M && M->p) M->j = dt2_malloc(5 * ne, sizeof(int));
     if (!M || !M->p || !M->j) goto nomem;
     M->nrow = M->ncol = m->ne;
     M->p[0] = 0;
     for (int e = 0; e < m->ne; e++) M->p[e + 1] = M->p[e] + dt2_mass1_row(m, e, M->j + M->p[e]);
     size_t nz = (size_t)M->p[m->ne];
-    M->x = malloc((nz > 0 ? nz : 1) * sizeof(double));
+    M->x = dt2_malloc(nz, sizeof(double));   /* huge pages at 300k+ edges (util.c) */
     if (!M->x) goto nomem;
     for (size_t q = 0; q < nz; q++) M->x[q] = -0.0;
     for (int f = 0; f < m->nf; f++) {
