@@ -80,7 +80,9 @@ for n in 1 20 40 200; do
     [ -z "$ll" ] && ll=$d/level2.off
     cmp -s "$ll" "$d/level2.off" || { ll="level 2 differs with an -o path $n characters long"; break; }
 done
-case $ll in */level2.off) pass "lloyd: the same level 2 with -o paths of 4 lengths (no heap-address order)" ;;
+case $ll in */level2.off) "$MG" disk --style lloyd --h 0.075 -o "$T/ll2.off" > /dev/null 2>&1 && cmp -s "$T/ll2.off" "$ll" ||
+        ll="--h 0.075 differs from level 2 of --levels 3 --h0 0.3" ;; esac
+case $ll in */level2.off) pass "lloyd: the same level 2 with -o paths of 4 lengths and from --h alone (no heap-address order)" ;;
     *) fail "lloyd: $ll (handles compared by address?)" ;; esac
 same=1
 "$MG" disk --h 0.15 -o "$T/d1.off" && cmp -s "$T/d1.off" "$T/disk/level1.off" || same=0
