@@ -882,8 +882,9 @@ class Report:
         self.w("Measured once, not by every `--full` (docs/nightly.md has the command): `./run_all.sh --levels 8 "
                "--families disk --jobs 1` (levels 0..7) and `scripts/scale.py`. Per level: meshgen's time, and the one "
                "harness process that ran every disk case with all variants on that mesh (M^Id factorized once): "
-               "its wall time and peak RSS (`wait4`). The machine was shared while it ran (other jobs on its 2 "
-               "cores), so the wall times are upper bounds; the peak RSS does not depend on the load.")
+               "its wall time and peak RSS (`wait4`). docs/nightly.md gives the commit, the machine and its load "
+               "when this table was measured; a shared machine gives upper bounds for the wall times, while the "
+               "peak RSS does not depend on the load.")
         self.w()
         t = []
         for r in rows:
