@@ -178,12 +178,27 @@ static void cluster(const double *lam, int nev, int i, int *lo, int *hi)
     while (*hi < nev && fabs(lam[*hi] - lam[i]) <= tol) ++*hi;
 }
 
+/* out = sum_{k = lo..hi-1} (X_k^t M r) X_k, the M-orthogonal projection of r onto the span of those
+ * M-orthonormal columns of X (ne x nev, column-major); r may be out; w: ne doubles. */
+static void span_project(const dt2_csr *M, const double *X, int ne, int lo, int hi, const double *r, double *out,
+                         double *w)
+{
+    double coef[200];
+    dt2_csr_spmv(M, r, w);
+    for (int k = lo; k < hi; k++) {
+        coef[k - lo] = 0;
+        for (int e = 0; e < ne; e++) coef[k - lo] += X[(size_t)k * ne + e] * w[e];
+    }
+    memset(out, 0, (size_t)ne * sizeof(double));
+    for (int k = lo; k < hi; k++)
+        for (int e = 0; e < ne; e++) out[e] += coef[k - lo] * X[(size_t)k * ne + e];
+}
+
 /* out = sum_k (X_k^t M r) X_k over the cluster of eigenvector i, r the reference 1-form. */
 static void project(const dt2_mesh *m, const dt2_csr *M, const double *lam, const double *X, int nev,
                     int i, const double c[3], const double c2[3], double *out, double *w, const char *path)
 {
     int lo, hi;
-    size_t ne = (size_t)m->ne;
     cluster(lam, nev, i, &lo, &hi);
     if (hi == nev) {
         fprintf(stderr, "dt2-eigen: %s: the eigen-cluster of %d reaches the last computed eigenvalue: increase --nev\n", path, i);
@@ -195,15 +210,7 @@ static void project(const dt2_mesh *m, const dt2_csr *M, const double *lam, cons
         double x[3] = {p[1] * q[2] - p[2] * q[1], p[2] * q[0] - p[0] * q[2], p[0] * q[1] - p[1] * q[0]};
         r[e] = c[0] * (q[0] - p[0]) + c[1] * (q[1] - p[1]) + c[2] * (q[2] - p[2]) + c2[0] * x[0] + c2[1] * x[1] + c2[2] * x[2];
     }
-    dt2_csr_spmv(M, r, w);
-    double coef[200];
-    for (int k = lo; k < hi; k++) {
-        coef[k - lo] = 0;
-        for (int e = 0; e < m->ne; e++) coef[k - lo] += X[(size_t)k * ne + e] * w[e];
-    }
-    memset(out, 0, ne * sizeof(double));
-    for (int k = lo; k < hi; k++)
-        for (int e = 0; e < m->ne; e++) out[e] += coef[k - lo] * X[(size_t)k * ne + e];
+    span_project(M, X, m->ne, lo, hi, r, out, w);
 }
 
 static double mnorm(const dt2_csr *M, const double *x, double *w)
@@ -234,7 +241,7 @@ static void canonical_basis(const dt2_mesh *m, const dt2_csr *M, const double *l
                             double *tmp, const char *path)
 {
     size_t ne = (size_t)m->ne;
-    double top = fabs(lam[nev - 1]), *r = tmp, *w = tmp + ne, c[200];
+    double top = fabs(lam[nev - 1]), *r = tmp, *w = tmp + ne;
     double *H = xcalloc(ne * (size_t)nev, sizeof(double));
     for (int lo = 0, hi; lo < nev; lo = hi) {
         for (hi = lo + 1; hi < nev; hi++) {
@@ -244,14 +251,7 @@ static void canonical_basis(const dt2_mesh *m, const dt2_csr *M, const double *l
         for (int k = lo; k < hi; k++) {
             double *h = H + (size_t)k * ne;
             for (int e = 0; e < m->ne; e++) r[e] = ref_value(e, k);
-            dt2_csr_spmv(M, r, w);
-            for (int j = lo; j < hi; j++) {
-                c[j - lo] = 0;
-                for (int e = 0; e < m->ne; e++) c[j - lo] += X[(size_t)j * ne + e] * w[e];
-            }
-            memset(h, 0, ne * sizeof(double));
-            for (int j = lo; j < hi; j++)
-                for (int e = 0; e < m->ne; e++) h[e] += c[j - lo] * X[(size_t)j * ne + e];
+            span_project(M, X, m->ne, lo, hi, r, h, w);
             for (int j = lo; j < k; j++) {  /* Gram-Schmidt against the canonical vectors before */
                 const double *g = H + (size_t)j * ne;
                 double d = 0;
