@@ -74,6 +74,21 @@ static void test_mass1_bitwise(void **state)
     check_bitwise(tu_mesh_icosphere(2, 0.1, 7));
 }
 
+/* a grid big enough (235k edges) for M^Id's value array to be a big block (>= 8 MB: 2 MB-aligned
+ * huge pages, util.c dt2_alloc_big): still bitwise the triplet assembly */
+static void test_mass1_big_block(void **state)
+{
+    (void)state;
+    dt2_mesh *m = tu_mesh_square(280, 0.3, 1, 3);
+    assert_non_null(m);
+    dt2_csr *A = dt2_mass1(m);
+    assert_non_null(A);
+    assert_true((size_t)A->p[A->nrow] * sizeof(double) >= ((size_t)8 << 20));
+    assert_int_equal((uintptr_t)A->x % ((uintptr_t)2 << 20), 0);
+    dt2_csr_free(&A);
+    check_bitwise(m);
+}
+
 /* one triangle: 3 x 3 dense; NULL mesh refused */
 static void test_mass1_small_and_null(void **state)
 {
@@ -95,6 +110,7 @@ int main(void)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_mass1_bitwise),
         cmocka_unit_test(test_mass1_small_and_null),
+        cmocka_unit_test(test_mass1_big_block),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
