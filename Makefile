@@ -152,6 +152,17 @@ $(BUILD)/bin/dt2-refine: $(RF_SRC:refine/%.cpp=$(BUILD)/obj/refine/%.o)
 # Compiled and linked in two steps: ccache caches compilations only, not a compile+link
 # command, and this is the heaviest translation unit of the build.
 peer: $(BUILD)/bin/cgal-heat
+# `make all peer` with the longest compilations first, as run_all.sh builds: make -j starts the
+# prerequisites left to right, so a cold parallel build starts the four CGAL units first, in
+# an order that packs them on 2 jobs (measured without ccache: dt2-refine 29-31 s of CPU, then
+# surface_cgal 21-23 + planar_cgal 15 beside it, cgal-heat 15 after dt2-refine) instead of ending
+# on one of them alone: cold `make -j2` (no ccache) 51.5 -> 49-50 s, which is the CPU floor (84 s
+# user + 13 s system on 2 cores); with ccache warm the whole build is ~2 s.
+HEAVY_OBJ := $(if $(RF_SRC),$(BUILD)/obj/refine/dt2-refine.o) \
+             $(if $(MG_SRC),$(BUILD)/obj/meshgen/surface_cgal.o $(BUILD)/obj/meshgen/planar_cgal.o) \
+             $(BUILD)/obj/peer/cgal-heat.o
+.PHONY: all-peer
+all-peer: $(HEAVY_OBJ) all peer
 $(BUILD)/obj/peer/cgal-heat.o: peer/cgal-heat.cpp
 	@mkdir -p $(@D)
 	$(CXX) $(CXXFLAGS) -DCGAL_EIGEN3_ENABLED -I/usr/include/eigen3 -c $< -o $@

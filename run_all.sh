@@ -213,9 +213,9 @@ build() {
     ./scripts/deps.sh base $([ "$FULL" = 1 ] && echo full) || die "scripts/deps.sh failed"
     say "make all"
     if [ "$VERBOSE" = 1 ]; then
-        bg make --no-print-directory -j"$JOBS" all peer >&2 || die "make all failed"
+        bg make --no-print-directory -j"$JOBS" all-peer >&2 || die "make all failed"
     else
-        bg make --no-print-directory -j"$JOBS" all peer > results/tmp/build.log 2>&1 || { tail -30 results/tmp/build.log >&2; die "make all failed (log: results/tmp/build.log)"; }
+        bg make --no-print-directory -j"$JOBS" all-peer > results/tmp/build.log 2>&1 || { tail -30 results/tmp/build.log >&2; die "make all failed (log: results/tmp/build.log)"; }
     fi
     T_BUILD=$(since "$t0")
 }
