@@ -74,21 +74,25 @@ static void dt2_mass1_local(const dt2_mesh *m, int f, double Ml[9])
 }
 
 /* The columns of row e of M^Id into col: e and the other edges of its faces,
- * sorted, no repeats (at most 5).  Returns how many. */
+ * sorted, no repeats (at most 5).  Returns how many.  A face's three edges are
+ * distinct, so a repeat can only be an edge of the second face that the first
+ * has too (two faces on the same three vertices). */
 static int dt2_mass1_row(const dt2_mesh *m, int e, int *col)
 {
-    int n = 1;
+    int n = 1, n0 = 1;
     col[0] = e;
     for (int s = 0; s < 2; s++) {
         int f = m->ef[2 * e + s];
         if (f < 0) continue;
         for (int c = 0; c < 3; c++) {
             int g = m->fe[3 * f + c], k = n, t = 0;
-            while (t < n && col[t] != g) t++;
-            if (t < n) continue;                                           /* e, or a repeat */
+            if (g == e) continue;
+            while (t < n0 && col[t] != g) t++;                             /* among the first face's */
+            if (t < n0) continue;
             while (k > 0 && col[k - 1] > g) { col[k] = col[k - 1]; k--; }   /* insertion sort */
             col[k] = g, n++;
         }
+        n0 = n;
     }
     return n;
 }
@@ -118,10 +122,10 @@ dt2_csr *dt2_mass1(const dt2_mesh *m)
     for (int f = 0; f < m->nf; f++) {
         dt2_mass1_local(m, f, Ml);
         for (int c = 0; c < 3; c++) {
-            int r = m->fe[3 * f + c], q0 = M->p[r], q1 = M->p[r + 1];
+            int r = m->fe[3 * f + c], q0 = M->p[r];
             for (int d = 0; d < 3; d++) {
                 int g = m->fe[3 * f + d], q = q0;
-                while (q < q1 - 1 && M->j[q] != g) q++;   /* <= 5 columns, g among them */
+                while (M->j[q] != g) q++;   /* <= 5 columns; g is among them: row r holds every edge of f */
                 M->x[q] += Ml[3 * c + d];
             }
         }

@@ -103,6 +103,16 @@ static void test_mass1_small_and_null(void **state)
     dt2_csr_free(&A);
     check_bitwise(m);
     assert_null(dt2_mass1(NULL));
+    /* two faces on the same three vertices (a closed "pillow"): every row meets its other two
+     * edges in both faces, and holds each once */
+    static const double pos3[9] = {0, 0, 0, 1, 0, 0, 0, 1, 1};   /* off the plane z = 0: a surface */
+    static const int fv2[6] = {0, 1, 2, 0, 2, 1};
+    dt2_mesh *p = tu_mesh_from_arrays("pillow", 3, pos3, 2, fv2);
+    dt2_csr *B = dt2_mass1(p);
+    assert_non_null(B);
+    assert_int_equal(B->p[3], 9);
+    dt2_csr_free(&B);
+    check_bitwise(p);
 }
 
 int main(void)
