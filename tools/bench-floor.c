@@ -1,6 +1,8 @@
 /* bench-floor.c: each stage of the covariant-derivative pipeline next to the bare-library floor measured in
  * the same run (issue 13): M^Id assembly, CHOLMOD analyze+factor+solve, the 6-coefficient fits, the operator. */
+#define _DEFAULT_SOURCE   /* madvise, MADV_HUGEPAGE */
 #include <math.h>
+#include <sys/mman.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -84,6 +86,21 @@ typedef struct { int n, *p, *j; double *x; } bare_csr;
 
 static void bare_free(bare_csr *A) { free(A->p); free(A->j); free(A->x); memset(A, 0, sizeof *A); }
 
+/* The library's allocation policy (core/src/util.c): blocks of 8 MB or more on 2 MB boundaries with
+ * huge pages.  The bare fill allocates the same way, so that the ratio compares the fills and not
+ * 4 kB page faults (with plain calloc the bare fill was 2.3x slower than the library at 600k). */
+static void *bare_alloc(size_t bytes, int zero)
+{
+    void *p = NULL;
+    if (bytes < ((size_t)8 << 20)) return zero ? calloc(bytes, 1) : malloc(bytes);
+    if (posix_memalign(&p, (size_t)2 << 20, bytes) != 0) return NULL;
+#ifdef MADV_HUGEPAGE
+    madvise(p, bytes, MADV_HUGEPAGE);
+#endif
+    if (zero) memset(p, 0, bytes);
+    return p;
+}
+
 /* Whitney mass matrix: row e = e and the other edges of its faces (sorted); the local matrix of face f
  * is int W_c . W_d = sum over the 4 products I(a,b) G(c,d), I = int phi phi / A, G = A grad phi . grad phi. */
 static void bare_mass(const dt2_mesh *m, bare_csr *A)
@@ -91,7 +108,7 @@ static void bare_mass(const dt2_mesh *m, bare_csr *A)
     int ne = m->ne, nf = m->nf, e, f;
     A->n = ne;
     A->p = malloc((size_t)(ne + 1) * sizeof(int));
-    A->j = malloc((size_t)5 * ne * sizeof(int));
+    A->j = bare_alloc((size_t)5 * ne * sizeof(int), 0);
     if (!A->p || !A->j) { fprintf(stderr, "bench-floor: out of memory\n"); exit(1); }
     A->p[0] = 0;
     for (e = 0; e < ne; e++) {
@@ -109,7 +126,7 @@ static void bare_mass(const dt2_mesh *m, bare_csr *A)
         }
         A->p[e + 1] = A->p[e] + n;
     }
-    A->x = calloc((size_t)A->p[ne], sizeof(double));
+    A->x = bare_alloc((size_t)A->p[ne] * sizeof(double), 1);
     if (!A->x) { fprintf(stderr, "bench-floor: out of memory\n"); exit(1); }
     for (f = 0; f < nf; f++) {
         const double *ct = m->cot + 3 * f;
