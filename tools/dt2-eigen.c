@@ -169,10 +169,13 @@ static void write_samples(const opts *o, const dt2_mesh *m, const double *const 
     close_out(out, tmp, o->sout);
 }
 
+/* Eigenvalue k counts as zero (a harmonic form): below 1e-8 times the largest computed one. */
+static int harmonic(const double *lam, int nev, int k) { return fabs(lam[k]) < 1e-8 * fabs(lam[nev - 1]); }
+
 /* The cluster of eigenvalue i: [lo, hi) index range (eigenvalues ascending). */
 static void cluster(const double *lam, int nev, int i, int *lo, int *hi)
 {
-    double top = fabs(lam[nev - 1]), tol = fabs(lam[i]) < 1e-8 * top ? 1e-8 * top : 0.15 * lam[i];
+    double top = fabs(lam[nev - 1]), tol = harmonic(lam, nev, i) ? 1e-8 * top : 0.15 * lam[i];
     *lo = i; *hi = i + 1;
     while (*lo > 0 && fabs(lam[*lo - 1] - lam[i]) <= tol) --*lo;
     while (*hi < nev && fabs(lam[*hi] - lam[i]) <= tol) ++*hi;
@@ -241,11 +244,11 @@ static void canonical_basis(const dt2_mesh *m, const dt2_csr *M, const double *l
                             double *tmp, const char *path)
 {
     size_t ne = (size_t)m->ne;
-    double top = fabs(lam[nev - 1]), *r = tmp, *w = tmp + ne;
+    double *r = tmp, *w = tmp + ne;
     double *H = xcalloc(ne * (size_t)nev, sizeof(double));
     for (int lo = 0, hi; lo < nev; lo = hi) {
         for (hi = lo + 1; hi < nev; hi++) {
-            int zero = fabs(lam[lo]) < 1e-8 * top, z2 = fabs(lam[hi]) < 1e-8 * top;
+            int zero = harmonic(lam, nev, lo), z2 = harmonic(lam, nev, hi);
             if (zero != z2 || (!zero && fabs(lam[hi] - lam[lo]) > 1e-4 * fabs(lam[lo]))) break;
         }
         for (int k = lo; k < hi; k++) {
@@ -308,7 +311,7 @@ int main(int argc, char **argv)
     if ( dt2_cov_derivative(cov, alpha, beta, &topts, NULL, omega) < 0)
         fail(o.mesh, "covariant derivative");
     int nzero = 0;
-    for (int k = 0; k < o.nev; k++) nzero += fabs(lam[k]) < 1e-8 * fabs(lam[o.nev - 1]);
+    for (int k = 0; k < o.nev; k++) nzero += harmonic(lam, o.nev, k);
     dt2_mesh_stats ms;
     dt2_mesh_get_stats(m, &ms);
     const char *base = strrchr(o.mesh, '/');
@@ -316,7 +319,7 @@ int main(int argc, char **argv)
     if (o.header) printf("mesh\tnv\tne\tnf\teuler\tgenus\tnzero\talpha\tbeta\tomega_norm\tlambda\n");
     printf("%s\t%d\t%d\t%d\t%d\t%d\t%d\t%d\t%d\t%.6e\t", base, m->nv, m->ne, m->nf, ms.euler, (2 - ms.euler) / 2,
            nzero, o.ia, o.ib, mnorm(dt2_cov_mass(cov), omega, w));
-    for (int k = 0; k < o.nev; k++) printf("%s%.6e", k ? "," : "", fabs(lam[k]) < 1e-8 * fabs(lam[o.nev - 1]) ? 0.0 : lam[k]);
+    for (int k = 0; k < o.nev; k++) printf("%s%.6e", k ? "," : "", harmonic(lam, o.nev, k) ? 0.0 : lam[k]);
     printf("\n");
     fflush(stdout);
     if (o.vtk) {
