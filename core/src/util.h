@@ -17,18 +17,15 @@
  * Blocks of DT2_BIG_BYTES or more come from dt2_alloc_big (free() them as usual). */
 #define DT2_BIG_BYTES ((size_t)8 << 20)
 void *dt2_alloc_big(size_t bytes, int zero);
-static inline void *dt2_malloc(size_t n, size_t size)
+static inline void *dt2_alloc_n(size_t n, size_t size, int zero)
 {
     if (n == 0) n = 1;
     if (size && n > (size_t)-1 / size) return NULL;
-    return n * size >= DT2_BIG_BYTES ? dt2_alloc_big(n * size, 0) : malloc(n * size);
+    if (n * size >= DT2_BIG_BYTES) return dt2_alloc_big(n * size, zero);
+    return zero ? calloc(n, size) : malloc(n * size);
 }
-static inline void *dt2_calloc(size_t n, size_t size)
-{
-    if (n == 0) n = 1;
-    if (size && n > (size_t)-1 / size) return NULL;
-    return n * size >= DT2_BIG_BYTES ? dt2_alloc_big(n * size, 1) : calloc(n, size);
-}
+static inline void *dt2_malloc(size_t n, size_t size) { return dt2_alloc_n(n, size, 0); }
+static inline void *dt2_calloc(size_t n, size_t size) { return dt2_alloc_n(n, size, 1); }
 
 /* dt2_triplet_add unless an earlier add failed: st keeps the first failure, so
  * an assembly loop checks every status and tests st once at its end. */
