@@ -28,7 +28,8 @@ tree_sums "$T/tree" > "$T/before"
 # sweep under way, some runs done and others not, however fast the machine (on a faster machine a
 # 2-level sweep had finished before the signal, and the test failed on the fresh tables).
 mkdir -p "$T/bin"
-printf '#!/bin/sh\n"%s" "$@"; rc=$?\nsleep 60\nexit $rc\n' "$(cd "$BUILD/bin" && pwd)/harness" > "$T/bin/harness"
+REAL=$(cd "$BUILD/bin" && pwd)/harness
+printf '#!/bin/sh\n"%s" "$@"; rc=$?\nsleep 60\nexit $rc\n' "$REAL" > "$T/bin/harness"
 chmod +x "$T/bin/harness"
 
 # wait_for COND SECONDS: poll a shell condition every 0.1 s
@@ -37,7 +38,7 @@ wait_for() { i=0; while ! eval "$1"; do i=$((i + 1)); [ $i -gt $(($2 * 10)) ] &&
 one() {  # SIGNAL TARGET WHEN STATUS [run_all.sh options]
     # a new session (like setsid), with SIGINT at its default as in a terminal (sh would start a
     # background job with SIGINT ignored, and an ignored signal cannot be trapped)
-    h=$(cd "$BUILD/bin" && pwd)/harness; [ "$3" = sweep ] && h=$T/bin/harness
+    h=$REAL; [ "$3" = sweep ] && h=$T/bin/harness
     (cd "$T/tree" && HARNESS=$h exec python3 -c 'import os, signal, sys
 signal.signal(signal.SIGINT, signal.SIG_DFL); os.setsid(); os.execvp(sys.argv[1], sys.argv[1:])' \
         ./run_all.sh --no-build --no-bench $5 > "$T/out" 2> "$T/err") &
