@@ -266,7 +266,6 @@ typedef long long dt2_m8 __attribute__((vector_size(64)));
 typedef double dt2_v4 __attribute__((vector_size(32)));
 typedef long long dt2_m4 __attribute__((vector_size(32)));
 
-#define DT2_INLINE static inline __attribute__((always_inline))
 /* the kernels' lane expressions, for DT2_VINIT (pp, k, kr and alpha are the kernel's) */
 #define DT2_H_(l) pp[l]->h
 #define DT2_B_(l) alpha[pp[l]->e[kr]]

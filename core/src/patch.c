@@ -6,7 +6,7 @@
 /* Corner coordinates (out, size 6) of face g placed with its local edge cg
  * running from P (corner cg+1) to Q (corner cg+2), the third corner to the
  * left of P -> Q (g is counter-clockwise).  Only intrinsic lengths are used. */
-static void dt2_place(const dt2_mesh *m, int g, int cg, const double P[2], const double Q[2],
+DT2_INLINE void dt2_place(const dt2_mesh *m, int g, int cg, const double P[2], const double Q[2],
                       double out[6])
 {
     static const int nx[3] = {1, 2, 0}, pv[3] = {2, 0, 1};   /* (c + 1) % 3, (c + 2) % 3 */
@@ -22,7 +22,7 @@ static void dt2_place(const dt2_mesh *m, int g, int cg, const double P[2], const
     out[2 * cg + 1] = P[1] + d * uy + h * ux;
 }
 
-static int dt2_patch_has_face(const dt2_patch *p, int g)
+DT2_INLINE int dt2_patch_has_face(const dt2_patch *p, int g)
 {
     int k;
     for (k = 0; k < p->nf; k++) if (p->f[k] == g) return k;
@@ -78,7 +78,7 @@ static inline int dt2_patch_put_edge(const dt2_mesh *m, dt2_patch *p, int g, int
 /* Append face g with corners xy6 (the first face of a patch; dt2_patch_add_across the others);
  * returns 0, or -1 if a capacity is exceeded.  An edge is looked up only if both its ends were in
  * the patch already (a patch's edges join its vertices). */
-static int dt2_patch_add(const dt2_mesh *m, dt2_patch *p, int g, const double xy6[6])
+DT2_INLINE int dt2_patch_add(const dt2_mesh *m, dt2_patch *p, int g, const double xy6[6])
 {
     int c, k, nf = p->nf, isnew[3] = {0, 0, 0};
     if (nf >= DT2_PATCH_MAXF) return -1;
@@ -107,7 +107,7 @@ static int dt2_patch_add(const dt2_mesh *m, dt2_patch *p, int g, const double xy
 /* Append face g unfolded across its local edge cg, already the patch's edge kE with both its ends
  * (returns as dt2_patch_add; the same appends in the same order): only corner cg is looked up, and
  * g's two other edges both end at it, so they are new with it and looked up otherwise. */
-static int dt2_patch_add_across(const dt2_mesh *m, dt2_patch *p, int g, const double xy6[6], int cg, int kE)
+DT2_INLINE int dt2_patch_add_across(const dt2_mesh *m, dt2_patch *p, int g, const double xy6[6], int cg, int kE)
 {
     int c, k, nf = p->nf, v = m->fv[3 * g + cg], isnew;
     if (nf >= DT2_PATCH_MAXF) return -1;
@@ -132,7 +132,7 @@ static int dt2_patch_add_across(const dt2_mesh *m, dt2_patch *p, int g, const do
 
 /* Place the neighbour of patch face k across its local edge c (if it exists
  * and is not yet in the patch, and, when cand != NULL, is a candidate). */
-static int dt2_patch_across(const dt2_mesh *m, dt2_patch *p, int k, int c, const int *cand, int ncand)
+DT2_INLINE int dt2_patch_across(const dt2_mesh *m, dt2_patch *p, int k, int c, const int *cand, int ncand)
 {
     static const int nx[3] = {1, 2, 0}, pv[3] = {2, 0, 1};   /* (c + 1) % 3, (c + 2) % 3 */
     int f = p->f[k], E = m->fe[3 * f + c], side, g, cg, a, i, ia, ib;

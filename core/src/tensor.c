@@ -45,7 +45,7 @@ void dt2_tensor_free(dt2_tensor **T)
 
 /* The local residuals A[k] (F's local orientation) of p's ring-1 faces k < nr (nr <= DT2_PATCH_MAXF):
  * the products dt2_ti_local forms, once per face instead of once per (edge, side) using it. */
-static void dt2_tensor_face_res(const dt2_mesh *m, const dt2_patch *p, const double *res, int nr, double (*A)[3])
+DT2_INLINE void dt2_tensor_face_res(const dt2_mesh *m, const dt2_patch *p, const double *res, int nr, double (*A)[3])
 {
     int k;
     for (k = 0; k < nr; k++) {
@@ -73,7 +73,7 @@ static inline void dt2_tensor_trace(const dt2_mesh *m, int X, int cX, double il,
  * (patch face index kF), at F's corners (c+1, c+2): t[2c], t[2c+1], from the ring-1 faces' local
  * residuals A (dt2_tensor_face_res).  Every face across an edge of F must be a ring-1 face of p
  * (true for the butterfly of an edge of F and for the face patch of F).  Boundary edges: t = 0. */
-static void dt2_tensor_profiles(const dt2_mesh *m, const dt2_patch *p, const double *res, const double (*A)[3], int kF,
+DT2_INLINE void dt2_tensor_profiles(const dt2_mesh *m, const dt2_patch *p, const double *res, const double (*A)[3], int kF,
                                 double t[6])
 {
     int F = p->f[kF], c, d;

@@ -11,6 +11,13 @@
 #define DT2_OMP(clauses)
 #endif
 
+/* A helper inlined into each caller whatever the compiler's size heuristics say: the per-patch
+ * steps (unfolding, profiles, the lane kernels) called a few times per patch, where the calls
+ * and their argument spills cost more than the work (inlining the unfolding's four helpers made
+ * a 600k-edge mesh's patches 1.2x faster; docs/performance.md).  IEEE results do not change: the
+ * library is built without FP contraction (-std=c11). */
+#define DT2_INLINE static inline __attribute__((always_inline))
+
 
 /* malloc / calloc of n elements of `size` bytes, n = 0 allocating one (so an
  * empty mesh never looks like a failure); NULL on overflow or exhaustion.
