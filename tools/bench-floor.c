@@ -268,7 +268,7 @@ static int bare_fit_normal(const dt2_patch *p, const double *alpha, double w[6])
 
 /* ---- the benchmark of one mesh ---- */
 
-typedef struct { int runs, all; } opts;   /* all: the simplicial variants at every size */
+typedef struct { int runs, all, fit; } opts;   /* all: the simplicial variants at every size; fit: the fits only */
 
 /* simplicial factors above this order: 3x slower than supernodal at 300k (docs/performance.md), skipped
  * by default to keep `make bench` short; --all-variants times them anyway */
@@ -468,6 +468,31 @@ static void bench_prepared(const dt2_mesh *m, dt2_cov *c, const double *a, const
     free(a2);
 }
 
+/* The lane kernel on the groups gp[0..ng-1] (masks gout) with its inputs in cache: each thread takes
+ * blocks of KBLOCK groups (8 KBLOCK patches, ~75 kB of the patches' rows and alpha: L2) round robin
+ * and fits each block nrep times before the next, as the library fits patches it has just built.
+ * Returns the number of failed fits. */
+#define KBLOCK 16
+static int kernel_in_cache(const dt2_patch *(*gp)[DT2_FIT_LANES], const int *gout, int ng, int nrep, int isa,
+                           const double *a, const dt2_tensor_opts *to)
+{
+    int bad = 0;
+#pragma omp parallel reduction(+:bad)
+    {
+        int nt = omp_get_num_threads(), me = omp_get_thread_num(), b0, g, rep;
+        for (b0 = me * KBLOCK; b0 < ng; b0 += nt * KBLOCK)
+            for (rep = 0; rep < nrep; rep++)
+                for (g = b0; g < b0 + KBLOCK && g < ng; g++) {
+                    dt2_fit fit[DT2_FIT_LANES];
+                    double res[DT2_FIT_LANES * DT2_PATCH_MAXE];
+                    int l, left = dt2_fit_lanes_isa(isa, gp[g], gout[g], a, fit, res, NULL) & gout[g];
+                    for (l = 0; l < DT2_FIT_LANES; l++)   /* as the streaming row: past 32 edges one at a time */
+                        if (left >> l & 1) bad += dt2_fit_patch(gp[g][l], a, to, fit + l, res) < 0;
+                }
+    }
+    return bad;
+}
+
 /* The fits: library pass (dt2_tensor_new, mean: patches + fits) against dgels on NSAMPLE patches times
  * |patches|; the library's fit kernel (dt2_fit_patch) on the same sampled patches; the whole operator. */
 static void bench_fit(const dt2_mesh *m, const char *name, const double *a, const opts *o, table *t)
@@ -478,7 +503,7 @@ static void bench_fit(const dt2_mesh *m, const char *name, const double *a, cons
     int *ord = malloc((size_t)ns * sizeof *ord), ng = 0, isa = dt2_fit_isa_best(), g;
     const dt2_patch *(*gp)[DT2_FIT_LANES] = malloc((size_t)ns * sizeof *gp);   /* groups of one edge count */
     int *gout = malloc((size_t)ns * sizeof *gout);
-    tm tk = TINF, tl = TINF, tb = TINF, tn = TINF, tp = TINF, top = TINF, t0, ff;
+    tm tc = TINF, tk = TINF, tl = TINF, tb = TINF, tn = TINF, tp = TINF, top = TINF, t0, ff;
     const char *fl;
     dt2_cov *c = NULL;
     char note[320];
@@ -549,6 +574,9 @@ static void bench_fit(const dt2_mesh *m, const char *name, const double *a, cons
         }
         tmin(&tl, t0);
         t0 = tnow();
+        bad += kernel_in_cache(gp, gout, ng, nrep, isa, a, &to);
+        tmin(&tc, t0);
+        t0 = tnow();
         if (dt2_tensor_new(m, a, &tmean, &T) < 0) die(NULL);
         tmin(&tp, t0);
         dt2_tensor_free(&T);
@@ -559,7 +587,7 @@ static void bench_fit(const dt2_mesh *m, const char *name, const double *a, cons
     }
     if (bad) die("a sampled fit failed");
     /* the floor: the faster of dgels (QR) and the normal equations (dposv) */
-    tb = tscale(tb, 1.0 / nrep); tn = tscale(tn, 1.0 / nrep); tk = tscale(tk, 1.0 / nrep); tl = tscale(tl, 1.0 / nrep);
+    tb = tscale(tb, 1.0 / nrep); tn = tscale(tn, 1.0 / nrep); tk = tscale(tk, 1.0 / nrep); tl = tscale(tl, 1.0 / nrep); tc = tscale(tc, 1.0 / nrep);
     fl = tn.w < tb.w ? "normal equations (dposv)" : "dgels";
     if (tn.w < tb.w) tb = tn;
     {   /* the kernels' rates against the AVX-512 peak of the cores they ran on */
@@ -575,18 +603,24 @@ static void bench_fit(const dt2_mesh *m, const char *name, const double *a, cons
         add_row(t, name, m->ne, "fit kernel (sampled patches)", tl, tb, "", note);
         tpk.w = ghz > 0 ? nfl / peak : NAN;
         tpk.c = tpk.w * nt;
+        /* no rate by process CPU time: it counts the OpenMP and OpenBLAS threads' idle spinning too */
         snprintf(note, sizeof note, "%.1f %% of the AVX-512 peak %.0f Gflop/s = %d cores x %.2f GHz x 2 FMA units x 8 "
                  "doubles x 2 flop (clock: %.2f GHz measured by a chain of dependent adds, %.2f in /proc/cpuinfo, the "
-                 "larger taken); by CPU time %.1f %%; one patch at a time: %.1f %%", 100.0 * nfl / tl.w / peak, peak * 1e-9,
-                 nt, ghz, ghz_meas, ghz_info, 100.0 * nfl * nt / tl.c / peak, 100.0 * nfl / tk.w / peak);
+                 "larger taken); one patch at a time: %.1f %%", 100.0 * nfl / tl.w / peak, peak * 1e-9,
+                 nt, ghz, ghz_meas, ghz_info, 100.0 * nfl / tk.w / peak);
         add_row(t, name, m->ne, "fit kernel vs the AVX-512 peak", tl, tpk, "<= 5 (20 %)", note);
+        snprintf(note, sizeof note, "%.1f %% of the same peak (%.2f Gflop/s): the same groups, each thread's blocks of %d "
+                 "groups fitted %d times in a row (in cache, as dt2_fit_rule_lanes fits the 8 patches it has just "
+                 "unfolded); the row above streams %d patches spread over the mesh", 100.0 * nfl / tc.w / peak,
+                 nfl / tc.w * 1e-9, KBLOCK, nrep, ns);
+        add_row(t, name, m->ne, "fit kernel in cache vs the AVX-512 peak", tc, tpk, "", note);
     }
     ff = tscale(tb, (double)np / ns);
     snprintf(note, sizeof note, "dt2_tensor_new (mean: unfold + fit) vs %s of one patch x %d patches", fl, np);
     add_row(t, name, m->ne, "fit pass", tp, ff, "", note);
     snprintf(note, sizeof note, "dt2_tensor_new (full) + dt2_cov_operator vs the fits alone; x 600k/|E| = %.3f s",
              top.w * 600000.0 / m->ne);
-    add_row(t, name, m->ne, "operator (first 1-form)", top, ff, "0.35 s @600k", note);
+    add_row(t, name, m->ne, "operator (first 1-form)", top, ff, "0.15 s @600k", note);
     bench_prepared(m, c, a, o, ff, name, t);
     dt2_cov_free(&c);
     free(P); free(ord); free(gp); free(gout);
@@ -602,8 +636,10 @@ static void bench_mesh(const char *path, const opts *o, table *t)
     b = malloc((size_t)m->ne * sizeof(double));
     if (!a || !b) die("out of memory");
     alpha_of(m, a, b);
-    bench_assembly(m, path, o, t, &M);
-    bench_chol(path, M, b, o, t);
+    if (!o->fit) {
+        bench_assembly(m, path, o, t, &M);
+        bench_chol(path, M, b, o, t);
+    }
     bench_fit(m, path, a, o, t);
     dt2_csr_free(&M);
     free(a); free(b);
@@ -671,18 +707,19 @@ static int write_file(const char *path, void (*fn)(FILE *, const table *, int), 
 
 static void usage(FILE *fp)
 {
-    fprintf(fp, "usage: bench-floor [--runs N] [--all-variants] [--tsv FILE] [--md FILE] mesh.off ...\n"
+    fprintf(fp, "usage: bench-floor [--runs N] [--all-variants] [--fit-only] [--tsv FILE] [--md FILE] mesh.off ...\n"
                 "  per mesh: M^Id assembly (dt2_mass1 vs a bare CSR fill), CHOLMOD (dt2_chol vs cholmod_analyze/\n"
                 "  factorize/solve called directly: LL^T supernodal with OpenBLAS 1 and 2 threads, LL^T and LDL^T\n"
                 "  simplicial), the fits (dt2_tensor_new vs LAPACKE dgels of one patch x |patches|), the operator.\n"
                 "  --runs N  repetitions, min reported (1..15, default 3)\n"
                 "  --all-variants  the simplicial factorizations above 400k unknowns too (skipped by default)\n"
+                "  --fit-only  the fits and the operator only (no assembly, no CHOLMOD)\n"
                 "  --tsv / --md FILE  also write the table there (temp file + rename); the markdown goes to stdout\n");
 }
 
 int main(int argc, char **argv)
 {
-    opts o = {3, 0};
+    opts o = {3, 0, 0};
     const char *tsv = NULL, *md = NULL;
     table t = {0};
     int i, rc = 0, nmesh = 0;
@@ -694,6 +731,7 @@ int main(int argc, char **argv)
             if (*end || v < 1 || v > 15) { fprintf(stderr, "bench-floor: --runs must be 1..15\n"); return 2; }
             o.runs = (int)v;
         } else if (!strcmp(argv[i], "--all-variants")) o.all = 1;
+        else if (!strcmp(argv[i], "--fit-only")) o.fit = 1;
         else if (!strcmp(argv[i], "--tsv") && i + 1 < argc) tsv = argv[++i];
         else if (!strcmp(argv[i], "--md") && i + 1 < argc) md = argv[++i];
         else if (argv[i][0] == '-') { fprintf(stderr, "bench-floor: unknown option '%s'\n", argv[i]); usage(stderr); return 2; }
