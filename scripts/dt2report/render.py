@@ -814,6 +814,36 @@ def bench_pcg_section(doc):
                 for r in rows], ["r"] * 7)
 
 
+def cold_build_section(doc):
+    """scripts/cold_build.sh's measurement (issue 25 item 4), when it has been taken: ./run_all.sh on a
+    fresh clone with an empty compiler cache and then with that cache warm; the cost of the cold build
+    to a first run is the difference of the two totals."""
+    p, rows = doc.m.measured("timings", "cold_build.tsv")
+    if not rows:
+        return
+    r = rows[0]
+    doc.w("## Cold build")
+    doc.w()
+    doc.w("`scripts/cold_build.sh` (`%s`; commit `%s`, %s UTC, %s cores): `./run_all.sh` on a fresh clone "
+          "with an empty compiler cache, then on a second fresh clone with that cache warm.  The build stage is "
+          "the build's foreground (what the meshing waits for); the rest compiles beside the meshing and the "
+          "sweep, which wait for their own tools (docs/performance.md, \"Cold build\")."
+          % (p, r["commit"], r["date_utc"], r["cores"]))
+    doc.w()
+    doc.table(["", "cold cache", "warm cache", "target"],
+              [["`./run_all.sh` total (s)", r["cold_total_s"], r["warm_total_s"], "60 (warm)"],
+               ["CPU (s)", r["cold_cpu_s"], r["warm_cpu_s"], "-"],
+               ["build stage (s)", r["cold_build_s"], r["warm_build_s"], "30"],
+               ["background build (s)", r["cold_background_s"], "-", "-"],
+               ["waited for it: sweep and applications / figures (s)",
+                "%s / %s" % (r["cold_waited_s"], r["cold_figures_waited_s"]), "-", "-"],
+               ["cost of the cold build to the run (s)", r["cost_s"], "-", "-"],
+               ["meshes identical to meshgen/mesh-hashes.tsv", "%s of %s" % (r["meshes_identical"], r["meshes_checked"]),
+                "%s of %s" % (r["meshes_identical"], r["meshes_checked"]), "all"]],
+              ["l", "r", "r", "l"])
+    doc.w()
+
+
 def apps_section(doc, sub="apps"):
     p = os.path.join(doc.m.res, sub, "section.md")
     if not os.path.exists(p):
@@ -1051,6 +1081,7 @@ def build(doc):
     bench_floor_section(doc)
     bench_pcg_section(doc)
     scale_section(doc)
+    cold_build_section(doc)
     ablation_section(doc)
     methods_section(doc)
     md_section(doc, "peer_fenicsx.md")
