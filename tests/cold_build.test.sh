@@ -48,7 +48,8 @@ print("\n".join(doc.lines))
 EOF
 grep -q '^## Cold build' "$T/section" && grep -q '^| build stage (s) | 20.50 | 0.60 | 30 |' "$T/section" &&
     grep -q '^| cost of the cold build to the run (s) | 48.50 |' "$T/section" &&
-    grep -q '^| meshes identical to meshgen/mesh-hashes.tsv | 1 of 1 | 1 of 1 | all |' "$T/section" ||
+    grep -q '^| meshes identical to meshgen/mesh-hashes.tsv | 1 of 1 | 1 of 1 | all |' "$T/section" &&
+    grep -q 'the whole cost of the cold build to the run (48.50 s) does not' "$T/section" ||
     { cat "$T/section"; fail "report section"; }
 mv "$T/res/timings/cold_build.tsv" "$T/out/cold_build.tsv"; cp "$T/out/cold_build.tsv" "$T/before"
 # a mesh that differs from its hash: exit 1, the file named, the earlier table kept

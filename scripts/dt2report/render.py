@@ -841,6 +841,9 @@ def cold_build_section(doc):
                ["meshes identical to meshgen/mesh-hashes.tsv", "%s of %s" % (r["meshes_identical"], r["meshes_checked"]),
                 "%s of %s" % (r["meshes_identical"], r["meshes_checked"]), "all"]],
               ["l", "r", "r", "l"])
+    doc.w("Issue 25 asks for the build in 30 s: the build stage meets it; the whole cost of the cold build to "
+          "the run (%s s) does not, and that cost is compiler CPU (the four CGAL units), not idle cores "
+          "(docs/performance.md)." % r["cost_s"])
     doc.w()
 
 
