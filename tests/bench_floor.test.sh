@@ -42,18 +42,8 @@ awk -F'\t' 'NR == 1 { for (i = 1; i <= NF; i++) c[$i] = i; next }
 # the library's solve equals the bare solve of its own variant bitwise (same CHOLMOD calls)
 grep -F "factor vs LL^T simplicial" "$T/out/bench_floor.tsv" | grep -q "bitwise" || fail "LL^T simplicial not bitwise"
 # scripts/report.py renders the table as REPORT.md's section
-/usr/bin/python3 - "$T/out" > "$T/section" <<'EOF' || fail "report.py bench_floor_section"
-import os, sys
-sys.path.insert(0, "scripts")
-from dt2report import model, render
-os.makedirs(os.path.join(sys.argv[1], "res", "timings"))
-os.rename(os.path.join(sys.argv[1], "bench_floor.tsv"), os.path.join(sys.argv[1], "res", "timings", "bench_floor.tsv"))
-m = model.Model.__new__(model.Model)
-m.res, m.no_timings = os.path.join(sys.argv[1], "res"), False
-doc = render.Renderer(m)
-render.bench_floor_section(doc)
-print("\n".join(doc.lines))
-EOF
+mkdir -p "$T/out/res/timings" && mv "$T/out/bench_floor.tsv" "$T/out/res/timings/bench_floor.tsv" &&
+    /usr/bin/python3 tests/render_section.py bench_floor_section "$T/out/res" > "$T/section" || fail "report.py bench_floor_section"
 [ "$(grep -c '^| disk_h0.3.off | 270 |' "$T/section")" -eq 14 ] || { cat "$T/section"; fail "report section: 14 rows expected"; }
 grep -q '^- fit kernel (sampled patches), disk_h0.3.off: .* flop/patch' "$T/section" &&
     grep -q '^- fit kernel vs the AVX-512 peak, disk_h0.3.off: [0-9.]* % of the AVX-512 peak [0-9.]* Gflop/s' "$T/section" &&

@@ -34,18 +34,8 @@ cmp -s "$T/stdout" "$T/out/cold_build.tsv" || fail "printed table differs from c
 ls -d "${TMPDIR:-/tmp}"/dt2-cold.* 2>/dev/null | while read -r d; do [ -d "$d/cold" ] && [ "$d" -nt "$T/stub.sh" ] && echo "$d"; done |
     grep -q . && fail "the clones were not removed"
 # report.py's section
-/usr/bin/python3 - "$T" > "$T/section" <<'EOF' || fail "report.py cold_build_section"
-import os, sys
-sys.path.insert(0, "scripts")
-from dt2report import model, render
-os.makedirs(os.path.join(sys.argv[1], "res", "timings"))
-os.rename(os.path.join(sys.argv[1], "out", "cold_build.tsv"), os.path.join(sys.argv[1], "res", "timings", "cold_build.tsv"))
-m = model.Model.__new__(model.Model)
-m.res, m.no_timings = os.path.join(sys.argv[1], "res"), False
-doc = render.Renderer(m)
-render.cold_build_section(doc)
-print("\n".join(doc.lines))
-EOF
+mkdir -p "$T/res/timings" && mv "$T/out/cold_build.tsv" "$T/res/timings/cold_build.tsv" &&
+    /usr/bin/python3 tests/render_section.py cold_build_section "$T/res" > "$T/section" || fail "report.py cold_build_section"
 grep -q '^## Cold build' "$T/section" && grep -q '^| build stage (s) | 20.50 | 0.60 | 30 |' "$T/section" &&
     grep -q '^| cost of the cold build to the run (s) | 48.50 |' "$T/section" &&
     grep -q '^| meshes identical to meshgen/mesh-hashes.tsv | 1 of 1 | 1 of 1 | all |' "$T/section" &&
