@@ -493,6 +493,25 @@ static int kernel_in_cache(const dt2_patch *(*gp)[DT2_FIT_LANES], const int *gou
     return bad;
 }
 
+/* The ring-1 patches of every edge and face, unfolded as dt2_tensor_new does (in parallel, one
+ * patch per thread reused): the part of the fit pass before the fits.  Returns the failures. */
+static int unfold_all(const dt2_mesh *m)
+{
+    int bad = 0, k;
+#pragma omp parallel reduction(+:bad)
+    {
+        dt2_patch *p = malloc(sizeof *p);
+        if (!p) bad++;
+        else {
+#pragma omp for schedule(dynamic, 512)
+            for (k = 0; k < m->ne + m->nf; k++)
+                bad += (k < m->ne ? dt2_patch_edge(m, k, 1, p) : dt2_patch_face(m, k - m->ne, 1, p)) < 0;
+        }
+        free(p);
+    }
+    return bad;
+}
+
 /* The fits: library pass (dt2_tensor_new, mean: patches + fits) against dgels on NSAMPLE patches times
  * |patches|; the library's fit kernel (dt2_fit_patch) on the same sampled patches; the whole operator. */
 static void bench_fit(const dt2_mesh *m, const char *name, const double *a, const opts *o, table *t)
@@ -503,7 +522,7 @@ static void bench_fit(const dt2_mesh *m, const char *name, const double *a, cons
     int *ord = malloc((size_t)ns * sizeof *ord), ng = 0, isa = dt2_fit_isa_best(), g;
     const dt2_patch *(*gp)[DT2_FIT_LANES] = malloc((size_t)ns * sizeof *gp);   /* groups of one edge count */
     int *gout = malloc((size_t)ns * sizeof *gout);
-    tm tc = TINF, tk = TINF, tl = TINF, tb = TINF, tn = TINF, tp = TINF, top = TINF, t0, ff;
+    tm tu = TINF, tc = TINF, tk = TINF, tl = TINF, tb = TINF, tn = TINF, tp = TINF, top = TINF, t0, ff;
     const char *fl;
     dt2_cov *c = NULL;
     char note[320];
@@ -577,6 +596,9 @@ static void bench_fit(const dt2_mesh *m, const char *name, const double *a, cons
         bad += kernel_in_cache(gp, gout, ng, nrep, isa, a, &to);
         tmin(&tc, t0);
         t0 = tnow();
+        bad += unfold_all(m);
+        tmin(&tu, t0);
+        t0 = tnow();
         if (dt2_tensor_new(m, a, &tmean, &T) < 0) die(NULL);
         tmin(&tp, t0);
         dt2_tensor_free(&T);
@@ -616,6 +638,9 @@ static void bench_fit(const dt2_mesh *m, const char *name, const double *a, cons
         add_row(t, name, m->ne, "fit kernel in cache vs the AVX-512 peak", tc, tpk, "", note);
     }
     ff = tscale(tb, (double)np / ns);
+    snprintf(note, sizeof note, "dt2_patch_edge / dt2_patch_face (ring 1) of every edge and face, the fit pass's "
+             "unfolding alone: %.0f %% of the fit pass; x 600k/|E| = %.3f s", 100.0 * tu.w / tp.w, tu.w * 600000.0 / m->ne);
+    add_row(t, name, m->ne, "patch unfolding (ring 1)", tu, ff, "", note);
     snprintf(note, sizeof note, "dt2_tensor_new (mean: unfold + fit) vs %s of one patch x %d patches", fl, np);
     add_row(t, name, m->ne, "fit pass", tp, ff, "", note);
     snprintf(note, sizeof note, "dt2_tensor_new (full) + dt2_cov_operator vs the fits alone; x 600k/|E| = %.3f s",
