@@ -13,8 +13,10 @@
  * vertex of side 0 to one of side 1 (checked before returning; METIS_ERROR if violated);
  * *sepsize = the separator's weight (vertex count when vwgt is NULL).  options may be NULL;
  * of METIS's options only METIS_OPTION_NUMBERING (0 or 1) is honoured (Scotch's own strategy
- * stands for the others).  Returns METIS_OK, METIS_ERROR_INPUT, METIS_ERROR_MEMORY or
- * METIS_ERROR. */
+ * stands for the others).  Deterministic: one graph gives one separator, call after call and
+ * process after process (Scotch runs in a context of its own with its deterministic option and a
+ * fixed seed; without it, 1 call in ~100 gave the same graph another separator).  Returns
+ * METIS_OK, METIS_ERROR_INPUT, METIS_ERROR_MEMORY or METIS_ERROR. */
 #include <stdio.h>    /* scotch.h uses FILE */
 #include <stdlib.h>
 #include <metis.h>
@@ -102,10 +104,11 @@ int METIS_ComputeVertexSeparator(idx_t *nvtxs, idx_t *xadj, idx_t *adjncy, idx_t
     idx_t *wblk = malloc(sizeof *wblk * nz);
     /* 0-based copies when the caller numbers from 1 (Scotch reads the arrays as given) */
     idx_t *x0 = base ? malloc(sizeof *x0 * (nz + 1)) : xadj, *a0 = base ? malloc(sizeof *a0 * ((size_t)m + 1)) : adjncy;
-    SCOTCH_Graph *g = SCOTCH_graphAlloc();
+    SCOTCH_Graph *g = SCOTCH_graphAlloc(), *gc = SCOTCH_graphAlloc();
     SCOTCH_Strat *s = SCOTCH_stratAlloc();
-    int rc = METIS_ERROR_MEMORY, ginit = 0, sinit = 0;
-    if (!perm || !peri || !rang || !tree || !bpart || !wblk || !x0 || !a0 || !g || !s) goto out;
+    SCOTCH_Context *ctx = SCOTCH_contextAlloc();
+    int rc = METIS_ERROR_MEMORY, ginit = 0, sinit = 0, cinit = 0, gcinit = 0;
+    if (!perm || !peri || !rang || !tree || !bpart || !wblk || !x0 || !a0 || !g || !gc || !s || !ctx) goto out;
     if (base) {
         for (idx_t i = 0; i <= n; i++) x0[i] = xadj[i] - 1;
         for (idx_t k = 0; k < m; k++) a0[k] = adjncy[k] - 1;
@@ -119,18 +122,31 @@ int METIS_ComputeVertexSeparator(idx_t *nvtxs, idx_t *xadj, idx_t *adjncy, idx_t
     rc = METIS_ERROR;
     if (SCOTCH_stratInit(s) != 0) goto out;
     sinit = 1;
+    /* a context of its own, deterministic with a fixed seed: Scotch 7's threads and its random
+     * generator otherwise give one graph different separators from call to call */
+    if (SCOTCH_contextInit(ctx) != 0) goto out;
+    cinit = 1;
+    if (SCOTCH_contextOptionSetNum(ctx, SCOTCH_OPTIONNUMDETERMINISTIC, 1) != 0 ||
+        SCOTCH_contextOptionSetNum(ctx, SCOTCH_OPTIONNUMRANDOMFIXEDSEED, 1) != 0) goto out;
+    SCOTCH_contextRandomSeed(ctx, 1);
+    if (SCOTCH_contextBindGraph(ctx, g, gc) != 0) goto out;
+    gcinit = 1;
     SCOTCH_Num nb = 0;
-    if (SCOTCH_stratGraphOrder(s, SEP_STRAT) != 0 || SCOTCH_graphOrder(g, s, perm, peri, &nb, rang, tree) != 0)
+    if (SCOTCH_stratGraphOrder(s, SEP_STRAT) != 0 || SCOTCH_graphOrder(gc, s, perm, peri, &nb, rang, tree) != 0)
         goto out;
     blocks_to_parts(nb, peri, rang, tree, vwgt, bpart, wblk, part);
     if (!separates(n, x0, a0, part)) goto out;
     for (idx_t i = 0; i < n; i++) *r_sepsize += part[i] == 2 ? (vwgt ? vwgt[i] : 1) : 0;
     rc = METIS_OK;
 out:
+    if (gcinit) SCOTCH_graphExit(gc);   /* the bound graph before its context and its graph */
+    if (cinit) SCOTCH_contextExit(ctx);
     if (sinit) SCOTCH_stratExit(s);
     if (ginit) SCOTCH_graphExit(g);
     if (s) SCOTCH_memFree(s);   /* SCOTCH_*Alloc memory goes back through Scotch */
     if (g) SCOTCH_memFree(g);
+    if (gc) SCOTCH_memFree(gc);
+    if (ctx) SCOTCH_memFree(ctx);
     if (base) { free(x0); free(a0); }
     free(perm); free(peri); free(rang); free(tree); free(bpart); free(wblk);
     return rc;
