@@ -468,6 +468,19 @@ static void bench_prepared(const dt2_mesh *m, dt2_cov *c, const double *a, const
     free(a2);
 }
 
+/* One group of the kernel rows: the lanes of mask out by the kernel of isa, with the residual; the
+ * lanes it leaves (grown patches past 32 edges) one at a time, as the library.  Returns failures. */
+static int fit_group(const dt2_patch *const pp[DT2_FIT_LANES], int out, int isa, const double *a,
+                     const dt2_tensor_opts *to)
+{
+    dt2_fit fit[DT2_FIT_LANES];
+    double res[DT2_FIT_LANES * DT2_PATCH_MAXE];
+    int l, bad = 0, left = dt2_fit_lanes_isa(isa, pp, out, a, fit, res, NULL) & out;
+    for (l = 0; l < DT2_FIT_LANES; l++)
+        if (left >> l & 1) bad += dt2_fit_patch(pp[l], a, to, fit + l, res) < 0;
+    return bad;
+}
+
 /* The lane kernel on the groups gp[0..ng-1] (masks gout) with its inputs in cache: each thread takes
  * blocks of KBLOCK groups (8 KBLOCK patches, ~75 kB of the patches' rows and alpha: L2) round robin
  * and fits each block nrep times before the next, as the library fits patches it has just built.
@@ -482,13 +495,7 @@ static int kernel_in_cache(const dt2_patch *(*gp)[DT2_FIT_LANES], const int *gou
         int nt = omp_get_num_threads(), me = omp_get_thread_num(), b0, g, rep;
         for (b0 = me * KBLOCK; b0 < ng; b0 += nt * KBLOCK)
             for (rep = 0; rep < nrep; rep++)
-                for (g = b0; g < b0 + KBLOCK && g < ng; g++) {
-                    dt2_fit fit[DT2_FIT_LANES];
-                    double res[DT2_FIT_LANES * DT2_PATCH_MAXE];
-                    int l, left = dt2_fit_lanes_isa(isa, gp[g], gout[g], a, fit, res, NULL) & gout[g];
-                    for (l = 0; l < DT2_FIT_LANES; l++)   /* as the streaming row: past 32 edges one at a time */
-                        if (left >> l & 1) bad += dt2_fit_patch(gp[g][l], a, to, fit + l, res) < 0;
-                }
+                for (g = b0; g < b0 + KBLOCK && g < ng; g++) bad += fit_group(gp[g], gout[g], isa, a, to);
     }
     return bad;
 }
@@ -583,13 +590,7 @@ static void bench_fit(const dt2_mesh *m, const char *name, const double *a, cons
             /* round robin: the groups are sorted by edge count, so contiguous halves would give one
              * thread the small patches and the other the large ones (~9 % idle, measured) */
 #pragma omp parallel for schedule(static, 1) reduction(+:bad)
-            for (g = 0; g < ng; g++) {
-                dt2_fit fit[DT2_FIT_LANES];
-                double res[DT2_FIT_LANES * DT2_PATCH_MAXE];
-                int l, left = dt2_fit_lanes_isa(isa, gp[g], gout[g], a, fit, res, NULL) & gout[g];
-                for (l = 0; l < DT2_FIT_LANES; l++)   /* grown patches past 32 edges: one at a time, as the library */
-                    if (left >> l & 1) bad += dt2_fit_patch(gp[g][l], a, &to, fit + l, res) < 0;
-            }
+            for (g = 0; g < ng; g++) bad += fit_group(gp[g], gout[g], isa, a, &to);
         }
         tmin(&tl, t0);
         t0 = tnow();
