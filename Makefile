@@ -91,6 +91,14 @@ $(BUILD)/obj/core/%.o: core/src/%.c core/include/dt2.h $(wildcard core/src/*.h)
 $(LIB): $(LIB_OBJ)
 	@mkdir -p $(@D)
 	rm -f $@ && ar rcs $@ $^
+# FIT_OPT (after CFLAGS' -O2): the lane kernels of fit.c (fit_lanes.h) at -O3, which peels their
+# row loops completely in the 13- and 9-edge copies (-fpeel-loops does most of it), with the
+# pressure-aware scheduler before register allocation.  Same bits (no reassociation, no
+# contraction under -std=c11; test_fit_lanes pins every instruction set to the scalar fit), the
+# AVX-512 kernel in cache 0.77x the time at -O2 (docs/performance.md, eighth pass), 3.2 s of CPU
+# to compile (1.9 at -O2).
+FIT_OPT ?= -O3 -fschedule-insns -fsched-pressure
+$(BUILD)/obj/core/fit.o $(BUILD)/obj/pic/core/fit.o: override CFLAGS += $(FIT_OPT)
 
 # The shared library: the same sources compiled -fPIC into their own objects (the static
 # library and every binary of the project keep the non-PIC objects, so no number changes).
