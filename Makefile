@@ -91,14 +91,19 @@ $(BUILD)/obj/core/%.o: core/src/%.c core/include/dt2.h $(wildcard core/src/*.h)
 $(LIB): $(LIB_OBJ)
 	@mkdir -p $(@D)
 	rm -f $@ && ar rcs $@ $^
-# FIT_OPT (after CFLAGS' -O2): the lane kernels of fit.c (fit_lanes.h) at -O3, which peels their
-# row loops completely in the 13- and 9-edge copies (-fpeel-loops does most of it), with the
-# pressure-aware scheduler before register allocation.  Same bits (no reassociation, no
-# contraction under -std=c11; test_fit_lanes pins every instruction set to the scalar fit), the
-# AVX-512 kernel in cache 0.77x the time at -O2 (docs/performance.md, eighth pass), 3.2 s of CPU
-# to compile (1.9 at -O2).
-FIT_OPT ?= -O3 -fschedule-insns -fsched-pressure
+# The first 1-form's files (dt2_tensor_new + dt2_cov_operator) after CFLAGS' -O2: FIT_OPT for the
+# lane kernels of fit.c (fit_lanes.h): -O3, which peels their row loops completely in the 13- and
+# 9-edge copies (-fpeel-loops does most of it), with the pressure-aware scheduler before register
+# allocation: the AVX-512 kernel in cache 0.77x its time at -O2.  PASS_OPT for the unfolding, the
+# profiles and the second pass: the first 1-form 0.974x (8 pairs).  Same bits (no reassociation and
+# no contraction under -std=c11): 27 meshes x 5 option sets cmp-identical, and test_fit_lanes pins
+# every instruction set to the scalar fit (docs/performance.md, eighth pass).  fit.c takes 3.2 s of
+# CPU to compile (1.9 at -O2).
+FIT_OPT  ?= -O3 -fschedule-insns -fsched-pressure
+PASS_OPT ?= -O3
+PASS_SRC := patch tensor covariant pairing dirac
 $(BUILD)/obj/core/fit.o $(BUILD)/obj/pic/core/fit.o: override CFLAGS += $(FIT_OPT)
+$(foreach f,$(PASS_SRC),$(BUILD)/obj/core/$(f).o $(BUILD)/obj/pic/core/$(f).o): override CFLAGS += $(PASS_OPT)
 
 # The shared library: the same sources compiled -fPIC into their own objects (the static
 # library and every binary of the project keep the non-PIC objects, so no number changes).
