@@ -101,7 +101,7 @@ $(LIB): $(LIB_OBJ)
 # CPU to compile (1.9 at -O2).
 FIT_OPT  ?= -O3 -fschedule-insns -fsched-pressure
 PASS_OPT ?= -O3
-PASS_SRC := patch tensor covariant pairing dirac
+PASS_SRC := patch butterfly tensor covariant pairing dirac
 $(BUILD)/obj/core/fit.o $(BUILD)/obj/pic/core/fit.o: override CFLAGS += $(FIT_OPT)
 $(foreach f,$(PASS_SRC),$(BUILD)/obj/core/$(f).o $(BUILD)/obj/pic/core/$(f).o): override CFLAGS += $(PASS_OPT)
 

@@ -434,11 +434,12 @@ int dt2_fit_rule_lanes(const dt2_mesh *m, int id0, int cnt, int is_face, const d
                        const dt2_tensor_opts *o, dt2_patch *p, dt2_fit *fit, double *resid, dt2_fit_qr *qr)
 {
     const dt2_patch *pp[DT2_FIT_LANES];
-    int l, k, left = 0, done = 0, isa = dt2_fit_isa_best();
+    int l, k, left = 0, done = 0, isa = dt2_fit_isa_best(), built;
     if (o->driver != DT2_FIT_HOUSEHOLDER || cnt < 2) return 0;
+    built = cnt < DT2_FIT_LANES ? 0 : is_face ? dt2_patch_faces8(m, id0, p) : dt2_patch_edges8(m, id0, p);   /* ring 1: either rule */
     for (l = 0; l < cnt; l++) {
         int id = id0 + l;
-        if (dt2_fit_grow(m, id, is_face, 1, o, p + l) < 0) return 0;
+        if (!(built >> l & 1) && dt2_fit_grow(m, id, is_face, 1, o, p + l) < 0) return 0;
         if (!is_face && id == o->test_fail_edge) p[l].ne = -1;   /* the scalar rule raises its error */
         if (p[l].ne >= 6 && p[l].ne <= DT2_FIT_LANES_MAXE && p[l].h > 0) left |= 1 << l;
     }

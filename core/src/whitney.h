@@ -51,4 +51,11 @@ static inline void dt2_ti_local(const dt2_mesh *m, const double *a, int f, doubl
 }
 
 
+/* The ring-1 patches of edges e0 .. e0 + 7 into p[0..7] where each is the common interior butterfly
+ * (butterfly.c, AVX-512): bitwise dt2_patch_edge(m, e, 1, p + l) for the lanes of the returned
+ * mask; the others are not written (0 without AVX-512). */
+int dt2_patch_edges8(const dt2_mesh *m, int e0, dt2_patch *p);
+/* The same for the face patches of faces f0 .. f0 + 7 (dt2_patch_face(m, f, 1, p + l)). */
+int dt2_patch_faces8(const dt2_mesh *m, int f0, dt2_patch *p);
+
 #endif

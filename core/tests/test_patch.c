@@ -1,15 +1,18 @@
 /* test_patch.c: unfolded patches are isometric and framed as documented; fits are exact for linear forms; the growth rule;
  * dt2_tensor_new's fits (four patches at a time) are bitwise those of the one-patch API, its Dirac profiles
- * bitwise the reference sums; dt2_cov_operator writes every value of its R. */
+ * bitwise the reference sums; dt2_cov_operator writes every value of its R; the first pass's eight-at-a-time
+ * butterflies and face patches (butterfly.c) are bitwise dt2_patch_edge / dt2_patch_face. */
 #include <stdarg.h>
 #include <stddef.h>
 #include <setjmp.h>
 #include <stdint.h>
 #include <math.h>
 #include <stdlib.h>
+#include <string.h>
 #include <cmocka.h>
 #include "dt2.h"
 #include "util_mesh.h"
+#include "../src/whitney.h"
 
 static double dist(const double *a, const double *b) { return hypot(a[0] - b[0], a[1] - b[1]); }
 
@@ -422,6 +425,64 @@ static void test_small_patch_fit(void **state)
     assert_true(nsmall > 0);
 }
 
+
+/* Every field a patch holds (within its counts) equal bit for bit. */
+static void assert_same_patch(const dt2_patch *a, const dt2_patch *b)
+{
+    assert_int_equal(a->nv, b->nv); assert_int_equal(a->ne, b->ne); assert_int_equal(a->nf, b->nf);
+    assert_int_equal(a->nring1, b->nring1); assert_int_equal(a->rings, b->rings);
+    assert_memory_equal(&a->h, &b->h, sizeof a->h);
+    assert_memory_equal(a->v, b->v, (size_t)a->nv * sizeof(int));
+    assert_memory_equal(a->xy, b->xy, (size_t)a->nv * 2 * sizeof(double));
+    assert_memory_equal(a->e, b->e, (size_t)a->ne * sizeof(int));
+    assert_memory_equal(a->seg, b->seg, (size_t)a->ne * 4 * sizeof(double));
+    assert_memory_equal(a->f, b->f, (size_t)a->nf * sizeof(int));
+    assert_memory_equal(a->fxy, b->fxy, (size_t)a->nf * 6 * sizeof(double));
+    assert_memory_equal(a->fle, b->fle, (size_t)a->nf * 3 * sizeof(int));
+}
+
+/* dt2_patch_edges8 / dt2_patch_faces8 against the one-patch builders on every group of 8: the
+ * lanes they build are bitwise the general builder's patch; where the CPU has AVX-512 they build
+ * the common case (every patch of the icosphere, some of each other mesh), none of two
+ * tetrahedra's (valence 3: the flaps coincide) and no butterfly of an octahedron (valence 4: two
+ * flaps share their apex), whose face patches are the common case. */
+static void test_patches8_bitwise(void **state)
+{
+    static const double tet[] = {0, 0, 0, 1, 0, 0, 0, 1, 0, 0, 0, 1, 3, 0, 0, 4, 0, 0, 3, 1, 0, 3, 0, 1};
+    static const int tetf[] = {0, 2, 1, 0, 1, 3, 0, 3, 2, 1, 2, 3, 4, 6, 5, 4, 5, 7, 4, 7, 6, 5, 6, 7};
+    static const double oct[] = {1, 0, 0, -1, 0, 0, 0, 1, 0, 0, -1, 0, 0, 0, 1, 0, 0, -1};
+    static const int octf[] = {0, 2, 4, 2, 1, 4, 1, 3, 4, 3, 0, 4, 2, 0, 5, 1, 2, 5, 3, 1, 5, 0, 3, 5};
+    static dt2_patch P[8], Q;
+    int k, avx512 = __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512vl")
+                    && __builtin_cpu_supports("avx512dq");
+    (void)state;
+    for (k = 0; k < 7; k++) {
+        dt2_mesh *m = k == 0 ? tu_mesh_disk(14, 0.25, 1, 71) : k == 1 ? tu_mesh_paraboloid(12, 0.2, 0, 0.7, 72)
+                    : k == 2 ? tu_mesh_sphere_cap(10, 0.2, 1, 1.2, 73) : k == 3 ? tu_mesh_icosphere(2, 0.2, 74)
+                    : k == 4 ? tu_mesh_square(8, 0.0, 0, 75) : k == 5 ? tu_mesh_from_arrays("tets", 8, tet, 8, tetf)
+                    : tu_mesh_from_arrays("oct", 6, oct, 8, octf);
+        int is_face, i0, l, built[2] = {0, 0}, total[2] = {0, 0};
+        assert_non_null(m);
+        for (is_face = 0; is_face < 2; is_face++) {
+            int n = is_face ? m->nf : m->ne;
+            for (i0 = 0; i0 + 8 <= n; i0 += 8) {
+                int ok = is_face ? dt2_patch_faces8(m, i0, P) : dt2_patch_edges8(m, i0, P);
+                for (l = 0; l < 8; l++) {
+                    total[is_face]++;
+                    if (!(ok >> l & 1)) continue;
+                    built[is_face]++;
+                    assert_true((is_face ? dt2_patch_face(m, i0 + l, 1, &Q) : dt2_patch_edge(m, i0 + l, 1, &Q)) >= 0);
+                    assert_same_patch(P + l, &Q);
+                }
+            }
+            if (!avx512 || k == 5 || (k == 6 && !is_face)) assert_int_equal(built[is_face], 0);
+            else if (k == 3 || k == 6) assert_int_equal(built[is_face], total[is_face]);
+            else assert_true(built[is_face] > 0);
+        }
+        dt2_mesh_free(&m);
+    }
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -433,6 +494,7 @@ int main(void)
         cmocka_unit_test(test_profiles_bitwise),
         cmocka_unit_test(test_small_patch_fit),
         cmocka_unit_test(test_operator_every_entry),
+        cmocka_unit_test(test_patches8_bitwise),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
