@@ -69,6 +69,7 @@ DT2_BF void dt2_bload(const dt2_mesh *m, dt2_bface *B)
     _mm256_storeu_si256((__m256i *)gi, B->g);
     for (l = 0; l < 8; l++) {                       /* the three signs in one int per lane */
         const signed char *sg = m->fsgn + 3 * (size_t)gi[l];
+        __builtin_prefetch(m->cot + 3 * (size_t)gi[l]);   /* read by the Dirac profiles after the fit */
         pk[l] = (int)((unsigned)(unsigned char)sg[0] | (unsigned)(unsigned char)sg[1] << 8
                       | (unsigned)(unsigned char)sg[2] << 16);
     }
