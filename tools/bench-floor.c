@@ -12,6 +12,7 @@
 #include <omp.h>
 #include "dt2.h"
 #include "../core/src/fit.h"   /* the library's lane kernel (internal), timed alone by the fit kernel rows */
+#include "../core/src/whitney.h"   /* dt2_patch_edges8 / _faces8 (internal), the unfolding row */
 
 /* OpenBLAS's thread control (linked by the Makefile's -lopenblas; weak: absent with another BLAS) */
 extern void openblas_set_num_threads(int n) __attribute__((weak));
@@ -500,19 +501,26 @@ static int kernel_in_cache(const dt2_patch *(*gp)[DT2_FIT_LANES], const int *gou
     return bad;
 }
 
-/* The ring-1 patches of every edge and face, unfolded as dt2_tensor_new does (in parallel, one
- * patch per thread reused): the part of the fit pass before the fits.  Returns the failures. */
+/* The ring-1 patches of every edge and face, unfolded as dt2_tensor_new does (in parallel, eight
+ * patches per thread reused: dt2_patch_edges8 / dt2_patch_faces8, the one-patch builder for the
+ * lanes they leave): the part of the fit pass before the fits.  Returns the failures. */
 static int unfold_all(const dt2_mesh *m)
 {
-    int bad = 0, k;
+    int bad = 0, g, ng = (m->ne + 7) / 8 + (m->nf + 7) / 8;
 #pragma omp parallel reduction(+:bad)
     {
-        dt2_patch *p = malloc(sizeof *p);
+        dt2_patch *p = malloc(8 * sizeof *p);
         if (!p) bad++;
         else {
-#pragma omp for schedule(dynamic, 512)
-            for (k = 0; k < m->ne + m->nf; k++)
-                bad += (k < m->ne ? dt2_patch_edge(m, k, 1, p) : dt2_patch_face(m, k - m->ne, 1, p)) < 0;
+#pragma omp for schedule(dynamic, 64)
+            for (g = 0; g < ng; g++) {
+                int is_face = g >= (m->ne + 7) / 8, i0 = 8 * (is_face ? g - (m->ne + 7) / 8 : g);
+                int n = is_face ? m->nf : m->ne, cnt = n - i0 < 8 ? n - i0 : 8, l;
+                int built = cnt < 8 ? 0 : is_face ? dt2_patch_faces8(m, i0, p) : dt2_patch_edges8(m, i0, p);
+                for (l = 0; l < cnt; l++)
+                    if (!(built >> l & 1))
+                        bad += (is_face ? dt2_patch_face(m, i0 + l, 1, p + l) : dt2_patch_edge(m, i0 + l, 1, p + l)) < 0;
+            }
         }
         free(p);
     }
@@ -639,8 +647,8 @@ static void bench_fit(const dt2_mesh *m, const char *name, const double *a, cons
         add_row(t, name, m->ne, "fit kernel in cache vs the AVX-512 peak", tc, tpk, "", note);
     }
     ff = tscale(tb, (double)np / ns);
-    snprintf(note, sizeof note, "dt2_patch_edge / dt2_patch_face (ring 1) of every edge and face, the fit pass's "
-             "unfolding alone: %.0f %% of the fit pass; x 600k/|E| = %.3f s", 100.0 * tu.w / tp.w, tu.w * 600000.0 / m->ne);
+    snprintf(note, sizeof note, "dt2_patch_edges8 / _faces8 (ring 1, eight at a time; dt2_patch_edge / _face for "
+             "the lanes they leave) of every edge and face, the fit pass's unfolding alone: %.0f %% of the fit pass; x 600k/|E| = %.3f s", 100.0 * tu.w / tp.w, tu.w * 600000.0 / m->ne);
     add_row(t, name, m->ne, "patch unfolding (ring 1)", tu, ff, "", note);
     snprintf(note, sizeof note, "dt2_tensor_new (mean: unfold + fit) vs %s of one patch x %d patches", fl, np);
     add_row(t, name, m->ne, "fit pass", tp, ff, "", note);
