@@ -34,7 +34,6 @@ DT2_BF __m512d dt2_bseld(const __m512d v[3], __m256i c)
     __m512d r = _mm512_mask_blend_pd(dt2_beq(c, dt2_bi(1)), v[0], v[1]);
     return _mm512_mask_blend_pd(dt2_beq(c, dt2_bi(2)), r, v[2]);
 }
-DT2_BF __m256i dt2_b3(__m256i g, int c) { return _mm256_add_epi32(_mm256_add_epi32(g, _mm256_add_epi32(g, g)), dt2_bi(c)); }
 
 /* The columns c < 3 of rows r[l] (4 ints each; lane l): an 8 x 4 transpose. */
 DT2_BF void dt2_bcols(const __m128i r[8], __m256i col[3])
