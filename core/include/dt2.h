@@ -300,7 +300,7 @@ void dt2_whitney_basis(const dt2_mesh *m, int f, int npts, const double *b, doub
 void dt2_whitney_apply(const dt2_mesh *m, const double *alpha, int f, int npts, const double *B, double *out);
 
 /* ---------------------------------------------------------------------- */
-/* 5. discrete 2-tensors (patch.c, fit.c, tensor.c, oracle.c, dirac.c)   */
+/* 5. discrete 2-tensors (patch.c, butterfly.c, fit.c, tensor.c, oracle.c, dirac.c) */
 /* ---------------------------------------------------------------------- */
 
 /* A patch unfolded isometrically into the plane (patch.c).
