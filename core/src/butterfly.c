@@ -200,22 +200,17 @@ typedef int dt2_bi8 __attribute__((vector_size(32)));
             r[i_ + 4] = __builtin_shufflevector(u_[i_], u_[i_ + 4], 4, 5, 6, 7, 12, 13, 14, 15);          \
         }                                                                                                 \
     } while (0)
-DT2_BF void dt2_btrans_d(double (*rows)[8], int ok, dt2_patch *p, size_t off)
-{
-    dt2_bv8 r[8];
-    int l;
-    for (l = 0; l < 8; l++) memcpy(r + l, rows[l], sizeof r[l]);
-    DT2_BTRANS(dt2_bv8, r);
-    for (l = 0; l < 8; l++) if (ok >> l & 1) memcpy((char *)(p + l) + off, r + l, sizeof r[l]);
-}
-DT2_BF void dt2_btrans_i(int (*rows)[8], int ok, dt2_patch *p, size_t off)
-{
-    dt2_bi8 r[8];
-    int l;
-    for (l = 0; l < 8; l++) memcpy(r + l, rows[l], sizeof r[l]);
-    DT2_BTRANS(dt2_bi8, r);
-    for (l = 0; l < 8; l++) if (ok >> l & 1) memcpy((char *)(p + l) + off, r + l, sizeof r[l]);
-}
+#define DT2_BTRANS_FN(name, V, E)                                                                         \
+    DT2_BF void name(E (*rows)[8], int ok, dt2_patch *p, size_t off)                                      \
+    {                                                                                                     \
+        V r[8];                                                                                           \
+        int l;                                                                                            \
+        for (l = 0; l < 8; l++) memcpy(r + l, rows[l], sizeof r[l]);                                      \
+        DT2_BTRANS(V, r);                                                                                 \
+        for (l = 0; l < 8; l++) if (ok >> l & 1) memcpy((char *)(p + l) + off, r + l, sizeof r[l]);       \
+    }
+DT2_BTRANS_FN(dt2_btrans_d, dt2_bv8, double)
+DT2_BTRANS_FN(dt2_btrans_i, dt2_bi8, int)
 
 /* The lanes ok of O to p[0..7], patches of nv vertices, ne edges and nf faces, all ring 1. */
 DT2_BF void dt2_bwrite(dt2_bout *O, int ok, dt2_patch *p, int nv, int ne, int nf)
@@ -330,26 +325,25 @@ DT2_BTGT static int dt2_butterflies8_avx512(const dt2_mesh *m, int e0, dt2_patch
     for (lane = 0; lane < 8; lane++) if (ok >> lane & 1) p[lane].h = m->len[e0 + lane];
     return ok;
 }
+
+/* 8 patches from i0 (of n) and a CPU with the instructions used */
+static int dt2_bready(int i0, int n)
+{
+    return i0 >= 0 && i0 + 8 <= n && __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512vl")
+        && __builtin_cpu_supports("avx512dq");
+}
+#else
+static int dt2_bready(int i0, int n) { (void)i0; (void)n; return 0; }
+static int dt2_butterflies8_avx512(const dt2_mesh *m, int e0, dt2_patch *p) { (void)m; (void)e0; (void)p; return 0; }
+static int dt2_faces8_avx512(const dt2_mesh *m, int f0, dt2_patch *p) { (void)m; (void)f0; (void)p; return 0; }
 #endif
 
 int dt2_patch_edges8(const dt2_mesh *m, int e0, dt2_patch *p)
 {
-#if defined(__GNUC__) && defined(__x86_64__) && !defined(DT2_NO_AVX512)
-    if (e0 >= 0 && e0 + 8 <= m->ne && __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512vl")
-        && __builtin_cpu_supports("avx512dq"))
-        return dt2_butterflies8_avx512(m, e0, p);
-#endif
-    (void)m; (void)e0; (void)p;
-    return 0;
+    return dt2_bready(e0, m->ne) ? dt2_butterflies8_avx512(m, e0, p) : 0;
 }
 
 int dt2_patch_faces8(const dt2_mesh *m, int f0, dt2_patch *p)
 {
-#if defined(__GNUC__) && defined(__x86_64__) && !defined(DT2_NO_AVX512)
-    if (f0 >= 0 && f0 + 8 <= m->nf && __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512vl")
-        && __builtin_cpu_supports("avx512dq"))
-        return dt2_faces8_avx512(m, f0, p);
-#endif
-    (void)m; (void)f0; (void)p;
-    return 0;
+    return dt2_bready(f0, m->nf) ? dt2_faces8_avx512(m, f0, p) : 0;
 }
