@@ -1,5 +1,9 @@
-/* butterfly.c: the ring-1 butterflies of 8 consecutive edges side by side (AVX-512), the patch of
- * dt2_patch_edge bit for bit where an edge is the common case, for the first pass's lanes. */
+/* butterfly.c: the ring-1 butterflies of 8 consecutive edges, and the face patches of 8 consecutive
+ * faces, side by side in AVX-512 lanes for the first pass: bit for bit dt2_patch_edge's and
+ * dt2_patch_face's patch where it is the common case (every flap there, no face or vertex twice),
+ * which they then build with the same operations in the same order, checks in place of their
+ * searches.  Why: the one-patch builder is ~1900 instructions a butterfly, and it is their count
+ * that takes its time (docs/performance.md, eighth pass). */
 #include <stddef.h>
 #include <string.h>
 #include "whitney.h"
