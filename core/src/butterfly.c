@@ -3,7 +3,8 @@
  * dt2_patch_face's patch where it is the common case (every flap there, no face or vertex twice),
  * which they then build with the same operations in the same order, checks in place of their
  * searches.  Why: the one-patch builder is ~1900 instructions a butterfly, and it is their count
- * that takes its time (docs/performance.md, eighth pass). */
+ * that takes its time (docs/performance.md, eighth pass).  Without AVX-512 (at run time, or compiled
+ * with -DDT2_NO_AVX512) both entries build nothing and the caller's one-patch builder does it all. */
 #include <stddef.h>
 #include <string.h>
 #include "whitney.h"
