@@ -150,8 +150,8 @@ DT2_BF void dt2_bacross(const dt2_mesh *m, dt2_bout *O, const dt2_bface *K, __m2
     dt2_brows(m->ef, 2, E, ef);
     dt2_brows(m->ec, 2, E, ec);
     ef0 = ef[0]; ef1 = ef[1];
-    s1 = dt2_beq(ef0, K->g);
-        N->g = _mm256_mask_blend_epi32(s1, ef0, ef1);
+    s1 = dt2_beq(ef0, K->g);                                   /* K on E's k side: N on its l side */
+    N->g = _mm256_mask_blend_epi32(s1, ef0, ef1);
     *ok &= _mm256_cmpge_epi32_mask(N->g, dt2_bi(0));
     for (j = 0; j < kn; j++) *ok &= ~dt2_beq(N->g, _mm256_loadu_si256((const __m256i *)O->f[j]));
     N->g = _mm256_mask_blend_epi32(*ok, dt2_bi(0), N->g);      /* failed lanes read face 0 harmlessly */
@@ -307,24 +307,17 @@ DT2_BTGT static int dt2_butterflies8_avx512(const dt2_mesh *m, int e0, dt2_patch
     ok &= ~(dt2_beq(F[0].fe[0], e) & ~dt2_beq(c0, dt2_bi(0)));
     ok &= ~(dt2_beq(F[0].fe[1], e) & dt2_beq(c0, dt2_bi(2)));
     dt2_bfirst(&O, &F[0], vtx, &ok);
-    /* face 1 across e, then the flaps of faces 0 and 1 in their edges' order (e's own skipped) */
-    {
-        __mmask8 okc = ok;
-        int nv = 3, ne = 3, kn = 1;
-        dt2_bface G = F[1];
-        dt2_bacross(m, &O, &F[0], c0, &G, 1, vtx, nv, ne, &okc);
-        okc &= dt2_beq(G.g, F[1].g);
-        F[1] = G; nv++; ne += 2; kn++;
-        okc &= dt2_beq(dt2_bseli(F[1].fe, c1), e);
-        for (k = 0; k < 2; k++) {
-            __m256i skip = k ? c1 : c0, cs[2] = {dt2_blo(skip), dt2_bhi(skip)};
-            for (j = 0; j < 2; j++) {
-                okc &= ~dt2_beq(dt2_bseli(F[k].fe, cs[j]), e);
-                dt2_bacross(m, &O, &F[k], cs[j], &F[kn], kn, vtx, nv, ne, &okc);
-                nv++; ne += 2; kn++;
-            }
+    /* face 1 across e (its edge c1 is e), then the flaps of faces 0 and 1 in their edges' order,
+     * e's own skipped: patch faces 2..5, vertices 3..7, edges 3..12 */
+    dt2_bacross(m, &O, &F[0], c0, &F[1], 1, vtx, 3, 3, &ok);
+    ok &= dt2_beq(dt2_bseli(F[1].fe, c1), e);
+    for (k = 0; k < 2; k++) {
+        __m256i skip = k ? c1 : c0, cs[2] = {dt2_blo(skip), dt2_bhi(skip)};
+        for (j = 0; j < 2; j++) {
+            int kn = 2 + 2 * k + j;
+            ok &= ~dt2_beq(dt2_bseli(F[k].fe, cs[j]), e);
+            dt2_bacross(m, &O, &F[k], cs[j], &F[kn], kn, vtx, kn + 2, 2 * kn + 1, &ok);
         }
-        ok = okc;
     }
     dt2_bwrite(&O, ok, p, 8, 13, 6);
     for (lane = 0; lane < 8; lane++) if (ok >> lane & 1) p[lane].h = m->len[e0 + lane];
