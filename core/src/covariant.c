@@ -242,6 +242,94 @@ static void dt2_cov_face(const dt2_cov *c, const dt2_tensor *T, int f, dt2_csr *
     }
 }
 
+#if defined(__GNUC__) && defined(__x86_64__) && !defined(DT2_NO_AVX512)
+#include <immintrin.h>
+typedef double dt2_cv8 __attribute__((vector_size(64)));
+#define DT2_CTGT __attribute__((target("avx512f,avx512vl,avx512dq,avx2")))
+
+DT2_INLINE DT2_CTGT dt2_cv8 dt2_cov_g8(const double *base, int stride, int off)   /* base[stride l + off] */
+{
+    __m256i i = _mm256_add_epi32(_mm256_mullo_epi32(_mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7), _mm256_set1_epi32(stride)),
+                                 _mm256_set1_epi32(off));
+    return (dt2_cv8)_mm512_i32gather_pd(i, base, 8);
+}
+DT2_INLINE DT2_CTGT dt2_cv8 dt2_cov_sel8(__mmask8 k, dt2_cv8 a, dt2_cv8 b) { return (dt2_cv8)_mm512_mask_blend_pd(k, (__m512d)a, (__m512d)b); }
+
+/* dt2_cov_face of faces f0 .. f0 + 7, the same operations lane by lane (every branch of it is the
+ * same for all lanes but the Dirac sum's skip of a zero profile, a blend here); only K's entries
+ * (0,1), (1,2), (2,0) enter R, so only they are summed. */
+DT2_CTGT static void dt2_cov_face8(const dt2_cov *c, const dt2_tensor *T, int f0, dt2_csr *R)
+{
+    static const int nx[3] = {1, 2, 0}, pv[3] = {2, 0, 1};
+    const dt2_mesh *m = c->m;
+    const double *fit = (const double *)(const void *)(T->ffit + f0);
+    dt2_cv8 ct[3], L[3], K[3] = {{0.0}}, zero = {0.0}, v2, v3, v4, mu, out[6];
+    int k, l, j;
+    for (k = 0; k < 3; k++) {
+        __m256i fe = _mm256_i32gather_epi32(m->fe + 3 * (size_t)f0 + k, _mm256_setr_epi32(0, 3, 6, 9, 12, 15, 18, 21), 4);
+        ct[k] = dt2_cov_g8(m->cot + 3 * (size_t)f0, 3, k);
+        L[k] = (dt2_cv8)_mm512_i32gather_pd(fe, m->len, 8);
+    }
+    v2 = dt2_cov_g8(fit, (int)(sizeof(dt2_fit) / sizeof(double)), 2);
+    v3 = dt2_cov_g8(fit, (int)(sizeof(dt2_fit) / sizeof(double)), 3);
+    v4 = dt2_cov_g8(fit, (int)(sizeof(dt2_fit) / sizeof(double)), 4);
+    mu = (dt2_cv8)_mm512_loadu_pd(T->curl + f0) / (6.0 * (dt2_cv8)_mm512_loadu_pd(m->area + f0));
+    if (T->fprof)                                   /* dt2_pair_dirac_face */
+        for (j = 0; j < 3; j++) {
+            int p = nx[j], q = pv[j];
+            dt2_cv8 t0 = dt2_cov_g8(T->fprof + 6 * (size_t)f0, 6, 2 * j), t1 = dt2_cov_g8(T->fprof + 6 * (size_t)f0, 6, 2 * j + 1);
+            dt2_cv8 l1 = L[j], il = 1.0 / l1, cp = ct[p], cq = ct[q], sN = (cp + cq) * il, N[6];
+            __mmask8 on = ~(_mm512_cmp_pd_mask((__m512d)t0, (__m512d)zero, _CMP_EQ_OQ)
+                            & _mm512_cmp_pd_mask((__m512d)t1, (__m512d)zero, _CMP_EQ_OQ));
+            int d;
+            N[2 * j] = -cp * il; N[2 * j + 1] = cq * il;
+            N[2 * p] = zero;     N[2 * p + 1] = sN;
+            N[2 * q] = -sN;      N[2 * q + 1] = zero;
+            for (d = 0; d < 3; d++) {               /* (d, dd) = (0, 1), (1, 2), (0, 2): K[1], K[5], K[6] */
+                int a = d == 2 ? 0 : d, b = d == 2 ? 2 : d + 1;
+                dt2_cv8 x0 = N[2 * a], x1 = N[2 * a + 1], y0 = N[2 * b], y1 = N[2 * b + 1];
+                dt2_cv8 v = 0.5 * (l1 * (t0 * (x0 * y0 * 3.0 + x0 * y1 + x1 * y0 + x1 * y1)
+                                         + t1 * (x0 * y0 + x0 * y1 + x1 * y0 + x1 * y1 * 3.0)) / 12.0);
+                K[d] = dt2_cov_sel8(on, K[d], K[d] + v);
+            }
+        }
+    for (k = 0; k < 3; k++) {
+        int k1 = nx[k], g = pv[k];
+        dt2_cv8 c2, s2, ck = ct[k], ci = ct[k1], sb = ck + ci, X, Y, mb, mc, x, id;
+        if (g == 2) { c2 = zero + 1.0; s2 = zero; }  /* dt2_face_eta2 */
+        else {
+            dt2_cv8 t = ct[g == 0 ? 1 : 0], w = 1.0 / (t * t + 1.0);
+            c2 = (t * t - 1.0) * w;
+            s2 = (g == 0 ? -2.0 : 2.0) * t * w;
+        }
+        X = (1.0 + ck * ci + sb * sb) / (12.0 * sb); Y = (ci - ck) / (12.0 * sb);   /* dt2_pair_bc_off */
+        mb = s2 * X + c2 * Y;
+        mc = c2 * X - s2 * Y;
+        id = (ct[pv[k]] - ct[nx[k]] - ct[k]) / 12.0;  /* dt2_pair_id_off */
+        x = v2 * id + v3 * mb + v4 * mc + K[k];    /* K[k]: the pair (k, k1) */
+        out[2 * k] = x - 0.5 * mu;
+        out[2 * k + 1] = x + 0.5 * mu;
+    }
+    for (l = 0; l < 8; l++) {
+        int f = f0 + l;
+        for (k = 0; k < 3; k++) {
+            int k1 = nx[k];
+            double sg = m->fsgn[3 * f + k] * m->fsgn[3 * f + k1];
+            R->x[c->fpos[9 * f + 3 * k + k1]] = sg * out[2 * k][l];
+            R->x[c->fpos[9 * f + 3 * k1 + k]] = sg * out[2 * k + 1][l];
+        }
+    }
+}
+
+static int dt2_cov_face8_ok(void)
+{
+    return __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512vl") && __builtin_cpu_supports("avx512dq");
+}
+#else
+static void dt2_cov_face8(const dt2_cov *c, const dt2_tensor *T, int f0, dt2_csr *R) { (void)c; (void)T; (void)f0; (void)R; }
+static int dt2_cov_face8_ok(void) { return 0; }
+#endif
+
 static int dt2_cov_check_tensor(const dt2_cov *c, const dt2_tensor *T)
 {
     if (T->ne != c->m->ne || T->nf != c->m->nf)
@@ -257,7 +345,7 @@ int dt2_cov_operator(dt2_cov *c, const dt2_tensor *T, dt2_csr **Rout)
     const dt2_mesh *m;
     dt2_csr *R = NULL;
     double t0;
-    int status, e, f;
+    int status, e;
     /* check inputs */
     if (!Rout) return DT2_ERROR(DT2_ERR_ARG, "cov_operator: NULL output");
     *Rout = NULL;
@@ -272,8 +360,15 @@ int dt2_cov_operator(dt2_cov *c, const dt2_tensor *T, dt2_csr **Rout)
     else {
         DT2_OMP("omp parallel for schedule(static)")
         for (e = 0; e < m->ne; e++) R->x[c->dpos[e]] = dt2_cov_diag(m, T, e);
+        int ng = (m->nf + 7) / 8, g, v8 = dt2_cov_face8_ok();
         DT2_OMP("omp parallel for schedule(static)")
-        for (f = 0; f < m->nf; f++) dt2_cov_face(c, T, f, R);
+        for (g = 0; g < ng; g++) {
+            if (v8 && 8 * g + 8 <= m->nf) dt2_cov_face8(c, T, 8 * g, R);
+            else {
+                int h;                              /* the loop's own: f is shared in this region */
+                for (h = 8 * g; h < m->nf && h < 8 * g + 8; h++) dt2_cov_face(c, T, h, R);
+            }
+        }
     }
     c->tm.t_assembly += dt2_now() - t0;
     c->tm.ngrown = T->ngrown;

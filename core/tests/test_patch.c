@@ -1,7 +1,8 @@
 /* test_patch.c: unfolded patches are isometric and framed as documented; fits are exact for linear forms; the growth rule;
  * dt2_tensor_new's fits (four patches at a time) are bitwise those of the one-patch API, its Dirac profiles
  * bitwise the reference sums; dt2_cov_operator writes every value of its R; the first pass's eight-at-a-time
- * butterflies and face patches (butterfly.c) are bitwise dt2_patch_edge / dt2_patch_face. */
+ * butterflies and face patches (butterfly.c) are bitwise dt2_patch_edge / dt2_patch_face, and the second
+ * pass's eight-face entries bitwise the per-face formula. */
 #include <stdarg.h>
 #include <stddef.h>
 #include <setjmp.h>
@@ -426,6 +427,59 @@ static void test_small_patch_fit(void **state)
 }
 
 
+/* R's entry (i, j) (on M^Id's pattern). */
+static double csr_at(const dt2_csr *R, int i, int j)
+{
+    int q;
+    for (q = R->p[i]; q < R->p[i + 1]; q++) if (R->j[q] == j) return R->x[q];
+    fail_msg("entry (%d, %d) not on the pattern", i, j);
+    return NAN;
+}
+
+/* dt2_cov_operator's face entries (eight faces at a time where the CPU has AVX-512) bitwise the
+ * per-face formula of dt2_cov_face, written here with the public pairings: full and mean, 3 meshes. */
+static void test_operator_faces_bitwise(void **state)
+{
+    int k, v, f, j;
+    (void)state;
+    for (k = 0; k < 3; k++) {
+        dt2_mesh *m = k == 0 ? tu_mesh_disk(12, 0.25, 1, 61) : k == 1 ? tu_mesh_icosphere(2, 0.2, 62)
+                    : tu_mesh_paraboloid(9, 0.2, 0, 0.7, 63);
+        dt2_cov *c = NULL;
+        tu_rng r;
+        double *alpha;
+        tu_rng_seed(&r, 64);
+        alpha = tu_rng_vector(&r, m->ne);
+        assert_true(dt2_cov_new_solver(m, DT2_SOLVER_PCG, 0, &c) >= 0);
+        for (v = 0; v < 2; v++) {
+            dt2_tensor_opts o = DT2_TENSOR_OPTS_INIT;
+            dt2_tensor *T = NULL;
+            dt2_csr *R = NULL;
+            o.variant = v ? DT2_VARIANT_MEAN : DT2_VARIANT_FULL;
+            assert_true(dt2_tensor_new(m, alpha, &o, &T) >= 0);
+            assert_true(dt2_cov_operator(c, T, &R) >= 0);
+            for (f = 0; f < m->nf; f++) {
+                const double *w = T->ffit[f].v;
+                double K[9] = {0.0}, mu = T->curl[f] / (6.0 * m->area[f]);
+                if (T->fprof) dt2_pair_dirac_face(m, f, T->fprof + 6 * (size_t)f, K);
+                for (j = 0; j < 3; j++) {
+                    int j1 = (j + 1) % 3, a = m->fe[3 * f + j], b = m->fe[3 * f + j1];
+                    double c2, s2, mb, mc, x, sg = m->fsgn[3 * f + j] * m->fsgn[3 * f + j1], want, got;
+                    dt2_face_eta2(m, f, j, &c2, &s2);
+                    dt2_pair_bc_off(m, f, j, c2, s2, &mb, &mc);
+                    x = w[2] * dt2_pair_id_off(m, f, j) + w[3] * mb + w[4] * mc + K[3 * j + j1];
+                    want = sg * (x - 0.5 * mu); got = csr_at(R, a, b);
+                    assert_memory_equal(&want, &got, sizeof want);
+                    want = sg * (x + 0.5 * mu); got = csr_at(R, b, a);
+                    assert_memory_equal(&want, &got, sizeof want);
+                }
+            }
+            dt2_csr_free(&R); dt2_tensor_free(&T);
+        }
+        dt2_cov_free(&c); free(alpha); dt2_mesh_free(&m);
+    }
+}
+
 /* Every field a patch holds (within its counts) equal bit for bit. */
 static void assert_same_patch(const dt2_patch *a, const dt2_patch *b)
 {
@@ -495,6 +549,7 @@ int main(void)
         cmocka_unit_test(test_small_patch_fit),
         cmocka_unit_test(test_operator_every_entry),
         cmocka_unit_test(test_patches8_bitwise),
+        cmocka_unit_test(test_operator_faces_bitwise),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
