@@ -12,6 +12,10 @@
 #   (3x slower than supernodal, skipped by default); --runs N: repetitions, min reported (default 3);
 #   --out DIR: where the two tables go (default results/timings); meshes given: those instead.
 BUILD=${BUILD:-build}
+# glibc's huge pages for malloc's own big blocks, as run_all.sh sets them for every stage (a tunable
+# the caller set is kept): the table then measures the environment of the project's runs.  Without
+# it the first 1-form at 600k was 0.19-0.20 s against 0.16-0.17 s (docs/performance.md, eighth pass).
+export GLIBC_TUNABLES=${GLIBC_TUNABLES:-glibc.malloc.hugetlb=1}
 RUNS=3; OUT=results/timings; QUICK=0; ALL=""; MESHES=""
 while [ $# -gt 0 ]; do
     case "$1" in

@@ -717,8 +717,10 @@ static void write_tsv(FILE *fp, const table *t, int runs)
 static void write_md(FILE *fp, const table *t, int runs)
 {
     int i;
+    const char *tun = getenv("GLIBC_TUNABLES");
     fprintf(fp, "Each stage next to the bare-library floor measured in the same run (min of %d runs, %d OpenMP "
-                "threads; ratio = library / floor, wall and process CPU seconds).\n\n", runs, omp_get_max_threads());
+                "threads; ratio = library / floor, wall and process CPU seconds; GLIBC_TUNABLES %s).\n\n", runs,
+            omp_get_max_threads(), tun && *tun ? tun : "unset");
     fprintf(fp, "| mesh | \\|E\\| | stage | library s | floor s | ratio | CPU ratio | target | note |\n");
     fprintf(fp, "|---|---:|---|---:|---:|---:|---:|---|---|\n");
     for (i = 0; i < t->n; i++) {
