@@ -335,6 +335,15 @@ static dt2_csr *operator_after(dt2_cov *c, const dt2_tensor *T, size_t nnz, doub
     return R;
 }
 
+/* A random 1-form on m (seed) and the covariant context of m (PCG: no factor is needed). */
+static double *operator_setup(const dt2_mesh *m, uint64_t seed, dt2_cov **c)
+{
+    tu_rng r;
+    tu_rng_seed(&r, seed);
+    assert_true(dt2_cov_new_solver(m, DT2_SOLVER_PCG, 0, c) >= 0);
+    return tu_rng_vector(&r, m->ne);
+}
+
 /* dt2_cov_operator writes every value of R (full and mean, open and closed meshes, both growth
  * rules): the same bits after the heap held NaN or 1e300 where R's values go, and all finite. */
 static void test_operator_every_entry(void **state)
@@ -345,11 +354,7 @@ static void test_operator_every_entry(void **state)
         dt2_mesh *m = k == 0 ? tu_mesh_disk(12, 0.25, 1, 96) : k == 1 ? tu_mesh_icosphere(2, 0.2, 97)
                     : tu_mesh_square(8, 0.0, 0, 98);
         dt2_cov *c = NULL;
-        tu_rng r;
-        double *alpha;
-        tu_rng_seed(&r, 99);
-        alpha = tu_rng_vector(&r, m->ne);
-        assert_true(dt2_cov_new_solver(m, DT2_SOLVER_PCG, 0, &c) >= 0);
+        double *alpha = operator_setup(m, 99, &c);
         for (v = 0; v < 2; v++)
             for (g = 0; g < 2; g++) {
                 dt2_tensor_opts o = DT2_TENSOR_OPTS_INIT;
@@ -446,11 +451,7 @@ static void test_operator_faces_bitwise(void **state)
         dt2_mesh *m = k == 0 ? tu_mesh_disk(12, 0.25, 1, 61) : k == 1 ? tu_mesh_icosphere(2, 0.2, 62)
                     : tu_mesh_paraboloid(9, 0.2, 0, 0.7, 63);
         dt2_cov *c = NULL;
-        tu_rng r;
-        double *alpha;
-        tu_rng_seed(&r, 64);
-        alpha = tu_rng_vector(&r, m->ne);
-        assert_true(dt2_cov_new_solver(m, DT2_SOLVER_PCG, 0, &c) >= 0);
+        double *alpha = operator_setup(m, 64, &c);
         for (v = 0; v < 2; v++) {
             dt2_tensor_opts o = DT2_TENSOR_OPTS_INIT;
             dt2_tensor *T = NULL;
