@@ -12,7 +12,7 @@
 #include <omp.h>
 #include "dt2.h"
 #include "../core/src/fit.h"   /* the library's lane kernel (internal), timed alone by the fit kernel rows */
-#include "../core/src/whitney.h"   /* dt2_patch_edges8 / _faces8 (internal), the unfolding row */
+#include "../core/src/whitney.h"   /* dt2_patches_ring1 (internal), the unfolding row */
 
 /* OpenBLAS's thread control (linked by the Makefile's -lopenblas; weak: absent with another BLAS) */
 extern void openblas_set_num_threads(int n) __attribute__((weak));
@@ -502,8 +502,8 @@ static int kernel_in_cache(const dt2_patch *(*gp)[DT2_FIT_LANES], const int *gou
 }
 
 /* The ring-1 patches of every edge and face, unfolded as dt2_tensor_new does (in parallel, eight
- * patches per thread reused: dt2_patch_edges8 / dt2_patch_faces8, the one-patch builder for the
- * lanes they leave): the part of the fit pass before the fits.  Returns the failures. */
+ * patches per thread reused: dt2_patches_ring1): the part of the fit pass before the fits.  Returns
+ * the failures. */
 static int unfold_all(const dt2_mesh *m)
 {
     int bad = 0, g, ng = (m->ne + 7) / 8 + (m->nf + 7) / 8;
@@ -515,11 +515,8 @@ static int unfold_all(const dt2_mesh *m)
 #pragma omp for schedule(dynamic, 64)
             for (g = 0; g < ng; g++) {
                 int is_face = g >= (m->ne + 7) / 8, i0 = 8 * (is_face ? g - (m->ne + 7) / 8 : g);
-                int n = is_face ? m->nf : m->ne, cnt = n - i0 < 8 ? n - i0 : 8, l;
-                int built = cnt < 8 ? 0 : is_face ? dt2_patch_faces8(m, i0, p) : dt2_patch_edges8(m, i0, p);
-                for (l = 0; l < cnt; l++)
-                    if (!(built >> l & 1))
-                        bad += (is_face ? dt2_patch_face(m, i0 + l, 1, p + l) : dt2_patch_edge(m, i0 + l, 1, p + l)) < 0;
+                int n = is_face ? m->nf : m->ne;
+                bad += dt2_patches_ring1(m, is_face, i0, n - i0 < 8 ? n - i0 : 8, p) < 0;
             }
         }
         free(p);

@@ -9,11 +9,10 @@
 #include <string.h>
 #include "whitney.h"
 
-#if defined(__GNUC__) && defined(__x86_64__) && !defined(DT2_NO_AVX512)
+#ifdef DT2_X86_AVX512
 #include <immintrin.h>
 
-#define DT2_BTGT __attribute__((target("avx512f,avx512vl,avx512dq,avx2")))
-#define DT2_BF DT2_INLINE DT2_BTGT
+#define DT2_BF DT2_INLINE DT2_TGT_AVX512
 
 typedef struct {          /* one face of 8 patches: per lane its id, corner data and placed corners */
     __m256i g, fv[3], fe[3], fle[3], sg[3];
@@ -186,32 +185,13 @@ DT2_BF void dt2_bacross(const dt2_mesh *m, dt2_bout *O, const dt2_bface *K, __m2
  * ok: an 8 x 8 transpose (rows past a patch's count land within its arrays, not read). */
 typedef double dt2_bv8 __attribute__((vector_size(64)));
 typedef int dt2_bi8 __attribute__((vector_size(32)));
-#define DT2_BTRANS(T, r)                                                                                  \
-    do {                                                                                                  \
-        T t_[8], u_[8];                                                                                   \
-        int i_;                                                                                           \
-        for (i_ = 0; i_ < 8; i_ += 2) {                                                                   \
-            t_[i_] = __builtin_shufflevector(r[i_], r[i_ + 1], 0, 8, 2, 10, 4, 12, 6, 14);                \
-            t_[i_ + 1] = __builtin_shufflevector(r[i_], r[i_ + 1], 1, 9, 3, 11, 5, 13, 7, 15);            \
-        }                                                                                                 \
-        for (i_ = 0; i_ < 8; i_ += 4) {                                                                   \
-            u_[i_] = __builtin_shufflevector(t_[i_], t_[i_ + 2], 0, 1, 8, 9, 4, 5, 12, 13);               \
-            u_[i_ + 2] = __builtin_shufflevector(t_[i_], t_[i_ + 2], 2, 3, 10, 11, 6, 7, 14, 15);         \
-            u_[i_ + 1] = __builtin_shufflevector(t_[i_ + 1], t_[i_ + 3], 0, 1, 8, 9, 4, 5, 12, 13);       \
-            u_[i_ + 3] = __builtin_shufflevector(t_[i_ + 1], t_[i_ + 3], 2, 3, 10, 11, 6, 7, 14, 15);     \
-        }                                                                                                 \
-        for (i_ = 0; i_ < 4; i_++) {                                                                      \
-            r[i_] = __builtin_shufflevector(u_[i_], u_[i_ + 4], 0, 1, 2, 3, 8, 9, 10, 11);                \
-            r[i_ + 4] = __builtin_shufflevector(u_[i_], u_[i_ + 4], 4, 5, 6, 7, 12, 13, 14, 15);          \
-        }                                                                                                 \
-    } while (0)
 #define DT2_BTRANS_FN(name, V, E)                                                                         \
     DT2_BF void name(E (*rows)[8], int ok, dt2_patch *p, size_t off)                                      \
     {                                                                                                     \
         V r[8];                                                                                           \
         int l;                                                                                            \
         for (l = 0; l < 8; l++) memcpy(r + l, rows[l], sizeof r[l]);                                      \
-        DT2_BTRANS(V, r);                                                                                 \
+        DT2_TRANSPOSE8(V, r);                                                                             \
         for (l = 0; l < 8; l++) if (ok >> l & 1) memcpy((char *)(p + l) + off, r + l, sizeof r[l]);       \
     }
 DT2_BTRANS_FN(dt2_btrans_d, dt2_bv8, double)
@@ -250,7 +230,7 @@ DT2_BF void dt2_bfirst(dt2_bout *O, dt2_bface *F, __m256i *vtx, __mmask8 *ok)
 
 /* The face patches of faces f0 .. f0 + 7 (dt2_patch_face, ring 1) into p[0..7]; returns the lanes
  * built: those whose three flaps exist and whose 4 faces and 6 vertices are distinct. */
-DT2_BTGT static int dt2_faces8_avx512(const dt2_mesh *m, int f0, dt2_patch *p)
+DT2_TGT_AVX512 static int dt2_faces8_avx512(const dt2_mesh *m, int f0, dt2_patch *p)
 {
     dt2_bout O;
     dt2_bface F[4];
@@ -279,7 +259,7 @@ DT2_BTGT static int dt2_faces8_avx512(const dt2_mesh *m, int f0, dt2_patch *p)
  * caller's dt2_patch_edge).  A lane is built when its edge has two faces, its four flaps exist and
  * its 6 faces and 8 vertices are distinct: the general builder's searches then all miss, and this
  * appends what it would, in its order, with its arithmetic. */
-DT2_BTGT static int dt2_butterflies8_avx512(const dt2_mesh *m, int e0, dt2_patch *p)
+DT2_TGT_AVX512 static int dt2_butterflies8_avx512(const dt2_mesh *m, int e0, dt2_patch *p)
 {
     dt2_bout O;
     dt2_bface F[6];
@@ -324,17 +304,13 @@ DT2_BTGT static int dt2_butterflies8_avx512(const dt2_mesh *m, int e0, dt2_patch
     return ok;
 }
 
-/* 8 patches from i0 (of n) and a CPU with the instructions used */
-static int dt2_bready(int i0, int n)
-{
-    return i0 >= 0 && i0 + 8 <= n && __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512vl")
-        && __builtin_cpu_supports("avx512dq");
-}
 #else
-static int dt2_bready(int i0, int n) { (void)i0; (void)n; return 0; }
 static int dt2_butterflies8_avx512(const dt2_mesh *m, int e0, dt2_patch *p) { (void)m; (void)e0; (void)p; return 0; }
 static int dt2_faces8_avx512(const dt2_mesh *m, int f0, dt2_patch *p) { (void)m; (void)f0; (void)p; return 0; }
 #endif
+
+/* 8 patches from i0 (of n) and a CPU with the instructions used */
+static int dt2_bready(int i0, int n) { return i0 >= 0 && i0 + 8 <= n && dt2_cpu_avx512(); }
 
 int dt2_patch_edges8(const dt2_mesh *m, int e0, dt2_patch *p)
 {
@@ -344,4 +320,14 @@ int dt2_patch_edges8(const dt2_mesh *m, int e0, dt2_patch *p)
 int dt2_patch_faces8(const dt2_mesh *m, int f0, dt2_patch *p)
 {
     return dt2_bready(f0, m->nf) ? dt2_faces8_avx512(m, f0, p) : 0;
+}
+
+int dt2_patches_ring1(const dt2_mesh *m, int is_face, int i0, int cnt, dt2_patch *p)
+{
+    int built = cnt < 8 ? 0 : is_face ? dt2_patch_faces8(m, i0, p) : dt2_patch_edges8(m, i0, p), l, st;
+    for (l = 0; l < cnt; l++)
+        if (!(built >> l & 1)
+            && (st = is_face ? dt2_patch_face(m, i0 + l, 1, p + l) : dt2_patch_edge(m, i0 + l, 1, p + l)) < 0)
+            return st;
+    return DT2_OK;
 }

@@ -242,23 +242,22 @@ static void dt2_cov_face(const dt2_cov *c, const dt2_tensor *T, int f, dt2_csr *
     }
 }
 
-#if defined(__GNUC__) && defined(__x86_64__) && !defined(DT2_NO_AVX512)
+#ifdef DT2_X86_AVX512
 #include <immintrin.h>
 typedef double dt2_cv8 __attribute__((vector_size(64)));
-#define DT2_CTGT __attribute__((target("avx512f,avx512vl,avx512dq,avx2")))
 
-DT2_INLINE DT2_CTGT dt2_cv8 dt2_cov_g8(const double *base, int stride, int off)   /* base[stride l + off] */
+DT2_INLINE DT2_TGT_AVX512 dt2_cv8 dt2_cov_g8(const double *base, int stride, int off)   /* base[stride l + off] */
 {
     __m256i i = _mm256_add_epi32(_mm256_mullo_epi32(_mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7), _mm256_set1_epi32(stride)),
                                  _mm256_set1_epi32(off));
     return (dt2_cv8)_mm512_i32gather_pd(i, base, 8);
 }
-DT2_INLINE DT2_CTGT dt2_cv8 dt2_cov_sel8(__mmask8 k, dt2_cv8 a, dt2_cv8 b) { return (dt2_cv8)_mm512_mask_blend_pd(k, (__m512d)a, (__m512d)b); }
+DT2_INLINE DT2_TGT_AVX512 dt2_cv8 dt2_cov_sel8(__mmask8 k, dt2_cv8 a, dt2_cv8 b) { return (dt2_cv8)_mm512_mask_blend_pd(k, (__m512d)a, (__m512d)b); }
 
 /* dt2_cov_face of faces f0 .. f0 + 7, the same operations lane by lane (every branch of it is the
  * same for all lanes but the Dirac sum's skip of a zero profile, a blend here); only K's entries
  * (0,1), (1,2), (2,0) enter R, so only they are summed. */
-DT2_CTGT static void dt2_cov_face8(const dt2_cov *c, const dt2_tensor *T, int f0, dt2_csr *R)
+DT2_TGT_AVX512 static void dt2_cov_face8(const dt2_cov *c, const dt2_tensor *T, int f0, dt2_csr *R)
 {
     static const int nx[3] = {1, 2, 0}, pv[3] = {2, 0, 1};
     const dt2_mesh *m = c->m;
@@ -321,13 +320,8 @@ DT2_CTGT static void dt2_cov_face8(const dt2_cov *c, const dt2_tensor *T, int f0
     }
 }
 
-static int dt2_cov_face8_ok(void)
-{
-    return __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512vl") && __builtin_cpu_supports("avx512dq");
-}
 #else
 static void dt2_cov_face8(const dt2_cov *c, const dt2_tensor *T, int f0, dt2_csr *R) { (void)c; (void)T; (void)f0; (void)R; }
-static int dt2_cov_face8_ok(void) { return 0; }
 #endif
 
 static int dt2_cov_check_tensor(const dt2_cov *c, const dt2_tensor *T)
@@ -360,7 +354,7 @@ int dt2_cov_operator(dt2_cov *c, const dt2_tensor *T, dt2_csr **Rout)
     else {
         DT2_OMP("omp parallel for schedule(static)")
         for (e = 0; e < m->ne; e++) R->x[c->dpos[e]] = dt2_cov_diag(m, T, e);
-        int ng = (m->nf + 7) / 8, g, v8 = dt2_cov_face8_ok();
+        int ng = (m->nf + 7) / 8, g, v8 = dt2_cpu_avx512();
         DT2_OMP("omp parallel for schedule(static)")
         for (g = 0; g < ng; g++) {
             if (v8 && 8 * g + 8 <= m->nf) dt2_cov_face8(c, T, 8 * g, R);

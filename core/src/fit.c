@@ -279,22 +279,7 @@ typedef long long dt2_m4 __attribute__((vector_size(32)));
 /* r[i] (row i, lane l) -> r[l] (lane l, row i): the 8 x 8 and 4 x 4 transposes, by rounds of shuffles */
 DT2_INLINE void dt2_v8_transpose(dt2_v8 r[8])
 {
-    dt2_v8 t[8], u[8];
-    int i;
-    for (i = 0; i < 8; i += 2) {
-        t[i] = __builtin_shufflevector(r[i], r[i + 1], 0, 8, 2, 10, 4, 12, 6, 14);
-        t[i + 1] = __builtin_shufflevector(r[i], r[i + 1], 1, 9, 3, 11, 5, 13, 7, 15);
-    }
-    for (i = 0; i < 8; i += 4) {
-        u[i] = __builtin_shufflevector(t[i], t[i + 2], 0, 1, 8, 9, 4, 5, 12, 13);
-        u[i + 2] = __builtin_shufflevector(t[i], t[i + 2], 2, 3, 10, 11, 6, 7, 14, 15);
-        u[i + 1] = __builtin_shufflevector(t[i + 1], t[i + 3], 0, 1, 8, 9, 4, 5, 12, 13);
-        u[i + 3] = __builtin_shufflevector(t[i + 1], t[i + 3], 2, 3, 10, 11, 6, 7, 14, 15);
-    }
-    for (i = 0; i < 4; i++) {
-        r[i] = __builtin_shufflevector(u[i], u[i + 4], 0, 1, 2, 3, 8, 9, 10, 11);
-        r[i + 4] = __builtin_shufflevector(u[i], u[i + 4], 4, 5, 6, 7, 12, 13, 14, 15);
-    }
+    DT2_TRANSPOSE8(dt2_v8, r);
 }
 
 DT2_INLINE void dt2_v4_transpose(dt2_v4 r[4])
@@ -434,12 +419,11 @@ int dt2_fit_rule_lanes(const dt2_mesh *m, int id0, int cnt, int is_face, const d
                        const dt2_tensor_opts *o, dt2_patch *p, dt2_fit *fit, double *resid, dt2_fit_qr *qr)
 {
     const dt2_patch *pp[DT2_FIT_LANES];
-    int l, k, left = 0, done = 0, isa = dt2_fit_isa_best(), built;
+    int l, k, left = 0, done = 0, isa = dt2_fit_isa_best();
     if (o->driver != DT2_FIT_HOUSEHOLDER || cnt < 2) return 0;
-    built = cnt < DT2_FIT_LANES ? 0 : is_face ? dt2_patch_faces8(m, id0, p) : dt2_patch_edges8(m, id0, p);   /* ring 1: either rule */
+    if (dt2_patches_ring1(m, is_face, id0, cnt, p) < 0) return 0;   /* the scalar rule raises its error */
     for (l = 0; l < cnt; l++) {
         int id = id0 + l;
-        if (!(built >> l & 1) && dt2_fit_grow(m, id, is_face, 1, o, p + l) < 0) return 0;
         if (!is_face && id == o->test_fail_edge) p[l].ne = -1;   /* the scalar rule raises its error */
         if (p[l].ne >= 6 && p[l].ne <= DT2_FIT_LANES_MAXE && p[l].h > 0) left |= 1 << l;
     }

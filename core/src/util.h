@@ -18,6 +18,45 @@
  * library is built without FP contraction (-std=c11). */
 #define DT2_INLINE static inline __attribute__((always_inline))
 
+/* The eight-lane AVX-512 paths beside the scalar ones (butterfly.c, covariant.c): compiled where
+ * DT2_X86_AVX512 (GCC or clang on x86-64, unless -DDT2_NO_AVX512), their functions under
+ * DT2_TGT_AVX512, taken at run time where dt2_cpu_avx512() (the CPU and the OS run AVX-512 F, VL
+ * and DQ); both give the scalar path's bits. */
+#if defined(__GNUC__) && defined(__x86_64__) && !defined(DT2_NO_AVX512)
+#define DT2_X86_AVX512 1
+#define DT2_TGT_AVX512 __attribute__((target("avx512f,avx512vl,avx512dq,avx2")))
+#endif
+static inline int dt2_cpu_avx512(void)
+{
+#ifdef DT2_X86_AVX512
+    return __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512vl") && __builtin_cpu_supports("avx512dq");
+#else
+    return 0;
+#endif
+}
+
+/* r[i] (row i, lane l) -> r[l] (lane l, row i) for 8 GCC vectors r of 8 elements of type T (doubles
+ * or ints): the 8 x 8 transpose, by three rounds of shuffles. */
+#define DT2_TRANSPOSE8(T, r)                                                                              \
+    do {                                                                                                  \
+        T t_[8], u_[8];                                                                                   \
+        int i_;                                                                                           \
+        for (i_ = 0; i_ < 8; i_ += 2) {                                                                   \
+            t_[i_] = __builtin_shufflevector(r[i_], r[i_ + 1], 0, 8, 2, 10, 4, 12, 6, 14);                \
+            t_[i_ + 1] = __builtin_shufflevector(r[i_], r[i_ + 1], 1, 9, 3, 11, 5, 13, 7, 15);            \
+        }                                                                                                 \
+        for (i_ = 0; i_ < 8; i_ += 4) {                                                                   \
+            u_[i_] = __builtin_shufflevector(t_[i_], t_[i_ + 2], 0, 1, 8, 9, 4, 5, 12, 13);               \
+            u_[i_ + 2] = __builtin_shufflevector(t_[i_], t_[i_ + 2], 2, 3, 10, 11, 6, 7, 14, 15);         \
+            u_[i_ + 1] = __builtin_shufflevector(t_[i_ + 1], t_[i_ + 3], 0, 1, 8, 9, 4, 5, 12, 13);       \
+            u_[i_ + 3] = __builtin_shufflevector(t_[i_ + 1], t_[i_ + 3], 2, 3, 10, 11, 6, 7, 14, 15);     \
+        }                                                                                                 \
+        for (i_ = 0; i_ < 4; i_++) {                                                                      \
+            r[i_] = __builtin_shufflevector(u_[i_], u_[i_ + 4], 0, 1, 2, 3, 8, 9, 10, 11);                \
+            r[i_ + 4] = __builtin_shufflevector(u_[i_], u_[i_ + 4], 4, 5, 6, 7, 12, 13, 14, 15);          \
+        }                                                                                                 \
+    } while (0)
+
 
 /* malloc / calloc of n elements of `size` bytes, n = 0 allocating one (so an
  * empty mesh never looks like a failure); NULL on overflow or exhaustion.
