@@ -329,5 +329,5 @@ int dt2_patches_ring1(const dt2_mesh *m, int is_face, int i0, int cnt, dt2_patch
         if (!(built >> l & 1)
             && (st = is_face ? dt2_patch_face(m, i0 + l, 1, p + l) : dt2_patch_edge(m, i0 + l, 1, p + l)) < 0)
             return st;
-    return DT2_OK;
+    return built;
 }

@@ -419,24 +419,28 @@ int dt2_fit_rule_lanes(const dt2_mesh *m, int id0, int cnt, int is_face, const d
                        const dt2_tensor_opts *o, dt2_patch *p, dt2_fit *fit, double *resid, dt2_fit_qr *qr)
 {
     const dt2_patch *pp[DT2_FIT_LANES];
-    int l, k, left = 0, done = 0, isa = dt2_fit_isa_best();
+    int l, k, left = 0, done = 0, isa = dt2_fit_isa_best(), built, common;
     if (o->driver != DT2_FIT_HOUSEHOLDER || cnt < 2) return 0;
-    if (dt2_patches_ring1(m, is_face, id0, cnt, p) < 0) return 0;   /* the scalar rule raises its error */
+    if ((built = dt2_patches_ring1(m, is_face, id0, cnt, p)) < 0) return 0;   /* the scalar rule raises its error */
     for (l = 0; l < cnt; l++) {
         int id = id0 + l;
-        if (!is_face && id == o->test_fail_edge) p[l].ne = -1;   /* the scalar rule raises its error */
+        if (!is_face && id == o->test_fail_edge) p[l].ne = -1, built &= ~(1 << l);   /* the scalar rule raises its error */
         if (p[l].ne >= 6 && p[l].ne <= DT2_FIT_LANES_MAXE && p[l].h > 0) left |= 1 << l;
     }
+    common = left & built;                          /* one edge count (13 or 9): no counting */
     for (;;) {                                      /* the lanes' edge counts, most frequent first */
         int n = -1, best = 0, act = 0, bad;
-        for (l = 0; l < cnt; l++) {
-            int c = 0;
-            if (!(left >> l & 1)) continue;
-            for (k = 0; k < cnt; k++) c += (left >> k & 1) && p[k].ne == p[l].ne;
-            if (c > best) { best = c; n = p[l].ne; }
+        if (__builtin_popcount(common) >= 2) act = common, common = 0;
+        else {
+            for (l = 0; l < cnt; l++) {
+                int c = 0;
+                if (!(left >> l & 1)) continue;
+                for (k = 0; k < cnt; k++) c += (left >> k & 1) && p[k].ne == p[l].ne;
+                if (c > best) { best = c; n = p[l].ne; }
+            }
+            if (best < 2) break;                    /* one patch alone: the scalar rule */
+            for (l = 0; l < cnt; l++) if ((left >> l & 1) && p[l].ne == n) act |= 1 << l;
         }
-        if (best < 2) break;                        /* one patch alone: the scalar rule */
-        for (l = 0; l < cnt; l++) if ((left >> l & 1) && p[l].ne == n) act |= 1 << l;
         left &= ~act;
         for (l = 0; l < DT2_FIT_LANES; l++) pp[l] = l < cnt && (act >> l & 1) ? p + l : p + __builtin_ctz(act);
         bad = dt2_fit_lanes_isa(isa, pp, act, alpha, fit, resid, qr);

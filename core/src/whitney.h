@@ -59,7 +59,8 @@ int dt2_patch_edges8(const dt2_mesh *m, int e0, dt2_patch *p);
 int dt2_patch_faces8(const dt2_mesh *m, int f0, dt2_patch *p);
 /* The ring-1 patches of cnt (<= 8) consecutive edges (is_face 0) or faces from i0 into p[0..cnt-1]
  * (either growth rule: ring 1 is the same), eight at a time where they can be, dt2_patch_edge /
- * _face for the rest.  Returns DT2_OK or the first one-patch builder's error. */
+ * _face for the rest.  Returns the mask of the lanes built eight at a time (the common case: 13 edges
+ * a butterfly, 9 a face patch), or the first one-patch builder's error. */
 int dt2_patches_ring1(const dt2_mesh *m, int is_face, int i0, int cnt, dt2_patch *p);
 
 #endif
