@@ -588,10 +588,17 @@ int dt2_cov_new(const dt2_mesh *m, dt2_cov **out);
  * tensor T of alpha, so that M^Id omega = R beta (Eq. 21).  Returns T's
  * warning (DT2_WARN_ILL_PATCH) or DT2_OK, or a negative status. */
 int dt2_cov_operator(dt2_cov *c, const dt2_tensor *T, dt2_csr **R);
+/* Both passes at once: R of alpha (size ne) for o->variant full or mean (o NULL: defaults), bitwise
+ * dt2_cov_operator(c, T) of T = dt2_tensor_new(mesh, alpha, o), without the tensor: each group of
+ * patches writes its entries of R as soon as its fits and profiles are made, so none of T's arrays
+ * (~250 bytes per edge, full) is allocated, written or read back.  Timed as t_patches.  Returns
+ * DT2_WARN_ILL_PATCH or DT2_OK, or a negative status (*R NULL). */
+int dt2_cov_operator_alpha(dt2_cov *c, const double *alpha, const dt2_tensor_opts *o, dt2_csr **R);
 /* omega = (M^Id)^-1 R(T) beta (sizes ne). */
 int dt2_cov_apply(dt2_cov *c, const dt2_tensor *T, const double *beta, double *omega);
 /* Both passes: omega = nabla_(beta#) alpha (sizes ne) for o->variant (o NULL:
- * defaults); orc is used (and required) only for DT2_VARIANT_ORACLE. */
+ * defaults; full and mean by dt2_cov_operator_alpha); orc is used (and required)
+ * only for DT2_VARIANT_ORACLE. */
 int dt2_cov_derivative(dt2_cov *c, const double *alpha, const double *beta,
                        const dt2_tensor_opts *o, const dt2_oracle *orc, double *omega);
 /* gamma = [alpha, beta] = nabla_(beta#) alpha - nabla_(alpha#) beta (Sec. 6.2's

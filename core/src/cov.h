@@ -1,5 +1,6 @@
 /* cov.h: the covariant-derivative context and its prepared operator, shared by covariant.c and prepared.c
- * (internal; prepared.c builds on covariant.c, never the other way). */
+ * (internal; prepared.c builds on covariant.c, never the other way), and the first pass's sink
+ * (tensor.c runs it, covariant.c's one-pass operator is one). */
 #ifndef DT2_COV_H
 #define DT2_COV_H
 #include "util.h"
@@ -35,6 +36,20 @@ struct dt2_cov {
     dt2_cov_prep *prep;  /* NULL until dt2_cov_prepare */
     dt2_timings tm;      /* accumulated */
 };
+
+/* The first pass (tensor.c) hands each group of patches id0 .. id0+cnt-1 (cnt <= DT2_FIT_LANES;
+ * edges, or faces if is_face) to fn as soon as it is made: entry l (for the bits l of ok: the
+ * patches that did not fail) has fit[l], prof + 12 l (edges) or + 6 l (faces; prof NULL for the
+ * mean variant) and, faces only, curl[l].  Called by the pass's threads, each on its own groups. */
+typedef struct {
+    void (*fn)(void *ctx, int is_face, int id0, int cnt, int ok, const dt2_fit *fit, const double *prof,
+               const double *curl);
+    void *ctx;
+} dt2_tensor_sink;
+/* dt2_tensor_new with the sink sk (NULL: none); keep 0: T's arrays are not allocated (the groups
+ * are made in thread buffers, the sink takes them; *out has the counts and the time only). */
+int dt2_tensor_run(const dt2_mesh *m, const double *alpha, const dt2_tensor_opts *o, int keep,
+                   const dt2_tensor_sink *sk, dt2_tensor **out);
 
 /* An empty R (values 0) on the pattern of M^Id in *out. */
 int dt2_cov_pattern(const dt2_cov *c, dt2_csr **out);

@@ -204,32 +204,33 @@ static void dt2_cov_oracle(const dt2_cov *c, const dt2_tensor *T, dt2_csr *R)
             R->x[c->fpos[9 * f + k]] += T->blk[9 * f + k] * m->fsgn[3 * f + k / 3] * m->fsgn[3 * f + k % 3];
 }
 
-/* Diagonal entry of edge e: mean tensor of its patch against M^Id, M^B, M^C,
- * plus (full) the Dirac residuals on its two faces. */
-static double dt2_cov_diag(const dt2_mesh *m, const dt2_tensor *T, int e)
+/* Diagonal entry of edge e from its patch's fit: the mean tensor against M^Id, M^B, M^C, plus (prof
+ * not NULL: full) the Dirac residuals of its profiles prof (12) on its two faces. */
+static double dt2_cov_diag(const dt2_mesh *m, int e, const dt2_fit *fit, const double *prof)
 {
-    const double *v = T->efit[e].v;
+    const double *v = fit->v;
     double mb, mc, x;
     int s;
     dt2_pair_bc_diag(m, e, &mb, &mc);
     x = v[2] * dt2_pair_id_diag(m, e) + v[3] * mb + v[4] * mc;
-    if (T->eprof)
+    if (prof)
         for (s = 0; s < 2; s++) {
             int F = m->ef[2 * e + s];
-            if (F >= 0) x += dt2_cov_dirac_diag(m, F, m->ec[2 * e + s], T->eprof + 12 * (size_t)e + 6 * s);
+            if (F >= 0) x += dt2_cov_dirac_diag(m, F, m->ec[2 * e + s], prof + 6 * s);
         }
     return x;
 }
 
-/* Off-diagonal entries of face f: its patch's mean tensor and residuals, and
- * M^mu of d1 alpha, mu = (d1 alpha)_f / 6a the M^mu(W_c, W_c+1) entry. */
-static void dt2_cov_face(const dt2_cov *c, const dt2_tensor *T, int f, dt2_csr *R)
+/* Off-diagonal entries of face f from its patch's fit, profiles prof (6; NULL: mean) and curl =
+ * (d1 alpha)_f: the mean tensor and residuals, and M^mu of d1 alpha, mu = (d1 alpha)_f / 6a the
+ * M^mu(W_c, W_c+1) entry. */
+static void dt2_cov_face(const dt2_cov *c, int f, const dt2_fit *fit, const double *prof, double curl, dt2_csr *R)
 {
     const dt2_mesh *m = c->m;
-    const double *v = T->ffit[f].v;
-    double K[9], mu = T->curl[f] / (6.0 * m->area[f]);
+    const double *v = fit->v;
+    double K[9], mu = curl / (6.0 * m->area[f]);
     int k;
-    if (T->fprof) dt2_pair_dirac_face(m, f, T->fprof + 6 * (size_t)f, K);
+    if (prof) dt2_pair_dirac_face(m, f, prof, K);
     else memset(K, 0, sizeof K);
     for (k = 0; k < 3; k++) {
         int k1 = (k + 1) % 3;
@@ -254,14 +255,16 @@ DT2_INLINE DT2_TGT_AVX512 dt2_cv8 dt2_cov_g8(const double *base, int stride, int
 }
 DT2_INLINE DT2_TGT_AVX512 dt2_cv8 dt2_cov_sel8(__mmask8 k, dt2_cv8 a, dt2_cv8 b) { return (dt2_cv8)_mm512_mask_blend_pd(k, (__m512d)a, (__m512d)b); }
 
-/* dt2_cov_face of faces f0 .. f0 + 7, the same operations lane by lane (every branch of it is the
- * same for all lanes but the Dirac sum's skip of a zero profile, a blend here); only K's entries
- * (0,1), (1,2), (2,0) enter R, so only they are summed. */
-DT2_TGT_AVX512 static void dt2_cov_face8(const dt2_cov *c, const dt2_tensor *T, int f0, dt2_csr *R)
+/* dt2_cov_face of faces f0 .. f0 + 7 (their fits ffit[0..7], profiles fprof + 6 l or NULL, curls
+ * curl[0..7]), the same operations lane by lane (every branch of it is the same for all lanes but
+ * the Dirac sum's skip of a zero profile, a blend here); only K's entries (0,1), (1,2), (2,0) enter
+ * R, so only they are summed. */
+DT2_TGT_AVX512 static void dt2_cov_face8(const dt2_cov *c, int f0, const dt2_fit *ffit, const double *fprof,
+                                         const double *curl, dt2_csr *R)
 {
     static const int nx[3] = {1, 2, 0}, pv[3] = {2, 0, 1};
     const dt2_mesh *m = c->m;
-    const double *fit = (const double *)(const void *)(T->ffit + f0);
+    const double *fit = (const double *)(const void *)ffit;
     dt2_cv8 ct[3], L[3], K[3] = {{0.0}}, zero = {0.0}, v2, v3, v4, mu, out[6];
     int k, l, j;
     for (k = 0; k < 3; k++) {
@@ -272,11 +275,11 @@ DT2_TGT_AVX512 static void dt2_cov_face8(const dt2_cov *c, const dt2_tensor *T, 
     v2 = dt2_cov_g8(fit, (int)(sizeof(dt2_fit) / sizeof(double)), 2);
     v3 = dt2_cov_g8(fit, (int)(sizeof(dt2_fit) / sizeof(double)), 3);
     v4 = dt2_cov_g8(fit, (int)(sizeof(dt2_fit) / sizeof(double)), 4);
-    mu = (dt2_cv8)_mm512_loadu_pd(T->curl + f0) / (6.0 * (dt2_cv8)_mm512_loadu_pd(m->area + f0));
-    if (T->fprof)                                   /* dt2_pair_dirac_face */
+    mu = (dt2_cv8)_mm512_loadu_pd(curl) / (6.0 * (dt2_cv8)_mm512_loadu_pd(m->area + f0));
+    if (fprof)                                      /* dt2_pair_dirac_face */
         for (j = 0; j < 3; j++) {
             int p = nx[j], q = pv[j];
-            dt2_cv8 t0 = dt2_cov_g8(T->fprof + 6 * (size_t)f0, 6, 2 * j), t1 = dt2_cov_g8(T->fprof + 6 * (size_t)f0, 6, 2 * j + 1);
+            dt2_cv8 t0 = dt2_cov_g8(fprof, 6, 2 * j), t1 = dt2_cov_g8(fprof, 6, 2 * j + 1);
             dt2_cv8 l1 = L[j], il = 1.0 / l1, cp = ct[p], cq = ct[q], sN = (cp + cq) * il, N[6];
             __mmask8 on = ~(_mm512_cmp_pd_mask((__m512d)t0, (__m512d)zero, _CMP_EQ_OQ)
                             & _mm512_cmp_pd_mask((__m512d)t1, (__m512d)zero, _CMP_EQ_OQ));
@@ -321,8 +324,72 @@ DT2_TGT_AVX512 static void dt2_cov_face8(const dt2_cov *c, const dt2_tensor *T, 
 }
 
 #else
-static void dt2_cov_face8(const dt2_cov *c, const dt2_tensor *T, int f0, dt2_csr *R) { (void)c; (void)T; (void)f0; (void)R; }
+static void dt2_cov_face8(const dt2_cov *c, int f0, const dt2_fit *ffit, const double *fprof, const double *curl,
+                          dt2_csr *R)
+{
+    (void)c; (void)f0; (void)ffit; (void)fprof; (void)curl; (void)R;
+}
 #endif
+
+/* The entries of faces f0 .. f0+cnt-1 (cnt <= 16) of the mask ok: eight at a time where they can be. */
+static void dt2_cov_faces(const dt2_cov *c, int f0, int cnt, int ok, const dt2_fit *ffit, const double *fprof,
+                          const double *curl, dt2_csr *R)
+{
+    int l = 0, v8 = dt2_cpu_avx512();
+    for (; l < cnt; l += 8) {
+        int n = cnt - l < 8 ? cnt - l : 8, h;
+        if (v8 && n == 8 && (ok >> l & 0xff) == 0xff)
+            dt2_cov_face8(c, f0 + l, ffit + l, fprof ? fprof + 6 * l : NULL, curl + l, R);
+        else
+            for (h = l; h < l + n; h++)
+                if (ok >> h & 1) dt2_cov_face(c, f0 + h, ffit + h, fprof ? fprof + 6 * h : NULL, curl[h], R);
+    }
+}
+
+/* The one-pass operator's sink: each group's entries of R as the first pass makes them. */
+typedef struct { const dt2_cov *c; dt2_csr *R; } dt2_cov_sink_ctx;
+static void dt2_cov_sink(void *ctx, int is_face, int id0, int cnt, int ok, const dt2_fit *fit, const double *prof,
+                         const double *curl)
+{
+    const dt2_cov_sink_ctx *k = ctx;
+    int l;
+    if (is_face) { dt2_cov_faces(k->c, id0, cnt, ok, fit, prof, curl, k->R); return; }
+    for (l = 0; l < cnt; l++)
+        if (ok >> l & 1) k->R->x[k->c->dpos[id0 + l]] = dt2_cov_diag(k->c->m, id0 + l, fit + l, prof ? prof + 12 * l : NULL);
+}
+
+int dt2_cov_operator_alpha(dt2_cov *c, const double *alpha, const dt2_tensor_opts *o, dt2_csr **Rout)
+{
+    dt2_tensor_opts def = DT2_TENSOR_OPTS_INIT;
+    dt2_tensor *T = NULL;
+    dt2_csr *R = NULL;
+    dt2_cov_sink_ctx ctx;
+    dt2_tensor_sink sk;
+    int status;
+    /* check inputs */
+    if (!Rout) return DT2_ERROR(DT2_ERR_ARG, "cov_operator_alpha: NULL output");
+    *Rout = NULL;
+    if (!c || !alpha) return DT2_ERROR(DT2_ERR_ARG, "cov_operator_alpha: NULL argument");
+    if (!o) o = &def;
+    if ((status = dt2_tensor_opts_check(o)) < 0) return status;
+    if (o->variant == DT2_VARIANT_ORACLE)
+        return DT2_ERROR(DT2_ERR_ARG, "cov_operator_alpha: variant must be full or mean (the oracle: dt2_cov_operator)");
+    /* each entry written once by its patch's group (the diagonal by the edges, the six off-diagonal
+     * pairs of a face by the face): no zeroing; a failed pass frees R */
+    if ((status = dt2_cov_pattern_x(c, 0, &R)) < 0) goto done;
+    ctx.c = c; ctx.R = R;
+    sk.fn = dt2_cov_sink; sk.ctx = &ctx;
+    status = dt2_tensor_run(c->m, alpha, o, 0, &sk, &T);
+    if (T) {
+        c->tm.t_patches += T->seconds;
+        c->tm.ngrown = T->ngrown;
+    }
+    dt2_tensor_free(&T);
+done:
+    if (status < 0) dt2_csr_free(&R);
+    *Rout = R;
+    return status;
+}
 
 static int dt2_cov_check_tensor(const dt2_cov *c, const dt2_tensor *T)
 {
@@ -353,15 +420,12 @@ int dt2_cov_operator(dt2_cov *c, const dt2_tensor *T, dt2_csr **Rout)
     if (T->variant == DT2_VARIANT_ORACLE) dt2_cov_oracle(c, T, R);
     else {
         DT2_OMP("omp parallel for schedule(static)")
-        for (e = 0; e < m->ne; e++) R->x[c->dpos[e]] = dt2_cov_diag(m, T, e);
-        int ng = (m->nf + 7) / 8, g, v8 = dt2_cpu_avx512();
+        for (e = 0; e < m->ne; e++) R->x[c->dpos[e]] = dt2_cov_diag(m, e, T->efit + e, T->eprof ? T->eprof + 12 * (size_t)e : NULL);
+        int ng = (m->nf + 7) / 8, g;
         DT2_OMP("omp parallel for schedule(static)")
         for (g = 0; g < ng; g++) {
-            if (v8 && 8 * g + 8 <= m->nf) dt2_cov_face8(c, T, 8 * g, R);
-            else {
-                int h;                              /* the loop's own: f is shared in this region */
-                for (h = 8 * g; h < m->nf && h < 8 * g + 8; h++) dt2_cov_face(c, T, h, R);
-            }
+            int f0 = 8 * g, cnt = m->nf - f0 < 8 ? m->nf - f0 : 8;
+            dt2_cov_faces(c, f0, cnt, 0xff, T->ffit + f0, T->fprof ? T->fprof + 6 * (size_t)f0 : NULL, T->curl + f0, R);
         }
     }
     c->tm.t_assembly += dt2_now() - t0;
@@ -403,17 +467,19 @@ int dt2_cov_derivative(dt2_cov *c, const double *alpha, const double *beta,
 {
     dt2_tensor_opts def = DT2_TENSOR_OPTS_INIT;
     dt2_tensor *T = NULL;
-    int status, st, oracle;
+    dt2_csr *R = NULL;
+    int status, st;
     if (!c || !alpha || !beta || !omega) return DT2_ERROR(DT2_ERR_ARG, "cov_derivative: NULL argument");
     if (!o) o = &def;
-    oracle = o->variant == DT2_VARIANT_ORACLE;
-    status = oracle ? dt2_tensor_oracle(c->m, orc, &T) : dt2_tensor_new(c->m, alpha, o, &T);
-    if (status < 0) return status;
-    if (oracle) c->tm.t_assembly += T->seconds;   /* quadrature: part of the assembly */
-    else c->tm.t_patches += T->seconds;
-    dt2_csr *R = NULL;                   /* dt2_cov_apply, the tensor freed before the solve */
-    st = dt2_cov_operator(c, T, &R);
-    dt2_tensor_free(&T);
+    if (o->variant != DT2_VARIANT_ORACLE) {        /* both passes at once: no tensor */
+        status = st = dt2_cov_operator_alpha(c, alpha, o, &R);
+    } else {
+        status = dt2_tensor_oracle(c->m, orc, &T);
+        if (status < 0) return status;
+        c->tm.t_assembly += T->seconds;             /* quadrature: part of the assembly */
+        st = dt2_cov_operator(c, T, &R);            /* dt2_cov_apply, the tensor freed before the solve */
+        dt2_tensor_free(&T);
+    }
     if (st >= 0) {
         int ss = dt2_cov_solve_R(c, &R, beta, omega);
         st = ss < 0 ? ss : st;

@@ -3,6 +3,7 @@
 #include <string.h>
 #include "whitney.h"
 #include "fit.h"
+#include "cov.h"
 
 void dt2_tensor_opts_default(dt2_tensor_opts *o)
 {
@@ -100,71 +101,85 @@ DT2_INLINE void dt2_tensor_profiles(const dt2_mesh *m, const dt2_patch *p, const
     }
 }
 
-/* The profiles on the edges of e's two faces from its patch p and residual res (full). */
-static void dt2_tensor_edge_prof(const dt2_mesh *m, int e, const dt2_patch *p, const double *res, dt2_tensor *T)
+/* The profiles t (12: s = 0, 1 at 6 s) on the edges of e's two faces from its patch p and residual
+ * res (full). */
+static void dt2_tensor_edge_prof(const dt2_mesh *m, int e, const dt2_patch *p, const double *res, double *prof)
 {
     double A[DT2_PATCH_MAXF][3];
     int s;
     dt2_tensor_face_res(m, p, res, p->nring1, A);
     for (s = 0; s < 2; s++) {
         int F = m->ef[2 * e + s], kF;
-        double *t = T->eprof + 12 * (size_t)e + 6 * s;
+        double *t = prof + 6 * s;
         if (F < 0) { memset(t, 0, 6 * sizeof(double)); continue; }
         for (kF = 0; kF < p->nring1 && p->f[kF] != F; kF++) ;
         dt2_tensor_profiles(m, p, res, (const double (*)[3])A, kF, t);
     }
 }
 
-/* Face f's (d1 alpha)_f and (full) the profiles on f's edges from its patch p and residual res. */
-static void dt2_tensor_face_rest(const dt2_mesh *m, int f, const dt2_patch *p, const double *res, int st,
-                                 dt2_tensor *T)
+/* Face f's (d1 alpha)_f into *curl and (prof not NULL: full) the profiles on f's edges from its
+ * patch p and residual res into prof (6). */
+static void dt2_tensor_face_rest(const dt2_mesh *m, const double *alpha, int f, const dt2_patch *p, const double *res,
+                                 int st, double *curl, double *prof)
 {
     double A[3];
-    dt2_ti_local(m, T->alpha, f, A);
-    T->curl[f] = A[0] + A[1] + A[2];
-    if (st >= 0 && T->fprof) {
+    dt2_ti_local(m, alpha, f, A);
+    *curl = A[0] + A[1] + A[2];
+    if (st >= 0 && prof) {
         double AR[DT2_PATCH_MAXF][3];
         dt2_tensor_face_res(m, p, res, p->nring1, AR);
-        dt2_tensor_profiles(m, p, res, (const double (*)[3])AR, 0, T->fprof + 6 * (size_t)f);
+        dt2_tensor_profiles(m, p, res, (const double (*)[3])AR, 0, prof);
     }
 }
 
+/* Where a group's fits, profiles and curls go: T's arrays (kept), or the thread's group buffers. */
+typedef struct {
+    dt2_fit *fit;
+    double *prof, *curl;   /* prof NULL for the mean variant; curl faces only */
+} dt2_tensor_out;
+
 /* Edge (is_face 0) or face (1) patches id0 .. id0+cnt-1 (cnt <= DT2_FIT_LANES): fit, and the rest
- * of the first pass; the ring-1 Householder fits go DT2_FIT_LANES at a time (dt2_fit_rule_lanes), the others
- * through the rule one by one.  Adds to *ngrown, *nill; failures go to pe (item: the edge, or
- * ne + the face). */
-static void dt2_tensor_group(const dt2_mesh *m, int is_face, int id0, int cnt, const dt2_tensor_opts *o,
-                             dt2_tensor *T, dt2_par_err *pe, int *ngrown, int *nill)
+ * of the first pass into O (entry l: fit[l], prof + 12 l or 6 l, curl[l]), then the sink's share
+ * (sk not NULL) for the patches that did not fail; the ring-1 Householder fits go DT2_FIT_LANES
+ * at a time (dt2_fit_rule_lanes), the others through the rule one by one.  Adds to *ngrown,
+ * *nill; failures go to pe (item: the edge, or ne + the face). */
+static void dt2_tensor_group(const dt2_mesh *m, const double *alpha, int is_face, int id0, int cnt,
+                             const dt2_tensor_opts *o, dt2_tensor_out O, const dt2_tensor_sink *sk, dt2_par_err *pe,
+                             int *ngrown, int *nill)
 {
     static _Thread_local dt2_patch p[DT2_FIT_LANES];   /* ~10 kB each: off the parallel loop's stack */
     static _Thread_local double res[DT2_FIT_LANES * DT2_PATCH_MAXE];
     dt2_fit fit[DT2_FIT_LANES];
-    int done = dt2_fit_rule_lanes(m, id0, cnt, is_face, T->alpha, o, p, fit, res, NULL), l;
+    int done = dt2_fit_rule_lanes(m, id0, cnt, is_face, alpha, o, p, fit, res, NULL), l, ok = 0;
     for (l = 0; l < cnt; l++) {
         int id = id0 + l, st = DT2_OK;
-        dt2_fit *out = is_face ? T->ffit + id : T->efit + id;
+        dt2_fit *out = O.fit + l;
         const dt2_patch *q = p + l;
         const double *r = res + (size_t)l * DT2_PATCH_MAXE;
         dt2_par_begin();
         if (done >> l & 1) *out = fit[l];
         else {   /* the rule from ring 1 (its patch and residual replace the lane's) */
-            st = is_face ? dt2_fit_face(m, id, T->alpha, o, p + l, out, res + (size_t)l * DT2_PATCH_MAXE)
-                         : dt2_fit_edge(m, id, T->alpha, o, p + l, out, res + (size_t)l * DT2_PATCH_MAXE);
+            st = is_face ? dt2_fit_face(m, id, alpha, o, p + l, out, res + (size_t)l * DT2_PATCH_MAXE)
+                         : dt2_fit_edge(m, id, alpha, o, p + l, out, res + (size_t)l * DT2_PATCH_MAXE);
         }
-        if (is_face) dt2_tensor_face_rest(m, id, q, r, st, T);
-        else if (st >= 0 && T->eprof) dt2_tensor_edge_prof(m, id, q, r, T);
+        if (is_face) dt2_tensor_face_rest(m, alpha, id, q, r, st, O.curl + l, O.prof ? O.prof + 6 * l : NULL);
+        else if (st >= 0 && O.prof) dt2_tensor_edge_prof(m, id, q, r, O.prof + 12 * l);
         dt2_par_end(pe, is_face ? (long)m->ne + id : id, st);
         if (st < 0) continue;
+        ok |= 1 << l;
         *ngrown += out->grown; *nill += st > 0;
     }
+    if (sk) sk->fn(sk->ctx, is_face, id0, cnt, ok, O.fit, O.prof, O.curl);
 }
 
-static int dt2_tensor_alloc(const dt2_mesh *m, const double *alpha, int full, dt2_tensor **out)
+static int dt2_tensor_alloc(const dt2_mesh *m, const double *alpha, int full, int keep, dt2_tensor **out)
 {
     dt2_tensor *T = calloc(1, sizeof *T);
     if (!T) return DT2_ERROR(DT2_ERR_NOMEM, "tensor_new: out of memory");
     T->ne = m->ne; T->nf = m->nf;
     T->variant = full ? DT2_VARIANT_FULL : DT2_VARIANT_MEAN;
+    *out = T;
+    if (!keep) return DT2_OK;
     /* every fit is written by the first pass (or the tensor freed): no zeroing, and the pages are first
      * touched by the parallel loop's threads, not by a serial memset */
     T->efit = dt2_malloc((size_t)m->ne, sizeof(dt2_fit));
@@ -175,7 +190,6 @@ static int dt2_tensor_alloc(const dt2_mesh *m, const double *alpha, int full, dt
         T->eprof = dt2_malloc((size_t)12 * m->ne, sizeof(double));
         T->fprof = dt2_malloc((size_t)6 * m->nf, sizeof(double));
     }
-    *out = T;
     if (!T->efit || !T->ffit || !T->curl || !T->alpha || (full && (!T->eprof || !T->fprof)))
         return DT2_ERROR(DT2_ERR_NOMEM, "tensor_new: out of memory");
     {   /* in the threads: the first touch of its fresh pages shared, not one thread's */
@@ -186,7 +200,25 @@ static int dt2_tensor_alloc(const dt2_mesh *m, const double *alpha, int full, dt
     return DT2_OK;
 }
 
-int dt2_tensor_new(const dt2_mesh *m, const double *alpha, const dt2_tensor_opts *o, dt2_tensor **out)
+/* The outputs of group id0 (cnt patches): T's arrays if kept, else the thread's buffers. */
+static dt2_tensor_out dt2_tensor_slot(const dt2_tensor *T, int is_face, int id0, int keep)
+{
+    static _Thread_local dt2_fit fit[DT2_FIT_LANES];
+    static _Thread_local double prof[12 * DT2_FIT_LANES], curl[DT2_FIT_LANES];
+    dt2_tensor_out O;
+    int full = T->variant == DT2_VARIANT_FULL;
+    if (!keep) {
+        O.fit = fit; O.prof = full ? prof : NULL; O.curl = curl;
+    } else if (is_face) {
+        O.fit = T->ffit + id0; O.prof = full ? T->fprof + 6 * (size_t)id0 : NULL; O.curl = T->curl + id0;
+    } else {
+        O.fit = T->efit + id0; O.prof = full ? T->eprof + 12 * (size_t)id0 : NULL; O.curl = NULL;
+    }
+    return O;
+}
+
+int dt2_tensor_run(const dt2_mesh *m, const double *alpha, const dt2_tensor_opts *o, int keep,
+                   const dt2_tensor_sink *sk, dt2_tensor **out)
 {
     dt2_tensor_opts def = DT2_TENSOR_OPTS_INIT;
     dt2_tensor *T = NULL;
@@ -201,16 +233,19 @@ int dt2_tensor_new(const dt2_mesh *m, const double *alpha, const dt2_tensor_opts
     if ((status = dt2_tensor_opts_check(o)) < 0) return status;
     if (o->variant == DT2_VARIANT_ORACLE)
         return DT2_ERROR(DT2_ERR_ARG, "tensor_new: the oracle variant is built by dt2_tensor_oracle");
-    status = dt2_tensor_alloc(m, alpha, o->variant == DT2_VARIANT_FULL, &T);
+    status = dt2_tensor_alloc(m, alpha, o->variant == DT2_VARIANT_FULL, keep, &T);
     if (status < 0) goto done;
     dt2_par_init(&pe);
-    for (k = 0; k < 2; k++) {
-        int total = k ? m->nf : m->ne, ng = (total + DT2_FIT_LANES - 1) / DT2_FIT_LANES, q;
-        DT2_OMP("omp parallel for schedule(dynamic, 64) reduction(+:ngrown, nill)")
-        for (q = 0; q < ng; q++) {
-            int id0 = q * DT2_FIT_LANES;
-            dt2_tensor_group(m, k, id0, total - id0 < DT2_FIT_LANES ? total - id0 : DT2_FIT_LANES, o, T, &pe,
-                             &ngrown, &nill);
+    {
+        const double *a = keep ? T->alpha : alpha;
+        for (k = 0; k < 2; k++) {
+            int total = k ? m->nf : m->ne, ng = (total + DT2_FIT_LANES - 1) / DT2_FIT_LANES, q;
+            DT2_OMP("omp parallel for schedule(dynamic, 64) reduction(+:ngrown, nill)")
+            for (q = 0; q < ng; q++) {
+                int id0 = q * DT2_FIT_LANES;
+                dt2_tensor_group(m, a, k, id0, total - id0 < DT2_FIT_LANES ? total - id0 : DT2_FIT_LANES, o,
+                                 dt2_tensor_slot(T, k, id0, keep), sk, &pe, &ngrown, &nill);
+            }
         }
     }
     T->ngrown = ngrown; T->nill = nill;
@@ -221,4 +256,9 @@ done:
     if (status < 0) dt2_tensor_free(&T);
     *out = T;
     return status;
+}
+
+int dt2_tensor_new(const dt2_mesh *m, const double *alpha, const dt2_tensor_opts *o, dt2_tensor **out)
+{
+    return dt2_tensor_run(m, alpha, o, 1, NULL, out);
 }

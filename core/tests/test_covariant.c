@@ -402,6 +402,92 @@ static void test_prepared(void **state)
     for (i = 0; i < 4; i++) dt2_mesh_free(&ms[i]);
 }
 
+/* One mesh and option set: dt2_cov_operator_alpha gives dt2_cov_operator(dt2_tensor_new)'s R bit for
+ * bit, with its status and grown-patch count, full and mean, for a smooth and a rough 1-form. */
+static void check_one_pass(const dt2_mesh *m, const dt2_tensor_opts *o)
+{
+    dt2_cov *c = NULL;
+    double *a[2];
+    int k, v;
+    tu_rng r;
+    tu_rng_seed(&r, 12);
+    a[0] = malloc(sizeof(double) * m->ne);
+    edge_integrals(m, a_pink, a[0]);
+    a[1] = tu_rng_vector(&r, m->ne);
+    assert_true(dt2_cov_new_solver(m, DT2_SOLVER_PCG, 0, &c) >= 0);
+    for (k = 0; k < 2; k++)
+        for (v = 0; v < 2; v++) {
+            dt2_tensor_opts ov = *o;
+            dt2_tensor *T = NULL;
+            dt2_csr *R = NULL, *S = NULL;
+            int st, so;
+            ov.variant = v ? DT2_VARIANT_FULL : DT2_VARIANT_MEAN;
+            st = dt2_tensor_new(m, a[k], &ov, &T);
+            assert_true(st >= 0);
+            assert_int_equal(dt2_cov_operator(c, T, &R), st);
+            so = dt2_cov_operator_alpha(c, a[k], &ov, &S);
+            assert_int_equal(so, st);
+            assert_int_equal(dt2_cov_timings(c)->ngrown, T->ngrown);
+            assert_int_equal(R->nrow, S->nrow);
+            assert_memory_equal(R->p, S->p, sizeof(int) * (size_t)(R->nrow + 1));
+            assert_memory_equal(R->j, S->j, sizeof(int) * (size_t)R->p[R->nrow]);
+            assert_memory_equal(R->x, S->x, sizeof(double) * (size_t)R->p[R->nrow]);
+            dt2_tensor_free(&T); dt2_csr_free(&R); dt2_csr_free(&S);
+        }
+    free(a[0]); free(a[1]); dt2_cov_free(&c);
+}
+
+/* The one-pass operator on boundary, obtuse, curved and closed meshes (a face count that is not a
+ * multiple of eight among them: the eight-face path and the one-face path both), both growth
+ * rules, the non-Householder drivers and ill patches; a failing patch fails it with R NULL; misuse
+ * is refused. */
+static void test_one_pass(void **state)
+{
+    dt2_mesh *ms[4] = {tu_mesh_disk(10, 0.25, 0, 3), tu_mesh_square(8, 0.2, 1, 5),
+                       tu_mesh_paraboloid(7, 0.15, 0, 0.3, 6), tu_mesh_icosphere(2, 0.1, 7)};
+    dt2_tensor_opts o;
+    dt2_cov *c = NULL;
+    dt2_csr *R = NULL;
+    double *a;
+    int i, odd = 0;
+    (void)state;
+    for (i = 0; i < 4; i++) {
+        odd |= ms[i]->nf % 8 != 0;
+        o = *tu_opts(DT2_VARIANT_FULL);
+        check_one_pass(ms[i], &o);
+        o.growth = DT2_GROW_EDGES;
+        check_one_pass(ms[i], &o);
+    }
+    assert_true(odd);
+    o = *tu_opts(DT2_VARIANT_FULL);
+    o.driver = DT2_FIT_DGELSS;
+    check_one_pass(ms[0], &o);
+    o.driver = DT2_FIT_DGELS;
+    check_one_pass(ms[1], &o);
+    o = *tu_opts(DT2_VARIANT_FULL);
+    o.rcond_min = 0.3;                               /* DT2_WARN_ILL_PATCH from both */
+    check_one_pass(ms[0], &o);
+    a = calloc((size_t)ms[0]->ne, sizeof(double));
+    assert_true(dt2_cov_new(ms[0], &c) >= 0);
+    o = *tu_opts(DT2_VARIANT_FULL);
+    o.test_fail_edge = 3;                            /* a failing patch: the pass fails, R freed */
+    R = (dt2_csr *)1;
+    assert_true(dt2_cov_operator_alpha(c, a, &o, &R) < 0);
+    assert_null(R);
+    assert_int_equal(dt2_cov_operator_alpha(c, a, tu_opts(DT2_VARIANT_ORACLE), &R), DT2_ERR_ARG);
+    assert_null(R);
+    assert_int_equal(dt2_cov_operator_alpha(c, NULL, NULL, &R), DT2_ERR_ARG);
+    assert_int_equal(dt2_cov_operator_alpha(NULL, a, NULL, &R), DT2_ERR_ARG);
+    assert_int_equal(dt2_cov_operator_alpha(c, a, NULL, NULL), DT2_ERR_ARG);
+    o = *tu_opts(DT2_VARIANT_FULL);
+    o.max_rings = 0;
+    assert_int_equal(dt2_cov_operator_alpha(c, a, &o, &R), DT2_ERR_ARG);
+    assert_true(dt2_cov_operator_alpha(c, a, NULL, &R) >= 0);   /* the defaults */
+    dt2_csr_free(&R);
+    free(a); dt2_cov_free(&c);
+    for (i = 0; i < 4; i++) dt2_mesh_free(&ms[i]);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -413,6 +499,7 @@ int main(void)
         cmocka_unit_test(test_mean_view),
         cmocka_unit_test(test_curved_runs),
         cmocka_unit_test(test_prepared),
+        cmocka_unit_test(test_one_pass),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -391,6 +391,21 @@ class Covariant:
         _lib.check(st, "dt2_cov_operator")
         return _lib.take_csr(R, "dt2_cov_operator")
 
+    def operator_of(self, alpha, variant="full", **opts):
+        """The same R of the 1-form alpha (ne,) in one pass (dt2_cov_operator_alpha: no tensor kept;
+        bitwise operator(Tensor(mesh, alpha, variant, **opts))); variant full or mean."""
+        if variant == "oracle":
+            raise ValueError("operator_of: variant full or mean (the oracle: operator(Tensor(mesh, grad=...)))")
+        o = _opts(variant, **opts)
+        a = _lib.darray(alpha, (self.mesh.ne,), "alpha")
+        R = _lib._CSR()
+        with self._lock:
+            st = _L.dt2_cov_operator_alpha(self._c, _lib.dptr(a), C.byref(o), C.byref(R))
+        if st < 0:
+            _lib.raise_status(st, "dt2_cov_operator_alpha")
+        _lib.check(st, "dt2_cov_operator_alpha")
+        return _lib.take_csr(R, "dt2_cov_operator_alpha")
+
     def apply(self, T, beta):
         """omega = (M^Id)^-1 R(T) beta, (ne,) float64."""
         b = _lib.darray(beta, (self.mesh.ne,), "beta")

@@ -113,6 +113,7 @@ _PROTOS = {
     "dt2_cov_new_solver": (_int, [_M, _int, _int, _p(C.c_void_p)]),
     "dt2_cov_free": (None, [_p(C.c_void_p)]),
     "dt2_cov_operator": (_int, [C.c_void_p, _T, _p(_CSR)]),
+    "dt2_cov_operator_alpha": (_int, [C.c_void_p, _pd, _p(TensorOpts_s), _p(_CSR)]),
     "dt2_cov_apply": (_int, [C.c_void_p, _T, _pd, _pd]),
     "dt2_cov_derivative": (_int, [C.c_void_p, _pd, _pd, _p(TensorOpts_s), _p(Oracle_s), _pd]),
     "dt2_lie_bracket": (_int, [C.c_void_p, _T, _T, _pd]),

@@ -239,6 +239,18 @@ class Api(unittest.TestCase):
         w = cov.apply(T, b)
         self.assertLess(rel(dt2.mass1(m) @ w, R @ b), 1e-12)
         self.assertLess(rel(w, cov.derivative(a, b, "full")), 1e-14)
+        # the one-pass operator: the same doubles, full and mean
+        for v in ("full", "mean"):
+            with warnings.catch_warnings():
+                warnings.simplefilter("ignore", dt2.Dt2Warning)
+                R1, R2 = cov.operator(dt2.Tensor(m, a, v)), cov.operator_of(a, v)
+            self.assertEqual(R1.shape, R2.shape)
+            self.assertTrue(np.array_equal(R1.indptr, R2.indptr) and np.array_equal(R1.indices, R2.indices))
+            self.assertTrue(np.array_equal(R1.data, R2.data))
+        with self.assertRaises(ValueError):
+            cov.operator_of(a, "oracle")
+        with self.assertRaises(ValueError):
+            cov.operator_of(a[:-1])
         with self.assertRaises(ValueError):
             dt2.Tensor(m, a, "nonesuch")
         with self.assertRaises(dt2.ArgumentError) as cm:
