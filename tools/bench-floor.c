@@ -534,7 +534,7 @@ static void bench_fit(const dt2_mesh *m, const char *name, const double *a, cons
     int *ord = malloc((size_t)ns * sizeof *ord), ng = 0, isa = dt2_fit_isa_best(), g;
     const dt2_patch *(*gp)[DT2_FIT_LANES] = malloc((size_t)ns * sizeof *gp);   /* groups of one edge count */
     int *gout = malloc((size_t)ns * sizeof *gout);
-    tm tu = TINF, tc = TINF, tk = TINF, tl = TINF, tb = TINF, tn = TINF, tp = TINF, top = TINF, t0, ff;
+    tm tu = TINF, tc = TINF, tk = TINF, tl = TINF, tb = TINF, tn = TINF, tp = TINF, top = TINF, tot = TINF, t0, ff;
     const char *fl;
     dt2_cov *c = NULL;
     char note[320];
@@ -610,8 +610,12 @@ static void bench_fit(const dt2_mesh *m, const char *name, const double *a, cons
         dt2_tensor_free(&T);
         t0 = tnow();
         if (dt2_tensor_new(m, a, &to, &T) < 0 || dt2_cov_operator(c, T, &R) < 0) die(NULL);
-        tmin(&top, t0);
+        tmin(&tot, t0);
         dt2_tensor_free(&T); dt2_csr_free(&R);
+        t0 = tnow();
+        if (dt2_cov_operator_alpha(c, a, &to, &R) < 0) die(NULL);
+        tmin(&top, t0);
+        dt2_csr_free(&R);
     }
     if (bad) die("a sampled fit failed");
     /* the floor: the faster of dgels (QR) and the normal equations (dposv) */
@@ -649,9 +653,12 @@ static void bench_fit(const dt2_mesh *m, const char *name, const double *a, cons
     add_row(t, name, m->ne, "patch unfolding (ring 1)", tu, ff, "", note);
     snprintf(note, sizeof note, "dt2_tensor_new (mean: unfold + fit) vs %s of one patch x %d patches", fl, np);
     add_row(t, name, m->ne, "fit pass", tp, ff, "", note);
-    snprintf(note, sizeof note, "dt2_tensor_new (full) + dt2_cov_operator vs the fits alone; x 600k/|E| = %.3f s",
-             top.w * 600000.0 / m->ne);
+    snprintf(note, sizeof note, "dt2_cov_operator_alpha (full: both passes at once, no tensor kept) vs the fits alone; "
+             "x 600k/|E| = %.3f s; with the tensor kept (the row below) %.2fx", top.w * 600000.0 / m->ne, tot.w / top.w);
     add_row(t, name, m->ne, "operator (first 1-form)", top, ff, "0.15 s @600k", note);
+    snprintf(note, sizeof note, "dt2_tensor_new (full) + dt2_cov_operator: the tensor kept for other uses (its ~250 "
+             "bytes per edge allocated, written, read back) vs the fits alone; x 600k/|E| = %.3f s", tot.w * 600000.0 / m->ne);
+    add_row(t, name, m->ne, "operator with its tensor (first 1-form)", tot, ff, "", note);
     bench_prepared(m, c, a, o, ff, name, t);
     dt2_cov_free(&c);
     free(P); free(ord); free(gp); free(gout);
