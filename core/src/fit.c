@@ -430,7 +430,7 @@ int dt2_fit_rule_lanes(const dt2_mesh *m, int id0, int cnt, int is_face, const d
     common = left & built;                          /* one edge count (13 or 9): no counting */
     for (;;) {                                      /* the lanes' edge counts, most frequent first */
         int n = -1, best = 0, act = 0, bad;
-        if (__builtin_popcount(common) >= 2) act = common, common = 0;
+        if (common & (common - 1)) act = common, common = 0;   /* two lanes or more */
         else {
             for (l = 0; l < cnt; l++) {
                 int c = 0;
