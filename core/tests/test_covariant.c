@@ -287,8 +287,9 @@ static double csr_rel_diff(const dt2_csr *A, const dt2_csr *B)
 }
 
 /* One mesh and option set: the prepared operator of two 1-forms (one prepare) against the direct
- * one, full and mean, to 1e-12 of max |R|, with the same status and grown-patch count. */
-static void check_prepared(const dt2_mesh *m, const dt2_tensor_opts *o)
+ * one, full and mean, to 1e-12 of max |R|, and the one-pass operator (dt2_cov_operator_alpha) bit
+ * for bit, each with the same status and grown-patch count. */
+static void check_operators(const dt2_mesh *m, const dt2_tensor_opts *o)
 {
     dt2_cov *c = NULL;
     double *a[2];
@@ -305,7 +306,7 @@ static void check_prepared(const dt2_mesh *m, const dt2_tensor_opts *o)
         for (v = 0; v < 2; v++) {
             dt2_tensor_opts ov = *o;
             dt2_tensor *T = NULL;
-            dt2_csr *R = NULL, *P = NULL;
+            dt2_csr *R = NULL, *P = NULL, *S = NULL;
             int st, sd;
             ov.variant = v ? DT2_VARIANT_FULL : DT2_VARIANT_MEAN;
             st = dt2_tensor_new(m, a[k], &ov, &T);
@@ -315,14 +316,22 @@ static void check_prepared(const dt2_mesh *m, const dt2_tensor_opts *o)
             assert_int_equal(dt2_cov_operator_prepared(c, a[k], ov.variant, &P), sd);
             assert_int_equal(dt2_cov_timings(c)->ngrown, T->ngrown);
             assert_true(csr_rel_diff(R, P) < 1e-12);
-            dt2_tensor_free(&T); dt2_csr_free(&R); dt2_csr_free(&P);
+            assert_int_equal(dt2_cov_operator_alpha(c, a[k], &ov, &S), sd);
+            assert_int_equal(dt2_cov_timings(c)->ngrown, T->ngrown);
+            assert_int_equal(R->nrow, S->nrow);
+            assert_memory_equal(R->p, S->p, sizeof(int) * (size_t)(R->nrow + 1));
+            assert_memory_equal(R->j, S->j, sizeof(int) * (size_t)R->p[R->nrow]);
+            assert_memory_equal(R->x, S->x, sizeof(double) * (size_t)R->p[R->nrow]);
+            dt2_tensor_free(&T); dt2_csr_free(&R); dt2_csr_free(&P); dt2_csr_free(&S);
         }
     free(a[0]); free(a[1]); dt2_cov_free(&c);
 }
 
-/* The prepared operator equals the direct one on boundary, obtuse, curved and closed meshes, with
- * both growth rules, every fit driver (the non-Householder ones through the unit responses) and a
- * strict rcond_min that grows and leaves ill patches; misuse is refused. */
+/* The prepared and the one-pass operator equal the direct one on boundary, obtuse, curved and
+ * closed meshes (a face count that is not a multiple of eight among them: the eight-face entries
+ * and the one-face ones both), with both growth rules, every fit driver (the non-Householder ones
+ * through the unit responses) and a strict rcond_min that grows and leaves ill patches; misuse of
+ * the prepared one is refused. */
 static void test_prepared(void **state)
 {
     dt2_mesh *ms[4] = {tu_mesh_disk(10, 0.25, 0, 3), tu_mesh_square(8, 0.2, 1, 5),
@@ -333,20 +342,23 @@ static void test_prepared(void **state)
     double *a;
     int i;
     (void)state;
+    int odd = 0;
     for (i = 0; i < 4; i++) {
+        odd |= ms[i]->nf % 8 != 0;
         o = *tu_opts(DT2_VARIANT_FULL);
-        check_prepared(ms[i], &o);
+        check_operators(ms[i], &o);
         o.growth = DT2_GROW_EDGES;
-        check_prepared(ms[i], &o);
+        check_operators(ms[i], &o);
     }
+    assert_true(odd);
     o = *tu_opts(DT2_VARIANT_FULL);
     o.driver = DT2_FIT_DGELSS;
-    check_prepared(ms[0], &o);
+    check_operators(ms[0], &o);
     o.driver = DT2_FIT_DGELS;
-    check_prepared(ms[1], &o);
+    check_operators(ms[1], &o);
     o = *tu_opts(DT2_VARIANT_FULL);
-    o.rcond_min = 0.3;                               /* DT2_WARN_ILL_PATCH from both paths */
-    check_prepared(ms[0], &o);
+    o.rcond_min = 0.3;                               /* DT2_WARN_ILL_PATCH from every path */
+    check_operators(ms[0], &o);
     a = calloc((size_t)ms[0]->ne, sizeof(double));
     assert_true(dt2_cov_new(ms[0], &c) >= 0);
     assert_int_equal(dt2_cov_operator_prepared(c, a, DT2_VARIANT_FULL, &R), DT2_ERR_ARG);   /* not prepared */
@@ -402,73 +414,17 @@ static void test_prepared(void **state)
     for (i = 0; i < 4; i++) dt2_mesh_free(&ms[i]);
 }
 
-/* One mesh and option set: dt2_cov_operator_alpha gives dt2_cov_operator(dt2_tensor_new)'s R bit for
- * bit, with its status and grown-patch count, full and mean, for a smooth and a rough 1-form. */
-static void check_one_pass(const dt2_mesh *m, const dt2_tensor_opts *o)
-{
-    dt2_cov *c = NULL;
-    double *a[2];
-    int k, v;
-    tu_rng r;
-    tu_rng_seed(&r, 12);
-    a[0] = malloc(sizeof(double) * m->ne);
-    edge_integrals(m, a_pink, a[0]);
-    a[1] = tu_rng_vector(&r, m->ne);
-    assert_true(dt2_cov_new_solver(m, DT2_SOLVER_PCG, 0, &c) >= 0);
-    for (k = 0; k < 2; k++)
-        for (v = 0; v < 2; v++) {
-            dt2_tensor_opts ov = *o;
-            dt2_tensor *T = NULL;
-            dt2_csr *R = NULL, *S = NULL;
-            int st, so;
-            ov.variant = v ? DT2_VARIANT_FULL : DT2_VARIANT_MEAN;
-            st = dt2_tensor_new(m, a[k], &ov, &T);
-            assert_true(st >= 0);
-            assert_int_equal(dt2_cov_operator(c, T, &R), st);
-            so = dt2_cov_operator_alpha(c, a[k], &ov, &S);
-            assert_int_equal(so, st);
-            assert_int_equal(dt2_cov_timings(c)->ngrown, T->ngrown);
-            assert_int_equal(R->nrow, S->nrow);
-            assert_memory_equal(R->p, S->p, sizeof(int) * (size_t)(R->nrow + 1));
-            assert_memory_equal(R->j, S->j, sizeof(int) * (size_t)R->p[R->nrow]);
-            assert_memory_equal(R->x, S->x, sizeof(double) * (size_t)R->p[R->nrow]);
-            dt2_tensor_free(&T); dt2_csr_free(&R); dt2_csr_free(&S);
-        }
-    free(a[0]); free(a[1]); dt2_cov_free(&c);
-}
-
-/* The one-pass operator on boundary, obtuse, curved and closed meshes (a face count that is not a
- * multiple of eight among them: the eight-face path and the one-face path both), both growth
- * rules, the non-Householder drivers and ill patches; a failing patch fails it with R NULL; misuse
- * is refused. */
+/* The one-pass operator (its agreement with the direct one: test_prepared's check_operators): a
+ * failing patch fails it with R NULL; misuse is refused. */
 static void test_one_pass(void **state)
 {
-    dt2_mesh *ms[4] = {tu_mesh_disk(10, 0.25, 0, 3), tu_mesh_square(8, 0.2, 1, 5),
-                       tu_mesh_paraboloid(7, 0.15, 0, 0.3, 6), tu_mesh_icosphere(2, 0.1, 7)};
+    dt2_mesh *m = tu_mesh_disk(10, 0.25, 0, 3);
     dt2_tensor_opts o;
     dt2_cov *c = NULL;
     dt2_csr *R = NULL;
-    double *a;
-    int i, odd = 0;
+    double *a = calloc((size_t)m->ne, sizeof(double));
     (void)state;
-    for (i = 0; i < 4; i++) {
-        odd |= ms[i]->nf % 8 != 0;
-        o = *tu_opts(DT2_VARIANT_FULL);
-        check_one_pass(ms[i], &o);
-        o.growth = DT2_GROW_EDGES;
-        check_one_pass(ms[i], &o);
-    }
-    assert_true(odd);
-    o = *tu_opts(DT2_VARIANT_FULL);
-    o.driver = DT2_FIT_DGELSS;
-    check_one_pass(ms[0], &o);
-    o.driver = DT2_FIT_DGELS;
-    check_one_pass(ms[1], &o);
-    o = *tu_opts(DT2_VARIANT_FULL);
-    o.rcond_min = 0.3;                               /* DT2_WARN_ILL_PATCH from both */
-    check_one_pass(ms[0], &o);
-    a = calloc((size_t)ms[0]->ne, sizeof(double));
-    assert_true(dt2_cov_new(ms[0], &c) >= 0);
+    assert_true(dt2_cov_new(m, &c) >= 0);
     o = *tu_opts(DT2_VARIANT_FULL);
     o.test_fail_edge = 3;                            /* a failing patch: the pass fails, R freed */
     R = (dt2_csr *)1;
@@ -484,8 +440,7 @@ static void test_one_pass(void **state)
     assert_int_equal(dt2_cov_operator_alpha(c, a, &o, &R), DT2_ERR_ARG);
     assert_true(dt2_cov_operator_alpha(c, a, NULL, &R) >= 0);   /* the defaults */
     dt2_csr_free(&R);
-    free(a); dt2_cov_free(&c);
-    for (i = 0; i < 4; i++) dt2_mesh_free(&ms[i]);
+    free(a); dt2_cov_free(&c); dt2_mesh_free(&m);
 }
 
 int main(void)
