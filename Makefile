@@ -39,6 +39,16 @@ HLIBS     = -linih -lmatheval
 TLIBS     = -lcmocka
 CXXFLAGS ?= -O2
 override CXXFLAGS += -std=c++17 -Wall -Wextra -DCGAL_NDEBUG
+# The compile flags as files in $(BUILD): every C object depends on SIG_C, every C++ object on
+# SIG_CXX, so a make with other flags (CFLAGS, FIT_OPT, PASS_OPT, CXXFLAGS, REFINE_OPT, the compiler)
+# rebuilds the objects instead of linking objects of two flag sets (objects an experiment left in
+# build/ once measured the fit kernel 1.65x slower: docs/performance.md, ninth pass).  A file is
+# rewritten (by rename) only when its flags change, so an unchanged make rebuilds nothing; -Werror
+# changes no object and is left out.  Their text (SIG_C_TXT, SIG_CXX_TXT) is fixed at the end of this
+# file, once every flag is set: the objects' own target-specific flags (fit.o's FIT_OPT) must not
+# leak into it through the prerequisite.
+SIG_C    := $(BUILD)/cflags.txt
+SIG_CXX  := $(BUILD)/cxxflags.txt
 MGLIBS    = -lgmp -lmpfr
 
 LIB_SRC  := $(wildcard core/src/*.c)
@@ -77,6 +87,15 @@ ASAN_FL   = -O1 -g -fsanitize=address,undefined -fno-omit-frame-pointer -fno-san
 .PHONY: all deps lib shared tools test test-slurm check sanitize bench gate clean peer install uninstall version python
 all: $(LIB) $(TOOLS) $(HARNESS) $(APPS) $(MESHGEN) $(REFINE)
 
+# the flags files (SIG_C, SIG_CXX above): rewritten only when their text changes
+SIG_WRITE   = { cmp -s $@.tmp.$$$$ $@ && rm -f $@.tmp.$$$$ || mv -f $@.tmp.$$$$ $@; }
+$(SIG_C): FORCE
+	@mkdir -p $(@D); printf '%s\n' '$(subst ',,$(SIG_C_TXT))' > $@.tmp.$$$$ && $(SIG_WRITE)
+$(SIG_CXX): FORCE
+	@mkdir -p $(@D); printf '%s\n' '$(subst ',,$(SIG_CXX_TXT))' > $@.tmp.$$$$ && $(SIG_WRITE)
+.PHONY: FORCE
+FORCE:
+
 deps:
 	@./scripts/deps.sh base test python
 lib: $(LIB)
@@ -85,7 +104,7 @@ tools: $(TOOLS)
 # keep the test-utility objects (make would delete them as intermediates)
 .SECONDARY: $(TU_OBJ)
 
-$(BUILD)/obj/core/%.o: core/src/%.c core/include/dt2.h $(wildcard core/src/*.h)
+$(BUILD)/obj/core/%.o: core/src/%.c core/include/dt2.h $(wildcard core/src/*.h) $(SIG_C)
 	@mkdir -p $(@D)
 	$(CC) $(CFLAGS) $(DEP) -c $< -o $@
 $(LIB): $(LIB_OBJ)
@@ -108,7 +127,7 @@ $(foreach f,$(PASS_SRC),$(BUILD)/obj/core/$(f).o $(BUILD)/obj/pic/core/$(f).o): 
 # The shared library: the same sources compiled -fPIC into their own objects (the static
 # library and every binary of the project keep the non-PIC objects, so no number changes).
 # soname libdt2.so.$(SOMAJOR); libdt2.so.$(SOMAJOR) -> libdt2.so.$(VERSION) when installed.
-$(BUILD)/obj/pic/core/%.o: core/src/%.c core/include/dt2.h $(wildcard core/src/*.h)
+$(BUILD)/obj/pic/core/%.o: core/src/%.c core/include/dt2.h $(wildcard core/src/*.h) $(SIG_C)
 	@mkdir -p $(@D)
 	$(CC) $(CFLAGS) -fPIC $(DEP) -c $< -o $@
 $(SHLIB): $(PIC_OBJ)
@@ -140,7 +159,7 @@ PYDIR    ?= $(shell $(PYTHON) -c 'import sys; d = "dist-packages" if any(p.endsw
 # renamed, as two tests may install at once.
 STATIC_METIS := $(if $(wildcard /usr/include/scotch/scotch.h),$(BUILD)/libdt2metis.a)
 PC_METIS  = $(if $(STATIC_METIS),-ldt2metis -lscotchmetisv5 -lscotch -lscotcherr,-lmetis)
-$(BUILD)/obj/static/%.o: core/static/%.c
+$(BUILD)/obj/static/%.o: core/static/%.c $(SIG_C)
 	@mkdir -p $(@D)
 	$(CC) $(CFLAGS) -I/usr/include/scotch -c $< -o $@.$$$$.tmp && mv -f $@.$$$$.tmp $@
 $(BUILD)/libdt2metis.a: $(BUILD)/obj/static/metis_separator.o
@@ -188,7 +207,7 @@ version:
 
 # compiled and linked in two steps (ccache caches compilations, not a compile+link command:
 # a fresh clone's build would otherwise recompile every tool, test and sanitizer binary)
-$(BUILD)/obj/tools/%.o: tools/%.c core/include/dt2.h $(wildcard core/src/*.h)
+$(BUILD)/obj/tools/%.o: tools/%.c core/include/dt2.h $(wildcard core/src/*.h) $(SIG_C)
 	@mkdir -p $(@D)
 	$(CC) $(CFLAGS) $(DEP) -c $< -o $@
 .SECONDARY: $(TOOL_SRC:tools/%.c=$(BUILD)/obj/tools/%.o)
@@ -212,13 +231,13 @@ $(BUILD)/bin/mesh-info $(BUILD)/bin/mesh-quality: $(BUILD)/bin/%: $(BUILD)/obj/t
 	@mkdir -p $(@D)
 	$(CC) $(CFLAGS) $< $(LDFLAGS) -o $@ $(MESH_LIB) $(LDLIBS)
 
-$(BUILD)/obj/harness/%.o: harness/%.c core/include/dt2.h $(wildcard harness/*.h)
+$(BUILD)/obj/harness/%.o: harness/%.c core/include/dt2.h $(wildcard harness/*.h) $(SIG_C)
 	@mkdir -p $(@D)
 	$(CC) $(CFLAGS) -Iharness $(DEP) -c $< -o $@
 $(HLIB): $(H_OBJ)
 	@mkdir -p $(@D)
 	rm -f $@ && ar rcs $@ $^
-$(BUILD)/obj/harness/main.o: harness/main.c core/include/dt2.h $(wildcard harness/*.h)
+$(BUILD)/obj/harness/main.o: harness/main.c core/include/dt2.h $(wildcard harness/*.h) $(SIG_C)
 	@mkdir -p $(@D)
 	$(CC) $(CFLAGS) -Iharness $(DEP) -c $< -o $@
 $(BUILD)/bin/harness: $(BUILD)/obj/harness/main.o $(HLIB) $(LIB)
@@ -227,7 +246,7 @@ $(BUILD)/bin/harness: $(BUILD)/obj/harness/main.o $(HLIB) $(LIB)
 
 # The application driver: one file per command (apps/).
 # Compiled per file and linked apart, so ccache serves every compilation (it caches no link).
-$(BUILD)/obj/apps/%.o: apps/%.c apps/dt2apps.h core/include/dt2.h
+$(BUILD)/obj/apps/%.o: apps/%.c apps/dt2apps.h core/include/dt2.h $(SIG_C)
 	@mkdir -p $(@D)
 	$(CC) $(CFLAGS) -Iapps $(DEP) -c $< -o $@
 $(BUILD)/bin/dt2-apps: $(APPS_SRC:apps/%.c=$(BUILD)/obj/apps/%.o) $(LIB)
@@ -241,7 +260,7 @@ $(BUILD)/bin/dt2-apps: $(APPS_SRC:apps/%.c=$(BUILD)/obj/apps/%.o) $(LIB)
 # same objects, 0-6 % less CPU (within the noise of 2 pairs), 1.2-1.3x the memory, not adopted.
 CGAL_FL  := -pipe
 # meshgen takes its output files from the library (core/src/file.c: dt2_output_*)
-$(BUILD)/obj/meshgen/%.o: meshgen/%.cpp $(wildcard meshgen/*.hpp) core/include/dt2.h
+$(BUILD)/obj/meshgen/%.o: meshgen/%.cpp $(wildcard meshgen/*.hpp) core/include/dt2.h $(SIG_CXX)
 	@mkdir -p $(@D)
 	$(CXX) $(CXXFLAGS) $(CGAL_FL) -Icore/include $(DEP) -c $< -o $@
 $(BUILD)/bin/meshgen: $(MG_SRC:meshgen/%.cpp=$(BUILD)/obj/meshgen/%.o) $(MESH_LIB)
@@ -256,7 +275,7 @@ $(BUILD)/bin/meshgen: $(MG_SRC:meshgen/%.cpp=$(BUILD)/obj/meshgen/%.o) $(MESH_LI
 # scripts/figures.sh, default and --full, and simplify), 0.47 -> 0.56 s for the 3000-face bunny.
 # (-O0: 22.8 s to compile, but the bunny takes 5.4 s.)
 REFINE_OPT ?= -O1
-$(BUILD)/obj/refine/%.o: refine/%.cpp core/include/dt2.h
+$(BUILD)/obj/refine/%.o: refine/%.cpp core/include/dt2.h $(SIG_CXX)
 	@mkdir -p $(@D)
 	$(CXX) $(CXXFLAGS) $(REFINE_OPT) $(CGAL_FL) -Icore/include $(DEP) -c $< -o $@
 $(BUILD)/bin/dt2-refine: $(RF_SRC:refine/%.cpp=$(BUILD)/obj/refine/%.o) $(MESH_LIB)
@@ -291,17 +310,17 @@ mesh-tools: $(if $(MG_SRC),$(BUILD)/obj/meshgen/surface_cgal.o $(BUILD)/obj/mesh
 sweep-tools: $(HARNESS)
 apps-tools: $(BUILD)/obj/peer/cgal-heat.o $(BUILD)/bin/cgal-heat $(APPS) $(BUILD)/bin/param-mesh $(BUILD)/bin/dt2-eigen
 refine-tools: $(REFINE)
-$(BUILD)/obj/peer/cgal-heat.o: peer/cgal-heat.cpp
+$(BUILD)/obj/peer/cgal-heat.o: peer/cgal-heat.cpp $(SIG_CXX)
 	@mkdir -p $(@D)
 	$(CXX) $(CXXFLAGS) $(CGAL_FL) -DCGAL_EIGEN3_ENABLED -I/usr/include/eigen3 $(DEP) -c $< -o $@
 $(BUILD)/bin/cgal-heat: $(BUILD)/obj/peer/cgal-heat.o
 	@mkdir -p $(@D)
 	$(CXX) $(CXXFLAGS) $^ $(LDFLAGS) -o $@ $(MGLIBS)
 
-$(BUILD)/obj/tests/%.o: core/tests/%.c $(wildcard core/tests/*.h) core/include/dt2.h $(wildcard core/src/*.h)
+$(BUILD)/obj/tests/%.o: core/tests/%.c $(wildcard core/tests/*.h) core/include/dt2.h $(wildcard core/src/*.h) $(SIG_C)
 	@mkdir -p $(@D)
 	$(CC) $(CFLAGS) -Icore/tests $(DEP) -c $< -o $@
-$(BUILD)/obj/htests/%.o: harness/tests/%.c $(wildcard harness/tests/*.h) $(wildcard core/tests/*.h) core/include/dt2.h $(wildcard harness/*.h)
+$(BUILD)/obj/htests/%.o: harness/tests/%.c $(wildcard harness/tests/*.h) $(wildcard core/tests/*.h) core/include/dt2.h $(wildcard harness/*.h) $(SIG_C)
 	@mkdir -p $(@D)
 	$(CC) $(CFLAGS) -Icore/tests -Iharness $(DEP) -c $< -o $@
 .SECONDARY: $(CT_SRC:core/tests/%.c=$(BUILD)/obj/tests/%.o) $(HT_SRC:harness/tests/%.c=$(BUILD)/obj/htests/%.o)
@@ -319,13 +338,13 @@ ASAN_CFL  = $(filter-out -O2,$(CFLAGS)) $(ASAN_FL)
 AS_LIB   := $(LIB_SRC:core/src/%.c=$(ASAN)/obj/core/%.o)
 AS_H     := $(H_SRC:harness/%.c=$(ASAN)/obj/harness/%.o) $(ASAN)/obj/harness/main.o
 .SECONDARY: $(AS_LIB) $(AS_H) $(ASAN)/obj/tools/mesh-info.o $(ASAN)/obj/alloc/alloc_fail.o
-$(ASAN)/obj/core/%.o: core/src/%.c core/include/dt2.h $(wildcard core/src/*.h)
+$(ASAN)/obj/core/%.o: core/src/%.c core/include/dt2.h $(wildcard core/src/*.h) $(SIG_C)
 	@mkdir -p $(@D)
 	$(CC) $(ASAN_CFL) $(DEP) -c $< -o $@
-$(ASAN)/obj/harness/%.o: harness/%.c core/include/dt2.h $(wildcard harness/*.h)
+$(ASAN)/obj/harness/%.o: harness/%.c core/include/dt2.h $(wildcard harness/*.h) $(SIG_C)
 	@mkdir -p $(@D)
 	$(CC) $(ASAN_CFL) -Iharness $(DEP) -c $< -o $@
-$(ASAN)/obj/tools/%.o: tools/%.c core/include/dt2.h
+$(ASAN)/obj/tools/%.o: tools/%.c core/include/dt2.h $(SIG_C)
 	@mkdir -p $(@D)
 	$(CC) $(ASAN_CFL) $(DEP) -c $< -o $@
 # The whole pipeline (patches, fits, pairings, solve, metrics) under ASan + UBSan too,
@@ -394,7 +413,7 @@ $(FUZZ)/fuzz_poly: $(FUZZ)/obj/fuzz_poly.o $(FUZZ)/obj/meshgen/mesh_util.o $(FUZ
 # SuiteSparse_config; run by tests/alloc_fail.test.sh.
 ALLOC_WRAP = -Wl,--wrap=malloc -Wl,--wrap=calloc -Wl,--wrap=realloc
 # (the wrap is a link option: the library's ASan objects of `make sanitize` serve as they are)
-$(ASAN)/obj/alloc/%.o: tests/alloc/%.c core/include/dt2.h $(wildcard core/src/*.h)
+$(ASAN)/obj/alloc/%.o: tests/alloc/%.c core/include/dt2.h $(wildcard core/src/*.h) $(SIG_C)
 	@mkdir -p $(@D)
 	$(CC) $(ASAN_CFL) $(DEP) -c $< -o $@
 $(ASAN)/bin/alloc_fail: $(ASAN)/obj/alloc/alloc_fail.o $(AS_LIB)
@@ -424,3 +443,7 @@ gate: all
 
 clean:
 	rm -rf $(BUILD)
+
+# The flags' text for SIG_C / SIG_CXX (top of the file): expanded here, once, with every flag set.
+SIG_C_TXT   := $(CC) $(filter-out -Werror,$(CFLAGS)) | FIT_OPT $(FIT_OPT) | PASS_OPT $(PASS_OPT) | ASAN $(ASAN_FL)
+SIG_CXX_TXT := $(CXX) $(CXXFLAGS) | REFINE_OPT $(REFINE_OPT) | CGAL $(CGAL_FL)

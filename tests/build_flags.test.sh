@@ -1,7 +1,8 @@
 #!/bin/sh
 # build_flags.test.sh: the user's CFLAGS/CXXFLAGS/LDFLAGS add to the required flags instead of
 # replacing them (`make CFLAGS=-O0` still compiles with OpenMP, -std=c11 and -Icore/include, and
-# the object really has OpenMP regions); -Werror only with WERROR=1.
+# the object really has OpenMP regions); -Werror only with WERROR=1; a make with other flags rebuilds
+# the objects (the flags files $(BUILD)/cflags.txt, cxxflags.txt), the same flags and -Werror do not.
 set -u
 cd "$(dirname "$0")/.." || exit 1
 T=$(mktemp -d)
@@ -31,4 +32,17 @@ has "$d" -O2 "default CFLAGS"; has "$d" -Wall "default warnings"
 has "$(cmd WERROR=1 "$B/obj/core/tensor.o" | grep 'tensor\.c')" -Werror "WERROR=1"
 has "$(WERROR=1 cmd "$B/obj/core/tensor.o" | grep 'tensor\.c')" -Werror "WERROR=1 in the environment"
 has "$(CFLAGS=-O1 cmd "$B/obj/core/tensor.o" | grep 'tensor\.c')" -fopenmp "CFLAGS from the environment"
+# the flags files: the same flags rebuild nothing, -Werror nothing, other flags (CFLAGS, FIT_OPT)
+# rebuild the object instead of keeping one compiled with the old ones
+o="$B/obj/core/tensor.o"
+mk() { make --no-print-directory BUILD="$B" "$@" "$o" 2>&1; }
+compiled() { printf '%s\n' "$1" | grep -q 'c core/src/tensor\.c'; }
+r=$(mk CFLAGS=-O0) && ! compiled "$r" || fail "the same CFLAGS rebuilt tensor.o: $r"
+r=$(mk CFLAGS=-O0 WERROR=1) && ! compiled "$r" || fail "WERROR=1 rebuilt tensor.o: $r"
+[ -s "$B/cflags.txt" ] && grep -q -- '-O0' "$B/cflags.txt" && ! grep -q -- '-Werror' "$B/cflags.txt" || fail "cflags.txt: $(cat "$B/cflags.txt")"
+r=$(mk CFLAGS=-O1) && compiled "$r" || fail "CFLAGS=-O1 kept the -O0 tensor.o: $r"
+printf '%s\n' "$r" | grep 'tensor\.c' | grep -q -- '-O1' || fail "CFLAGS=-O1: $r"
+r=$(mk CFLAGS=-O1 FIT_OPT=-O2) && compiled "$r" || fail "another FIT_OPT kept tensor.o: $r"
+r=$(mk CFLAGS=-O1 FIT_OPT=-O2) && ! compiled "$r" || fail "the same flags again rebuilt tensor.o: $r"
+ls "$B" | grep -q '\.tmp\.' && fail "a flags temp file was left: $(ls "$B")"
 echo "build_flags.test.sh: ok"
