@@ -101,8 +101,8 @@ DT2_INLINE void dt2_tensor_profiles(const dt2_mesh *m, const dt2_patch *p, const
     }
 }
 
-/* The profiles t (12: s = 0, 1 at 6 s) on the edges of e's two faces from its patch p and residual
- * res (full). */
+/* The profiles prof (12: side s = 0, 1 at 6 s) on the edges of e's two faces from its patch p and
+ * residual res (full). */
 static void dt2_tensor_edge_prof(const dt2_mesh *m, int e, const dt2_patch *p, const double *res, double *prof)
 {
     double A[DT2_PATCH_MAXF][3];
