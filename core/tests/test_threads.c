@@ -1,5 +1,5 @@
-/* test_threads.c: the covariant operator R = M^K(alpha) - 1/2 M^(d1 alpha), direct and prepared, is bitwise the same
- * for 1 and 2 threads;
+/* test_threads.c: the covariant operator R = M^K(alpha) - 1/2 M^(d1 alpha), direct (two passes or one) and prepared,
+ * is bitwise the same for 1 and 2 threads;
  * the supernodal CHOLMOD solve is bitwise the same whatever the caller's OpenBLAS thread count (and that count is
  * restored); an error raised inside the parallel pass reaches the caller's thread with its status and message. */
 #include <setjmp.h>
@@ -16,7 +16,8 @@
 #include "dt2.h"
 #include "util_mesh.h"
 
-static void operator_with_threads(const dt2_mesh *m, const double *alpha, int nthreads, int prepared, dt2_csr **R,
+/* R of alpha on nthreads threads, how: 0 the two passes, 1 prepared, 2 the one pass */
+static void operator_with_threads(const dt2_mesh *m, const double *alpha, int nthreads, int how, dt2_csr **R,
                                   int *ngrown)
 {
     dt2_cov *c = NULL;
@@ -26,9 +27,11 @@ static void operator_with_threads(const dt2_mesh *m, const double *alpha, int nt
     (void)nthreads;
 #endif
     assert_true(dt2_cov_new(m, &c) >= 0);
-    if (prepared) {   /* segments of 4096 patches, built and applied in any thread order */
+    if (how == 1) {   /* segments of 4096 patches, built and applied in any thread order */
         assert_true(dt2_cov_prepare(c, NULL) >= 0);
         assert_true(dt2_cov_operator_prepared(c, alpha, DT2_VARIANT_FULL, R) >= 0);
+    } else if (how == 2) {   /* the groups' entries written by whichever thread made them */
+        assert_true(dt2_cov_operator_alpha(c, alpha, tu_opts(DT2_VARIANT_FULL), R) >= 0);
     } else assert_true(tu_operator(c, m, alpha, DT2_VARIANT_FULL, R) >= 0);
     *ngrown = dt2_cov_timings(c)->ngrown;
     dt2_cov_free(&c);
@@ -41,9 +44,10 @@ static void test_thread_count_invariance(void **state)
 #ifndef _OPENMP
     skip();
 #endif
-    for (k = 0; k < 4; k++) {   /* k >= 2: the prepared operator; k = 3 has several segments */
-        dt2_mesh *m = k == 0 ? tu_mesh_disk(24, 0.25, 0, 71) : k == 1 ? tu_mesh_paraboloid(20, 0.2, 0, 0.7, 72)
-                    : k == 2 ? tu_mesh_paraboloid(20, 0.2, 0, 0.7, 72) : tu_mesh_disk(60, 0.25, 0, 74);
+    for (k = 0; k < 6; k++) {   /* k = 2, 3: the prepared operator (3 has several segments); 4, 5: the one pass */
+        dt2_mesh *m = k == 0 || k == 4 ? tu_mesh_disk(24, 0.25, 0, 71)
+                    : k == 1 || k == 2 || k == 5 ? tu_mesh_paraboloid(20, 0.2, 0, 0.7, 72) : tu_mesh_disk(60, 0.25, 0, 74);
+        int how = k >= 4 ? 2 : k >= 2;
         tu_rng r;
         double *alpha;
         dt2_csr *R1 = NULL, *R2 = NULL;
@@ -51,8 +55,8 @@ static void test_thread_count_invariance(void **state)
         tu_rng_seed(&r, 73);
         if (k == 3) assert_true(m->ne > 2 * 4096 && m->nf > 4096);   /* DT2_PREP_SEG patches per segment */
         alpha = tu_rng_vector(&r, m->ne);
-        operator_with_threads(m, alpha, 1, k >= 2, &R1, &g1);
-        operator_with_threads(m, alpha, 2, k >= 2, &R2, &g2);
+        operator_with_threads(m, alpha, 1, how, &R1, &g1);
+        operator_with_threads(m, alpha, 2, how, &R2, &g2);
         assert_int_equal(g1, g2);
         assert_int_equal(R1->p[m->ne], R2->p[m->ne]);
         assert_memory_equal(R1->j, R2->j, sizeof(int) * (size_t)R1->p[m->ne]);
