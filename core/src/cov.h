@@ -46,6 +46,9 @@ typedef struct {
                const double *curl);
     void *ctx;
 } dt2_tensor_sink;
+/* dt2_tensor_opts_check(o), and the oracle variant refused (its tensor is dt2_tensor_oracle's): the
+ * options of a first pass; who names the caller in the message. */
+int dt2_tensor_pass_check(const dt2_tensor_opts *o, const char *who);
 /* dt2_tensor_new with the sink sk (NULL: none); keep 0: T's arrays are not allocated (the groups
  * are made in thread buffers, the sink takes them; *out has the counts and the time only). */
 int dt2_tensor_run(const dt2_mesh *m, const double *alpha, const dt2_tensor_opts *o, int keep,

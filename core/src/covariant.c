@@ -331,19 +331,14 @@ static void dt2_cov_face8(const dt2_cov *c, int f0, const dt2_fit *ffit, const d
 }
 #endif
 
-/* The entries of faces f0 .. f0+cnt-1 (cnt <= 16) of the mask ok: eight at a time where they can be. */
+/* The entries of faces f0 .. f0+cnt-1 (cnt <= 8) of the mask ok: all eight at once where they can be. */
 static void dt2_cov_faces(const dt2_cov *c, int f0, int cnt, int ok, const dt2_fit *ffit, const double *fprof,
                           const double *curl, dt2_csr *R)
 {
-    int l = 0, v8 = dt2_cpu_avx512();
-    for (; l < cnt; l += 8) {
-        int n = cnt - l < 8 ? cnt - l : 8, h;
-        if (v8 && n == 8 && (ok >> l & 0xff) == 0xff)
-            dt2_cov_face8(c, f0 + l, ffit + l, fprof ? fprof + 6 * l : NULL, curl + l, R);
-        else
-            for (h = l; h < l + n; h++)
-                if (ok >> h & 1) dt2_cov_face(c, f0 + h, ffit + h, fprof ? fprof + 6 * h : NULL, curl[h], R);
-    }
+    int h;
+    if (cnt == 8 && (ok & 0xff) == 0xff && dt2_cpu_avx512()) { dt2_cov_face8(c, f0, ffit, fprof, curl, R); return; }
+    for (h = 0; h < cnt; h++)
+        if (ok >> h & 1) dt2_cov_face(c, f0 + h, ffit + h, fprof ? fprof + 6 * h : NULL, curl[h], R);
 }
 
 /* The one-pass operator's sink: each group's entries of R as the first pass makes them. */
@@ -371,9 +366,7 @@ int dt2_cov_operator_alpha(dt2_cov *c, const double *alpha, const dt2_tensor_opt
     *Rout = NULL;
     if (!c || !alpha) return DT2_ERROR(DT2_ERR_ARG, "cov_operator_alpha: NULL argument");
     if (!o) o = &def;
-    if ((status = dt2_tensor_opts_check(o)) < 0) return status;
-    if (o->variant == DT2_VARIANT_ORACLE)
-        return DT2_ERROR(DT2_ERR_ARG, "cov_operator_alpha: variant must be full or mean (the oracle: dt2_cov_operator)");
+    if ((status = dt2_tensor_pass_check(o, "cov_operator_alpha")) < 0) return status;   /* before R's pattern */
     /* each entry written once by its patch's group (the diagonal by the edges, the six off-diagonal
      * pairs of a face by the face): no zeroing; a failed pass frees R */
     if ((status = dt2_cov_pattern_x(c, 0, &R)) < 0) goto done;

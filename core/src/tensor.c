@@ -217,6 +217,14 @@ static dt2_tensor_out dt2_tensor_slot(const dt2_tensor *T, int is_face, int id0,
     return O;
 }
 
+int dt2_tensor_pass_check(const dt2_tensor_opts *o, const char *who)
+{
+    int status = dt2_tensor_opts_check(o);
+    if (status >= 0 && o->variant == DT2_VARIANT_ORACLE)
+        return DT2_ERROR(DT2_ERR_ARG, "%s: the oracle variant is built by dt2_tensor_oracle", who);
+    return status;
+}
+
 int dt2_tensor_run(const dt2_mesh *m, const double *alpha, const dt2_tensor_opts *o, int keep,
                    const dt2_tensor_sink *sk, dt2_tensor **out)
 {
@@ -230,9 +238,7 @@ int dt2_tensor_run(const dt2_mesh *m, const double *alpha, const dt2_tensor_opts
     *out = NULL;
     if (!m || !alpha) return DT2_ERROR(DT2_ERR_ARG, "tensor_new: NULL argument");
     if (!o) o = &def;
-    if ((status = dt2_tensor_opts_check(o)) < 0) return status;
-    if (o->variant == DT2_VARIANT_ORACLE)
-        return DT2_ERROR(DT2_ERR_ARG, "tensor_new: the oracle variant is built by dt2_tensor_oracle");
+    if ((status = dt2_tensor_pass_check(o, "tensor_new")) < 0) return status;
     status = dt2_tensor_alloc(m, alpha, o->variant == DT2_VARIANT_FULL, keep, &T);
     if (status < 0) goto done;
     dt2_par_init(&pe);
