@@ -26,7 +26,7 @@ awk -F'\t' 'NR > 1 && !($4 + 0 > 0 && $5 + 0 > 0) { bad = 1 } END { exit bad }' 
 grep -q '^| block PCG, k = 8 | ' "$T/stdout" || fail "block PCG row not printed"
 for s in "M^Id assembly" "factor (analyze + factorize)" "solve" "factor vs LL^T supernodal, OpenBLAS 1 thread" \
          "factor vs LL^T supernodal, OpenBLAS 2 threads" "factor vs LL^T simplicial" "factor vs LDL^T simplicial" \
-         "fit kernel (sampled patches)" "fit kernel vs the AVX-512 peak" "fit kernel in cache vs the AVX-512 peak" "patch unfolding (ring 1)" "fit pass" "operator (first 1-form)" "operator with its tensor (first 1-form)" "operator prepare (per mesh)" \
+         "fit kernel (sampled patches)" "fit kernel vs the AVX-512 peak" "fit kernel in cache vs the AVX-512 peak" "fit kernel in the pass vs the AVX-512 peak" "patch unfolding (ring 1)" "fit pass" "operator (first 1-form)" "operator with its tensor (first 1-form)" "operator prepare (per mesh)" \
          "operator (further 1-form, prepared)"; do
     n=$(awk -F'\t' -v s="$s" 'NR > 1 && $3 == s' "$T/out/bench_floor.tsv" | wc -l)
     [ "$n" -eq 1 ] || { cat "$T/out/bench_floor.tsv"; fail "stage '$s': $n rows, 1 expected"; }
@@ -44,13 +44,14 @@ grep -F "factor vs LL^T simplicial" "$T/out/bench_floor.tsv" | grep -q "bitwise"
 # scripts/report.py renders the table as REPORT.md's section
 mkdir -p "$T/out/res/timings" && mv "$T/out/bench_floor.tsv" "$T/out/res/timings/bench_floor.tsv" &&
     /usr/bin/python3 tests/render_section.py bench_floor_section "$T/out/res" > "$T/section" || fail "report.py bench_floor_section"
-[ "$(grep -c '^| disk_h0.3.off | 270 |' "$T/section")" -eq 16 ] || { cat "$T/section"; fail "report section: 16 rows expected"; }
+[ "$(grep -c '^| disk_h0.3.off | 270 |' "$T/section")" -eq 17 ] || { cat "$T/section"; fail "report section: 17 rows expected"; }
 # the first 1-form in one pass against the same with its tensor kept (the note carries the ratio)
 awk -F'\t' '$3 == "operator (first 1-form)"' "$T/out/res/timings/bench_floor.tsv" |
     grep -q 'dt2_cov_operator_alpha.*with the tensor kept (the row below) [0-9.]*x' || fail "first 1-form: the one-pass note"
 grep -q '^- fit kernel (sampled patches), disk_h0.3.off: .* flop/patch' "$T/section" &&
     grep -q '^- fit kernel vs the AVX-512 peak, disk_h0.3.off: [0-9.]* % of the AVX-512 peak [0-9.]* Gflop/s' "$T/section" &&
-    grep -q '^- fit kernel in cache vs the AVX-512 peak, disk_h0.3.off: [0-9.]* % of the same peak ([0-9.]* Gflop/s)' "$T/section" ||
+    grep -q '^- fit kernel in cache vs the AVX-512 peak, disk_h0.3.off: [0-9.]* % of the same peak ([0-9.]* Gflop/s)' "$T/section" &&
+    grep -q '^- fit kernel in the pass vs the AVX-512 peak, disk_h0.3.off: -*[0-9.]* % of the same peak (-*[0-9.]* Gflop/s): the [0-9]* lane fits' "$T/section" ||
     { cat "$T/section"; fail "report section: the fit kernel's rate against the peak"; }
 # the prepared operator of a further 1-form equals the direct one (the note carries the comparison)
 awk -F'\t' '$3 == "operator (further 1-form, prepared)"' "$T/out/res/timings/bench_floor.tsv" |

@@ -524,6 +524,48 @@ static int unfold_all(const dt2_mesh *m)
     return bad;
 }
 
+/* The lane fits of every edge and face made as the fit pass makes them: per block of 8 groups (64
+ * patches), the groups unfolded, then fitted (dt2_fit_lanes_unfold, dt2_fit_lanes_fit), alpha read
+ * in the mesh's order.  The fit steps' seconds, summed over the threads, go to *tfit, the lanes
+ * fitted and their flops to *nfit, *nflop.  Returns the failures. */
+static int fit_in_pass(const dt2_mesh *m, const double *a, const dt2_tensor_opts *to, double *tfit, long *nfit,
+                       double *nflop)
+{
+    enum { B = 8 };
+    int bad = 0, g, ng = (m->ne + 7) / 8 + (m->nf + 7) / 8, nb = (ng + B - 1) / B;
+    long nf = 0;
+    double fl = 0.0, tf = 0.0;
+#pragma omp parallel reduction(+:bad, nf, fl, tf)
+    {
+        dt2_patch *p = malloc(8 * B * sizeof *p);
+        dt2_fit fit[DT2_FIT_LANES];
+        double *res = malloc(sizeof(double) * DT2_FIT_LANES * DT2_PATCH_MAXE), t0;
+        int left[B], common[B], cnt[B], done[B], j, l;
+        if (!p || !res) bad++;
+        else {
+#pragma omp for schedule(dynamic, 8)
+            for (g = 0; g < nb; g++) {
+                for (j = 0; j < B; j++) {   /* group g B + j: edges, then faces */
+                    int q = g * B + j, is_face = q >= (m->ne + 7) / 8, i0 = 8 * (is_face ? q - (m->ne + 7) / 8 : q);
+                    int n = is_face ? m->nf : m->ne;
+                    cnt[j] = q < ng ? (n - i0 < 8 ? n - i0 : 8) : 0;
+                    left[j] = cnt[j] ? dt2_fit_lanes_unfold(m, i0, cnt[j], is_face, to, p + 8 * j, common + j) : 0;
+                }
+                t0 = dt2_now();
+                for (j = 0; j < B; j++)
+                    done[j] = dt2_fit_lanes_fit(p + 8 * j, cnt[j], left[j], common[j], a, to, fit, res, NULL);
+                tf += dt2_now() - t0;
+                for (j = 0; j < B; j++)
+                    for (l = 0; l < cnt[j]; l++)
+                        if (done[j] >> l & 1) nf++, fl += fit_flops(p[8 * j + l].ne);
+            }
+        }
+        free(p); free(res);
+    }
+    *tfit = tf; *nfit = nf; *nflop = fl;
+    return bad;
+}
+
 /* The fits: library pass (dt2_tensor_new, mean: patches + fits) against dgels on NSAMPLE patches times
  * |patches|; the library's fit kernel (dt2_fit_patch) on the same sampled patches; the whole operator. */
 static void bench_fit(const dt2_mesh *m, const char *name, const double *a, const opts *o, table *t)
@@ -534,10 +576,12 @@ static void bench_fit(const dt2_mesh *m, const char *name, const double *a, cons
     int *ord = malloc((size_t)ns * sizeof *ord), ng = 0, isa = dt2_fit_isa_best(), g;
     const dt2_patch *(*gp)[DT2_FIT_LANES] = malloc((size_t)ns * sizeof *gp);   /* groups of one edge count */
     int *gout = malloc((size_t)ns * sizeof *gout);
-    tm tu = TINF, tc = TINF, tk = TINF, tl = TINF, tb = TINF, tn = TINF, tp = TINF, top = TINF, tot = TINF, t0, ff;
+    tm tu = TINF, tin = TINF, tc = TINF, tk = TINF, tl = TINF, tb = TINF, tn = TINF, tp = TINF, top = TINF, tot = TINF, t0, ff;
     const char *fl;
     dt2_cov *c = NULL;
     char note[320];
+    long nfit = 0;
+    double nflp = 0.0;
     if (!P || !ord || !gp || !gout) die("out of memory");
     for (k = 0; k < ns; k++) {          /* every (np/ns)-th patch, as the library grew it: edges, then faces */
         long id = (long)k * np / ns;
@@ -604,6 +648,11 @@ static void bench_fit(const dt2_mesh *m, const char *name, const double *a, cons
         t0 = tnow();
         bad += unfold_all(m);
         tmin(&tu, t0);
+        {
+            double tf;
+            bad += fit_in_pass(m, a, &to, &tf, &nfit, &nflp);
+            if (tf / omp_get_max_threads() < tin.w) tin.w = tf / omp_get_max_threads(), tin.c = tf;
+        }
         t0 = tnow();
         if (dt2_tensor_new(m, a, &tmean, &T) < 0) die(NULL);
         tmin(&tp, t0);
@@ -646,6 +695,14 @@ static void bench_fit(const dt2_mesh *m, const char *name, const double *a, cons
                  "unfolded); the row above streams %d patches spread over the mesh", 100.0 * nfl / tc.w / peak,
                  nfl / tc.w * 1e-9, KBLOCK, nrep, ns);
         add_row(t, name, m->ne, "fit kernel in cache vs the AVX-512 peak", tc, tpk, "", note);
+        {   /* the kernel timed inside the pass's own sequence of steps */
+            tm tpp = {nflp / peak, nflp / peak * nt};
+            snprintf(note, sizeof note, "%.1f %% of the same peak (%.2f Gflop/s): the %ld lane fits of every edge and "
+                     "face (%.0f flop each) as the fit pass makes them (per block of 8 groups of 8 patches, the "
+                     "groups unfolded, then fitted), the fit steps timed (summed over the threads / %d)",
+                     100.0 * nflp / tin.w / peak, nflp / tin.w * 1e-9, nfit, nflp / (double)nfit, nt);
+            add_row(t, name, m->ne, "fit kernel in the pass vs the AVX-512 peak", tin, tpp, "", note);
+        }
     }
     ff = tscale(tb, (double)np / ns);
     snprintf(note, sizeof note, "dt2_patch_edges8 / _faces8 (ring 1, eight at a time; dt2_patch_edge / _face for "

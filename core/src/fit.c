@@ -415,11 +415,11 @@ void dt2_fit_qr_adjoint_lanes(const dt2_fit_qr *q, int cnt, const double *Y, dou
     dt2_fit_qr_adjoint_isa(dt2_fit_isa_best(), q, cnt, Y, G);
 }
 
-int dt2_fit_rule_lanes(const dt2_mesh *m, int id0, int cnt, int is_face, const double *alpha,
-                       const dt2_tensor_opts *o, dt2_patch *p, dt2_fit *fit, double *resid, dt2_fit_qr *qr)
+int dt2_fit_lanes_unfold(const dt2_mesh *m, int id0, int cnt, int is_face, const dt2_tensor_opts *o,
+                         dt2_patch *p, int *common)
 {
-    const dt2_patch *pp[DT2_FIT_LANES];
-    int l, k, left = 0, done = 0, isa = dt2_fit_isa_best(), built, common;
+    int l, left = 0, built;
+    *common = 0;
     if (o->driver != DT2_FIT_HOUSEHOLDER || cnt < 2) return 0;
     if ((built = dt2_patches_ring1(m, is_face, id0, cnt, p)) < 0) return 0;   /* the scalar rule raises its error */
     for (l = 0; l < cnt; l++) {
@@ -427,8 +427,16 @@ int dt2_fit_rule_lanes(const dt2_mesh *m, int id0, int cnt, int is_face, const d
         if (!is_face && id == o->test_fail_edge) p[l].ne = -1, built &= ~(1 << l);   /* the scalar rule raises its error */
         if (p[l].ne >= 6 && p[l].ne <= DT2_FIT_LANES_MAXE && p[l].h > 0) left |= 1 << l;
     }
-    common = left & built;                          /* one edge count (13 or 9): no counting */
-    for (;;) {                                      /* the lanes' edge counts, most frequent first */
+    *common = left & built;                         /* one edge count (13 or 9): no counting */
+    return left;
+}
+
+int dt2_fit_lanes_fit(const dt2_patch *p, int cnt, int left, int common, const double *alpha,
+                      const dt2_tensor_opts *o, dt2_fit *fit, double *resid, dt2_fit_qr *qr)
+{
+    const dt2_patch *pp[DT2_FIT_LANES];
+    int l, k, done = 0, isa = dt2_fit_isa_best();
+    while (left) {                                  /* the lanes' edge counts, most frequent first */
         int n = -1, best = 0, act = 0, bad;
         if (common & (common - 1)) act = common, common = 0;   /* two lanes or more */
         else {
@@ -450,4 +458,11 @@ int dt2_fit_rule_lanes(const dt2_mesh *m, int id0, int cnt, int is_face, const d
         done |= act;
     }
     return done;
+}
+
+int dt2_fit_rule_lanes(const dt2_mesh *m, int id0, int cnt, int is_face, const double *alpha,
+                       const dt2_tensor_opts *o, dt2_patch *p, dt2_fit *fit, double *resid, dt2_fit_qr *qr)
+{
+    int common, left = dt2_fit_lanes_unfold(m, id0, cnt, is_face, o, p, &common);
+    return dt2_fit_lanes_fit(p, cnt, left, common, alpha, o, fit, resid, qr);
 }

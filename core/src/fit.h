@@ -35,6 +35,16 @@ int dt2_fit_rule_qr(const dt2_mesh *m, int id, int is_face, const double *alpha,
  * dt2_fit_rule_qr.  fit, resid and qr have room for DT2_FIT_LANES patches. */
 int dt2_fit_rule_lanes(const dt2_mesh *m, int id0, int cnt, int is_face, const double *alpha,
                        const dt2_tensor_opts *o, dt2_patch *p, dt2_fit *fit, double *resid, dt2_fit_qr *qr);
+/* dt2_fit_rule_lanes in its two steps, so that a caller can unfold several groups before it fits
+ * them (each step's code then stays in the instruction cache; docs/performance.md, tenth pass):
+ * dt2_fit_lanes_unfold builds the ring-1 patches of the group into p[0..cnt-1] and returns the lanes
+ * the kernel may fit (0: none; the scalar rule then builds and raises any error), *common those of
+ * them with the one edge count of the eight-lane builders; dt2_fit_lanes_fit fits them (p as the
+ * first step left it) and returns dt2_fit_rule_lanes's mask. */
+int dt2_fit_lanes_unfold(const dt2_mesh *m, int id0, int cnt, int is_face, const dt2_tensor_opts *o,
+                         dt2_patch *p, int *common);
+int dt2_fit_lanes_fit(const dt2_patch *p, int cnt, int left, int common, const double *alpha,
+                      const dt2_tensor_opts *o, dt2_fit *fit, double *resid, dt2_fit_qr *qr);
 /* g (size n) = Q [R^-T y; 0], the functional b -> y . w(b) of the least-squares solution, of the
  * cnt <= DT2_FIT_LANES vectors y = Y + 6 l into g = G + l * DT2_PATCH_MAXE, at once. */
 void dt2_fit_qr_adjoint_lanes(const dt2_fit_qr *q, int cnt, const double *Y, double *G);

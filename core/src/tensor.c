@@ -138,30 +138,43 @@ typedef struct {
     double *prof, *curl;   /* prof NULL for the mean variant; curl faces only */
 } dt2_tensor_out;
 
-/* Edge (is_face 0) or face (1) patches id0 .. id0+cnt-1 (cnt <= DT2_FIT_LANES): fit, and the rest
- * of the first pass into O (entry l: fit[l], prof + 12 l or 6 l, curl[l]), then the sink's share
- * (sk not NULL) for the patches that did not fail; the ring-1 Householder fits go DT2_FIT_LANES
- * at a time (dt2_fit_rule_lanes), the others through the rule one by one.  Adds to *ngrown,
- * *nill; failures go to pe (item: the edge, or ne + the face). */
-static void dt2_tensor_group(const dt2_mesh *m, const double *alpha, int is_face, int id0, int cnt,
-                             const dt2_tensor_opts *o, dt2_tensor_out O, const dt2_tensor_sink *sk, dt2_par_err *pe,
-                             int *ngrown, int *nill)
+/* The groups of a block of the first pass: each of its four steps (unfold, fit, the rest, the sink)
+ * runs on the block's groups before the next step does.  The builders, the kernel and the profiles
+ * exceed the instruction cache together: the kernel right after each group's unfolding took ~1.2x
+ * its time with the steps blocked (docs/performance.md, tenth pass). */
+#define DT2_TENSOR_BLOCK 8
+#define DT2_TENSOR_BP (DT2_TENSOR_BLOCK * DT2_FIT_LANES)   /* patches per block */
+
+/* A thread's work space for one block (~720 kB, one per thread and pass): the patches, residuals
+ * and lane fits, and the outputs when T's arrays are not kept. */
+typedef struct {
+    dt2_patch p[DT2_TENSOR_BP];
+    double res[DT2_TENSOR_BP * DT2_PATCH_MAXE];
+    dt2_fit lane[DT2_TENSOR_BP];                  /* the lanes' fits */
+    dt2_fit fit[DT2_TENSOR_BP];                   /* outputs (T not kept) */
+    double prof[12 * DT2_TENSOR_BP], curl[DT2_TENSOR_BP];
+    int left[DT2_TENSOR_BLOCK], common[DT2_TENSOR_BLOCK], done[DT2_TENSOR_BLOCK], ok[DT2_TENSOR_BLOCK];
+} dt2_tensor_ws;
+
+/* Edge (is_face 0) or face (1) patches id0 .. id0+cnt-1 (cnt <= DT2_FIT_LANES) after their lane
+ * fits (mask done, fits lane, patches p, residuals res): the fits into O (entry l: fit[l], prof +
+ * 12 l or 6 l, curl[l]) -- the other patches through the rule one by one -- and the rest of the
+ * first pass.  Adds to *ngrown, *nill; failures go to pe (item: the edge, or ne + the face).
+ * Returns the patches that did not fail. */
+static int dt2_tensor_rest(const dt2_mesh *m, const double *alpha, int is_face, int id0, int cnt,
+                           const dt2_tensor_opts *o, dt2_tensor_out O, dt2_patch *p, double *res,
+                           const dt2_fit *lane, int done, dt2_par_err *pe, int *ngrown, int *nill)
 {
-    static _Thread_local dt2_patch p[DT2_FIT_LANES];   /* ~10 kB each: off the parallel loop's stack */
-    static _Thread_local double res[DT2_FIT_LANES * DT2_PATCH_MAXE];
-    dt2_fit fit[DT2_FIT_LANES];
-    int done = dt2_fit_rule_lanes(m, id0, cnt, is_face, alpha, o, p, fit, res, NULL), l, ok = 0;
+    int l, ok = 0;
     for (l = 0; l < cnt; l++) {
         int id = id0 + l, st = DT2_OK;
         dt2_fit *out = O.fit + l;
         const dt2_patch *q = p + l;
-        const double *r = res + (size_t)l * DT2_PATCH_MAXE;
+        double *r = res + (size_t)l * DT2_PATCH_MAXE;
         dt2_par_begin();
-        if (done >> l & 1) *out = fit[l];
-        else {   /* the rule from ring 1 (its patch and residual replace the lane's) */
-            st = is_face ? dt2_fit_face(m, id, alpha, o, p + l, out, res + (size_t)l * DT2_PATCH_MAXE)
-                         : dt2_fit_edge(m, id, alpha, o, p + l, out, res + (size_t)l * DT2_PATCH_MAXE);
-        }
+        if (done >> l & 1) *out = lane[l];
+        else   /* the rule from ring 1 (its patch and residual replace the lane's) */
+            st = is_face ? dt2_fit_face(m, id, alpha, o, p + l, out, r) : dt2_fit_edge(m, id, alpha, o, p + l, out, r);
         if (is_face) dt2_tensor_face_rest(m, alpha, id, q, r, st, O.curl + l, O.prof ? O.prof + 6 * l : NULL);
         else if (st >= 0 && O.prof) dt2_tensor_edge_prof(m, id, q, r, O.prof + 12 * l);
         dt2_par_end(pe, is_face ? (long)m->ne + id : id, st);
@@ -169,7 +182,7 @@ static void dt2_tensor_group(const dt2_mesh *m, const double *alpha, int is_face
         ok |= 1 << l;
         *ngrown += out->grown; *nill += st > 0;
     }
-    if (sk) sk->fn(sk->ctx, is_face, id0, cnt, ok, O.fit, O.prof, O.curl);
+    return ok;
 }
 
 static int dt2_tensor_alloc(const dt2_mesh *m, const double *alpha, int full, int keep, dt2_tensor **out)
@@ -200,21 +213,49 @@ static int dt2_tensor_alloc(const dt2_mesh *m, const double *alpha, int full, in
     return DT2_OK;
 }
 
-/* The outputs of group id0 (cnt patches): T's arrays if kept, else the thread's buffers. */
-static dt2_tensor_out dt2_tensor_slot(const dt2_tensor *T, int is_face, int id0, int keep)
+/* The outputs of group id0, group j of its block: T's arrays if kept, else the work space's. */
+static dt2_tensor_out dt2_tensor_slot(const dt2_tensor *T, int is_face, int id0, int keep, dt2_tensor_ws *w, int j)
 {
-    static _Thread_local dt2_fit fit[DT2_FIT_LANES];
-    static _Thread_local double prof[12 * DT2_FIT_LANES], curl[DT2_FIT_LANES];
     dt2_tensor_out O;
-    int full = T->variant == DT2_VARIANT_FULL;
+    int full = T->variant == DT2_VARIANT_FULL, k = j * DT2_FIT_LANES;
     if (!keep) {
-        O.fit = fit; O.prof = full ? prof : NULL; O.curl = curl;
+        O.fit = w->fit + k; O.prof = full ? w->prof + 12 * k : NULL; O.curl = w->curl + k;
     } else if (is_face) {
         O.fit = T->ffit + id0; O.prof = full ? T->fprof + 6 * (size_t)id0 : NULL; O.curl = T->curl + id0;
     } else {
         O.fit = T->efit + id0; O.prof = full ? T->eprof + 12 * (size_t)id0 : NULL; O.curl = NULL;
     }
     return O;
+}
+
+/* Block b of the edges (is_face 0) or faces (1): its groups unfolded, fitted, finished, then handed
+ * to the sink (sk not NULL), each step over all of them. */
+static void dt2_tensor_block(const dt2_mesh *m, const double *alpha, int is_face, int b, const dt2_tensor_opts *o,
+                             const dt2_tensor *T, int keep, const dt2_tensor_sink *sk, dt2_tensor_ws *w,
+                             dt2_par_err *pe, int *ngrown, int *nill)
+{
+    int total = is_face ? m->nf : m->ne, id0 = b * DT2_TENSOR_BP, ng, j;
+    ng = (total - id0 < DT2_TENSOR_BP ? total - id0 + DT2_FIT_LANES - 1 : DT2_TENSOR_BP) / DT2_FIT_LANES;
+#define DT2_CNT(j) (total - id0 - (j) * DT2_FIT_LANES < DT2_FIT_LANES ? total - id0 - (j) * DT2_FIT_LANES : DT2_FIT_LANES)
+    for (j = 0; j < ng; j++)
+        w->left[j] = dt2_fit_lanes_unfold(m, id0 + j * DT2_FIT_LANES, DT2_CNT(j), is_face, o,
+                                          w->p + j * DT2_FIT_LANES, w->common + j);
+    for (j = 0; j < ng; j++)
+        w->done[j] = dt2_fit_lanes_fit(w->p + j * DT2_FIT_LANES, DT2_CNT(j), w->left[j], w->common[j], alpha, o,
+                                       w->lane + j * DT2_FIT_LANES,
+                                       w->res + (size_t)j * DT2_FIT_LANES * DT2_PATCH_MAXE, NULL);
+    for (j = 0; j < ng; j++) {
+        int i = id0 + j * DT2_FIT_LANES;
+        w->ok[j] = dt2_tensor_rest(m, alpha, is_face, i, DT2_CNT(j), o, dt2_tensor_slot(T, is_face, i, keep, w, j),
+                                   w->p + j * DT2_FIT_LANES, w->res + (size_t)j * DT2_FIT_LANES * DT2_PATCH_MAXE,
+                                   w->lane + j * DT2_FIT_LANES, w->done[j], pe, ngrown, nill);
+    }
+    for (j = 0; sk && j < ng; j++) {
+        int i = id0 + j * DT2_FIT_LANES;
+        dt2_tensor_out O = dt2_tensor_slot(T, is_face, i, keep, w, j);
+        sk->fn(sk->ctx, is_face, i, DT2_CNT(j), w->ok[j], O.fit, O.prof, O.curl);
+    }
+#undef DT2_CNT
 }
 
 int dt2_tensor_pass_check(const dt2_tensor_opts *o, const char *who)
@@ -232,7 +273,7 @@ int dt2_tensor_run(const dt2_mesh *m, const double *alpha, const dt2_tensor_opts
     dt2_tensor *T = NULL;
     dt2_par_err pe;
     double t0 = dt2_now();
-    int status, ngrown = 0, nill = 0, k;
+    int status, ngrown = 0, nill = 0;
     /* check inputs */
     if (!out) return DT2_ERROR(DT2_ERR_ARG, "tensor_new: NULL output");
     *out = NULL;
@@ -242,17 +283,24 @@ int dt2_tensor_run(const dt2_mesh *m, const double *alpha, const dt2_tensor_opts
     status = dt2_tensor_alloc(m, alpha, o->variant == DT2_VARIANT_FULL, keep, &T);
     if (status < 0) goto done;
     dt2_par_init(&pe);
+    DT2_OMP("omp parallel reduction(+:ngrown, nill)")
     {
         const double *a = keep ? T->alpha : alpha;
+        dt2_tensor_ws *w = dt2_malloc(1, sizeof *w);   /* the thread's: first touched by it */
+        int k;
         for (k = 0; k < 2; k++) {
-            int total = k ? m->nf : m->ne, ng = (total + DT2_FIT_LANES - 1) / DT2_FIT_LANES, q;
-            DT2_OMP("omp parallel for schedule(dynamic, 64) reduction(+:ngrown, nill)")
-            for (q = 0; q < ng; q++) {
-                int id0 = q * DT2_FIT_LANES;
-                dt2_tensor_group(m, a, k, id0, total - id0 < DT2_FIT_LANES ? total - id0 : DT2_FIT_LANES, o,
-                                 dt2_tensor_slot(T, k, id0, keep), sk, &pe, &ngrown, &nill);
+            int total = k ? m->nf : m->ne, nb = (total + DT2_TENSOR_BP - 1) / DT2_TENSOR_BP, q;
+            DT2_OMP("omp for schedule(dynamic, 8)")
+            for (q = 0; q < nb; q++) {
+                if (w) dt2_tensor_block(m, a, k, q, o, T, keep, sk, w, &pe, &ngrown, &nill);
+                else {
+                    dt2_par_begin();
+                    dt2_par_end(&pe, (k ? (long)m->ne : 0) + (long)q * DT2_TENSOR_BP,
+                                DT2_ERROR(DT2_ERR_NOMEM, "tensor_new: out of memory"));
+                }
             }
         }
+        free(w);
     }
     T->ngrown = ngrown; T->nill = nill;
     T->seconds = dt2_now() - t0;
