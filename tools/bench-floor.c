@@ -691,7 +691,7 @@ static void bench_fit(const dt2_mesh *m, const char *name, const double *a, cons
                  nt, ghz, ghz_meas, ghz_info, 100.0 * nfl / tk.w / peak);
         add_row(t, name, m->ne, "fit kernel vs the AVX-512 peak", tl, tpk, "<= 5 (20 %)", note);
         snprintf(note, sizeof note, "%.1f %% of the same peak (%.2f Gflop/s): the same groups, each thread's blocks of %d "
-                 "groups fitted %d times in a row (in cache, as dt2_fit_rule_lanes fits the 8 patches it has just "
+                 "groups fitted %d times in a row (in cache, as the fit pass fits the 64 patches of a block it has just "
                  "unfolded); the row above streams %d patches spread over the mesh", 100.0 * nfl / tc.w / peak,
                  nfl / tc.w * 1e-9, KBLOCK, nrep, ns);
         add_row(t, name, m->ne, "fit kernel in cache vs the AVX-512 peak", tc, tpk, "", note);

@@ -590,7 +590,8 @@ int dt2_cov_new(const dt2_mesh *m, dt2_cov **out);
 int dt2_cov_operator(dt2_cov *c, const dt2_tensor *T, dt2_csr **R);
 /* Both passes at once: R of alpha (size ne) for o->variant full or mean (o NULL: defaults), bitwise
  * dt2_cov_operator(c, T) of T = dt2_tensor_new(mesh, alpha, o), without the tensor: each group of
- * patches writes its entries of R as soon as its fits and profiles are made, so none of T's arrays
+ * patches writes its entries of R as soon as its block's fits and profiles are made (a block: 64
+ * patches per thread), so none of T's arrays
  * (~250 bytes per edge, full) is allocated, written or read back.  Timed as t_patches.  Returns
  * DT2_WARN_ILL_PATCH or DT2_OK, or a negative status (*R NULL). */
 int dt2_cov_operator_alpha(dt2_cov *c, const double *alpha, const dt2_tensor_opts *o, dt2_csr **R);

@@ -38,7 +38,7 @@ struct dt2_cov {
 };
 
 /* The first pass (tensor.c) hands each group of patches id0 .. id0+cnt-1 (cnt <= DT2_FIT_LANES;
- * edges, or faces if is_face) to fn as soon as it is made: entry l (for the bits l of ok: the
+ * edges, or faces if is_face) to fn as soon as its block (8 groups) is made: entry l (for the bits l of ok: the
  * patches that did not fail) has fit[l], prof + 12 l (edges) or + 6 l (faces; prof NULL for the
  * mean variant) and, faces only, curl[l].  Called by the pass's threads, each on its own groups. */
 typedef struct {
@@ -50,7 +50,7 @@ typedef struct {
  * options of a first pass; who names the caller in the message. */
 int dt2_tensor_pass_check(const dt2_tensor_opts *o, const char *who);
 /* dt2_tensor_new with the sink sk (NULL: none); keep 0: T's arrays are not allocated (the groups
- * are made in thread buffers, the sink takes them; *out has the counts and the time only). */
+ * are made in the threads' work spaces, the sink takes them; *out has the counts and the time only). */
 int dt2_tensor_run(const dt2_mesh *m, const double *alpha, const dt2_tensor_opts *o, int keep,
                    const dt2_tensor_sink *sk, dt2_tensor **out);
 
