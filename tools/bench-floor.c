@@ -591,7 +591,7 @@ static void bench_fit(const dt2_mesh *m, const char *name, const double *a, cons
         if (st < 0) die(NULL);
     }
     {   /* the sampled patches by edge count, DT2_FIT_LANES per kernel call (the rest of a count: lanes
-         * repeating its first patch, not stored), as dt2_fit_rule_lanes groups them */
+         * repeating its first patch, not stored), as dt2_fit_lanes_fit groups them */
         int n, no = 0, i, l;
         for (n = 0; n <= DT2_PATCH_MAXE; n++)
             for (k = 0; k < ns; k++) if (P[k].ne == n) ord[no++] = k;

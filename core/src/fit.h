@@ -24,27 +24,28 @@ void dt2_fit_qr_solve(const dt2_fit_qr *q, double *b, double w[6]);
 int dt2_fit_rule_qr(const dt2_mesh *m, int id, int is_face, const double *alpha, const dt2_tensor_opts *o,
                     dt2_patch *p, dt2_fit *fit, double *resid, dt2_fit_qr *qr);
 
-/* Patches fitted side by side by dt2_fit_rule_lanes (one AVX-512 register of doubles); their largest
+/* Patches fitted side by side by dt2_fit_lanes_fit (one AVX-512 register of doubles); their largest
  * edge count (ring-1 patches: <= 13). */
 #define DT2_FIT_LANES 8
 #define DT2_FIT_LANES_MAXE 32
-/* The ring-1 patches of ids id0 .. id0+cnt-1 (cnt <= DT2_FIT_LANES) in p[0..cnt-1], and, for the
- * lanes l where dt2_fit_rule_qr accepts the ring-1 Householder fit, that very fit (bitwise) in
- * fit[l], resid + l * DT2_PATCH_MAXE (alpha and resid not NULL), qr[l] (qr not NULL).  Returns the
- * mask of those lanes; the others (other drivers, a patch alone with its edge count, growth) need
- * dt2_fit_rule_qr.  fit, resid and qr have room for DT2_FIT_LANES patches. */
-int dt2_fit_rule_lanes(const dt2_mesh *m, int id0, int cnt, int is_face, const double *alpha,
-                       const dt2_tensor_opts *o, dt2_patch *p, dt2_fit *fit, double *resid, dt2_fit_qr *qr);
-/* dt2_fit_rule_lanes in its two steps, so that a caller can unfold several groups before it fits
- * them (each step's code then stays in the instruction cache; docs/performance.md, tenth pass):
- * dt2_fit_lanes_unfold builds the ring-1 patches of the group into p[0..cnt-1] and returns the lanes
- * the kernel may fit (0: none; the scalar rule then builds and raises any error), *common those of
- * them with the one edge count of the eight-lane builders; dt2_fit_lanes_fit fits them (p as the
- * first step left it) and returns dt2_fit_rule_lanes's mask. */
+/* The fit rule of the ring-1 patches of ids id0 .. id0+cnt-1 (cnt <= DT2_FIT_LANES), in two steps so
+ * that a caller can unfold several groups before it fits them (each step's code then stays in the
+ * instruction cache; docs/performance.md, tenth pass).  dt2_fit_lanes_unfold builds the patches
+ * into p[0..cnt-1] and returns the lanes the kernel may fit (0: none; the scalar rule then builds
+ * and raises any error), *common those of them the eight-lane builders made (one edge count).
+ * dt2_fit_lanes_fit (p as the first step left it) returns the mask of the lanes l where
+ * dt2_fit_rule_qr accepts the ring-1 Householder fit, with that very fit (bitwise) in fit[l],
+ * resid + l * DT2_PATCH_MAXE (alpha and resid not NULL), qr[l] (qr not NULL); the other lanes
+ * (other drivers, a patch alone with its edge count, growth) need dt2_fit_rule_qr.  fit, resid and
+ * qr have room for DT2_FIT_LANES patches. */
 int dt2_fit_lanes_unfold(const dt2_mesh *m, int id0, int cnt, int is_face, const dt2_tensor_opts *o,
                          dt2_patch *p, int *common);
 int dt2_fit_lanes_fit(const dt2_patch *p, int cnt, int left, int common, const double *alpha,
                       const dt2_tensor_opts *o, dt2_fit *fit, double *resid, dt2_fit_qr *qr);
+/* Both steps on one group (dt2_cov_prepare's patches, each group's functionals made at once: blocks
+ * measured 0.99x there, 12 pairs). */
+int dt2_fit_rule_lanes(const dt2_mesh *m, int id0, int cnt, int is_face, const double *alpha,
+                       const dt2_tensor_opts *o, dt2_patch *p, dt2_fit *fit, double *resid, dt2_fit_qr *qr);
 /* g (size n) = Q [R^-T y; 0], the functional b -> y . w(b) of the least-squares solution, of the
  * cnt <= DT2_FIT_LANES vectors y = Y + 6 l into g = G + l * DT2_PATCH_MAXE, at once. */
 void dt2_fit_qr_adjoint_lanes(const dt2_fit_qr *q, int cnt, const double *Y, double *G);
