@@ -255,7 +255,7 @@ int dt2_fit_face(const dt2_mesh *m, int f, const double *alpha, const dt2_tensor
  * (~11 rows): latency-bound.  Eight patches with the same edge count run side by side, one per
  * lane of GCC vectors (SoA), each lane performing exactly the scalar code's IEEE operations in the
  * same order (no FMA: -std=c11 does not contract), so every result is bitwise the same.  The
- * kernels (fit_lanes.h) are compiled once per instruction set -- AVX-512F (8 lanes per register),
+ * kernels (fit_lanes.h) are compiled once per instruction set -- AVX-512 F, VL, DQ (8 lanes per register),
  * AVX2 (4 lanes: two bodies), the default target (4 lanes in SSE2 pairs on x86-64) -- and the best
  * one the CPU runs is chosen at run time; all give the same bits. */
 #if DT2_FIT_LANES != 8
@@ -350,7 +350,9 @@ DT2_INLINE DT2_TGT dt2_v4 dt2_v4_sqrt_avx2(dt2_v4 x)
 #undef DT2_VTRANS
 #undef DT2_TGT
 
-#define DT2_TGT __attribute__((target("avx512f")))
+/* F, VL and DQ, as butterfly.c's DT2_TGT_AVX512: VL gives the 128/256-bit operations of the transposes
+ * and of alpha's gathers the registers 16-31 (tenth pass: the kernel in cache 1.03x) */
+#define DT2_TGT __attribute__((target("avx512f,avx512vl,avx512dq")))
 DT2_INLINE DT2_TGT dt2_v8 dt2_v8_sqrt_avx512(dt2_v8 x)
 {
     return (dt2_v8)_mm512_sqrt_pd((__m512d)x);
@@ -370,7 +372,8 @@ DT2_INLINE DT2_TGT dt2_v8 dt2_v8_sqrt_avx512(dt2_v8 x)
 int dt2_fit_isa_best(void)
 {
 #if DT2_FIT_X86
-    if (__builtin_cpu_supports("avx512f")) return DT2_ISA_AVX512;
+    if (__builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512vl") && __builtin_cpu_supports("avx512dq"))
+        return DT2_ISA_AVX512;
     if (__builtin_cpu_supports("avx2")) return DT2_ISA_AVX2;
 #endif
     return DT2_ISA_BASE;
@@ -383,7 +386,7 @@ int dt2_fit_isa_supported(int isa)
 
 const char *dt2_fit_isa_name(int isa)
 {
-    static const char *name[] = {"default target (SSE2 on x86-64)", "AVX2", "AVX-512F"};
+    static const char *name[] = {"default target (SSE2 on x86-64)", "AVX2", "AVX-512 (F, VL, DQ)"};
     return isa >= DT2_ISA_BASE && isa <= DT2_ISA_AVX512 ? name[isa] : "?";
 }
 

@@ -1,5 +1,5 @@
 /* test_fit_lanes.c: the lane kernels of fit.c (8 ring-1 fits side by side; a patch's adjoints side
- * by side) under every instruction set the CPU runs (AVX-512F, AVX2, the default target) are
+ * by side) under every instruction set the CPU runs (AVX-512 F/VL/DQ, AVX2, the default target) are
  * bitwise the scalar fit and adjoint: tolerance 0, on five meshes (planar, obtuse, curved, closed,
  * an unjittered grid with exact zeros in the design), lanes filled with repeated patches too. */
 #include <stdarg.h>
