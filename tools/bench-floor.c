@@ -524,14 +524,14 @@ static int unfold_all(const dt2_mesh *m)
     return bad;
 }
 
-/* The lane fits of every edge and face made as the fit pass makes them: per block of 8 groups (64
- * patches), the groups unfolded, then fitted (dt2_fit_lanes_unfold, dt2_fit_lanes_fit), alpha read
+/* The lane fits of every edge and face made as the fit pass makes them: per block of DT2_TENSOR_BLOCK
+ * groups (64 patches), the groups unfolded, then fitted (dt2_fit_lanes_unfold, dt2_fit_lanes_fit), alpha read
  * in the mesh's order.  The fit steps' seconds, summed over the threads, go to *tfit, the lanes
  * fitted and their flops to *nfit, *nflop.  Returns the failures. */
 static int fit_in_pass(const dt2_mesh *m, const double *a, const dt2_tensor_opts *to, double *tfit, long *nfit,
                        double *nflop)
 {
-    enum { B = 8 };
+    enum { B = DT2_TENSOR_BLOCK };   /* the pass's block */
     int bad = 0, g, ng = (m->ne + 7) / 8 + (m->nf + 7) / 8, nb = (ng + B - 1) / B;
     long nf = 0;
     double fl = 0.0, tf = 0.0;
@@ -698,9 +698,10 @@ static void bench_fit(const dt2_mesh *m, const char *name, const double *a, cons
         {   /* the kernel timed inside the pass's own sequence of steps */
             tm tpp = {nflp / peak, nflp / peak * nt};
             snprintf(note, sizeof note, "%.1f %% of the same peak (%.2f Gflop/s): the %ld lane fits of every edge and "
-                     "face (%.0f flop each) as the fit pass makes them (per block of 8 groups of 8 patches, the "
+                     "face (%.0f flop each) as the fit pass makes them (per block of %d groups of %d patches, the "
                      "groups unfolded, then fitted), the fit steps timed (summed over the threads / %d)",
-                     100.0 * nflp / tin.w / peak, nflp / tin.w * 1e-9, nfit, nflp / (double)nfit, nt);
+                     100.0 * nflp / tin.w / peak, nflp / tin.w * 1e-9, nfit, nflp / (double)nfit, DT2_TENSOR_BLOCK,
+                     DT2_FIT_LANES, nt);
             add_row(t, name, m->ne, "fit kernel in the pass vs the AVX-512 peak", tin, tpp, "", note);
         }
     }

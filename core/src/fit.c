@@ -350,9 +350,9 @@ DT2_INLINE DT2_TGT dt2_v4 dt2_v4_sqrt_avx2(dt2_v4 x)
 #undef DT2_VTRANS
 #undef DT2_TGT
 
-/* F, VL and DQ, as butterfly.c's DT2_TGT_AVX512: VL gives the 128/256-bit operations of the transposes
- * and of alpha's gathers the registers 16-31 (tenth pass: the kernel in cache 1.03x) */
-#define DT2_TGT __attribute__((target("avx512f,avx512vl,avx512dq")))
+/* F, VL and DQ (util.h), as butterfly.c's builders: VL gives the 128/256-bit operations of the
+ * transposes and of alpha's gathers the registers 16-31 (tenth pass: the kernel in cache 1.03x) */
+#define DT2_TGT DT2_TGT_AVX512
 DT2_INLINE DT2_TGT dt2_v8 dt2_v8_sqrt_avx512(dt2_v8 x)
 {
     return (dt2_v8)_mm512_sqrt_pd((__m512d)x);
@@ -372,8 +372,7 @@ DT2_INLINE DT2_TGT dt2_v8 dt2_v8_sqrt_avx512(dt2_v8 x)
 int dt2_fit_isa_best(void)
 {
 #if DT2_FIT_X86
-    if (__builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512vl") && __builtin_cpu_supports("avx512dq"))
-        return DT2_ISA_AVX512;
+    if (dt2_cpu_avx512_fvd()) return DT2_ISA_AVX512;
     if (__builtin_cpu_supports("avx2")) return DT2_ISA_AVX2;
 #endif
     return DT2_ISA_BASE;

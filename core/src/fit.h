@@ -40,6 +40,8 @@ int dt2_fit_rule_qr(const dt2_mesh *m, int id, int is_face, const double *alpha,
  * qr have room for DT2_FIT_LANES patches. */
 int dt2_fit_lanes_unfold(const dt2_mesh *m, int id0, int cnt, int is_face, const dt2_tensor_opts *o,
                          dt2_patch *p, int *common);
+/* Groups of DT2_FIT_LANES patches the first pass (tensor.c) unfolds before it fits them. */
+#define DT2_TENSOR_BLOCK 8
 int dt2_fit_lanes_fit(const dt2_patch *p, int cnt, int left, int common, const double *alpha,
                       const dt2_tensor_opts *o, dt2_fit *fit, double *resid, dt2_fit_qr *qr);
 /* Both steps on one group (dt2_cov_prepare's patches, each group's functionals made at once: blocks

@@ -138,11 +138,10 @@ typedef struct {
     double *prof, *curl;   /* prof NULL for the mean variant; curl faces only */
 } dt2_tensor_out;
 
-/* The groups of a block of the first pass: each of its four steps (unfold, fit, the rest, the sink)
- * runs on the block's groups before the next step does.  The builders, the kernel and the profiles
- * exceed the instruction cache together: the kernel right after each group's unfolding took ~1.2x
- * its time with the steps blocked (docs/performance.md, tenth pass). */
-#define DT2_TENSOR_BLOCK 8
+/* A block of the first pass: DT2_TENSOR_BLOCK groups (fit.h); each of its four steps (unfold, fit,
+ * the rest, the sink) runs on the block's groups before the next step does.  The builders, the
+ * kernel and the profiles exceed the instruction cache together: the kernel right after each
+ * group's unfolding took ~1.2x its time with the steps blocked (docs/performance.md, tenth pass). */
 #define DT2_TENSOR_BP (DT2_TENSOR_BLOCK * DT2_FIT_LANES)   /* patches per block */
 
 /* A thread's work space for one block (~720 kB, one per thread and pass): the patches, residuals

@@ -21,15 +21,22 @@
 /* The eight-lane AVX-512 paths beside the scalar ones (butterfly.c, covariant.c): compiled where
  * DT2_X86_AVX512 (GCC or clang on x86-64, unless -DDT2_NO_AVX512), their functions under
  * DT2_TGT_AVX512, taken at run time where dt2_cpu_avx512() (the CPU and the OS run AVX-512 F, VL
- * and DQ); both give the scalar path's bits. */
-#if defined(__GNUC__) && defined(__x86_64__) && !defined(DT2_NO_AVX512)
-#define DT2_X86_AVX512 1
+ * and DQ); both give the scalar path's bits.  fit.c's AVX-512 kernel, one of its instruction sets
+ * chosen by dt2_fit_isa_best, uses the same target and dt2_cpu_avx512_fvd (-DDT2_NO_AVX512 aside). */
+#if defined(__GNUC__) && defined(__x86_64__)
 #define DT2_TGT_AVX512 __attribute__((target("avx512f,avx512vl,avx512dq,avx2")))
+#ifndef DT2_NO_AVX512
+#define DT2_X86_AVX512 1
+#endif
+static inline int dt2_cpu_avx512_fvd(void)
+{
+    return __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512vl") && __builtin_cpu_supports("avx512dq");
+}
 #endif
 static inline int dt2_cpu_avx512(void)
 {
 #ifdef DT2_X86_AVX512
-    return __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512vl") && __builtin_cpu_supports("avx512dq");
+    return dt2_cpu_avx512_fvd();
 #else
     return 0;
 #endif
