@@ -538,29 +538,28 @@ static int fit_in_pass(const dt2_mesh *m, const double *a, const dt2_tensor_opts
 #pragma omp parallel reduction(+:bad, nf, fl, tf)
     {
         dt2_patch *p = malloc(8 * B * sizeof *p);
-        dt2_fit fit[DT2_FIT_LANES];
-        double *res = malloc(sizeof(double) * DT2_FIT_LANES * DT2_PATCH_MAXE), t0;
-        int left[B], common[B], cnt[B], done[B], j, l;
-        if (!p || !res) bad++;
+        dt2_fit *fit = malloc(8 * B * sizeof *fit);
+        double *res = malloc(sizeof(double) * 8 * B * DT2_PATCH_MAXE), t0;
+        int j, c;
+        uint64_t left, common, done;
+        if (!p || !fit || !res) bad++;
         else {
 #pragma omp for schedule(dynamic, 8)
             for (g = 0; g < nb; g++) {
-                for (j = 0; j < B; j++) {   /* group g B + j: edges, then faces */
+                for (left = common = 0, j = 0; j < B; j++) {   /* group g B + j: edges, then faces */
                     int q = g * B + j, is_face = q >= (m->ne + 7) / 8, i0 = 8 * (is_face ? q - (m->ne + 7) / 8 : q);
-                    int n = is_face ? m->nf : m->ne;
-                    cnt[j] = q < ng ? (n - i0 < 8 ? n - i0 : 8) : 0;
-                    left[j] = cnt[j] ? dt2_fit_lanes_unfold(m, i0, cnt[j], is_face, to, p + 8 * j, common + j) : 0;
+                    int n = is_face ? m->nf : m->ne, cnt = q < ng ? (n - i0 < 8 ? n - i0 : 8) : 0;
+                    if (!cnt) continue;
+                    left |= (uint64_t)dt2_fit_lanes_unfold(m, i0, cnt, is_face, to, p + 8 * j, &c) << (8 * j);
+                    common |= (uint64_t)c << (8 * j);
                 }
                 t0 = dt2_now();
-                for (j = 0; j < B; j++)
-                    done[j] = dt2_fit_lanes_fit(p + 8 * j, cnt[j], left[j], common[j], a, to, fit, res, NULL);
+                done = dt2_fit_lanes_fit(p, left, common, a, to, fit, res, NULL);
                 tf += dt2_now() - t0;
-                for (j = 0; j < B; j++)
-                    for (l = 0; l < cnt[j]; l++)
-                        if (done[j] >> l & 1) nf++, fl += fit_flops(p[8 * j + l].ne);
+                for (; done; done &= done - 1) nf++, fl += fit_flops(p[__builtin_ctzll(done)].ne);
             }
         }
-        free(p); free(res);
+        free(p); free(fit); free(res);
     }
     *tfit = tf; *nfit = nf; *nflop = fl;
     return bad;

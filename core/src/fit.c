@@ -389,16 +389,23 @@ const char *dt2_fit_isa_name(int isa)
     return isa >= DT2_ISA_BASE && isa <= DT2_ISA_AVX512 ? name[isa] : "?";
 }
 
-int dt2_fit_lanes_isa(int isa, const dt2_patch *const pp[DT2_FIT_LANES], int out, const double *alpha,
-                      dt2_fit *fit, double *resid, dt2_fit_qr *qr)
+int dt2_fit_lanes_slots(int isa, const dt2_patch *const pp[DT2_FIT_LANES], const unsigned char slot[DT2_FIT_LANES],
+                        int out, const double *alpha, dt2_fit *fit, double *resid, dt2_fit_qr *qr)
 {
     switch (isa) {
 #if DT2_FIT_X86
-    case DT2_ISA_AVX512: return dt2_fit_avx512(pp, out, alpha, fit, resid, qr);
-    case DT2_ISA_AVX2: return dt2_fit_avx2(pp, out, alpha, fit, resid, qr);
+    case DT2_ISA_AVX512: return dt2_fit_avx512(pp, slot, out, alpha, fit, resid, qr);
+    case DT2_ISA_AVX2: return dt2_fit_avx2(pp, slot, out, alpha, fit, resid, qr);
 #endif
-    default: return dt2_fit_base(pp, out, alpha, fit, resid, qr);
+    default: return dt2_fit_base(pp, slot, out, alpha, fit, resid, qr);
     }
+}
+
+int dt2_fit_lanes_isa(int isa, const dt2_patch *const pp[DT2_FIT_LANES], int out, const double *alpha,
+                      dt2_fit *fit, double *resid, dt2_fit_qr *qr)
+{
+    static const unsigned char id[DT2_FIT_LANES] = {0, 1, 2, 3, 4, 5, 6, 7};
+    return dt2_fit_lanes_slots(isa, pp, id, out, alpha, fit, resid, qr);
 }
 
 void dt2_fit_qr_adjoint_isa(int isa, const dt2_fit_qr *q, int cnt, const double *Y, double *G)
@@ -422,42 +429,54 @@ int dt2_fit_lanes_unfold(const dt2_mesh *m, int id0, int cnt, int is_face, const
 {
     int l, left = 0, built;
     *common = 0;
-    if (o->driver != DT2_FIT_HOUSEHOLDER || cnt < 2) return 0;
+    if (o->driver != DT2_FIT_HOUSEHOLDER) return 0;
     if ((built = dt2_patches_ring1(m, is_face, id0, cnt, p)) < 0) return 0;   /* the scalar rule raises its error */
     for (l = 0; l < cnt; l++) {
         int id = id0 + l;
         if (!is_face && id == o->test_fail_edge) p[l].ne = -1, built &= ~(1 << l);   /* the scalar rule raises its error */
         if (p[l].ne >= 6 && p[l].ne <= DT2_FIT_LANES_MAXE && p[l].h > 0) left |= 1 << l;
     }
-    *common = left & built;                         /* one edge count (13 or 9): no counting */
+    *common = left & built;                         /* one edge count (13 or 9) */
     return left;
 }
 
-int dt2_fit_lanes_fit(const dt2_patch *p, int cnt, int left, int common, const double *alpha,
-                      const dt2_tensor_opts *o, dt2_fit *fit, double *resid, dt2_fit_qr *qr)
+/* The lanes of one kernel call: pp[l] = p + slot[l], out the first k; the lanes past k repeat the
+ * first (not written).  Adds the slots dt2_fit_rule_qr accepts to *done. */
+static void dt2_fit_lanes_call(int isa, const dt2_patch *p, unsigned char slot[DT2_FIT_LANES], int k,
+                               const double *alpha, const dt2_tensor_opts *o, dt2_fit *fit, double *resid,
+                               dt2_fit_qr *qr, uint64_t *done)
 {
     const dt2_patch *pp[DT2_FIT_LANES];
-    int l, k, done = 0, isa = dt2_fit_isa_best();
-    while (left) {                                  /* the lanes' edge counts, most frequent first */
-        int n = -1, best = 0, act = 0, bad;
-        if (common & (common - 1)) act = common, common = 0;   /* two lanes or more */
-        else {
-            for (l = 0; l < cnt; l++) {
-                int c = 0;
-                if (!(left >> l & 1)) continue;
-                for (k = 0; k < cnt; k++) c += (left >> k & 1) && p[k].ne == p[l].ne;
-                if (c > best) { best = c; n = p[l].ne; }
-            }
-            if (best < 2) break;                    /* one patch alone: the scalar rule */
-            for (l = 0; l < cnt; l++) if ((left >> l & 1) && p[l].ne == n) act |= 1 << l;
+    int l, bad;
+    for (l = 0; l < DT2_FIT_LANES; l++) {
+        if (l >= k) slot[l] = slot[0];
+        pp[l] = p + slot[l];
+    }
+    bad = dt2_fit_lanes_slots(isa, pp, slot, (1 << k) - 1, alpha, fit, resid, qr);
+    for (l = 0; l < k; l++)                         /* dt2_fit_rule_qr's acceptance of ring 1 */
+        if (!(bad >> l & 1) && fit[slot[l]].rcond >= o->rcond_min) *done |= (uint64_t)1 << slot[l];
+}
+
+uint64_t dt2_fit_lanes_fit(const dt2_patch *p, uint64_t left, uint64_t common, const double *alpha,
+                           const dt2_tensor_opts *o, dt2_fit *fit, double *resid, dt2_fit_qr *qr)
+{
+    unsigned char ord[64], slot[DT2_FIT_LANES];
+    int at[DT2_FIT_LANES_MAXE + 2] = {0}, n, i, j, k, l, isa = dt2_fit_isa_best();
+    uint64_t done = 0, q, all = (1 << DT2_FIT_LANES) - 1;
+    for (j = 0; j < 64; j += DT2_FIT_LANES)         /* groups the builders made whole: as they are */
+        if ((common >> j & all) == all) {
+            for (l = 0; l < DT2_FIT_LANES; l++) slot[l] = (unsigned char)(j + l);
+            dt2_fit_lanes_call(isa, p, slot, DT2_FIT_LANES, alpha, o, fit, resid, qr, &done);
+            left &= ~(all << j);
         }
-        left &= ~act;
-        for (l = 0; l < DT2_FIT_LANES; l++) pp[l] = l < cnt && (act >> l & 1) ? p + l : p + __builtin_ctz(act);
-        bad = dt2_fit_lanes_isa(isa, pp, act, alpha, fit, resid, qr);
-        act &= ~bad;
-        for (l = 0; l < cnt; l++)                   /* dt2_fit_rule_qr's acceptance of ring 1 */
-            if ((act >> l & 1) && !(fit[l].rcond >= o->rcond_min)) act &= ~(1 << l);
-        done |= act;
+    /* the other slots by edge count (a counting sort), DT2_FIT_LANES of one count per call */
+    for (q = left; q; q &= q - 1) at[p[__builtin_ctzll(q)].ne + 1]++;
+    for (n = 1; n <= DT2_FIT_LANES_MAXE + 1; n++) at[n] += at[n - 1];
+    for (q = left; q; q &= q - 1) ord[at[p[__builtin_ctzll(q)].ne]++] = (unsigned char)__builtin_ctzll(q);
+    for (i = 0; i < at[DT2_FIT_LANES_MAXE]; i += k) {
+        for (k = 1; k < DT2_FIT_LANES && i + k < at[DT2_FIT_LANES_MAXE] && p[ord[i + k]].ne == p[ord[i]].ne; k++) ;
+        for (l = 0; l < k; l++) slot[l] = ord[i + l];
+        dt2_fit_lanes_call(isa, p, slot, k, alpha, o, fit, resid, qr, &done);
     }
     return done;
 }
@@ -466,5 +485,5 @@ int dt2_fit_rule_lanes(const dt2_mesh *m, int id0, int cnt, int is_face, const d
                        const dt2_tensor_opts *o, dt2_patch *p, dt2_fit *fit, double *resid, dt2_fit_qr *qr)
 {
     int common, left = dt2_fit_lanes_unfold(m, id0, cnt, is_face, o, p, &common);
-    return dt2_fit_lanes_fit(p, cnt, left, common, alpha, o, fit, resid, qr);
+    return (int)dt2_fit_lanes_fit(p, (uint64_t)left, (uint64_t)common, alpha, o, fit, resid, qr);
 }

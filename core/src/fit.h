@@ -2,6 +2,7 @@
  * functionals of alpha reuses a patch's QR for every 1-form). */
 #ifndef DT2_FIT_H
 #define DT2_FIT_H
+#include <stdint.h>
 #include "util.h"
 
 /* Householder QR of a patch's n x 6 design (column-major, leading dimension n). */
@@ -28,22 +29,25 @@ int dt2_fit_rule_qr(const dt2_mesh *m, int id, int is_face, const double *alpha,
  * edge count (ring-1 patches: <= 13). */
 #define DT2_FIT_LANES 8
 #define DT2_FIT_LANES_MAXE 32
-/* The fit rule of the ring-1 patches of ids id0 .. id0+cnt-1 (cnt <= DT2_FIT_LANES), in two steps so
- * that a caller can unfold several groups before it fits them (each step's code then stays in the
- * instruction cache; docs/performance.md, tenth pass).  dt2_fit_lanes_unfold builds the patches
- * into p[0..cnt-1] and returns the lanes the kernel may fit (0: none; the scalar rule then builds
- * and raises any error), *common those of them the eight-lane builders made (one edge count).
- * dt2_fit_lanes_fit (p as the first step left it) returns the mask of the lanes l where
- * dt2_fit_rule_qr accepts the ring-1 Householder fit, with that very fit (bitwise) in fit[l],
- * resid + l * DT2_PATCH_MAXE (alpha and resid not NULL), qr[l] (qr not NULL); the other lanes
- * (other drivers, a patch alone with its edge count, growth) need dt2_fit_rule_qr.  fit, resid and
- * qr have room for DT2_FIT_LANES patches. */
+/* The fit rule of ring-1 patches, in two steps so that a caller can unfold several groups before
+ * it fits them all (each step's code then stays in the instruction cache, and the kernel's lanes
+ * fill across the groups; docs/performance.md, tenth and eleventh passes).
+ * dt2_fit_lanes_unfold builds the patches of ids id0 .. id0+cnt-1 (cnt <= DT2_FIT_LANES) into
+ * p[0..cnt-1] and returns the lanes the kernel may fit (0: none; the scalar rule then builds and
+ * raises any error), *common those of them the eight-lane builders made (one edge count).
+ * dt2_fit_lanes_fit fits the patches p[s] of the slots s of the mask left (s < 64): a group of 8
+ * slots (8 j .. 8 j + 7) all in common as it is, the other slots DT2_FIT_LANES of one edge count per
+ * kernel call, whatever their groups.  It returns the mask of the slots where dt2_fit_rule_qr
+ * accepts the ring-1 Householder fit, with that very fit (bitwise) in fit[s], resid + s *
+ * DT2_PATCH_MAXE (alpha and resid not NULL), qr[s] (qr not NULL); the other slots (other drivers,
+ * growth) need dt2_fit_rule_qr. */
 int dt2_fit_lanes_unfold(const dt2_mesh *m, int id0, int cnt, int is_face, const dt2_tensor_opts *o,
                          dt2_patch *p, int *common);
-/* Groups of DT2_FIT_LANES patches the first pass (tensor.c) unfolds before it fits them. */
+/* Groups of DT2_FIT_LANES patches the first pass (tensor.c) unfolds before it fits them (<= 64
+ * patches: one mask). */
 #define DT2_TENSOR_BLOCK 8
-int dt2_fit_lanes_fit(const dt2_patch *p, int cnt, int left, int common, const double *alpha,
-                      const dt2_tensor_opts *o, dt2_fit *fit, double *resid, dt2_fit_qr *qr);
+uint64_t dt2_fit_lanes_fit(const dt2_patch *p, uint64_t left, uint64_t common, const double *alpha,
+                           const dt2_tensor_opts *o, dt2_fit *fit, double *resid, dt2_fit_qr *qr);
 /* Both steps on one group (dt2_cov_prepare's patches, each group's functionals made at once: blocks
  * measured 0.99x there, 12 pairs). */
 int dt2_fit_rule_lanes(const dt2_mesh *m, int id0, int cnt, int is_face, const double *alpha,
@@ -65,6 +69,10 @@ const char *dt2_fit_isa_name(int isa);
  * that are not the plain Householder case (their outputs are not valid). */
 int dt2_fit_lanes_isa(int isa, const dt2_patch *const pp[DT2_FIT_LANES], int out, const double *alpha,
                       dt2_fit *fit, double *resid, dt2_fit_qr *qr);
+/* The same, lane l's outputs in slot slot[l] (fit[slot[l]], resid + slot[l] * DT2_PATCH_MAXE,
+ * qr[slot[l]]) instead of l. */
+int dt2_fit_lanes_slots(int isa, const dt2_patch *const pp[DT2_FIT_LANES], const unsigned char slot[DT2_FIT_LANES],
+                        int out, const double *alpha, dt2_fit *fit, double *resid, dt2_fit_qr *qr);
 /* dt2_fit_qr_adjoint_lanes by the kernel of instruction set isa. */
 void dt2_fit_qr_adjoint_isa(int isa, const dt2_fit_qr *q, int cnt, const double *Y, double *G);
 

@@ -29,13 +29,13 @@ DT2_INLINE DT2_TGT int DT2_L(bits)(DT2_VM m)
 }
 
 /* The Householder branch of dt2_fit_patch_qr on the patches pp[0..DT2_NL-1] (same ne = n in [6,
- * DT2_FIT_LANES_MAXE]); lane l's outputs go to fit[l], resid + l * DT2_PATCH_MAXE (resid, alpha not
- * NULL) and qr[l] (qr not NULL), for the lanes l of the mask out only.  Returns the lanes whose fit
+ * DT2_FIT_LANES_MAXE]); lane l's outputs go to slot s = slot[l]: fit[s], resid + s * DT2_PATCH_MAXE
+ * (resid, alpha not NULL) and qr[s] (qr not NULL), for the lanes l of the mask out only.  Returns the lanes whose fit
  * is not that branch's plain case (a column already reduced, or R singular: the scalar code goes
  * other ways); their outputs are not valid.  Inlined with n a constant for the common edge counts
  * (the loops then unroll). */
-DT2_INLINE DT2_TGT int DT2_L(fit_n)(const dt2_patch *const *pp, int n, int out, const double *alpha, dt2_fit *fit,
-                            double *resid, dt2_fit_qr *qr)
+DT2_INLINE DT2_TGT int DT2_L(fit_n)(const dt2_patch *const *pp, const unsigned char *slot, int n, int out,
+                                    const double *alpha, dt2_fit *fit, double *resid, dt2_fit_qr *qr)
 {
     /* A's column 6 is b: Q^t b = H_5 .. H_0 b is the reflectors' update of a seventh column, the
      * same operations as dt2_fit_reflect's, done along with the others */
@@ -148,13 +148,13 @@ DT2_INLINE DT2_TGT int DT2_L(fit_n)(const dt2_patch *const *pp, int n, int out, 
     {
         DT2_V v0 = w[0] / h, v1 = w[1] / h, v2 = w[2] / h2, v3 = w[3] / h2, v4 = w[4] / h2, v5 = w[5] / h2;
         for (l = 0; l < DT2_NL; l++) {
-            dt2_fit *f = fit + l;
+            dt2_fit *f = fit + slot[l];
             if (!(out >> l & 1)) continue;
             f->rcond = rc[l];
             f->v[0] = v0[l]; f->v[1] = v1[l]; f->v[2] = v2[l]; f->v[3] = v3[l]; f->v[4] = v4[l]; f->v[5] = v5[l];
             f->rings = pp[l]->rings;
             f->grown = pp[l]->rings > 1;
-            if (qr) { qr[l].n = n; qr[l].ok = 1; }
+            if (qr) { qr[slot[l]].n = n; qr[slot[l]].ok = 1; }
         }
     }
     if (qr) {                                       /* A0, A and tau of each lane, DT2_NL entries per transpose */
@@ -167,10 +167,10 @@ DT2_INLINE DT2_TGT int DT2_L(fit_n)(const dt2_patch *const *pp, int n, int out, 
             DT2_VTRANS(t);
             DT2_VTRANS(u);
             for (l = 0; l < DT2_NL; l++)            /* past 6 n: within the arrays, not read */
-                if (out >> l & 1) { memcpy(qr[l].A0 + k, t + l, sizeof t[l]); memcpy(qr[l].A + k, u + l, sizeof u[l]); }
+                if (out >> l & 1) { memcpy(qr[slot[l]].A0 + k, t + l, sizeof t[l]); memcpy(qr[slot[l]].A + k, u + l, sizeof u[l]); }
         }
         for (l = 0; l < DT2_NL; l++)
-            if (out >> l & 1) for (j = 0; j < 6; j++) qr[l].tau[j] = tau[j][l];
+            if (out >> l & 1) for (j = 0; j < 6; j++) qr[slot[l]].tau[j] = tau[j][l];
     }
     if (alpha && resid)
         for (k = 0; k < n; k += DT2_NL) {           /* the residual, DT2_NL rows per transpose */
@@ -185,37 +185,36 @@ DT2_INLINE DT2_TGT int DT2_L(fit_n)(const dt2_patch *const *pp, int n, int out, 
             }
             DT2_VTRANS(t);
             for (l = 0; l < DT2_NL; l++)            /* rows past n: within resid's DT2_PATCH_MAXE, not read */
-                if (out >> l & 1) memcpy(resid + (size_t)l * DT2_PATCH_MAXE + k, t + l, sizeof t[l]);
+                if (out >> l & 1) memcpy(resid + (size_t)slot[l] * DT2_PATCH_MAXE + k, t + l, sizeof t[l]);
         }
     return bad;
 }
 
 /* DT2_NL patches for any n (the interior ring-1 edge and face patches have 13 and 9 edges: their
  * copies run ~5 % faster and cost ~0.5 s of compilation each). */
-DT2_INLINE DT2_TGT int DT2_L(fit_nl)(const dt2_patch *const *pp, int out, const double *alpha, dt2_fit *fit,
-                             double *resid, dt2_fit_qr *qr)
+DT2_INLINE DT2_TGT int DT2_L(fit_nl)(const dt2_patch *const *pp, const unsigned char *slot, int out, const double *alpha,
+                                     dt2_fit *fit, double *resid, dt2_fit_qr *qr)
 {
     int n = pp[0]->ne;
     if (n < 6 || n > DT2_FIT_LANES_MAXE) return DT2_VALL;
 #if DT2_SPECIALIZE                                  /* the best set only: each copy costs compile time */
     switch (n) {
-    case 13: return DT2_L(fit_n)(pp, 13, out, alpha, fit, resid, qr);
-    case 9: return DT2_L(fit_n)(pp, 9, out, alpha, fit, resid, qr);
+    case 13: return DT2_L(fit_n)(pp, slot, 13, out, alpha, fit, resid, qr);
+    case 9: return DT2_L(fit_n)(pp, slot, 9, out, alpha, fit, resid, qr);
     default: break;
     }
 #endif
-    return DT2_L(fit_n)(pp, n, out, alpha, fit, resid, qr);
+    return DT2_L(fit_n)(pp, slot, n, out, alpha, fit, resid, qr);
 }
 
-/* The DT2_FIT_LANES patches, DT2_NL at a time (dt2_fit_lanes_isa). */
-DT2_TGT static int DT2_L(fit)(const dt2_patch *const pp[DT2_FIT_LANES], int out, const double *alpha, dt2_fit *fit,
-                      double *resid, dt2_fit_qr *qr)
+/* The DT2_FIT_LANES patches, DT2_NL at a time (dt2_fit_lanes_slots). */
+DT2_TGT static int DT2_L(fit)(const dt2_patch *const pp[DT2_FIT_LANES], const unsigned char slot[DT2_FIT_LANES], int out,
+                              const double *alpha, dt2_fit *fit, double *resid, dt2_fit_qr *qr)
 {
     int c, bad = 0;
     for (c = 0; c < DT2_FIT_LANES; c += DT2_NL) {
         if (!(out >> c & DT2_VALL)) { bad |= DT2_VALL << c; continue; }
-        bad |= DT2_L(fit_nl)(pp + c, out >> c & DT2_VALL, alpha, fit + c, resid ? resid + (size_t)c * DT2_PATCH_MAXE : NULL,
-                             qr ? qr + c : NULL) << c;
+        bad |= DT2_L(fit_nl)(pp + c, slot + c, out >> c & DT2_VALL, alpha, fit, resid, qr) << c;
     }
     return bad;
 }

@@ -141,8 +141,10 @@ typedef struct {
 /* A block of the first pass: DT2_TENSOR_BLOCK groups (fit.h); each of its four steps (unfold, fit,
  * the rest, the sink) runs on the block's groups before the next step does.  The builders, the
  * kernel and the profiles exceed the instruction cache together: the kernel right after each
- * group's unfolding took ~1.2x its time with the steps blocked (docs/performance.md, tenth pass). */
+ * group's unfolding took ~1.2x its time with the steps blocked (docs/performance.md, tenth pass).
+ * The fit step fills the kernel's lanes across the block's groups (eleventh pass). */
 #define DT2_TENSOR_BP (DT2_TENSOR_BLOCK * DT2_FIT_LANES)   /* patches per block */
+_Static_assert(DT2_TENSOR_BP <= 64, "a block's patches are one 64-bit mask (dt2_fit_lanes_fit)");
 
 /* A thread's work space for one block (~720 kB, one per thread and pass): the patches, residuals
  * and lane fits, and the outputs when T's arrays are not kept. */
@@ -152,7 +154,7 @@ typedef struct {
     dt2_fit lane[DT2_TENSOR_BP];                  /* the lanes' fits */
     dt2_fit fit[DT2_TENSOR_BP];                   /* outputs (T not kept) */
     double prof[12 * DT2_TENSOR_BP], curl[DT2_TENSOR_BP];
-    int left[DT2_TENSOR_BLOCK], common[DT2_TENSOR_BLOCK], done[DT2_TENSOR_BLOCK], ok[DT2_TENSOR_BLOCK];
+    int ok[DT2_TENSOR_BLOCK];
 } dt2_tensor_ws;
 
 /* Edge (is_face 0) or face (1) patches id0 .. id0+cnt-1 (cnt <= DT2_FIT_LANES) after their lane
@@ -234,20 +236,21 @@ static void dt2_tensor_block(const dt2_mesh *m, const double *alpha, int is_face
                              dt2_par_err *pe, int *ngrown, int *nill)
 {
     int total = is_face ? m->nf : m->ne, id0 = b * DT2_TENSOR_BP, ng, j;
+    uint64_t left = 0, common = 0, done;
     ng = (total - id0 < DT2_TENSOR_BP ? total - id0 + DT2_FIT_LANES - 1 : DT2_TENSOR_BP) / DT2_FIT_LANES;
 #define DT2_CNT(j) (total - id0 - (j) * DT2_FIT_LANES < DT2_FIT_LANES ? total - id0 - (j) * DT2_FIT_LANES : DT2_FIT_LANES)
-    for (j = 0; j < ng; j++)
-        w->left[j] = dt2_fit_lanes_unfold(m, id0 + j * DT2_FIT_LANES, DT2_CNT(j), is_face, o,
-                                          w->p + j * DT2_FIT_LANES, w->common + j);
-    for (j = 0; j < ng; j++)
-        w->done[j] = dt2_fit_lanes_fit(w->p + j * DT2_FIT_LANES, DT2_CNT(j), w->left[j], w->common[j], alpha, o,
-                                       w->lane + j * DT2_FIT_LANES,
-                                       w->res + (size_t)j * DT2_FIT_LANES * DT2_PATCH_MAXE, NULL);
+    for (j = 0; j < ng; j++) {
+        int c, l = dt2_fit_lanes_unfold(m, id0 + j * DT2_FIT_LANES, DT2_CNT(j), is_face, o, w->p + j * DT2_FIT_LANES, &c);
+        left |= (uint64_t)l << (j * DT2_FIT_LANES);
+        common |= (uint64_t)c << (j * DT2_FIT_LANES);
+    }
+    done = dt2_fit_lanes_fit(w->p, left, common, alpha, o, w->lane, w->res, NULL);
     for (j = 0; j < ng; j++) {
         int i = id0 + j * DT2_FIT_LANES;
         w->ok[j] = dt2_tensor_rest(m, alpha, is_face, i, DT2_CNT(j), o, dt2_tensor_slot(T, is_face, i, keep, w, j),
                                    w->p + j * DT2_FIT_LANES, w->res + (size_t)j * DT2_FIT_LANES * DT2_PATCH_MAXE,
-                                   w->lane + j * DT2_FIT_LANES, w->done[j], pe, ngrown, nill);
+                                   w->lane + j * DT2_FIT_LANES, (int)(done >> (j * DT2_FIT_LANES) & ((1 << DT2_FIT_LANES) - 1)), pe,
+                                   ngrown, nill);
     }
     for (j = 0; sk && j < ng; j++) {
         int i = id0 + j * DT2_FIT_LANES;

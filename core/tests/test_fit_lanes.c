@@ -187,6 +187,69 @@ static void test_adjoint_lanes_bitwise(void **state)
     assert_true(ncheck > 1000);
 }
 
+/* dt2_fit_lanes_fit on blocks of 64 patches (8 groups unfolded by dt2_fit_lanes_unfold, some slots
+ * left out of the mask): the kernel's lanes are filled across the groups, one edge count per call,
+ * and every slot's fit, residual and QR land in that slot, bitwise the scalar ring-1 fit; a slot
+ * is accepted exactly when dt2_fit_rule_qr would accept its ring-1 Householder fit, and the slots
+ * outside the mask are not written. */
+static void test_fit_lanes_block(void **state)
+{
+    enum { NS = 64 };
+    static dt2_patch p[NS];
+    static dt2_fit fit[NS];
+    static double resid[NS * DT2_PATCH_MAXE];
+    static dt2_fit_qr qr[NS];
+    static ref_patch ref;
+    dt2_tensor_opts o = DT2_TENSOR_OPTS_INIT;
+    int k, nok = 0, nout = 0;
+    (void)state;
+    for (k = 0; k < NMESH; k++) {
+        dt2_mesh *m = mesh_k(k);
+        double *alpha;
+        int is_face, b;
+        tu_rng r;
+        tu_rng_seed(&r, 98 + k);
+        alpha = tu_rng_vector(&r, m->ne);
+        for (is_face = 0; is_face < 2; is_face++) {
+            int total = is_face ? m->nf : m->ne;
+            for (b = 0; b < total; b += NS) {
+                uint64_t left = 0, common = 0, done, keep = 0;
+                int j, s;
+                for (s = 0; s < NS; s++) keep |= (uint64_t)(tu_rng_range(&r, 0, 1) < 0.85) << s;
+                for (j = 0; j < NS / DT2_FIT_LANES && b + j * DT2_FIT_LANES < total; j++) {
+                    int id0 = b + j * DT2_FIT_LANES, cnt = total - id0 < DT2_FIT_LANES ? total - id0 : DT2_FIT_LANES;
+                    int c, l = dt2_fit_lanes_unfold(m, id0, cnt, is_face, &o, p + j * DT2_FIT_LANES, &c);
+                    left |= (uint64_t)l << (j * DT2_FIT_LANES);
+                    common |= (uint64_t)c << (j * DT2_FIT_LANES);
+                }
+                if (b % (2 * NS)) left &= keep, common &= keep;   /* every other block: holes */
+                for (s = 0; s < NS; s++) fit[s].rcond = -1.0;   /* a sentinel: not written outside left */
+                done = dt2_fit_lanes_fit(p, left, common, alpha, &o, fit, resid, qr);
+                assert_true((done & ~left) == 0);
+                for (s = 0; s < NS && b + s < total; s++) {
+                    int reduced = 0, t, n;
+                    if (!(left >> s & 1)) { assert_true(fit[s].rcond == -1.0); nout++; continue; }
+                    ref_fit(m, b + s, is_face, alpha, &ref);
+                    for (t = 0; t < 6; t++) reduced |= ref.qr.tau[t] == 0.0;
+                    assert_int_equal((int)(done >> s & 1), ref.qr.ok && !reduced && ref.fit.rcond >= o.rcond_min);
+                    if (!(done >> s & 1)) continue;
+                    n = ref.p.ne;
+                    assert_memory_equal(&fit[s], &ref.fit, sizeof fit[s]);
+                    assert_memory_equal(resid + (size_t)s * DT2_PATCH_MAXE, ref.resid, (size_t)n * sizeof(double));
+                    assert_memory_equal(qr[s].A, ref.qr.A, 6 * (size_t)n * sizeof(double));
+                    assert_memory_equal(qr[s].A0, ref.qr.A0, 6 * (size_t)n * sizeof(double));
+                    assert_memory_equal(qr[s].tau, ref.qr.tau, sizeof ref.qr.tau);
+                    nok++;
+                }
+            }
+        }
+        free(alpha);
+        dt2_mesh_free(&m);
+    }
+    assert_true(nok > 2000);
+    assert_true(nout > 200);
+}
+
 /* The dispatch picks an instruction set the CPU runs, and every name is known. */
 static void test_isa_dispatch(void **state)
 {
@@ -204,6 +267,7 @@ int main(void)
         cmocka_unit_test(test_isa_dispatch),
         cmocka_unit_test(test_fit_lanes_bitwise),
         cmocka_unit_test(test_adjoint_lanes_bitwise),
+        cmocka_unit_test(test_fit_lanes_block),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
