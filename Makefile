@@ -111,13 +111,13 @@ $(LIB): $(LIB_OBJ)
 	@mkdir -p $(@D)
 	rm -f $@ && ar rcs $@ $^
 # The first 1-form's files (dt2_tensor_new + dt2_cov_operator) after CFLAGS' -O2: FIT_OPT for the
-# lane kernels of fit.c (fit_lanes.h): -O3, which peels their row loops completely in the 13- and
-# 9-edge copies (-fpeel-loops does most of it), with the pressure-aware scheduler before register
+# lane kernels of fit.c (fit_lanes.h): -O3, which peels their row loops completely in the 13-, 12-
+# and 9-edge copies (-fpeel-loops does most of it), with the pressure-aware scheduler before register
 # allocation: the AVX-512 kernel in cache 0.77x its time at -O2.  PASS_OPT for the unfolding, the
 # profiles and the second pass: the first 1-form 0.974x (8 pairs).  Same bits (no reassociation and
 # no contraction under -std=c11): 27 meshes x 5 option sets cmp-identical, and test_fit_lanes pins
-# every instruction set to the scalar fit (docs/performance.md, eighth pass).  fit.c takes 3.2 s of
-# CPU to compile (1.9 at -O2).
+# every instruction set to the scalar fit (docs/performance.md, eighth pass).  fit.c takes 3.6 s of
+# CPU to compile (3.0 without the 12-edge copy; eleventh pass).
 FIT_OPT  ?= -O3 -fschedule-insns -fsched-pressure
 PASS_OPT ?= -O3
 PASS_SRC := patch butterfly tensor covariant pairing dirac

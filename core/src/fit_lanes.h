@@ -8,7 +8,7 @@
  *   DT2_VSQRT(x)   lane-wise IEEE square root (correctly rounded, as sqrt)
  *   DT2_VINIT(F)   the vector {F(0), .., F(DT2_NL - 1)}
  *   DT2_VTRANS(r)  r[i][l] -> r[l][i], i, l < DT2_NL
- *   DT2_SPECIALIZE 1: copies of the kernel for 13 and 9 edges (constant n), 0: none
+ *   DT2_SPECIALIZE 1: copies of the kernel for 13, 12 and 9 edges (constant n), 0: none
  * A body fits DT2_NL patches; the entry runs DT2_FIT_LANES / DT2_NL bodies.  Every lane performs the
  * scalar code's IEEE operations in its order (fit.c: -std=c11, no FMA contraction), so every
  * instruction set gives the same bits. */
@@ -190,8 +190,11 @@ DT2_INLINE DT2_TGT int DT2_L(fit_n)(const dt2_patch *const *pp, const unsigned c
     return bad;
 }
 
-/* DT2_NL patches for any n (the interior ring-1 edge and face patches have 13 and 9 edges: their
- * copies run ~5 % faster and cost ~0.5 s of compilation each). */
+/* DT2_NL patches for any n.  The interior ring-1 edge and face patches have 13 and 9 edges, an
+ * edge patch with an end of valence 4 has 12 (4.6 % of the 600k disk's edges); with n a constant
+ * the row loops unroll: the 12-edge copy takes 364 ns per call against 687 for the generic code
+ * (AVX-512, in cache), and each copy costs ~0.6 s of compilation (docs/performance.md, eleventh
+ * pass). */
 DT2_INLINE DT2_TGT int DT2_L(fit_nl)(const dt2_patch *const *pp, const unsigned char *slot, int out, const double *alpha,
                                      dt2_fit *fit, double *resid, dt2_fit_qr *qr)
 {
@@ -200,6 +203,7 @@ DT2_INLINE DT2_TGT int DT2_L(fit_nl)(const dt2_patch *const *pp, const unsigned 
 #if DT2_SPECIALIZE                                  /* the best set only: each copy costs compile time */
     switch (n) {
     case 13: return DT2_L(fit_n)(pp, slot, 13, out, alpha, fit, resid, qr);
+    case 12: return DT2_L(fit_n)(pp, slot, 12, out, alpha, fit, resid, qr);
     case 9: return DT2_L(fit_n)(pp, slot, 9, out, alpha, fit, resid, qr);
     default: break;
     }

@@ -86,7 +86,7 @@ static int by_ne(const void *a, const void *b)
  * other 5 repeating the first), alpha given and not (the prepared operator's QRs), each ISA. */
 static void test_fit_lanes_bitwise(void **state)
 {
-    int k, isa, nisa = 0, nok = 0;
+    int k, isa, nisa = 0, nok = 0, nl, nby[DT2_FIT_LANES_MAXE + 1] = {0};
     (void)state;
     for (k = 0; k < NMESH; k++) {
         dt2_mesh *m = mesh_k(k);
@@ -113,7 +113,9 @@ static void test_fit_lanes_bitwise(void **state)
                     for (i = 0; i < np; i = j) {
                         for (j = i; j < np && j < i + w && ord[j]->p.ne == ord[i]->p.ne; j++) ;
                         if (ord[i]->p.ne < 6 || ord[i]->p.ne > DT2_FIT_LANES_MAXE) continue;
-                        nok += check_group(isa, ord + i, j - i, a ? alpha : NULL);
+                        nl = check_group(isa, ord + i, j - i, a ? alpha : NULL);
+                        nok += nl;
+                        nby[ord[i]->p.ne] += nl;
                     }
                 }
             }
@@ -123,6 +125,8 @@ static void test_fit_lanes_bitwise(void **state)
     }
     assert_true(nisa >= 1);
     assert_true(nok > 4000);
+    /* the kernels' copies for 13, 12 and 9 edges (fit_lanes.h) and the generic one (7, 11) */
+    assert_true(nby[13] > 100 && nby[12] > 100 && nby[9] > 100 && nby[7] + nby[11] > 20);
 }
 
 /* g = Q [R^-T y; 0] one vector at a time, the operations of dt2_fit_reflect in order. */
