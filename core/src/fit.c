@@ -461,7 +461,7 @@ uint64_t dt2_fit_lanes_fit(const dt2_patch *p, uint64_t left, uint64_t common, c
                            const dt2_tensor_opts *o, dt2_fit *fit, double *resid, dt2_fit_qr *qr)
 {
     unsigned char ord[64], slot[DT2_FIT_LANES];
-    int at[DT2_FIT_LANES_MAXE + 2] = {0}, n, i, j, k, l, isa = dt2_fit_isa_best();
+    int at[DT2_FIT_LANES_MAXE + 2] = {0}, n, i, j, k, l, tot, isa = dt2_fit_isa_best();
     uint64_t done = 0, q, all = (1 << DT2_FIT_LANES) - 1;
     for (j = 0; j < 64; j += DT2_FIT_LANES)         /* groups the builders made whole: as they are */
         if ((common >> j & all) == all) {
@@ -469,12 +469,14 @@ uint64_t dt2_fit_lanes_fit(const dt2_patch *p, uint64_t left, uint64_t common, c
             dt2_fit_lanes_call(isa, p, slot, DT2_FIT_LANES, alpha, o, fit, resid, qr, &done);
             left &= ~(all << j);
         }
-    /* the other slots by edge count (a counting sort), DT2_FIT_LANES of one count per call */
+    /* the other slots by edge count (a counting sort: at[n] is where count n starts in ord), then
+     * DT2_FIT_LANES of one count per call */
+    tot = __builtin_popcountll(left);
     for (q = left; q; q &= q - 1) at[p[__builtin_ctzll(q)].ne + 1]++;
     for (n = 1; n <= DT2_FIT_LANES_MAXE + 1; n++) at[n] += at[n - 1];
     for (q = left; q; q &= q - 1) ord[at[p[__builtin_ctzll(q)].ne]++] = (unsigned char)__builtin_ctzll(q);
-    for (i = 0; i < at[DT2_FIT_LANES_MAXE]; i += k) {
-        for (k = 1; k < DT2_FIT_LANES && i + k < at[DT2_FIT_LANES_MAXE] && p[ord[i + k]].ne == p[ord[i]].ne; k++) ;
+    for (i = 0; i < tot; i += k) {
+        for (k = 1; k < DT2_FIT_LANES && i + k < tot && p[ord[i + k]].ne == p[ord[i]].ne; k++) ;
         for (l = 0; l < k; l++) slot[l] = ord[i + l];
         dt2_fit_lanes_call(isa, p, slot, k, alpha, o, fit, resid, qr, &done);
     }
