@@ -1,7 +1,8 @@
 /* test_fit_lanes.c: the lane kernels of fit.c (8 ring-1 fits side by side; a patch's adjoints side
  * by side) under every instruction set the CPU runs (AVX-512 F/VL/DQ, AVX2, the default target) are
  * bitwise the scalar fit and adjoint: tolerance 0, on five meshes (planar, obtuse, curved, closed,
- * an unjittered grid with exact zeros in the design), lanes filled with repeated patches too. */
+ * an unjittered grid with exact zeros in the design), lanes filled with repeated patches too, lanes
+ * written to other slots; and the fit step of a block of 64 patches. */
 #include <stdarg.h>
 #include <stddef.h>
 #include <setjmp.h>
@@ -42,6 +43,30 @@ static void ref_fit(const dt2_mesh *m, int id, int is_face, const double *alpha,
     assert_true(dt2_fit_rule_qr(m, id, is_face, alpha, &o, &r->p, &r->fit, alpha ? r->resid : NULL, &r->qr) >= 0);
 }
 
+/* The same call with lane l's outputs sent to slot (l + 3) mod 8 (dt2_fit_lanes_slots): the same
+ * flags, and each lane's fit, residual and QR bitwise those of the identity call (fit, resid, qr). */
+static void check_slots(int isa, const dt2_patch *const pp[DT2_FIT_LANES], int out, int bad, const double *alpha,
+                        const dt2_fit *fit, const double *resid, const dt2_fit_qr *qr)
+{
+    static dt2_fit sf[DT2_FIT_LANES];
+    static double sr[DT2_FIT_LANES * DT2_PATCH_MAXE];
+    static dt2_fit_qr sq[DT2_FIT_LANES];
+    unsigned char slot[DT2_FIT_LANES];
+    int l;
+    for (l = 0; l < DT2_FIT_LANES; l++) slot[l] = (unsigned char)((l + 3) % DT2_FIT_LANES);
+    assert_int_equal(dt2_fit_lanes_slots(isa, pp, slot, out, alpha, sf, alpha ? sr : NULL, sq), bad);
+    for (l = 0; l < DT2_FIT_LANES; l++) {
+        int s = slot[l], n = pp[l]->ne;
+        if (!(out >> l & 1) || (bad >> l & 1)) continue;
+        assert_memory_equal(&sf[s], &fit[l], sizeof fit[l]);
+        if (alpha) assert_memory_equal(sr + (size_t)s * DT2_PATCH_MAXE, resid + (size_t)l * DT2_PATCH_MAXE, (size_t)n * sizeof(double));
+        assert_memory_equal(sq[s].A, qr[l].A, 6 * (size_t)n * sizeof(double));
+        assert_memory_equal(sq[s].A0, qr[l].A0, 6 * (size_t)n * sizeof(double));
+        assert_memory_equal(sq[s].tau, qr[l].tau, sizeof qr[l].tau);
+        assert_int_equal(sq[s].n, n);
+    }
+}
+
 /* One kernel call on the references g[0..cnt-1] (same edge count; the other lanes repeat g[0]):
  * every valid lane bitwise its reference; a lane flagged not valid is one the scalar fit took
  * another way (no Householder QR, or a column already reduced).  Returns the valid lanes. */
@@ -54,6 +79,7 @@ static int check_group(int isa, ref_patch *const *g, int cnt, const double *alph
     int l, j, bad, out = (1 << cnt) - 1, nok = 0;
     for (l = 0; l < DT2_FIT_LANES; l++) pp[l] = &g[l < cnt ? l : 0]->p;
     bad = dt2_fit_lanes_isa(isa, pp, out, alpha, fit, alpha ? resid : NULL, qr);
+    check_slots(isa, pp, out, bad, alpha, fit, resid, qr);
     for (l = 0; l < cnt; l++) {
         const ref_patch *r = g[l];
         int n = r->p.ne;
