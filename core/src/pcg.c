@@ -50,60 +50,101 @@ static void chunk_sums(const pcg_ws *w, int nj, double *s)
             for (int c = 0; c < k; c++) s[j * k + c] += w->part[((size_t)ch * 3 + j) * k + c];
 }
 
-/* q = A p for the k columns at once (one pass over A), part[ch][0][c] = p_c . q_c of chunk ch. */
+/* The three passes of an iteration, chunk by chunk.  Each pass's parallel loop calls its chunk
+ * step with k a literal for the common block sizes (1: dt2_pcg; 4: the harness's blocks, 2 and 3
+ * their remainders; 8, 16), so that the column loops unroll and the sums stay in registers: the
+ * same operations in the same order as the generic step, so the same bits (OpenMP outlines the
+ * loop before inlining: the literal has to be at the call inside it).  600k edges, 2 threads:
+ * k = 1 3.2x, k = 4 1.85x faster than the generic step (docs/performance.md, eleventh pass). */
+#define PCG_EACH_K(call, k)                                                                        \
+    switch (k) {                                                                                   \
+    case 1: call(1); break;                                                                        \
+    case 2: call(2); break;                                                                        \
+    case 3: call(3); break;                                                                        \
+    case 4: call(4); break;                                                                        \
+    case 8: call(8); break;                                                                        \
+    case 16: call(16); break;                                                                      \
+    default: call(k); break;                                                                       \
+    }
+
+/* q = A p on chunk ch for the k columns at once (one pass over A), part[ch][0][c] = p_c . q_c. */
+DT2_INLINE void spmm_chunk(const dt2_csr *A, pcg_ws *w, int ch, const int k)
+{
+    double *pq = w->part + (size_t)ch * 3 * k, acc[DT2_PCG_BLOCK_MAX];
+    int n = w->n, i1 = ch * PCG_CHUNK + PCG_CHUNK < n ? ch * PCG_CHUNK + PCG_CHUNK : n;
+    for (int c = 0; c < k; c++) pq[c] = 0.0;
+    for (int i = ch * PCG_CHUNK; i < i1; i++) {
+        for (int c = 0; c < k; c++) acc[c] = 0.0;
+        for (int t = A->p[i]; t < A->p[i + 1]; t++) {
+            const double a = A->x[t], *pj = w->p + (size_t)A->j[t] * k;
+            for (int c = 0; c < k; c++) acc[c] += a * pj[c];
+        }
+        double *qi = w->q + (size_t)i * k;
+        const double *pi = w->p + (size_t)i * k;
+        for (int c = 0; c < k; c++) qi[c] = acc[c], pq[c] += pi[c] * acc[c];
+    }
+}
+
 static void spmm_pq(const dt2_csr *A, pcg_ws *w)
 {
-    int n = w->n, k = w->k, nch = w->nch;
+    int nch = w->nch;
     DT2_OMP("omp parallel for schedule(static) if (nch >= PCG_PAR_MIN)")
     for (int ch = 0; ch < nch; ch++) {
-        double *pq = w->part + (size_t)ch * 3 * k, acc[DT2_PCG_BLOCK_MAX];
-        int i1 = ch * PCG_CHUNK + PCG_CHUNK < n ? ch * PCG_CHUNK + PCG_CHUNK : n;
-        for (int c = 0; c < k; c++) pq[c] = 0.0;
-        for (int i = ch * PCG_CHUNK; i < i1; i++) {
-            for (int c = 0; c < k; c++) acc[c] = 0.0;
-            for (int t = A->p[i]; t < A->p[i + 1]; t++) {
-                const double a = A->x[t], *pj = w->p + (size_t)A->j[t] * k;
-                for (int c = 0; c < k; c++) acc[c] += a * pj[c];
-            }
-            double *qi = w->q + (size_t)i * k;
-            const double *pi = w->p + (size_t)i * k;
-            for (int c = 0; c < k; c++) qi[c] = acc[c], pq[c] += pi[c] * acc[c];
+#define PCG_CALL(kk) spmm_chunk(A, w, ch, kk)
+        PCG_EACH_K(PCG_CALL, w->k)
+#undef PCG_CALL
+    }
+}
+
+/* x += al p, r -= al q on the active columns of chunk ch (al[c] = 0 on the others leaves them as
+ * they are); part[ch][1][c] = r . D r, part[ch][2][c] = r . r. */
+DT2_INLINE void update_xr_chunk(pcg_ws *w, const double *al, int ch, const int k)
+{
+    double *rz = w->part + ((size_t)ch * 3 + 1) * k, *rr = rz + k;
+    int n = w->n, i1 = ch * PCG_CHUNK + PCG_CHUNK < n ? ch * PCG_CHUNK + PCG_CHUNK : n;
+    for (int c = 0; c < k; c++) rz[c] = rr[c] = 0.0;
+    for (int i = ch * PCG_CHUNK; i < i1; i++) {
+        size_t o = (size_t)i * k;
+        for (int c = 0; c < k; c++) {
+            if (al[c] != 0.0) w->x[c][i] += al[c] * w->p[o + c], w->r[o + c] -= al[c] * w->q[o + c];
+            double r = w->r[o + c];
+            rz[c] += r * (w->d[i] * r), rr[c] += r * r;
         }
     }
 }
 
-/* x += al p, r -= al q on the active columns (al[c] = 0 on the others leaves them as they are);
- * part[ch][1][c] = r . D r, part[ch][2][c] = r . r. */
 static void update_xr(pcg_ws *w, const double *al)
 {
-    int n = w->n, k = w->k, nch = w->nch;
+    int nch = w->nch;
     DT2_OMP("omp parallel for schedule(static) if (nch >= PCG_PAR_MIN)")
     for (int ch = 0; ch < nch; ch++) {
-        double *rz = w->part + ((size_t)ch * 3 + 1) * k, *rr = rz + k;
-        int i1 = ch * PCG_CHUNK + PCG_CHUNK < n ? ch * PCG_CHUNK + PCG_CHUNK : n;
-        for (int c = 0; c < k; c++) rz[c] = rr[c] = 0.0;
-        for (int i = ch * PCG_CHUNK; i < i1; i++) {
-            size_t o = (size_t)i * k;
-            for (int c = 0; c < k; c++) {
-                if (al[c] != 0.0) w->x[c][i] += al[c] * w->p[o + c], w->r[o + c] -= al[c] * w->q[o + c];
-                double r = w->r[o + c];
-                rz[c] += r * (w->d[i] * r), rr[c] += r * r;
-            }
-        }
+#define PCG_CALL(kk) update_xr_chunk(w, al, ch, kk)
+        PCG_EACH_K(PCG_CALL, w->k)
+#undef PCG_CALL
     }
 }
 
-/* p = D r + be p on the active columns (be[c] < 0: frozen; the first call sets p = D r). */
-static void update_p(pcg_ws *w, const double *be, int first)
+/* p = D r + be p on the active columns of chunk ch (be[c] < 0: frozen; first: p = D r). */
+DT2_INLINE void update_p_chunk(pcg_ws *w, const double *be, int first, int ch, const int k)
 {
-    int n = w->n, k = w->k;
-    DT2_OMP("omp parallel for schedule(static) if (w->nch >= PCG_PAR_MIN)")
-    for (int i = 0; i < n; i++) {
+    int n = w->n, i1 = ch * PCG_CHUNK + PCG_CHUNK < n ? ch * PCG_CHUNK + PCG_CHUNK : n;
+    for (int i = ch * PCG_CHUNK; i < i1; i++) {
         size_t o = (size_t)i * k;
         for (int c = 0; c < k; c++) {
             if (first) w->p[o + c] = w->d[i] * w->r[o + c];
             else if (be[c] >= 0.0) w->p[o + c] = w->d[i] * w->r[o + c] + be[c] * w->p[o + c];
         }
+    }
+}
+
+static void update_p(pcg_ws *w, const double *be, int first)
+{
+    int nch = w->nch;
+    DT2_OMP("omp parallel for schedule(static) if (nch >= PCG_PAR_MIN)")
+    for (int ch = 0; ch < nch; ch++) {
+#define PCG_CALL(kk) update_p_chunk(w, be, first, ch, kk)
+        PCG_EACH_K(PCG_CALL, w->k)
+#undef PCG_CALL
     }
 }
 

@@ -98,8 +98,9 @@ static void set_threads(int n)
 }
 
 /* Block PCG: column c bitwise the single solve of b_c, and the same bits on 1, 2 and 3 threads (the
- * reductions are summed in fixed chunks); a mesh of > 8 chunks of 4096 rows, so the passes run in
- * parallel; a zero right-hand side gives x = 0; in place (x = b) the same. */
+ * reductions are summed in fixed chunks) and for k = 2, 4, 5 (literal and generic column loops); a
+ * mesh of > 8 chunks of 4096 rows, so the passes run in parallel; a zero right-hand side gives
+ * x = 0; in place (x = b) the same. */
 static void test_pcg_block_bitwise(void **state)
 {
     (void)state;
@@ -131,6 +132,10 @@ static void test_pcg_block_bitwise(void **state)
         }
     }
     set_threads(2);
+    for (int kk = 2; kk <= 4; kk += 2) {   /* the steps with k a literal (pcg.c): the same bits as k = 5's */
+        assert_int_equal(dt2_pcg_block(M, kk, (const double *const *)b, DT2_PCG_RTOL, DT2_PCG_MAXIT, x, NULL), DT2_OK);
+        for (int c = 0; c < kk; c++) assert_memory_equal(x[c], ref[c], sizeof(double) * n);
+    }
     for (int i = 0; i < n; i++) assert_true(ref[3][i] == 0.0);
     assert_int_equal(dt2_pcg_block(M, k, (const double *const *)b, DT2_PCG_RTOL, DT2_PCG_MAXIT, b, NULL), DT2_OK);
     for (int c = 0; c < k; c++) assert_memory_equal(b[c], ref[c], sizeof(double) * n);   /* in place */
