@@ -54,10 +54,14 @@ DT2_INLINE DT2_TGT int DT2_L(fit_n)(const dt2_patch *const *pp, const unsigned c
         if (nrow == DT2_SEGROWS) {                  /* lane l's rows k.. in g[l], transposed */
             for (l = 0; l < DT2_NL; l++) memcpy(g + l, pp[l]->seg + 4 * k, sizeof g[l]);
             DT2_VTRANS(g);
-        } else {
+        } else {                                    /* the last row alone (g past 4: not read) */
             g[0] = (DT2_V)DT2_VINIT(DT2_S0_); g[1] = (DT2_V)DT2_VINIT(DT2_S1_);
             g[2] = (DT2_V)DT2_VINIT(DT2_S2_); g[3] = (DT2_V)DT2_VINIT(DT2_S3_);
+            for (l = 4; l < DT2_NL; l++) g[l] = zero;
         }
+        /* both rows of a transpose in one body: their loads, products and stores interleave
+         * (eleventh pass: 13 edges 0.94x, 9 edges 0.97x) */
+#pragma GCC unroll 2
         for (r = 0; r < nrow; r++) {
             int kr = k + r;
             DT2_V g0 = g[4 * r], g1 = g[4 * r + 1], g2 = g[4 * r + 2], g3 = g[4 * r + 3], mx, my, dx, dy;
