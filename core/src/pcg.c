@@ -67,11 +67,17 @@ static void chunk_sums(const pcg_ws *w, int nj, double *s)
     default: call(k); break;                                                                       \
     }
 
+/* One past the last row of chunk ch. */
+static inline int chunk_end(const pcg_ws *w, int ch)
+{
+    return ch * PCG_CHUNK + PCG_CHUNK < w->n ? ch * PCG_CHUNK + PCG_CHUNK : w->n;
+}
+
 /* q = A p on chunk ch for the k columns at once (one pass over A), part[ch][0][c] = p_c . q_c. */
 DT2_INLINE void spmm_chunk(const dt2_csr *A, pcg_ws *w, int ch, const int k)
 {
     double *pq = w->part + (size_t)ch * 3 * k, acc[DT2_PCG_BLOCK_MAX];
-    int n = w->n, i1 = ch * PCG_CHUNK + PCG_CHUNK < n ? ch * PCG_CHUNK + PCG_CHUNK : n;
+    int i1 = chunk_end(w, ch);
     for (int c = 0; c < k; c++) pq[c] = 0.0;
     for (int i = ch * PCG_CHUNK; i < i1; i++) {
         for (int c = 0; c < k; c++) acc[c] = 0.0;
@@ -101,7 +107,7 @@ static void spmm_pq(const dt2_csr *A, pcg_ws *w)
 DT2_INLINE void update_xr_chunk(pcg_ws *w, const double *al, int ch, const int k)
 {
     double *rz = w->part + ((size_t)ch * 3 + 1) * k, *rr = rz + k;
-    int n = w->n, i1 = ch * PCG_CHUNK + PCG_CHUNK < n ? ch * PCG_CHUNK + PCG_CHUNK : n;
+    int i1 = chunk_end(w, ch);
     for (int c = 0; c < k; c++) rz[c] = rr[c] = 0.0;
     for (int i = ch * PCG_CHUNK; i < i1; i++) {
         size_t o = (size_t)i * k;
@@ -127,7 +133,7 @@ static void update_xr(pcg_ws *w, const double *al)
 /* p = D r + be p on the active columns of chunk ch (be[c] < 0: frozen; first: p = D r). */
 DT2_INLINE void update_p_chunk(pcg_ws *w, const double *be, int first, int ch, const int k)
 {
-    int n = w->n, i1 = ch * PCG_CHUNK + PCG_CHUNK < n ? ch * PCG_CHUNK + PCG_CHUNK : n;
+    int i1 = chunk_end(w, ch);
     for (int i = ch * PCG_CHUNK; i < i1; i++) {
         size_t o = (size_t)i * k;
         for (int c = 0; c < k; c++) {
