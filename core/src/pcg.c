@@ -91,15 +91,40 @@ DT2_INLINE void spmm_chunk(const dt2_csr *A, pcg_ws *w, int ch, const int k)
     }
 }
 
+/* The pass over A for the k columns of w; under DT2_TGT_AVX512 (spmm_pq_avx512 below), each of
+ * A's values multiplies a row of p as one vector of k doubles.  A macro, not a function: OpenMP
+ * outlines the loop in the function that holds it, so the loop has to be written in each target's. */
+#define PCG_SPMM_PASS(A, w)                                                                        \
+    do {                                                                                           \
+        int nch = (w)->nch;                                                                        \
+        DT2_OMP("omp parallel for schedule(static) if (nch >= PCG_PAR_MIN)")                      \
+        for (int ch = 0; ch < nch; ch++) {                                                         \
+            PCG_EACH_K(PCG_SPMM_CALL, (w)->k)                                                      \
+        }                                                                                          \
+    } while (0)
+#define PCG_SPMM_CALL(kk) spmm_chunk(A, w, ch, kk)
+
+#ifdef DT2_X86_AVX512
+/* The pass over A as AVX-512 code, for k >= 4 on a CPU that has it: k = 4 1.05x, 8 1.2x, 16 1.27x
+ * faster at 600k edges on 2 threads (the compiler's SSE2 code for 8 or 16 columns was bound by its
+ * instructions, not by memory); the same products and sums in the same order, so the same bits
+ * (no contraction under -std=c11; test_pcg: block columns of k = 4, 5, 8, 16 bitwise the single
+ * solve, which takes the SSE2 pass).  The x/r and p passes gain nothing from it (measured). */
+DT2_TGT_AVX512 static void spmm_pq_avx512(const dt2_csr *A, pcg_ws *w)
+{
+    PCG_SPMM_PASS(A, w);
+}
+#endif
+
 static void spmm_pq(const dt2_csr *A, pcg_ws *w)
 {
-    int nch = w->nch;
-    DT2_OMP("omp parallel for schedule(static) if (nch >= PCG_PAR_MIN)")
-    for (int ch = 0; ch < nch; ch++) {
-#define PCG_CALL(kk) spmm_chunk(A, w, ch, kk)
-        PCG_EACH_K(PCG_CALL, w->k)
-#undef PCG_CALL
+#ifdef DT2_X86_AVX512
+    if (w->k >= 4 && dt2_cpu_avx512()) {
+        spmm_pq_avx512(A, w);
+        return;
     }
+#endif
+    PCG_SPMM_PASS(A, w);
 }
 
 /* x += al p, r -= al q on the active columns of chunk ch (al[c] = 0 on the others leaves them as

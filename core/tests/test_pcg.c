@@ -98,9 +98,9 @@ static void set_threads(int n)
 }
 
 /* Block PCG: column c bitwise the single solve of b_c, and the same bits on 1, 2 and 3 threads (the
- * reductions are summed in fixed chunks) and for k = 2, 4, 5 (literal and generic column loops); a
- * mesh of > 8 chunks of 4096 rows, so the passes run in parallel; a zero right-hand side gives
- * x = 0; in place (x = b) the same. */
+ * reductions are summed in fixed chunks) and for k = 2, 4, 5, 8, 16 (literal and generic column loops,
+ * the SSE2 and the AVX-512 pass over A); a mesh of > 8 chunks of 4096 rows, so the passes run in
+ * parallel; a zero right-hand side gives x = 0; in place (x = b) the same. */
 static void test_pcg_block_bitwise(void **state)
 {
     (void)state;
@@ -132,9 +132,16 @@ static void test_pcg_block_bitwise(void **state)
         }
     }
     set_threads(2);
-    for (int kk = 2; kk <= 4; kk += 2) {   /* the steps with k a literal (pcg.c): the same bits as k = 5's */
-        assert_int_equal(dt2_pcg_block(M, kk, (const double *const *)b, DT2_PCG_RTOL, DT2_PCG_MAXIT, x, NULL), DT2_OK);
-        for (int c = 0; c < kk; c++) assert_memory_equal(x[c], ref[c], sizeof(double) * n);
+    {   /* the steps with k a literal (pcg.c), k >= 4 by the AVX-512 pass over A where the CPU has it:
+         * the same bits as the single solves (k = 1, the SSE2 pass); b's columns repeated past 5 */
+        const double *bk[16];
+        double *xk[16];
+        for (int c = 0; c < 16; c++) bk[c] = b[c % k], xk[c] = malloc(sizeof(double) * n), assert_non_null(xk[c]);
+        for (int kk = 2; kk <= 16; kk *= 2) {
+            assert_int_equal(dt2_pcg_block(M, kk, bk, DT2_PCG_RTOL, DT2_PCG_MAXIT, xk, NULL), DT2_OK);
+            for (int c = 0; c < kk; c++) assert_memory_equal(xk[c], ref[c % k], sizeof(double) * n);
+        }
+        for (int c = 0; c < 16; c++) free(xk[c]);
     }
     for (int i = 0; i < n; i++) assert_true(ref[3][i] == 0.0);
     assert_int_equal(dt2_pcg_block(M, k, (const double *const *)b, DT2_PCG_RTOL, DT2_PCG_MAXIT, b, NULL), DT2_OK);
