@@ -2,8 +2,9 @@
 # bench.sh: `make bench`: each stage of the covariant-derivative pipeline next to the bare-library
 # floor measured in the same run (build/bin/bench-floor), on meshgen disks of ~30k, 300k and 600k
 # edges (cached in $BUILD/bench/, built once).  Writes results/timings/bench_floor.{tsv,md} (timings:
-# not committed) and prints the table, with the fit kernel's fraction of the AVX-512 peak (its row
-# 'fit kernel vs the AVX-512 peak': the clock measured in the run); then each method's cost per omega
+# not committed) and prints the table, with the fit kernel's fraction of the AVX-512 peak (rows
+# 'fit kernel ... vs the AVX-512 peak': the clock measured in the run; the target on the kernel as
+# the pass runs it, with sampled patches and in-cache groups as the bounds); then each method's cost per omega
 # (docs/methods.md) on the largest mesh next to the paper's prepared path, same process:
 # results/timings/bench_methods.{tsv,md}; block PCG's memory bandwidth against a triad of the same
 # run: results/timings/bench_pcg.{tsv,md}.  Timings, not a test.
@@ -23,7 +24,7 @@ while [ $# -gt 0 ]; do
         --all-variants) ALL=--all-variants ;;
         --runs) [ $# -ge 2 ] || { echo "bench.sh: --runs needs a value" >&2; exit 2; }; RUNS=$2; shift ;;
         --out) [ $# -ge 2 ] || { echo "bench.sh: --out needs a directory" >&2; exit 2; }; OUT=$2; shift ;;
-        -h|--help) sed -n '2,13p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
+        -h|--help) sed -n '2,14p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
         -*) echo "bench.sh: unknown option '$1'" >&2; exit 2 ;;
         *) [ -r "$1" ] || { echo "bench.sh: $1: cannot read mesh" >&2; exit 2; }; MESHES="$MESHES $1" ;;
     esac

@@ -26,12 +26,15 @@ awk -F'\t' 'NR > 1 && !($4 + 0 > 0 && $5 + 0 > 0) { bad = 1 } END { exit bad }' 
 grep -q '^| block PCG, k = 8 | ' "$T/stdout" || fail "block PCG row not printed"
 for s in "M^Id assembly" "factor (analyze + factorize)" "solve" "factor vs LL^T supernodal, OpenBLAS 1 thread" \
          "factor vs LL^T supernodal, OpenBLAS 2 threads" "factor vs LL^T simplicial" "factor vs LDL^T simplicial" \
-         "fit kernel (sampled patches)" "fit kernel vs the AVX-512 peak" "fit kernel in cache vs the AVX-512 peak" "fit kernel in the pass vs the AVX-512 peak" "patch unfolding (ring 1)" "fit pass" "operator (first 1-form)" "operator with its tensor (first 1-form)" "operator prepare (per mesh)" \
+         "fit kernel (sampled patches)" "fit kernel on sampled patches vs the AVX-512 peak" "fit kernel in cache vs the AVX-512 peak" "fit kernel in the pass vs the AVX-512 peak" "patch unfolding (ring 1)" "fit pass" "operator (first 1-form)" "operator with its tensor (first 1-form)" "operator prepare (per mesh)" \
          "operator (further 1-form, prepared)"; do
     n=$(awk -F'\t' -v s="$s" 'NR > 1 && $3 == s' "$T/out/bench_floor.tsv" | wc -l)
     [ "$n" -eq 1 ] || { cat "$T/out/bench_floor.tsv"; fail "stage '$s': $n rows, 1 expected"; }
     grep -qF "| $s |" "$T/out/bench_floor.md" || fail "stage '$s' missing from the markdown"
 done
+# issue 25's 20 % of the AVX-512 peak sits on the kernel as the pass runs it, and on no other kernel row
+[ "$(awk -F'\t' 'NR > 1 && $3 ~ /^fit kernel/ && $10 != "" { print $3 ": " $10 }' "$T/out/bench_floor.tsv")" = \
+  "fit kernel in the pass vs the AVX-512 peak: <= 5 (20 %)" ] || fail "the fit kernel's target: on the in-pass row only"
 # columns by name; every time positive, every ratio finite and positive
 awk -F'\t' 'NR == 1 { for (i = 1; i <= NF; i++) c[$i] = i; next }
     { for (k = split("lib_s floor_s ratio lib_cpu_s floor_cpu_s cpu_ratio", n, " "); k > 0; k--) {
@@ -49,7 +52,7 @@ mkdir -p "$T/out/res/timings" && mv "$T/out/bench_floor.tsv" "$T/out/res/timings
 awk -F'\t' '$3 == "operator (first 1-form)"' "$T/out/res/timings/bench_floor.tsv" |
     grep -q 'dt2_cov_operator_alpha.*with the tensor kept (the row below) [0-9.]*x' || fail "first 1-form: the one-pass note"
 grep -q '^- fit kernel (sampled patches), disk_h0.3.off: .* flop/patch' "$T/section" &&
-    grep -q '^- fit kernel vs the AVX-512 peak, disk_h0.3.off: [0-9.]* % of the AVX-512 peak [0-9.]* Gflop/s' "$T/section" &&
+    grep -q '^- fit kernel on sampled patches vs the AVX-512 peak, disk_h0.3.off: [0-9.]* % of the AVX-512 peak [0-9.]* Gflop/s' "$T/section" &&
     grep -q '^- fit kernel in cache vs the AVX-512 peak, disk_h0.3.off: [0-9.]* % of the same peak ([0-9.]* Gflop/s)' "$T/section" &&
     grep -q '^- fit kernel in the pass vs the AVX-512 peak, disk_h0.3.off: -*[0-9.]* % of the same peak (-*[0-9.]* Gflop/s): the [0-9]* lane fits' "$T/section" ||
     { cat "$T/section"; fail "report section: the fit kernel's rate against the peak"; }

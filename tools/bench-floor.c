@@ -52,7 +52,7 @@ typedef struct {
     char stage[64];
     tm lib, floor;       /* seconds, min over runs */
     char target[24];
-    char note[320];
+    char note[512];
 } row;
 
 typedef struct { row *r; int n, cap; } table;
@@ -578,7 +578,7 @@ static void bench_fit(const dt2_mesh *m, const char *name, const double *a, cons
     tm tu = TINF, tin = TINF, tc = TINF, tk = TINF, tl = TINF, tb = TINF, tn = TINF, tp = TINF, top = TINF, tot = TINF, t0, ff;
     const char *fl;
     dt2_cov *c = NULL;
-    char note[320];
+    char note[512];
     long nfit = 0;
     double nflp = 0.0;
     if (!P || !ord || !gp || !gout) die("out of memory");
@@ -686,12 +686,14 @@ static void bench_fit(const dt2_mesh *m, const char *name, const double *a, cons
         /* no rate by process CPU time: it counts the OpenMP and OpenBLAS threads' idle spinning too */
         snprintf(note, sizeof note, "%.1f %% of the AVX-512 peak %.0f Gflop/s = %d cores x %.2f GHz x 2 FMA units x 8 "
                  "doubles x 2 flop (clock: %.2f GHz measured by a chain of dependent adds, %.2f in /proc/cpuinfo, the "
-                 "larger taken); one patch at a time: %.1f %%", 100.0 * nfl / tl.w / peak, peak * 1e-9,
+                 "larger taken); one patch at a time: %.1f %%; the patches lie 10 kB apart, their alpha spread over the mesh "
+                 "(~23 lines from L3 per patch: the bound below the pass, which fits what it has just unfolded)",
+                 100.0 * nfl / tl.w / peak, peak * 1e-9,
                  nt, ghz, ghz_meas, ghz_info, 100.0 * nfl / tk.w / peak);
-        add_row(t, name, m->ne, "fit kernel vs the AVX-512 peak", tl, tpk, "<= 5 (20 %)", note);
+        add_row(t, name, m->ne, "fit kernel on sampled patches vs the AVX-512 peak", tl, tpk, "", note);
         snprintf(note, sizeof note, "%.1f %% of the same peak (%.2f Gflop/s): the same groups, each thread's blocks of %d "
                  "groups fitted %d times in a row (in cache, as the fit pass fits the 64 patches of a block it has just "
-                 "unfolded); the row above streams %d patches spread over the mesh", 100.0 * nfl / tc.w / peak,
+                 "unfolded); the row above fits %d patches spread over the mesh", 100.0 * nfl / tc.w / peak,
                  nfl / tc.w * 1e-9, KBLOCK, nrep, ns);
         add_row(t, name, m->ne, "fit kernel in cache vs the AVX-512 peak", tc, tpk, "", note);
         {   /* the kernel timed inside the pass's own sequence of steps */
@@ -701,7 +703,7 @@ static void bench_fit(const dt2_mesh *m, const char *name, const double *a, cons
                      "groups unfolded, then fitted), the fit steps timed (summed over the threads / %d)",
                      100.0 * nflp / tin.w / peak, nflp / tin.w * 1e-9, nfit, nflp / (double)nfit, DT2_TENSOR_BLOCK,
                      DT2_FIT_LANES, nt);
-            add_row(t, name, m->ne, "fit kernel in the pass vs the AVX-512 peak", tin, tpp, "", note);
+            add_row(t, name, m->ne, "fit kernel in the pass vs the AVX-512 peak", tin, tpp, "<= 5 (20 %)", note);
         }
     }
     ff = tscale(tb, (double)np / ns);

@@ -791,7 +791,7 @@ def bench_floor_section(doc):
     doc.w()
     big = max(rows, key=lambda r: int(r["ne"]))["mesh"]
     for r in rows:   # the notes that carry a measurement of their own, on the largest mesh
-        if r["mesh"] == big and r["stage"] in ("fit kernel (sampled patches)", "fit kernel vs the AVX-512 peak",
+        if r["mesh"] == big and r["stage"] in ("fit kernel (sampled patches)", "fit kernel on sampled patches vs the AVX-512 peak",
                                                 "fit kernel in cache vs the AVX-512 peak",
                                                 "fit kernel in the pass vs the AVX-512 peak", "patch unfolding (ring 1)",
                                                 "operator (first 1-form)", "operator with its tensor (first 1-form)",
