@@ -501,22 +501,32 @@ static int kernel_in_cache(const dt2_patch *(*gp)[DT2_FIT_LANES], const int *gou
     return bad;
 }
 
+/* Group q of DT2_FIT_LANES patches over the edges, then the faces (ng_all of them): whether it is a
+ * face group, its first id; returns its patch count (0 past the last group). */
+enum { L8 = DT2_FIT_LANES };
+static int ng_all(const dt2_mesh *m) { return (m->ne + L8 - 1) / L8 + (m->nf + L8 - 1) / L8; }
+static int lane_group(const dt2_mesh *m, int q, int *is_face, int *i0)
+{
+    int nge = (m->ne + L8 - 1) / L8, n;
+    *is_face = q >= nge, *i0 = L8 * (*is_face ? q - nge : q), n = *is_face ? m->nf : m->ne;
+    return q < ng_all(m) ? (n - *i0 < L8 ? n - *i0 : L8) : 0;
+}
+
 /* The ring-1 patches of every edge and face, unfolded as dt2_tensor_new does (in parallel, eight
  * patches per thread reused: dt2_patches_ring1): the part of the fit pass before the fits.  Returns
  * the failures. */
 static int unfold_all(const dt2_mesh *m)
 {
-    int bad = 0, g, ng = (m->ne + 7) / 8 + (m->nf + 7) / 8;
+    int bad = 0, g, ng = ng_all(m);
 #pragma omp parallel reduction(+:bad)
     {
-        dt2_patch *p = malloc(8 * sizeof *p);
+        dt2_patch *p = malloc(L8 * sizeof *p);
         if (!p) bad++;
         else {
 #pragma omp for schedule(dynamic, 64)
             for (g = 0; g < ng; g++) {
-                int is_face = g >= (m->ne + 7) / 8, i0 = 8 * (is_face ? g - (m->ne + 7) / 8 : g);
-                int n = is_face ? m->nf : m->ne;
-                bad += dt2_patches_ring1(m, is_face, i0, n - i0 < 8 ? n - i0 : 8, p) < 0;
+                int is_face, i0, cnt = lane_group(m, g, &is_face, &i0);
+                bad += dt2_patches_ring1(m, is_face, i0, cnt, p) < 0;
             }
         }
         free(p);
@@ -532,26 +542,25 @@ static int fit_in_pass(const dt2_mesh *m, const double *a, const dt2_tensor_opts
                        double *nflop)
 {
     enum { B = DT2_TENSOR_BLOCK };   /* the pass's block */
-    int bad = 0, g, ng = (m->ne + 7) / 8 + (m->nf + 7) / 8, nb = (ng + B - 1) / B;
+    int bad = 0, g, nb = (ng_all(m) + B - 1) / B;
     long nf = 0;
     double fl = 0.0, tf = 0.0;
 #pragma omp parallel reduction(+:bad, nf, fl, tf)
     {
-        dt2_patch *p = malloc(8 * B * sizeof *p);
-        dt2_fit *fit = malloc(8 * B * sizeof *fit);
-        double *res = malloc(sizeof(double) * 8 * B * DT2_PATCH_MAXE), t0;
+        dt2_patch *p = malloc(L8 * B * sizeof *p);
+        dt2_fit *fit = malloc(L8 * B * sizeof *fit);
+        double *res = malloc(sizeof(double) * L8 * B * DT2_PATCH_MAXE), t0;
         int j, c;
         uint64_t left, common, done;
         if (!p || !fit || !res) bad++;
         else {
 #pragma omp for schedule(dynamic, 8)
             for (g = 0; g < nb; g++) {
-                for (left = common = 0, j = 0; j < B; j++) {   /* group g B + j: edges, then faces */
-                    int q = g * B + j, is_face = q >= (m->ne + 7) / 8, i0 = 8 * (is_face ? q - (m->ne + 7) / 8 : q);
-                    int n = is_face ? m->nf : m->ne, cnt = q < ng ? (n - i0 < 8 ? n - i0 : 8) : 0;
+                for (left = common = 0, j = 0; j < B; j++) {   /* group g B + j */
+                    int is_face, i0, cnt = lane_group(m, g * B + j, &is_face, &i0);
                     if (!cnt) continue;
-                    left |= (uint64_t)dt2_fit_lanes_unfold(m, i0, cnt, is_face, to, p + 8 * j, &c) << (8 * j);
-                    common |= (uint64_t)c << (8 * j);
+                    left |= (uint64_t)dt2_fit_lanes_unfold(m, i0, cnt, is_face, to, p + L8 * j, &c) << (L8 * j);
+                    common |= (uint64_t)c << (L8 * j);
                 }
                 t0 = dt2_now();
                 done = dt2_fit_lanes_fit(p, left, common, a, to, fit, res, NULL);
