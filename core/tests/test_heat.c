@@ -167,7 +167,11 @@ static void test_new_from(void **state)
         assert_true(dt2_heat_get_stats(g)->t_setup >= 0);
         dt2_heat_free(&h);
     }
-    assert_int_equal(dt2_heat_new_from(m, NULL, NULL, NULL, NULL, 1, &last[0]), DT2_ERR_ARG);
+    {   /* a bad list: DT2_ERR_ARG, the output NULL (a pointer of its own: last[0] is still to free) */
+        dt2_heat *bad = (dt2_heat *)&k;
+        assert_int_equal(dt2_heat_new_from(m, NULL, NULL, NULL, NULL, 1, &bad), DT2_ERR_ARG);
+        assert_null(bad);
+    }
     dt2_heat_free(&last[0]); dt2_heat_free(&last[1]);
     free(S1); free(S2); free(S3); free(S4); free(d1); free(d2); dt2_mesh_free(&m);
 }

@@ -68,6 +68,7 @@ static void test_cov_pcg_solver(void **state)
         assert_true(dt2_cov_derivative(cp, a, b, &o, NULL, wp) >= 0);
         assert_true(rel_inf(m->ne, wp, wd) < 1e-10);
     }
+    dt2_cov_free(&cp);
     assert_int_equal(dt2_cov_new_solver(m, 7, 0, &cp), DT2_ERR_ARG);
     assert_null(cp);
     dt2_cov_free(&cd);
