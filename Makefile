@@ -420,11 +420,30 @@ $(ASAN)/bin/alloc_fail: $(ASAN)/obj/alloc/alloc_fail.o $(AS_LIB)
 	@mkdir -p $(@D)
 	$(CC) $(ASAN_CFL) $(ALLOC_WRAP) $^ $(LDFLAGS) -o $@ $(LDLIBS)
 
+# The unit tests (cmocka) under ASan + UBSan too, linked to the library's ASan objects above: run
+# by tests/unit_sanitize.test.sh with leak detection (every test's own frees checked, not only the
+# library's).
+AS_TESTS := $(CT_SRC:core/tests/%.c=$(ASAN)/tests/%) $(HT_SRC:harness/tests/%.c=$(ASAN)/tests/%)
+AS_TU    := $(TU_SRC:core/tests/%.c=$(ASAN)/obj/tests/%.o)
+.SECONDARY: $(AS_TU) $(CT_SRC:core/tests/%.c=$(ASAN)/obj/tests/%.o) $(HT_SRC:harness/tests/%.c=$(ASAN)/obj/htests/%.o)
+$(ASAN)/obj/tests/%.o: core/tests/%.c $(wildcard core/tests/*.h) core/include/dt2.h $(wildcard core/src/*.h) $(SIG_C)
+	@mkdir -p $(@D)
+	$(CC) $(ASAN_CFL) -Icore/tests $(DEP) -c $< -o $@
+$(ASAN)/obj/htests/%.o: harness/tests/%.c $(wildcard harness/tests/*.h) $(wildcard core/tests/*.h) core/include/dt2.h $(wildcard harness/*.h) $(SIG_C)
+	@mkdir -p $(@D)
+	$(CC) $(ASAN_CFL) -Icore/tests -Iharness $(DEP) -c $< -o $@
+$(ASAN)/tests/%: $(ASAN)/obj/tests/%.o $(AS_TU) $(AS_LIB)
+	@mkdir -p $(@D)
+	$(CC) $(ASAN_CFL) $^ $(LDFLAGS) -o $@ $(TLIBS) $(LDLIBS)
+$(ASAN)/tests/%: $(ASAN)/obj/htests/%.o $(AS_TU) $(filter-out %/main.o,$(AS_H)) $(AS_LIB)
+	@mkdir -p $(@D)
+	$(CC) $(ASAN_CFL) $^ $(LDFLAGS) -o $@ $(HLIBS) $(TLIBS) $(LDLIBS)
+
 # the build step on every core (ccache serves the compilations of a fresh clone; links remain)
 TEST_MAKE_JOBS ?= $(shell nproc 2>/dev/null || echo 2)
 test:
 	@./scripts/deps.sh base test python
-	@$(MAKE) --no-print-directory -j$(TEST_MAKE_JOBS) all $(TESTS) sanitize fuzz-build $(ASAN)/bin/alloc_fail $(PYSTAGE)/_libpath.py
+	@$(MAKE) --no-print-directory -j$(TEST_MAKE_JOBS) all $(TESTS) sanitize $(AS_TESTS) fuzz-build $(ASAN)/bin/alloc_fail $(PYSTAGE)/_libpath.py
 	@BUILD=$(BUILD) ./tests/run_tests.sh
 
 # The sweep through a real (private, local) Slurm and GNU parallel, compared with the local

@@ -23,7 +23,7 @@ fi
 # time alone, measured: $BUILD/test_times.tsv has each one's start, wall and CPU seconds) so that
 # the pool drains evenly
 { ls tests/*.test.sh 2>/dev/null; for t in "$BUILD"/tests/test_*; do [ -x "$t" ] && echo "$t"; done; } |
-    awk -v first="stable lock gate figures interrupt bad_inputs fuzz families verdict_runs meshgen gate_input test_sparse hodge_real report progress test_covariant test_threads install" '
+    awk -v first="stable lock gate figures interrupt bad_inputs unit_sanitize fuzz families verdict_runs meshgen gate_input test_sparse hodge_real report progress test_covariant test_threads install" '
         BEGIN { n = split(first, f, " "); for (i = 1; i <= n; i++) w[f[i]] = i }
         { b = $0; sub(/.*\//, "", b); sub(/\.test\.sh$/, "", b); print ((b in w) ? w[b] : n + 1) "\t" $0 }' |
     sort -k1,1n -k2 | cut -f2 |
