@@ -174,6 +174,41 @@ std::string loop_name(std::size_t i)
     return i == 0 ? std::string("outer boundary") : "hole " + std::to_string(i);
 }
 
+// One past the largest time stamp of the elements [b, e) (every element of a Stamped type
+// has one once it is in its triangulation).
+template <class It> std::size_t max_stamp(It b, It e)
+{
+    std::size_t n = 0;
+    for (; b != e; ++b) {
+        if (b->time_stamp() == std::size_t(-1)) throw Error("meshgen: a triangulation element without a time stamp");
+        n = std::max(n, b->time_stamp() + 1);
+    }
+    return n;
+}
+
+// Output indices of the vertices, numbered in the order the faces first reach them, kept in a
+// table by the vertex's time stamp (Stamped above: unique, dense from 0 in the order of creation)
+// instead of a std::map by handle, which took 20 % of meshgen's time at the 360k-vertex disk.
+// Same numbering, so the same OFF file.
+class Vertex_ids {
+public:
+    explicit Vertex_ids(const CDT &cdt) : id_(max_stamp(cdt.finite_vertices_begin(), cdt.finite_vertices_end()), -1) {}
+    // v's index; a vertex seen for the first time gets the next one and its point goes to xyz
+    int operator()(Vertex_handle v, std::vector<double> &xyz)
+    {
+        int &slot = id_.at(v->time_stamp());
+        if (slot < 0) {
+            slot = next_++;
+            xyz.insert(xyz.end(), {v->point().x(), v->point().y(), 0.0});
+        }
+        return slot;
+    }
+
+private:
+    std::vector<int> id_;
+    int next_ = 0;
+};
+
 // One point strictly inside each hole: flood the constrained triangulation
 // of the boundary from the infinite face, counting constraint crossings
 // (nesting depth 0 outside, 1 in the domain, 2 in a hole); the centroid of
@@ -373,22 +408,10 @@ Mesh mesh_planar(const Domain &d0, const PlanarOptions &o)
         Mesh m;
         m.planar = true;
         m.passes = pass + 1;
-        std::map<Vertex_handle, int> id;
+        Vertex_ids id(cdt);
         for (auto f = cdt.finite_faces_begin(); f != cdt.finite_faces_end(); ++f) {
             if (!f->is_in_domain()) continue;
-            for (int k = 0; k < 3; k++) {
-                const Vertex_handle v = f->vertex(k);
-                auto it = id.find(v);
-                int idx;
-                if (it == id.end()) {
-                    idx = int(id.size());
-                    id.emplace(v, idx);
-                    m.xyz.insert(m.xyz.end(), {v->point().x(), v->point().y(), 0.0});
-                } else {
-                    idx = it->second;
-                }
-                m.tri.push_back(idx);
-            }
+            for (int k = 0; k < 3; k++) m.tri.push_back(id(f->vertex(k), m.xyz));
         }
         if (m.tri.empty()) throw Error("meshing produced no triangles");
         return m;
@@ -410,43 +433,37 @@ Mesh mesh_points_planar(const Domain &d, const std::vector<Pt2> &interior)
     pts.reserve(interior.size());
     for (const Pt2 &p : interior) pts.push_back(Point(p.x, p.y));
     cdt.insert(pts.begin(), pts.end());
-    // faces at odd nesting depth (constraint crossings from the infinite face) are inside
-    std::map<Face_handle, int> depth;
+    // faces at odd nesting depth (constraint crossings from the infinite face) are inside; the
+    // depths in a table by the face's time stamp (-1: not reached yet), as Vertex_ids
+    std::vector<int> depth(max_stamp(cdt.all_faces_begin(), cdt.all_faces_end()), -1);
+    auto depth_of = [&](Face_handle f) -> int & { return depth.at(f->time_stamp()); };
     std::queue<std::pair<Face_handle, int>> border;
     border.push({cdt.infinite_face(), 0});
     while (!border.empty()) {
         const Face_handle start = border.front().first;
         const int level = border.front().second;
         border.pop();
-        if (depth.count(start)) continue;
+        if (depth_of(start) >= 0) continue;
         std::queue<Face_handle> q;
-        depth[start] = level;
+        depth_of(start) = level;
         q.push(start);
         while (!q.empty()) {
             const Face_handle f = q.front();
             q.pop();
             for (int i = 0; i < 3; i++) {
                 const Face_handle n = f->neighbor(i);
-                if (depth.count(n)) continue;
+                if (depth_of(n) >= 0) continue;
                 if (f->is_constrained(i)) border.push({n, level + 1});
-                else { depth[n] = level; q.push(n); }
+                else { depth_of(n) = level; q.push(n); }
             }
         }
     }
     Mesh m;
     m.planar = true;
-    std::map<Vertex_handle, int> id;
+    Vertex_ids id(cdt);
     for (auto f = cdt.finite_faces_begin(); f != cdt.finite_faces_end(); ++f) {
-        if (depth[f] % 2 == 0) continue;
-        for (int k = 0; k < 3; k++) {
-            const Vertex_handle v = f->vertex(k);
-            auto it = id.find(v);
-            if (it == id.end()) {
-                it = id.emplace(v, int(id.size())).first;
-                m.xyz.insert(m.xyz.end(), {v->point().x(), v->point().y(), 0.0});
-            }
-            m.tri.push_back(it->second);
-        }
+        if (depth_of(f) % 2 == 0) continue;
+        for (int k = 0; k < 3; k++) m.tri.push_back(id(f->vertex(k), m.xyz));
     }
     if (m.tri.empty()) throw Error("triangulating the lattice produced no triangles");
     return m;
