@@ -180,7 +180,8 @@ template <class It> std::size_t max_stamp(It b, It e)
 {
     std::size_t n = 0;
     for (; b != e; ++b) {
-        if (b->time_stamp() == std::size_t(-1)) throw Error("meshgen: a triangulation element without a time stamp");
+        if (b->time_stamp() == std::size_t(-1))
+            throw Error("a triangulation element without a time stamp (internal error)");
         n = std::max(n, b->time_stamp() + 1);
     }
     return n;
@@ -192,7 +193,8 @@ template <class It> std::size_t max_stamp(It b, It e)
 // Same numbering, so the same OFF file.
 class Vertex_ids {
 public:
-    explicit Vertex_ids(const CDT &cdt) : id_(max_stamp(cdt.finite_vertices_begin(), cdt.finite_vertices_end()), -1) {}
+    explicit Vertex_ids(const CDT &cdt)
+        : id_(max_stamp(cdt.finite_vertices_begin(), cdt.finite_vertices_end()), -1) {}
     // v's index; a vertex seen for the first time gets the next one and its point goes to xyz
     int operator()(Vertex_handle v, std::vector<double> &xyz)
     {
