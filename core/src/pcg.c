@@ -91,17 +91,19 @@ DT2_INLINE void spmm_chunk(const dt2_csr *A, pcg_ws *w, int ch, const int k)
     }
 }
 
-/* The pass over A for the k columns of w; under DT2_TGT_AVX512 (spmm_pq_avx512 below), each of
- * A's values multiplies a row of p as one vector of k doubles.  A macro, not a function: OpenMP
- * outlines the loop in the function that holds it, so the loop has to be written in each target's. */
-#define PCG_SPMM_PASS(A, w)                                                                        \
+/* One pass of an iteration: call(kk) (a step on chunk ch with k = kk, PCG_EACH_K) on every chunk,
+ * in parallel.  A macro, not a function: OpenMP outlines the loop in the function that holds it, so
+ * the loop has to be written in each pass's (and for the pass over A, in each target's). */
+#define PCG_PASS(w, call)                                                                          \
     do {                                                                                           \
         int nch = (w)->nch;                                                                        \
         DT2_OMP("omp parallel for schedule(static) if (nch >= PCG_PAR_MIN)")                      \
         for (int ch = 0; ch < nch; ch++) {                                                         \
-            PCG_EACH_K(PCG_SPMM_CALL, (w)->k)                                                      \
+            PCG_EACH_K(call, (w)->k)                                                               \
         }                                                                                          \
     } while (0)
+/* The pass over A; under DT2_TGT_AVX512 (spmm_pq_avx512), each of A's values multiplies a row of
+ * p as one vector of k doubles. */
 #define PCG_SPMM_CALL(kk) spmm_chunk(A, w, ch, kk)
 
 #ifdef DT2_X86_AVX512
@@ -112,7 +114,7 @@ DT2_INLINE void spmm_chunk(const dt2_csr *A, pcg_ws *w, int ch, const int k)
  * solve, which takes the SSE2 pass).  The x/r and p passes gain nothing from it (measured). */
 DT2_TGT_AVX512 static void spmm_pq_avx512(const dt2_csr *A, pcg_ws *w)
 {
-    PCG_SPMM_PASS(A, w);
+    PCG_PASS(w, PCG_SPMM_CALL);
 }
 #endif
 
@@ -124,7 +126,7 @@ static void spmm_pq(const dt2_csr *A, pcg_ws *w)
         return;
     }
 #endif
-    PCG_SPMM_PASS(A, w);
+    PCG_PASS(w, PCG_SPMM_CALL);
 }
 
 /* x += al p, r -= al q on the active columns of chunk ch (al[c] = 0 on the others leaves them as
@@ -146,13 +148,9 @@ DT2_INLINE void update_xr_chunk(pcg_ws *w, const double *al, int ch, const int k
 
 static void update_xr(pcg_ws *w, const double *al)
 {
-    int nch = w->nch;
-    DT2_OMP("omp parallel for schedule(static) if (nch >= PCG_PAR_MIN)")
-    for (int ch = 0; ch < nch; ch++) {
 #define PCG_CALL(kk) update_xr_chunk(w, al, ch, kk)
-        PCG_EACH_K(PCG_CALL, w->k)
+    PCG_PASS(w, PCG_CALL);
 #undef PCG_CALL
-    }
 }
 
 /* p = D r + be p on the active columns of chunk ch (be[c] < 0: frozen; first: p = D r). */
@@ -170,13 +168,9 @@ DT2_INLINE void update_p_chunk(pcg_ws *w, const double *be, int first, int ch, c
 
 static void update_p(pcg_ws *w, const double *be, int first)
 {
-    int nch = w->nch;
-    DT2_OMP("omp parallel for schedule(static) if (nch >= PCG_PAR_MIN)")
-    for (int ch = 0; ch < nch; ch++) {
 #define PCG_CALL(kk) update_p_chunk(w, be, first, ch, kk)
-        PCG_EACH_K(PCG_CALL, w->k)
+    PCG_PASS(w, PCG_CALL);
 #undef PCG_CALL
-    }
 }
 
 int dt2_pcg_block(const dt2_csr *A, int k, const double *const *b, double rtol, int maxit, double *const *x,
