@@ -535,33 +535,29 @@ static int unfold_all(const dt2_mesh *m)
 }
 
 /* The lane fits of every edge and face made as the fit pass makes them: per block of DT2_TENSOR_BLOCK
- * groups (64 patches), the groups unfolded, then fitted (dt2_fit_lanes_unfold, dt2_fit_lanes_fit), alpha read
- * in the mesh's order.  The fit steps' seconds, summed over the threads, go to *tfit, the lanes
- * fitted and their flops to *nfit, *nflop.  Returns the failures. */
+ * groups (64 patches; the edges' blocks, then the faces'), the block unfolded, then fitted
+ * (dt2_fit_lanes_unfold_block, dt2_fit_lanes_fit, as tensor.c), alpha read in the mesh's order.
+ * The fit steps' seconds, summed over the threads, go to *tfit, the lanes fitted and their flops to
+ * *nfit, *nflop.  Returns the failures. */
 static int fit_in_pass(const dt2_mesh *m, const double *a, const dt2_tensor_opts *to, double *tfit, long *nfit,
                        double *nflop)
 {
-    enum { B = DT2_TENSOR_BLOCK };   /* the pass's block */
-    int bad = 0, g, nb = (ng_all(m) + B - 1) / B;
+    enum { BP = DT2_TENSOR_BLOCK * DT2_FIT_LANES };   /* the pass's block */
+    int bad = 0, g, nbe = (m->ne + BP - 1) / BP, nb = nbe + (m->nf + BP - 1) / BP;
     long nf = 0;
     double fl = 0.0, tf = 0.0;
 #pragma omp parallel reduction(+:bad, nf, fl, tf)
     {
-        dt2_patch *p = malloc(L8 * B * sizeof *p);
-        dt2_fit *fit = malloc(L8 * B * sizeof *fit);
-        double *res = malloc(sizeof(double) * L8 * B * DT2_PATCH_MAXE), t0;
-        int j, c;
+        dt2_patch *p = malloc(BP * sizeof *p);
+        dt2_fit *fit = malloc(BP * sizeof *fit);
+        double *res = malloc(sizeof(double) * BP * DT2_PATCH_MAXE), t0;
         uint64_t left, common, done;
         if (!p || !fit || !res) bad++;
         else {
 #pragma omp for schedule(dynamic, 8)
             for (g = 0; g < nb; g++) {
-                for (left = common = 0, j = 0; j < B; j++) {   /* group g B + j */
-                    int is_face, i0, cnt = lane_group(m, g * B + j, &is_face, &i0);
-                    if (!cnt) continue;
-                    left |= (uint64_t)dt2_fit_lanes_unfold(m, i0, cnt, is_face, to, p + L8 * j, &c) << (L8 * j);
-                    common |= (uint64_t)c << (L8 * j);
-                }
+                int is_face = g >= nbe, id0 = BP * (is_face ? g - nbe : g), n = is_face ? m->nf : m->ne;
+                dt2_fit_lanes_unfold_block(m, id0, n - id0 < BP ? n - id0 : BP, is_face, to, p, &left, &common);
                 t0 = dt2_now();
                 done = dt2_fit_lanes_fit(p, left, common, a, to, fit, res, NULL);
                 tf += dt2_now() - t0;

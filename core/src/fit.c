@@ -440,6 +440,19 @@ int dt2_fit_lanes_unfold(const dt2_mesh *m, int id0, int cnt, int is_face, const
     return left;
 }
 
+void dt2_fit_lanes_unfold_block(const dt2_mesh *m, int id0, int cnt, int is_face, const dt2_tensor_opts *o,
+                                dt2_patch *p, uint64_t *left, uint64_t *common)
+{
+    int j, c, l;
+    *left = *common = 0;
+    for (j = 0; j * DT2_FIT_LANES < cnt; j++) {
+        int k = j * DT2_FIT_LANES, n = cnt - k < DT2_FIT_LANES ? cnt - k : DT2_FIT_LANES;
+        l = dt2_fit_lanes_unfold(m, id0 + k, n, is_face, o, p + k, &c);
+        *left |= (uint64_t)l << k;
+        *common |= (uint64_t)c << k;
+    }
+}
+
 /* The lanes of one kernel call: pp[l] = p + slot[l], out the first k; the lanes past k repeat the
  * first (not written).  Adds the slots dt2_fit_rule_qr accepts to *done. */
 static void dt2_fit_lanes_call(int isa, const dt2_patch *p, unsigned char slot[DT2_FIT_LANES], int k,

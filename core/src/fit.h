@@ -46,6 +46,10 @@ int dt2_fit_lanes_unfold(const dt2_mesh *m, int id0, int cnt, int is_face, const
 /* Groups of DT2_FIT_LANES patches the first pass (tensor.c) unfolds before it fits them (<= 64
  * patches: one mask). */
 #define DT2_TENSOR_BLOCK 8
+/* The first step on a block: the patches of ids id0 .. id0+cnt-1 (cnt <= 8 DT2_TENSOR_BLOCK) unfolded
+ * group by group into p[0..cnt-1], their masks (slot 8 j + l: group j's lane l) in *left, *common. */
+void dt2_fit_lanes_unfold_block(const dt2_mesh *m, int id0, int cnt, int is_face, const dt2_tensor_opts *o,
+                                dt2_patch *p, uint64_t *left, uint64_t *common);
 uint64_t dt2_fit_lanes_fit(const dt2_patch *p, uint64_t left, uint64_t common, const double *alpha,
                            const dt2_tensor_opts *o, dt2_fit *fit, double *resid, dt2_fit_qr *qr);
 /* Both steps on one group (dt2_cov_prepare's patches, each group's functionals made at once: blocks

@@ -236,14 +236,11 @@ static void dt2_tensor_block(const dt2_mesh *m, const double *alpha, int is_face
                              dt2_par_err *pe, int *ngrown, int *nill)
 {
     int total = is_face ? m->nf : m->ne, id0 = b * DT2_TENSOR_BP, ng, j;
-    uint64_t left = 0, common = 0, done;
+    uint64_t left, common, done;
     ng = (total - id0 < DT2_TENSOR_BP ? total - id0 + DT2_FIT_LANES - 1 : DT2_TENSOR_BP) / DT2_FIT_LANES;
 #define DT2_CNT(j) (total - id0 - (j) * DT2_FIT_LANES < DT2_FIT_LANES ? total - id0 - (j) * DT2_FIT_LANES : DT2_FIT_LANES)
-    for (j = 0; j < ng; j++) {
-        int c, l = dt2_fit_lanes_unfold(m, id0 + j * DT2_FIT_LANES, DT2_CNT(j), is_face, o, w->p + j * DT2_FIT_LANES, &c);
-        left |= (uint64_t)l << (j * DT2_FIT_LANES);
-        common |= (uint64_t)c << (j * DT2_FIT_LANES);
-    }
+    dt2_fit_lanes_unfold_block(m, id0, total - id0 < DT2_TENSOR_BP ? total - id0 : DT2_TENSOR_BP, is_face, o, w->p,
+                               &left, &common);
     done = dt2_fit_lanes_fit(w->p, left, common, alpha, o, w->lane, w->res, NULL);
     for (j = 0; j < ng; j++) {
         int i = id0 + j * DT2_FIT_LANES;
